@@ -1,0 +1,71 @@
+/**
+ * MD3 normal codes: a uint16 whose high byte is the latitude and low byte the longitude, each a
+ * 1/256 turn.
+ *
+ * The engine decodes them through its sine table (`tr.sinTable`, 1024 entries, filled in
+ * `R_Init` as sin(i * 360 / 1023 degrees): the table's step is 1/1023 of a turn, not 1/1024) and
+ * multiplies in float:
+ *   x = cos(lat) * sin(lng), y = sin(lat) * sin(lng), z = cos(lng)
+ * with cos(a) read as sinTable[(a + 256) & 1023] (renderergl1 `LerpMeshVertexes`, renderergl2
+ * `R_LoadMD3`). We reproduce that to the bit, so shading matches the game.
+ */
+
+const FUNCTABLE_SIZE = 1024;
+const FUNCTABLE_MASK = FUNCTABLE_SIZE - 1;
+
+let sinTable: Float32Array | undefined;
+let decodeTable: Float32Array | undefined;
+
+function engineSinTable(): Float32Array {
+  if (sinTable === undefined) {
+    sinTable = new Float32Array(FUNCTABLE_SIZE);
+    for (let i = 0; i < FUNCTABLE_SIZE; i++) {
+      // C: sin(DEG2RAD(i * 360.0f / (float)(FUNCTABLE_SIZE - 1))), the division in float.
+      const degrees = Math.fround(Math.fround(i * 360) / (FUNCTABLE_SIZE - 1));
+      sinTable[i] = Math.sin((degrees * Math.PI) / 180);
+    }
+  }
+  return sinTable;
+}
+
+/** The decoded normal of every code: `3 * code` is x, y, z. Built once, 768 KiB. */
+export function normalDecodeTable(): Float32Array {
+  if (decodeTable === undefined) {
+    const sin = engineSinTable();
+    const table = new Float32Array(65536 * 3);
+    for (let code = 0; code < 65536; code++) {
+      const lat = ((code >> 8) & 0xff) * (FUNCTABLE_SIZE / 256);
+      const lng = (code & 0xff) * (FUNCTABLE_SIZE / 256);
+      const o = code * 3;
+      table[o] = Math.fround(sin[(lat + FUNCTABLE_SIZE / 4) & FUNCTABLE_MASK] * sin[lng]);
+      table[o + 1] = Math.fround(sin[lat] * sin[lng]);
+      table[o + 2] = sin[(lng + FUNCTABLE_SIZE / 4) & FUNCTABLE_MASK];
+    }
+    decodeTable = table;
+  }
+  return decodeTable;
+}
+
+/** Decodes one normal code as the engine does. */
+export function decodeNormal(code: number): [number, number, number] {
+  const t = normalDecodeTable();
+  const o = (code & 0xffff) * 3;
+  return [t[o], t[o + 1], t[o + 2]];
+}
+
+/**
+ * Encodes a normal (need not be unit length) as the nearest lat/lng code. Exact poles map to
+ * the codes the Quake 3 tools write: 0 for +Z, lng 128 for -Z.
+ */
+export function encodeNormal(x: number, y: number, z: number): number {
+  const length = Math.hypot(x, y, z);
+  if (!(length > 0)) return 0;
+  x /= length;
+  y /= length;
+  z /= length;
+  if (x === 0 && y === 0) return z > 0 ? 0 : 128;
+  const turn = 256 / (2 * Math.PI);
+  const lat = Math.round(Math.atan2(y, x) * turn) & 0xff;
+  const lng = Math.round(Math.acos(Math.max(-1, Math.min(1, z))) * turn) & 0xff;
+  return (lat << 8) | lng;
+}

@@ -1,0 +1,459 @@
+import {
+  FRAME,
+  HEADER,
+  MAX_QPATH,
+  MD3_FRAME_NAME_SIZE,
+  MD3_FRAME_SIZE,
+  MD3_HEADER_SIZE,
+  MD3_IDENT,
+  MD3_SHADER_SIZE,
+  MD3_ST_SIZE,
+  MD3_SURFACE_HEADER_SIZE,
+  MD3_TAG_SIZE,
+  MD3_TRIANGLE_SIZE,
+  MD3_VERSION,
+  MD3_XYZ_NORMAL_SIZE,
+  MD3_XYZ_SCALE,
+  SURFACE,
+  TAG,
+} from './constants.js';
+import { MD3Error } from './errors.js';
+import { normalDecodeTable } from './normals.js';
+import type { MD3Frame, MD3Model, MD3Shader, MD3Surface, MD3Tags, Vec3 } from './types.js';
+
+const LITTLE_ENDIAN = new Uint8Array(new Uint16Array([1]).buffer)[0] === 1;
+
+/** Where in the file a field is, for error messages. */
+function hex(n: number): string {
+  return n < 0 ? `-0x${(-n).toString(16)}` : `0x${n.toString(16)}`;
+}
+
+/** A bounds-checked little-endian view of the file. Every read is checked by its caller's range. */
+class Reader {
+  readonly bytes: Uint8Array;
+  readonly view: DataView;
+  /** Reads must end at or before this offset: the header's ofsEnd once it is known. */
+  limit: number;
+
+  constructor(bytes: Uint8Array) {
+    this.bytes = bytes;
+    this.view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+    this.limit = bytes.byteLength;
+  }
+
+  i32(offset: number): number {
+    return this.view.getInt32(offset, true);
+  }
+
+  f32(offset: number): number {
+    return this.view.getFloat32(offset, true);
+  }
+
+  vec3(offset: number): Vec3 {
+    return [this.f32(offset), this.f32(offset + 4), this.f32(offset + 8)];
+  }
+
+  /**
+   * Throws unless [offset, offset + length) lies inside the file (up to ofsEnd). `field` is where
+   * the offset was read from, reported when the offset itself points nowhere.
+   */
+  require(offset: number, length: number, what: string, field = offset): void {
+    if (offset < 0 || length < 0 || offset + length > this.limit) {
+      const end = this.limit === this.bytes.byteLength ? 'the file' : 'ofsEnd';
+      const code = offset < 0 || offset > this.limit ? 'BAD_OFFSET' : 'TRUNCATED';
+      throw new MD3Error(
+        code,
+        `${what}: needs bytes ${hex(offset)}..${hex(offset + length)}, but ${end} ends at ${hex(this.limit)}`,
+        code === 'BAD_OFFSET' ? field : offset,
+      );
+    }
+  }
+
+  /** A NUL-terminated string in a fixed field; throws if the field has no NUL. */
+  string(offset: number, size: number, what: string): string {
+    const bytes = this.bytes;
+    let end = offset;
+    const stop = offset + size;
+    while (end < stop && bytes[end] !== 0) end++;
+    if (end === stop) {
+      throw new MD3Error(
+        'UNTERMINATED_STRING',
+        `${what}: no NUL in its ${size}-byte field`,
+        offset,
+      );
+    }
+    let s = '';
+    for (let i = offset; i < end; i++) s += String.fromCharCode(bytes[i]);
+    return s;
+  }
+
+  /** True when the field holds non-zero bytes after its terminator. */
+  hasTrailingBytes(offset: number, size: number): boolean {
+    const bytes = this.bytes;
+    let i = offset;
+    const stop = offset + size;
+    while (i < stop && bytes[i] !== 0) i++;
+    for (; i < stop; i++) if (bytes[i] !== 0) return true;
+    return false;
+  }
+
+  /**
+   * A copy of `length` bytes at `offset`, as a fresh (aligned) ArrayBuffer: typed-array views
+   * need aligned offsets, and files in the wild are not always aligned.
+   */
+  copy(offset: number, length: number): ArrayBuffer {
+    return this.bytes.slice(offset, offset + length).buffer;
+  }
+
+  /** An Int16Array over `count` int16 at `offset`, a view when aligned, else a copy. */
+  int16s(offset: number, count: number): Int16Array {
+    const at = this.bytes.byteOffset + offset;
+    if (LITTLE_ENDIAN && at % 2 === 0) return new Int16Array(this.bytes.buffer, at, count);
+    return new Int16Array(this.copyLE(offset, count, 2));
+  }
+
+  int32s(offset: number, count: number): Int32Array {
+    const at = this.bytes.byteOffset + offset;
+    if (LITTLE_ENDIAN && at % 4 === 0) return new Int32Array(this.bytes.buffer, at, count);
+    return new Int32Array(this.copyLE(offset, count, 4));
+  }
+
+  float32s(offset: number, count: number): Float32Array {
+    const at = this.bytes.byteOffset + offset;
+    if (LITTLE_ENDIAN && at % 4 === 0) return new Float32Array(this.bytes.buffer, at, count);
+    return new Float32Array(this.copyLE(offset, count, 4));
+  }
+
+  /** Copies `count` words of `size` bytes into native byte order. */
+  private copyLE(offset: number, count: number, size: number): ArrayBuffer {
+    const buffer = this.copy(offset, count * size);
+    if (!LITTLE_ENDIAN) {
+      const b = new Uint8Array(buffer);
+      for (let i = 0; i < b.length; i += size) b.subarray(i, i + size).reverse();
+    }
+    return buffer;
+  }
+}
+
+function toBytes(input: ArrayBuffer | ArrayBufferView): Uint8Array {
+  if (input instanceof Uint8Array) return input;
+  if (ArrayBuffer.isView(input)) {
+    return new Uint8Array(input.buffer, input.byteOffset, input.byteLength);
+  }
+  if (input instanceof ArrayBuffer) return new Uint8Array(input);
+  throw new MD3Error('BAD_INPUT', 'md3: expected an ArrayBuffer or Uint8Array', -1);
+}
+
+/** Throws unless 0 <= count and count * size bytes fit in what is left of the file. */
+function checkCount(r: Reader, count: number, size: number, at: number, what: string): void {
+  if (count < 0 || count * size > r.limit) {
+    throw new MD3Error('BAD_COUNT', `${what} is ${count}, more than ${r.limit} bytes can hold`, at);
+  }
+}
+
+/**
+ * Parses an MD3 file. Every count and offset is checked against the buffer before anything is
+ * read or allocated; a broken file throws {@link MD3Error} and nothing else. The result owns its
+ * arrays (it does not alias `input`).
+ *
+ * @example
+ * const model = parseMD3(await (await fetch('lower.md3')).arrayBuffer());
+ * model.surfaces[0].positions; // Float32Array, frame-major, file units
+ */
+export function parseMD3(input: ArrayBuffer | ArrayBufferView): MD3Model {
+  const r = new Reader(toBytes(input));
+  const size = r.bytes.byteLength;
+  r.require(0, MD3_HEADER_SIZE, 'header');
+
+  const ident = r.i32(HEADER.ident);
+  if (ident !== MD3_IDENT) {
+    const seen = Array.from(r.bytes.subarray(0, 4), (b) => b.toString(16).padStart(2, '0'));
+    throw new MD3Error(
+      'BAD_IDENT',
+      `header: ident is ${seen.join(' ')}, expected "IDP3" (49 44 50 33)`,
+      HEADER.ident,
+    );
+  }
+  const version = r.i32(HEADER.version);
+  if (version !== MD3_VERSION) {
+    throw new MD3Error(
+      'BAD_VERSION',
+      `header: version is ${version}, expected ${MD3_VERSION}`,
+      HEADER.version,
+    );
+  }
+  const name = r.string(HEADER.name, MAX_QPATH, 'header: name');
+  const numFrames = r.i32(HEADER.numFrames);
+  const numTags = r.i32(HEADER.numTags);
+  const numSurfaces = r.i32(HEADER.numSurfaces);
+  const ofsFrames = r.i32(HEADER.ofsFrames);
+  const ofsTags = r.i32(HEADER.ofsTags);
+  const ofsSurfaces = r.i32(HEADER.ofsSurfaces);
+  const ofsEnd = r.i32(HEADER.ofsEnd);
+
+  // R_LoadMD3 copies ofsEnd bytes: whatever lies beyond is not part of the model.
+  if (ofsEnd < MD3_HEADER_SIZE || ofsEnd > size) {
+    throw new MD3Error(
+      ofsEnd > size ? 'TRUNCATED' : 'BAD_OFFSET',
+      `header: ofsEnd is ${ofsEnd}, the file has ${size} bytes`,
+      HEADER.ofsEnd,
+    );
+  }
+  r.limit = ofsEnd;
+
+  if (numFrames === 0) {
+    throw new MD3Error(
+      'NO_FRAMES',
+      'header: numFrames is 0; the engine refuses a model with no frames',
+      HEADER.numFrames,
+    );
+  }
+  checkCount(r, numFrames, MD3_FRAME_SIZE, HEADER.numFrames, 'header: numFrames');
+  checkCount(r, numTags, MD3_TAG_SIZE * numFrames, HEADER.numTags, 'header: numTags');
+  checkCount(r, numSurfaces, MD3_SURFACE_HEADER_SIZE, HEADER.numSurfaces, 'header: numSurfaces');
+  r.require(
+    ofsFrames,
+    numFrames * MD3_FRAME_SIZE,
+    `header: ${numFrames} frames at ofsFrames ${ofsFrames}`,
+    HEADER.ofsFrames,
+  );
+  r.require(
+    ofsTags,
+    numFrames * numTags * MD3_TAG_SIZE,
+    `header: ${numFrames} x ${numTags} tags at ofsTags ${ofsTags}`,
+    HEADER.ofsTags,
+  );
+  if (numSurfaces > 0) {
+    r.require(
+      ofsSurfaces,
+      MD3_SURFACE_HEADER_SIZE,
+      `header: surfaces at ofsSurfaces ${ofsSurfaces}`,
+      HEADER.ofsSurfaces,
+    );
+  }
+
+  const frames = readFrames(r, ofsFrames, numFrames);
+  const tags = readTags(r, ofsTags, numFrames, numTags);
+  const surfaces: MD3Surface[] = new Array(numSurfaces);
+  let at = ofsSurfaces;
+  for (let i = 0; i < numSurfaces; i++) {
+    const surface = readSurface(r, at, i, numFrames);
+    surfaces[i] = surface.surface;
+    at += surface.size;
+  }
+
+  return {
+    name,
+    flags: r.i32(HEADER.flags),
+    numSkins: r.i32(HEADER.numSkins),
+    frames,
+    tags,
+    surfaces,
+  };
+}
+
+function readFrames(r: Reader, ofsFrames: number, numFrames: number): MD3Frame[] {
+  const frames: MD3Frame[] = new Array(numFrames);
+  for (let f = 0; f < numFrames; f++) {
+    const o = ofsFrames + f * MD3_FRAME_SIZE;
+    frames[f] = {
+      min: r.vec3(o + FRAME.min),
+      max: r.vec3(o + FRAME.max),
+      localOrigin: r.vec3(o + FRAME.localOrigin),
+      radius: r.f32(o + FRAME.radius),
+      name: r.string(o + FRAME.name, MD3_FRAME_NAME_SIZE, `frame ${f}: name`),
+    };
+  }
+  return frames;
+}
+
+function readTags(r: Reader, ofsTags: number, numFrames: number, numTags: number): MD3Tags {
+  const names: string[] = new Array(numTags);
+  for (let t = 0; t < numTags; t++) {
+    names[t] = r.string(
+      ofsTags + t * MD3_TAG_SIZE + TAG.name,
+      MAX_QPATH,
+      `tag ${t} of frame 0: name`,
+    );
+  }
+  const count = numFrames * numTags;
+  const origins = new Float32Array(count * 3);
+  const axes = new Float32Array(count * 9);
+  for (let i = 0; i < count; i++) {
+    const o = ofsTags + i * MD3_TAG_SIZE;
+    for (let k = 0; k < 3; k++) origins[i * 3 + k] = r.f32(o + TAG.origin + k * 4);
+    for (let k = 0; k < 9; k++) axes[i * 9 + k] = r.f32(o + TAG.axis + k * 4);
+  }
+  // Later frames' names must terminate too; differing names are a diagnostic, not an error.
+  for (let i = numTags; i < count; i++) {
+    const f = Math.floor(i / numTags);
+    r.string(
+      ofsTags + i * MD3_TAG_SIZE + TAG.name,
+      MAX_QPATH,
+      `tag ${i % numTags} of frame ${f}: name`,
+    );
+  }
+  return { names, origins, axes };
+}
+
+interface SurfaceRead {
+  surface: MD3Surface;
+  size: number;
+}
+
+function readSurface(r: Reader, at: number, index: number, numFrames: number): SurfaceRead {
+  const label0 = `surface ${index}`;
+  r.require(at, MD3_SURFACE_HEADER_SIZE, `${label0}: header`);
+  if (r.i32(at + SURFACE.ident) !== MD3_IDENT) {
+    throw new MD3Error('BAD_SURFACE_IDENT', `${label0}: ident is not "IDP3"`, at + SURFACE.ident);
+  }
+  const name = r.string(at + SURFACE.name, MAX_QPATH, `${label0}: name`);
+  const label = `${label0} "${name}"`;
+  const surfaceFrames = r.i32(at + SURFACE.numFrames);
+  const numShaders = r.i32(at + SURFACE.numShaders);
+  const numVerts = r.i32(at + SURFACE.numVerts);
+  const numTriangles = r.i32(at + SURFACE.numTriangles);
+  const ofsTriangles = r.i32(at + SURFACE.ofsTriangles);
+  const ofsShaders = r.i32(at + SURFACE.ofsShaders);
+  const ofsSt = r.i32(at + SURFACE.ofsSt);
+  const ofsXyzNormals = r.i32(at + SURFACE.ofsXyzNormals);
+  const ofsEnd = r.i32(at + SURFACE.ofsEnd);
+
+  if (surfaceFrames !== numFrames) {
+    throw new MD3Error(
+      'SURFACE_FRAME_COUNT',
+      `${label}: numFrames is ${surfaceFrames}, the header says ${numFrames}`,
+      at + SURFACE.numFrames,
+    );
+  }
+  if (ofsEnd < MD3_SURFACE_HEADER_SIZE || at + ofsEnd > r.limit) {
+    throw new MD3Error(
+      'BAD_SURFACE_CHAIN',
+      `${label}: ofsEnd is ${ofsEnd}, so the surface would end at ${hex(at + ofsEnd)}, outside ${hex(MD3_SURFACE_HEADER_SIZE + at)}..${hex(r.limit)}`,
+      at + SURFACE.ofsEnd,
+    );
+  }
+  checkCount(r, numShaders, MD3_SHADER_SIZE, at + SURFACE.numShaders, `${label}: numShaders`);
+  checkCount(
+    r,
+    numVerts,
+    MD3_ST_SIZE + numFrames * MD3_XYZ_NORMAL_SIZE,
+    at + SURFACE.numVerts,
+    `${label}: numVerts`,
+  );
+  checkCount(
+    r,
+    numTriangles,
+    MD3_TRIANGLE_SIZE,
+    at + SURFACE.numTriangles,
+    `${label}: numTriangles`,
+  );
+
+  // Every block lies inside the surface's own extent.
+  const end = at + ofsEnd;
+  const block = (ofs: number, length: number, what: string, field: number): number => {
+    const start = at + ofs;
+    if (ofs < 0 || start + length > end) {
+      throw new MD3Error(
+        ofs < 0 || ofs > ofsEnd ? 'BAD_OFFSET' : 'TRUNCATED',
+        `${label}: ${what} at ${ofs} needs ${length} bytes, the surface is ${ofsEnd} bytes`,
+        at + field,
+      );
+    }
+    return start;
+  };
+  const trianglesAt = block(
+    ofsTriangles,
+    numTriangles * MD3_TRIANGLE_SIZE,
+    `${numTriangles} triangles`,
+    SURFACE.ofsTriangles,
+  );
+  const shadersAt = block(
+    ofsShaders,
+    numShaders * MD3_SHADER_SIZE,
+    `${numShaders} shaders`,
+    SURFACE.ofsShaders,
+  );
+  const stAt = block(
+    ofsSt,
+    numVerts * MD3_ST_SIZE,
+    `${numVerts} texture coordinates`,
+    SURFACE.ofsSt,
+  );
+  const xyzAt = block(
+    ofsXyzNormals,
+    numFrames * numVerts * MD3_XYZ_NORMAL_SIZE,
+    `${numFrames} x ${numVerts} vertices`,
+    SURFACE.ofsXyzNormals,
+  );
+
+  const shaders: MD3Shader[] = new Array(numShaders);
+  for (let s = 0; s < numShaders; s++) {
+    const o = shadersAt + s * MD3_SHADER_SIZE;
+    const shader: MD3Shader = {
+      name: r.string(o, MAX_QPATH, `${label}: shader ${s}: name`),
+      index: r.i32(o + MAX_QPATH),
+    };
+    if (r.hasTrailingBytes(o, MAX_QPATH)) shader.nameField = r.bytes.slice(o, o + MAX_QPATH);
+    shaders[s] = shader;
+  }
+
+  const fileIndices = r.int32s(trianglesAt, numTriangles * 3);
+  const indices = new Uint32Array(numTriangles * 3);
+  for (let i = 0; i < indices.length; i++) {
+    const v = fileIndices[i];
+    if (v < 0 || v >= numVerts) {
+      const t = Math.floor(i / 3);
+      throw new MD3Error(
+        'BAD_TRIANGLE_INDEX',
+        `${label}: triangle ${t} has index ${v}, numVerts is ${numVerts}`,
+        trianglesAt + i * 4,
+      );
+    }
+    indices[i] = v;
+  }
+
+  const st = r.float32s(stAt, numVerts * 2).slice();
+  const vertexCount = numFrames * numVerts;
+  const raw = r.int16s(xyzAt, vertexCount * 4);
+  const { positions, normals, packedNormals } = decodeVertices(raw, vertexCount);
+
+  return {
+    surface: {
+      name,
+      flags: r.i32(at + SURFACE.flags),
+      numFrames,
+      numVerts,
+      shaders,
+      indices,
+      st,
+      positions,
+      normals,
+      packedNormals,
+    },
+    size: ofsEnd,
+  };
+}
+
+/** The hot loop: int16 x, y, z and a normal code per vertex, decoded through a lookup table. */
+function decodeVertices(
+  raw: Int16Array,
+  count: number,
+): { positions: Float32Array; normals: Float32Array; packedNormals: Uint16Array } {
+  const table = normalDecodeTable();
+  const positions = new Float32Array(count * 3);
+  const normals = new Float32Array(count * 3);
+  const packedNormals = new Uint16Array(count);
+  for (let v = 0, i = 0, o = 0; v < count; v++, i += 4, o += 3) {
+    positions[o] = raw[i] * MD3_XYZ_SCALE;
+    positions[o + 1] = raw[i + 1] * MD3_XYZ_SCALE;
+    positions[o + 2] = raw[i + 2] * MD3_XYZ_SCALE;
+    const code = raw[i + 3] & 0xffff;
+    packedNormals[v] = code;
+    const t = code * 3;
+    normals[o] = table[t];
+    normals[o + 1] = table[t + 1];
+    normals[o + 2] = table[t + 2];
+  }
+  return { positions, normals, packedNormals };
+}
