@@ -1,4 +1,4 @@
-import { encodeNormal, normalDecodeTable } from '../../src/formats/md3/normals.js';
+import { decodeNormal, encodeNormal } from '../../src/formats/md3/normals.js';
 import type { MD3Model, MD3Surface } from '../../src/formats/md3/types.js';
 import { writeMD3 } from '../../src/formats/md3/write.js';
 
@@ -38,10 +38,9 @@ export function boxSurface(name: string, numFrames: number, size = 8, step = 1):
       packedNormals[f * numVerts + v] = encodeNormal(x, y, z);
     });
   }
-  const table = normalDecodeTable();
   const normals = new Float32Array(numFrames * numVerts * 3);
   packedNormals.forEach((code, i) => {
-    normals.set(table.subarray(code * 3, code * 3 + 3), i * 3);
+    normals.set(decodeNormal(code), i * 3);
   });
   const st = new Float32Array(corners.flatMap(([x, y]) => [(x + 1) / 2, (y + 1) / 2]));
   return {

@@ -14,7 +14,7 @@ const FUNCTABLE_SIZE = 1024;
 const FUNCTABLE_MASK = FUNCTABLE_SIZE - 1;
 
 let sinTable: Float32Array | undefined;
-let decodeTable: Float32Array | undefined;
+let byteTables: NormalTables | undefined;
 
 function engineSinTable(): Float32Array {
   if (sinTable === undefined) {
@@ -28,29 +28,39 @@ function engineSinTable(): Float32Array {
   return sinTable;
 }
 
-/** The decoded normal of every code: `3 * code` is x, y, z. Built once, 768 KiB. */
-export function normalDecodeTable(): Float32Array {
-  if (decodeTable === undefined) {
-    const sin = engineSinTable();
-    const table = new Float32Array(65536 * 3);
-    for (let code = 0; code < 65536; code++) {
-      const lat = ((code >> 8) & 0xff) * (FUNCTABLE_SIZE / 256);
-      const lng = (code & 0xff) * (FUNCTABLE_SIZE / 256);
-      const o = code * 3;
-      table[o] = Math.fround(sin[(lat + FUNCTABLE_SIZE / 4) & FUNCTABLE_MASK] * sin[lng]);
-      table[o + 1] = Math.fround(sin[lat] * sin[lng]);
-      table[o + 2] = sin[(lng + FUNCTABLE_SIZE / 4) & FUNCTABLE_MASK];
+/** The engine's sine and cosine of a lat or lng byte (256 entries each, 1 KiB: stays in L1). */
+export interface NormalTables {
+  sin: Float32Array;
+  cos: Float32Array;
+}
+
+/**
+ * Per-byte tables: x = cos[lat] * sin[lng], y = sin[lat] * sin[lng], z = cos[lng]. The product
+ * of two floats rounded to float (as a Float32Array store does) is exactly the engine's float
+ * multiplication, so this matches it to the bit. A 65536-entry table of decoded normals was
+ * measured slower: at 768 KiB it misses the cache on every vertex.
+ */
+export function normalTables(): NormalTables {
+  if (byteTables === undefined) {
+    const table = engineSinTable();
+    const sin = new Float32Array(256);
+    const cos = new Float32Array(256);
+    for (let b = 0; b < 256; b++) {
+      const a = b * (FUNCTABLE_SIZE / 256);
+      sin[b] = table[a];
+      cos[b] = table[(a + FUNCTABLE_SIZE / 4) & FUNCTABLE_MASK];
     }
-    decodeTable = table;
+    byteTables = { sin, cos };
   }
-  return decodeTable;
+  return byteTables;
 }
 
 /** Decodes one normal code as the engine does. */
 export function decodeNormal(code: number): [number, number, number] {
-  const t = normalDecodeTable();
-  const o = (code & 0xffff) * 3;
-  return [t[o], t[o + 1], t[o + 2]];
+  const { sin, cos } = normalTables();
+  const lat = (code >> 8) & 0xff;
+  const lng = code & 0xff;
+  return [Math.fround(cos[lat] * sin[lng]), Math.fround(sin[lat] * sin[lng]), cos[lng]];
 }
 
 /**

@@ -18,7 +18,7 @@ import {
   TAG,
 } from './constants.js';
 import { MD3Error } from './errors.js';
-import { normalDecodeTable } from './normals.js';
+import { normalTables } from './normals.js';
 import type { MD3Frame, MD3Model, MD3Shader, MD3Surface, MD3Tags, Vec3 } from './types.js';
 
 const LITTLE_ENDIAN = new Uint8Array(new Uint16Array([1]).buffer)[0] === 1;
@@ -398,8 +398,19 @@ function readSurface(r: Reader, at: number, index: number, numFrames: number): S
     shaders[s] = shader;
   }
 
+  // One block for all of the surface's arrays, every byte of it written below.
+  const count = numFrames * numVerts;
+  const stOffset = count * 24;
+  const indexOffset = stOffset + numVerts * 8;
+  const packedOffset = indexOffset + numTriangles * 12;
+  const buffer = allocate(packedOffset + count * 2);
+  const positions = new Float32Array(buffer, 0, count * 3);
+  const normals = new Float32Array(buffer, count * 12, count * 3);
+  const st = new Float32Array(buffer, stOffset, numVerts * 2);
+  const indices = new Uint32Array(buffer, indexOffset, numTriangles * 3);
+  const packedNormals = new Uint16Array(buffer, packedOffset, count);
+
   const fileIndices = r.int32s(trianglesAt, numTriangles * 3);
-  const indices = new Uint32Array(numTriangles * 3);
   for (let i = 0; i < indices.length; i++) {
     const v = fileIndices[i];
     if (v < 0 || v >= numVerts) {
@@ -412,11 +423,8 @@ function readSurface(r: Reader, at: number, index: number, numFrames: number): S
     }
     indices[i] = v;
   }
-
-  const st = r.float32s(stAt, numVerts * 2).slice();
-  const vertexCount = numFrames * numVerts;
-  const raw = r.int16s(xyzAt, vertexCount * 4);
-  const { positions, normals, packedNormals } = decodeVertices(raw, vertexCount);
+  st.set(r.float32s(stAt, numVerts * 2));
+  decodeVertices(r.int16s(xyzAt, count * 4), positions, normals, packedNormals);
 
   return {
     surface: {
@@ -435,25 +443,54 @@ function readSurface(r: Reader, at: number, index: number, numFrames: number): S
   };
 }
 
-/** The hot loop: int16 x, y, z and a normal code per vertex, decoded through a lookup table. */
+/**
+ * Node's Buffer.allocUnsafeSlow skips the zero-fill of `new ArrayBuffer`: the arrays are over
+ * three times the size of the file, and skipping it was measured 12-25% faster over the
+ * OpenArena pack. Used only for memory that is written in full before anyone sees it (a parse
+ * that throws drops it). Browsers have no Buffer and get a plain ArrayBuffer.
+ */
+const allocUnsafeSlow = (
+  globalThis as { Buffer?: { allocUnsafeSlow?: (size: number) => Uint8Array } }
+).Buffer?.allocUnsafeSlow;
+
+function allocate(size: number): ArrayBuffer {
+  if (allocUnsafeSlow !== undefined) {
+    const bytes = allocUnsafeSlow(size);
+    if (
+      bytes.byteOffset === 0 &&
+      bytes.buffer.byteLength === size &&
+      bytes.buffer instanceof ArrayBuffer
+    ) {
+      return bytes.buffer;
+    }
+  }
+  return new ArrayBuffer(size);
+}
+
+/**
+ * The hot loop: int16 x, y, z and a normal code per vertex, decoded through per-byte tables.
+ * (Reading each vertex as two int32 words instead was measured 30% slower.)
+ */
 function decodeVertices(
   raw: Int16Array,
-  count: number,
-): { positions: Float32Array; normals: Float32Array; packedNormals: Uint16Array } {
-  const table = normalDecodeTable();
-  const positions = new Float32Array(count * 3);
-  const normals = new Float32Array(count * 3);
-  const packedNormals = new Uint16Array(count);
+  positions: Float32Array,
+  normals: Float32Array,
+  packedNormals: Uint16Array,
+): void {
+  const { sin, cos } = normalTables();
+  const count = packedNormals.length;
+  const scale = MD3_XYZ_SCALE;
   for (let v = 0, i = 0, o = 0; v < count; v++, i += 4, o += 3) {
-    positions[o] = raw[i] * MD3_XYZ_SCALE;
-    positions[o + 1] = raw[i + 1] * MD3_XYZ_SCALE;
-    positions[o + 2] = raw[i + 2] * MD3_XYZ_SCALE;
+    positions[o] = raw[i] * scale;
+    positions[o + 1] = raw[i + 1] * scale;
+    positions[o + 2] = raw[i + 2] * scale;
     const code = raw[i + 3] & 0xffff;
     packedNormals[v] = code;
-    const t = code * 3;
-    normals[o] = table[t];
-    normals[o + 1] = table[t + 1];
-    normals[o + 2] = table[t + 2];
+    const lat = code >> 8;
+    const lng = code & 0xff;
+    const s = sin[lng];
+    normals[o] = cos[lat] * s;
+    normals[o + 1] = sin[lat] * s;
+    normals[o + 2] = cos[lng];
   }
-  return { positions, normals, packedNormals };
 }

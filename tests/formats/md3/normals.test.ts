@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { decodeNormal, encodeNormal, normalDecodeTable } from '../../../src/formats/md3/normals.js';
+import { decodeNormal, encodeNormal } from '../../../src/formats/md3/normals.js';
 
 const code = (lat: number, lng: number) => (lat << 8) | lng;
 /** The engine's sine table entry i: sin(i * 360 / 1023 degrees), in float. */
@@ -45,20 +45,17 @@ describe('MD3 normal codes', () => {
   });
 
   it('gives vectors within 0.4% of unit length for every code, as the engine table does', () => {
-    const t = normalDecodeTable();
     let worst = 0;
-    for (let i = 0; i < 65536; i++) {
-      worst = Math.max(worst, Math.abs(Math.hypot(t[i * 3], t[i * 3 + 1], t[i * 3 + 2]) - 1));
-    }
+    for (let i = 0; i < 65536; i++)
+      worst = Math.max(worst, Math.abs(Math.hypot(...decodeNormal(i)) - 1));
     expect(worst).toBeGreaterThan(1e-3);
     expect(worst).toBeLessThan(4e-3);
   });
 
   it('encodes to the nearest code: decode(encode(decode(c))) == decode(c)', () => {
-    const t = normalDecodeTable();
     let worst = 0;
     for (let c = 0; c < 65536; c++) {
-      const n = [t[c * 3], t[c * 3 + 1], t[c * 3 + 2]];
+      const n = decodeNormal(c);
       const m = decodeNormal(encodeNormal(n[0], n[1], n[2]));
       worst = Math.max(worst, Math.hypot(m[0] - n[0], m[1] - n[1], m[2] - n[2]));
     }
