@@ -1,0 +1,27 @@
+#!/usr/bin/env node
+// The md3-toon command. The code lives in dist/, compiled from src/ by `tsc -p tsconfig.lib.json`
+// (npm's `prepare` script runs it on install; in a checkout run `npm run build:lib`).
+import { existsSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+
+const entry = new URL('../dist/cli/main.js', import.meta.url);
+if (!existsSync(entry)) {
+  process.stderr.write(
+    `md3-toon: ${fileURLToPath(entry)} is missing: build the library first with ` +
+      '`npm run build:lib` (tsc -p tsconfig.lib.json)\n',
+  );
+  process.exit(1);
+}
+
+// A reader that stops early (`| head`) closes the pipe: that is not an error.
+process.stdout.on('error', (error) => {
+  if (error.code === 'EPIPE') process.exit(process.exitCode ?? 0);
+  throw error;
+});
+
+const { main } = await import(entry.href);
+// exitCode rather than exit(): let piped output drain first.
+process.exitCode = await main(process.argv.slice(2), {
+  stdout: (s) => process.stdout.write(s),
+  stderr: (s) => process.stderr.write(s),
+});

@@ -1,0 +1,357 @@
+import { statSync } from 'node:fs';
+import { readFile, stat } from 'node:fs/promises';
+import { parseArgs } from 'node:util';
+import { diagnoseLODs, type MD3Diagnostic } from '../formats/md3/diagnostics.js';
+import { MD3Error } from '../formats/md3/errors.js';
+import { parseMD3 } from '../formats/md3/read.js';
+import type { MD3Model } from '../formats/md3/types.js';
+import { normalizePK3Path, PK3Archive, PK3Error } from '../formats/pk3.js';
+import {
+  formatSummary,
+  formatSummaryJSON,
+  groupLODs,
+  type ModelSummary,
+  type SummaryOptions,
+  summarizeModel,
+} from './inspect.js';
+
+/** Where the CLI writes. Each call is a whole chunk of text, newlines included. */
+export interface CLIIO {
+  stdout: (s: string) => void;
+  stderr: (s: string) => void;
+}
+
+/** Exit codes: 0 success, 1 bad input (a file that cannot be read or parsed), 2 usage error. */
+export const EXIT_OK = 0;
+export const EXIT_INPUT = 1;
+export const EXIT_USAGE = 2;
+
+export const USAGE = `Usage: md3-toon <command> [options]
+
+Commands:
+  inspect <target>...   summarise MD3 models
+  help                  print this help
+
+A target is one of:
+  file.md3                          one model
+  archive.pk3                       every .md3 in the archive, sorted by path
+  archive.pk3:path/in/archive.md3   one member (case-insensitive, "\\" equals "/")
+A path that exists as a file is always taken whole, so names containing ":" work.
+
+Options for inspect:
+  --json          one JSON document per model, one per line (JSON Lines)
+  --vertices N    list the first N vertices of frame 0 of each surface (firstVertices)
+  -h, --help      print this help
+
+Exit status: 0 success, 1 an input could not be read or parsed (one line on stderr per
+failure; the models that could be read are still printed), 2 usage error.
+`;
+
+const PROGRAM = 'md3-toon';
+
+/** A command-line mistake: reported with a hint, exit code 2. */
+class UsageError extends Error {}
+
+/** Where a target's model(s) live. */
+export type Target =
+  { kind: 'file'; path: string } | { kind: 'member'; archive: string; member: string };
+
+/**
+ * Splits `archive.pk3:member` only where the part before the colon ends in ".pk3" and is an
+ * existing file, and only when the whole argument is not itself a file: so `C:\q3\pak0.pk3:x.md3`
+ * and a file named `a:b.md3` both work. The leftmost such colon wins.
+ *
+ * @example
+ * splitTarget('pak2.pk3:models/a.md3', (p) => p === 'pak2.pk3')
+ * // { kind: 'member', archive: 'pak2.pk3', member: 'models/a.md3' }
+ */
+export function splitTarget(arg: string, isFile: (path: string) => boolean): Target {
+  if (isFile(arg)) return { kind: 'file', path: arg };
+  for (let i = arg.indexOf(':'); i >= 0; i = arg.indexOf(':', i + 1)) {
+    const archive = arg.slice(0, i);
+    if (/\.pk3$/i.test(archive) && isFile(archive)) {
+      const member = arg.slice(i + 1);
+      return member === '' ? { kind: 'file', path: archive } : { kind: 'member', archive, member };
+    }
+  }
+  return { kind: 'file', path: arg };
+}
+
+function isFileSync(path: string): boolean {
+  try {
+    return statSync(path).isFile();
+  } catch {
+    return false;
+  }
+}
+
+/** An error the user can act on, as one line: the library's message or the system's. */
+function describe(error: unknown): string | undefined {
+  if (error instanceof MD3Error || error instanceof PK3Error) return error.message;
+  if (error instanceof Error && 'code' in error) {
+    switch (error.code) {
+      case 'ENOENT':
+        return 'no such file';
+      case 'EISDIR':
+        return 'is a directory, not an .md3 or .pk3 file';
+      case 'EACCES':
+      case 'EPERM':
+        return 'permission denied';
+    }
+  }
+  return undefined;
+}
+
+const ZIP_MAGIC = [0x50, 0x4b];
+const MD3_MAGIC = [0x49, 0x44, 0x50, 0x33];
+
+function startsWith(bytes: Uint8Array, magic: readonly number[]): boolean {
+  return magic.every((b, i) => bytes[i] === b);
+}
+
+/** An archive by name or by content; a file starting "IDP3" is a model whatever its name. */
+function isArchive(path: string, bytes: Uint8Array): boolean {
+  if (startsWith(bytes, MD3_MAGIC)) return false;
+  return /\.pk3$/i.test(path) || startsWith(bytes, ZIP_MAGIC);
+}
+
+/** Collects the results of one run: output in order, and whether any input failed. */
+class Reporter {
+  failed = false;
+  #count = 0;
+  readonly #io: CLIIO;
+  readonly #json: boolean;
+
+  constructor(io: CLIIO, json: boolean) {
+    this.#io = io;
+    this.#json = json;
+  }
+
+  model(summary: ModelSummary): void {
+    if (this.#json) {
+      this.#io.stdout(formatSummaryJSON(summary));
+    } else {
+      this.#io.stdout(`${this.#count > 0 ? '\n' : ''}${formatSummary(summary)}`);
+    }
+    this.#count++;
+  }
+
+  error(label: string, message: string): void {
+    this.failed = true;
+    this.#io.stderr(`${PROGRAM}: ${label}: ${message.replace(/\s*[\r\n]+\s*/g, ' ')}\n`);
+  }
+}
+
+/** Runs `fn`; a user-facing error is reported under `label`, anything else is a bug and rethrown. */
+function attempt<T>(report: Reporter, label: string, fn: () => T): T | undefined {
+  try {
+    return fn();
+  } catch (error) {
+    const message = describe(error);
+    if (message === undefined) throw error;
+    report.error(label, message);
+    return undefined;
+  }
+}
+
+async function readInput(report: Reporter, label: string, path: string) {
+  try {
+    const info = await stat(path);
+    if (info.isDirectory()) {
+      report.error(label, 'is a directory, not an .md3 or .pk3 file');
+      return undefined;
+    }
+    return new Uint8Array(await readFile(path));
+  } catch (error) {
+    const message = describe(error);
+    if (message === undefined) throw error;
+    report.error(label, message);
+    return undefined;
+  }
+}
+
+/** The LOD findings for `base` among an archive's members; LODs that fail to parse are left out. */
+function archiveLODDiagnostics(
+  archive: PK3Archive,
+  basePath: string,
+  base: MD3Model,
+): MD3Diagnostic[] {
+  const paths = archive.list('.md3').map((e) => e.path);
+  const group = groupLODs(paths).find((g) => g.base === basePath);
+  if (group === undefined || group.lods.length === 0) return [];
+  const lods: MD3Model[] = [];
+  for (const path of group.lods) {
+    try {
+      lods.push(parseMD3(archive.read(path)));
+    } catch (error) {
+      if (describe(error) === undefined) throw error;
+    }
+  }
+  return diagnoseLODs(base, lods);
+}
+
+function inspectArchive(
+  report: Reporter,
+  label: string,
+  bytes: Uint8Array,
+  options: SummaryOptions,
+): void {
+  const archive = attempt(report, label, () => PK3Archive.open(bytes));
+  if (archive === undefined) return;
+  const entries = archive
+    .list('.md3')
+    .sort((a, b) => (a.path < b.path ? -1 : a.path > b.path ? 1 : 0));
+  if (entries.length === 0) {
+    report.error(label, 'the archive holds no .md3 files');
+    return;
+  }
+  const byPath = new Map(entries.map((e) => [e.path, e]));
+  const memberLabel = (path: string) => `${label}:${byPath.get(path)?.name ?? path}`;
+  const parse = (path: string) =>
+    attempt(report, memberLabel(path), () => parseMD3(archive.read(path)));
+
+  // Parse a group at a time so that at most one player part's models are in memory at once.
+  const results = new Map<string, ModelSummary | undefined>();
+  for (const group of groupLODs(entries.map((e) => e.path))) {
+    const base = parse(group.base);
+    const lods: MD3Model[] = [];
+    for (const path of group.lods) {
+      const lod = parse(path);
+      if (lod !== undefined) {
+        lods.push(lod);
+        results.set(path, summarizeModel(memberLabel(path), lod, options));
+      } else {
+        results.set(path, undefined);
+      }
+    }
+    const lodDiagnostics = base !== undefined && lods.length > 0 ? diagnoseLODs(base, lods) : [];
+    results.set(
+      group.base,
+      base && summarizeModel(memberLabel(group.base), base, options, lodDiagnostics),
+    );
+  }
+  // Errors were reported as they happened; models come out in path order.
+  for (const entry of entries) {
+    const summary = results.get(entry.path);
+    if (summary !== undefined) report.model(summary);
+  }
+}
+
+async function inspectTarget(report: Reporter, arg: string, options: SummaryOptions) {
+  const target = splitTarget(arg, isFileSync);
+  if (target.kind === 'file') {
+    const bytes = await readInput(report, arg, target.path);
+    if (bytes === undefined) return;
+    if (isArchive(target.path, bytes)) {
+      inspectArchive(report, arg, bytes, options);
+      return;
+    }
+    const model = attempt(report, arg, () => parseMD3(bytes));
+    if (model !== undefined) report.model(summarizeModel(arg, model, options));
+    return;
+  }
+
+  const bytes = await readInput(report, target.archive, target.archive);
+  if (bytes === undefined) return;
+  const archive = attempt(report, target.archive, () => PK3Archive.open(bytes));
+  if (archive === undefined) return;
+  const entry = archive.get(target.member);
+  if (entry === undefined || entry.isDirectory) {
+    report.error(arg, `no file "${normalizePK3Path(target.member)}" in the archive`);
+    return;
+  }
+  const label = `${target.archive}:${entry.name}`;
+  const model = attempt(report, label, () => parseMD3(archive.read(entry)));
+  if (model === undefined) return;
+  const lodDiagnostics = archiveLODDiagnostics(archive, entry.path, model);
+  report.model(summarizeModel(label, model, options, lodDiagnostics));
+}
+
+function parseVertices(value: string | undefined): number {
+  if (value === undefined) return 0;
+  if (!/^[0-9]+$/.test(value)) {
+    throw new UsageError(`--vertices wants a whole number, got "${value}"`);
+  }
+  return Number(value);
+}
+
+async function inspect(args: string[], io: CLIIO): Promise<number> {
+  let parsed: ReturnType<typeof parseInspectArgs>;
+  try {
+    parsed = parseInspectArgs(args);
+  } catch (error) {
+    if (isParseArgsError(error)) {
+      // node:util's messages go on with advice about "--"; the first sentence is the point.
+      const first = error.message.split('. ')[0];
+      throw new UsageError(first.charAt(0).toLowerCase() + first.slice(1));
+    }
+    throw error;
+  }
+  const { values, positionals } = parsed;
+  if (values.help) {
+    io.stdout(USAGE);
+    return EXIT_OK;
+  }
+  if (positionals.length === 0) throw new UsageError('inspect: no file given');
+  const options: SummaryOptions = { vertices: parseVertices(values.vertices) };
+  const report = new Reporter(io, values.json === true);
+  for (const arg of positionals) await inspectTarget(report, arg, options);
+  return report.failed ? EXIT_INPUT : EXIT_OK;
+}
+
+/** node:util parseArgs's own errors (unknown option, missing value) are usage errors. */
+function isParseArgsError(error: unknown): error is Error {
+  return (
+    error instanceof TypeError &&
+    'code' in error &&
+    typeof error.code === 'string' &&
+    error.code.startsWith('ERR_PARSE_ARGS')
+  );
+}
+
+function parseInspectArgs(args: string[]) {
+  return parseArgs({
+    args,
+    allowPositionals: true,
+    strict: true,
+    options: {
+      json: { type: 'boolean' },
+      vertices: { type: 'string' },
+      help: { type: 'boolean', short: 'h' },
+    },
+  });
+}
+
+/**
+ * The `md3-toon` command line. `argv` is the arguments after the program name
+ * (`process.argv.slice(2)`); returns the exit code (see {@link EXIT_OK}). With `--json`, inspect
+ * writes JSON Lines: one document per model, so a pk3 of 60 models gives 60 lines.
+ *
+ * @example
+ * const code = await main(['inspect', 'lower.md3', '--json'], {
+ *   stdout: (s) => process.stdout.write(s),
+ *   stderr: (s) => process.stderr.write(s),
+ * });
+ */
+export async function main(argv: string[], io: CLIIO): Promise<number> {
+  const [command, ...rest] = argv;
+  try {
+    switch (command) {
+      case undefined:
+        throw new UsageError('no command given');
+      case 'help':
+      case '--help':
+      case '-h':
+        io.stdout(USAGE);
+        return EXIT_OK;
+      case 'inspect':
+        return await inspect(rest, io);
+      default:
+        throw new UsageError(`unknown command "${command}"`);
+    }
+  } catch (error) {
+    if (!(error instanceof UsageError)) throw error;
+    io.stderr(`${PROGRAM}: ${error.message} (see ${PROGRAM} --help)\n`);
+    return EXIT_USAGE;
+  }
+}
