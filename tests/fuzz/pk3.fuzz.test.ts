@@ -1,29 +1,13 @@
 import { strToU8, zipSync } from 'fflate';
 import { describe, expect, it } from 'vitest';
 import { PK3Archive, PK3Error } from '../../src/formats/pk3.js';
+import { prng, FUZZ_SEED as SEED } from '../utils/fuzz.js';
 
-const SEED = process.env.FUZZ_SEED ? Number(process.env.FUZZ_SEED) >>> 0 : randomSeed();
 const CASES = 2000;
 /** Generous for CI machines; a healthy case takes well under a millisecond. */
 const MAX_CASE_MS = 250;
 const LIMITS = { maxEntrySize: 1024 * 1024, maxTotalInflated: 4 * 1024 * 1024 };
 const FIELD_VALUES = [0xffffffff, 0, 0x7fffffff, 1, 0x8000_0000];
-
-function randomSeed(): number {
-  return Math.floor(Math.random() * 0x1_0000_0000);
-}
-
-/** mulberry32: small, fast and good enough to pick mutations. */
-function prng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 0x1_0000_0000;
-  };
-}
 
 function fixture(): Uint8Array {
   return zipSync({
