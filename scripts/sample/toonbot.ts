@@ -133,31 +133,23 @@ function model(
 
 export function lowerModel(): MD3Model {
   const n = LOWER_FRAMES.length;
+  // Legs and feet swing together about the hip joint and bob with the hips.
+  const stride = (side: 1 | -1): Pose[] =>
+    Array.from({ length: n }, (_, f) => ({
+      axis: PITCH,
+      angle: legSwing(f) * side,
+      pivot: [0, 4 * side, -2],
+      offset: [0, 0, hipBob(f)],
+    }));
   const leg = (side: 1 | -1) =>
     ellipsoid(
       { center: [0, 4 * side, -12], radii: [3.4, 3.2, 11], segments: [12, 8] },
-      Array.from(
-        { length: n },
-        (_, f): Pose => ({
-          axis: PITCH,
-          angle: legSwing(f) * side,
-          pivot: [0, 4 * side, -2],
-          offset: [0, 0, hipBob(f)],
-        }),
-      ),
+      stride(side),
     );
   const feet = (side: 1 | -1) =>
     ellipsoid(
       { center: [2, 4 * side, -22.5], radii: [5, 3.4, 1.8], segments: [10, 6] },
-      Array.from(
-        { length: n },
-        (_, f): Pose => ({
-          axis: PITCH,
-          angle: legSwing(f) * side,
-          pivot: [0, 4 * side, -2],
-          offset: [0, 0, hipBob(f)],
-        }),
-      ),
+      stride(side),
     );
   const hips = ellipsoid(
     { center: [0, 0, -1], radii: [5, 8, 4], segments: [14, 8] },

@@ -4,6 +4,8 @@
  * stepping of its CG_RunLerpFrame. The engine reads a stream of tokens and lets rows run across
  * lines; this parser also wants one row per line and throws where the engine would misread.
  */
+
+import { asciiLower } from './q3.js';
 import { Q3TextError, type Q3TextErrorCode, type TextWarning } from './text-error.js';
 
 /**
@@ -152,10 +154,6 @@ interface Token {
 }
 
 type Fail = (code: Q3TextErrorCode, detail: string, line: number) => never;
-
-function asciiLower(s: string): string {
-  return s.replace(/[A-Z]+/g, (m) => m.toLowerCase());
-}
 
 function utf8Length(s: string): number {
   let bytes = 0;

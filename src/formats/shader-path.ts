@@ -2,17 +2,13 @@
  * Quake 3 paths as the engine compares them, and the image files it tries for a shader name
  * that no .shader script defines.
  */
-import { MAX_QPATH } from './q3-constants.js';
+import { asciiLower, MAX_QPATH } from './q3.js';
 
 /**
  * The image formats renderergl1 knows, in its order of preference (the `imageLoaders` table in
  * code/renderergl1/tr_image.c; renderergl2 puts png first). pvr is ioquake3's 2025 addition.
  */
 export const IMAGE_EXTENSIONS = ['tga', 'jpg', 'jpeg', 'png', 'pcx', 'bmp', 'pvr'] as const;
-
-function asciiLower(s: string): string {
-  return s.replace(/[A-Z]+/g, (m) => m.toLowerCase());
-}
 
 /**
  * The form of a path the engine's file lookup treats as equal to it (FS_FilenameCompare and

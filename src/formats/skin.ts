@@ -3,7 +3,7 @@
  * `CommaParse` and the entry loop its `RE_RegisterSkin` (code/renderergl1/tr_image.c), quirks
  * included; where the engine silently truncates or drops input, this parser throws instead.
  */
-import { MAX_QPATH } from './q3-constants.js';
+import { asciiLower, MAX_QPATH } from './q3.js';
 import { Q3TextError, type Q3TextErrorCode, type TextWarning } from './text-error.js';
 
 /** ioquake3's MAX_SKIN_SURFACES (tr_local.h): entries past this many are dropped by the engine. */
@@ -54,11 +54,6 @@ export interface SkinFileName {
 interface Token {
   readonly text: string;
   readonly line: number;
-}
-
-/** ASCII-only lowercasing, as C's tolower in the engine's "C" locale. */
-function asciiLower(s: string): string {
-  return s.replace(/[A-Z]+/g, (m) => m.toLowerCase());
 }
 
 /** A cursor over skin text that reads tokens the way `CommaParse` does. */

@@ -11,6 +11,7 @@ import {
   REQUIRED_ANIMATIONS,
 } from '../../src/formats/animation-cfg.js';
 import { Q3TextError, type Q3TextErrorCode } from '../../src/formats/text-error.js';
+import { caught } from '../utils/errors.js';
 
 type Row = readonly [number | string, number | string, number | string, number | string];
 
@@ -62,14 +63,7 @@ function expectError(
   line: number,
   detail?: RegExp,
 ): Q3TextError {
-  let caught: unknown;
-  try {
-    parseAnimationCfg(text);
-  } catch (e) {
-    caught = e;
-  }
-  expect(caught).toBeInstanceOf(Q3TextError);
-  const error = caught as Q3TextError;
+  const error = caught(() => parseAnimationCfg(text), Q3TextError);
   expect(error.code).toBe(code);
   expect(error.line).toBe(line);
   if (detail) expect(error.detail).toMatch(detail);

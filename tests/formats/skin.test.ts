@@ -7,6 +7,7 @@ import {
   skinShaderFor,
 } from '../../src/formats/skin.js';
 import { Q3TextError, type Q3TextErrorCode } from '../../src/formats/text-error.js';
+import { caught } from '../utils/errors.js';
 
 function pairs(text: string): [string, string][] {
   return parseSkin(text).entries.map((e) => [e.surface, e.shader]);
@@ -18,14 +19,7 @@ function expectError(
   line: number,
   file?: string,
 ): Q3TextError {
-  let caught: unknown;
-  try {
-    parseSkin(text, file);
-  } catch (e) {
-    caught = e;
-  }
-  expect(caught).toBeInstanceOf(Q3TextError);
-  const error = caught as Q3TextError;
+  const error = caught(() => parseSkin(text, file), Q3TextError);
   expect(error.code).toBe(code);
   expect(error.line).toBe(line);
   expect(error.file).toBe(file);

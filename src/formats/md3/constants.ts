@@ -20,7 +20,7 @@ export const MD3_ST_SIZE = 8;
 export const MD3_XYZ_NORMAL_SIZE = 8;
 
 /** Fixed, NUL-padded string fields: MAX_QPATH bytes, frame names 16. */
-export { MAX_QPATH } from '../q3-constants.js';
+export { MAX_QPATH } from '../q3.js';
 export const MD3_FRAME_NAME_SIZE = 16;
 
 /** qfiles.h maxima. */

@@ -1,17 +1,11 @@
 import { describe, expect, it } from 'vitest';
 import { MD3Error, type MD3ErrorCode } from '../../../src/formats/md3/errors.js';
 import { parseMD3 } from '../../../src/formats/md3/read.js';
+import { caught } from '../../utils/errors.js';
 import { fill, layout, makeBytes, makeModel, setI32 } from '../../utils/md3-fixtures.js';
 
 function expectMD3Error(bytes: Uint8Array, code: MD3ErrorCode, message?: RegExp): MD3Error {
-  let caught: unknown;
-  try {
-    parseMD3(bytes);
-  } catch (e) {
-    caught = e;
-  }
-  expect(caught).toBeInstanceOf(MD3Error);
-  const error = caught as MD3Error;
+  const error = caught(() => parseMD3(bytes), MD3Error);
   expect(error.code).toBe(code);
   if (message) expect(error.message).toMatch(message);
   expect(error.message).toMatch(/\(offset 0x[0-9a-f]+\)$/);
