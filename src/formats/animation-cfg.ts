@@ -3,66 +3,25 @@
  * (code/cgame/cg_players.c) reads them with COM_Parse (code/qcommon/q_shared.c), and the frame
  * stepping of its CG_RunLerpFrame. The engine reads a stream of tokens and lets rows run across
  * lines; this parser also wants one row per line and throws where the engine would misread.
+ * The tokeniser is in q3-tokens.ts, the animation table in animation.ts and the frame stepping in
+ * animation-time.ts; this module re-exports their public names.
  */
 
+import {
+  ANIMATION_INDEX,
+  ANIMATION_NAMES,
+  type Animation,
+  type AnimationName,
+  MAX_ANIMATIONS,
+  REQUIRED_ANIMATIONS,
+} from './animation.js';
 import { asciiLower } from './q3.js';
-import { Q3TextError, type Q3TextErrorCode, type TextWarning } from './text-error.js';
+import { type Fail, type Token, tokenize } from './q3-tokens.js';
+import { Q3TextError, type TextWarning } from './text-error.js';
 
-/**
- * The animation numbers of code/game/bg_public.h, in order: 25 required rows, six Team Arena
- * rows (index 25-30, MAX_ANIMATIONS = 31), then five the game derives itself.
- */
-export const ANIMATION_NAMES = [
-  'BOTH_DEATH1',
-  'BOTH_DEAD1',
-  'BOTH_DEATH2',
-  'BOTH_DEAD2',
-  'BOTH_DEATH3',
-  'BOTH_DEAD3',
-  'TORSO_GESTURE',
-  'TORSO_ATTACK',
-  'TORSO_ATTACK2',
-  'TORSO_DROP',
-  'TORSO_RAISE',
-  'TORSO_STAND',
-  'TORSO_STAND2',
-  'LEGS_WALKCR',
-  'LEGS_WALK',
-  'LEGS_RUN',
-  'LEGS_BACK',
-  'LEGS_SWIM',
-  'LEGS_JUMP',
-  'LEGS_LAND',
-  'LEGS_JUMPB',
-  'LEGS_LANDB',
-  'LEGS_IDLE',
-  'LEGS_IDLECR',
-  'LEGS_TURN',
-  'TORSO_GETFLAG',
-  'TORSO_GUARDBASE',
-  'TORSO_PATROL',
-  'TORSO_FOLLOWME',
-  'TORSO_AFFIRMATIVE',
-  'TORSO_NEGATIVE',
-  'LEGS_BACKCR',
-  'LEGS_BACKWALK',
-  'FLAG_RUN',
-  'FLAG_STAND',
-  'FLAG_STAND2RUN',
-] as const;
+export * from './animation.js';
+export { type FramePosition, frameForTime } from './animation-time.js';
 
-/** One of {@link ANIMATION_NAMES}. */
-export type AnimationName = (typeof ANIMATION_NAMES)[number];
-
-/** Index of each animation in {@link ANIMATION_NAMES} and {@link AnimationConfig.animations}. */
-export const ANIMATION_INDEX: Readonly<Record<AnimationName, number>> = Object.freeze(
-  Object.fromEntries(ANIMATION_NAMES.map((name, i) => [name, i])) as Record<AnimationName, number>,
-);
-
-/** Rows every animation.cfg must have (BOTH_DEATH1 to LEGS_TURN). */
-export const REQUIRED_ANIMATIONS = 25;
-/** bg_public.h MAX_ANIMATIONS: the rows a file may have, Team Arena's six included. */
-export const MAX_ANIMATIONS = 31;
 /**
  * Largest animation.cfg in bytes the engine reads: CG_ParseAnimationFile refuses
  * `len >= sizeof(text) - 1` with a 20000-byte buffer.
@@ -77,14 +36,6 @@ const INT32_MAX = 2 ** 31 - 1;
 /** first num loop fps */
 const ROW_TOKENS = 4;
 const MS_PER_SECOND = 1000;
-const BYTE_ORDER_MARK = 0xfeff;
-const CHAR_SPACE = 0x20;
-const CHAR_NEWLINE = 0x0a;
-const CHAR_RETURN = 0x0d;
-const CHAR_QUOTE = 0x22;
-const CHAR_SLASH = 0x2f;
-const CHAR_STAR = 0x2a;
-const FIRST_NON_ASCII = 0x80;
 const INTEGER = /^[-+]?\d+$/;
 const DECIMAL = /^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$/;
 
@@ -101,26 +52,6 @@ const FOOTSTEPS: Readonly<Record<string, Footsteps>> = {
   mech: 'mech',
   energy: 'energy',
 };
-
-/** One animation, as cgame's animation_t holds it once the file is read. */
-export interface Animation {
-  readonly name: AnimationName;
-  /** First frame in the part's MD3; LEGS_ rows already have the leg skip subtracted. */
-  readonly firstFrame: number;
-  /** Frame count, never negative: a negative count in the file sets `reversed`. */
-  readonly numFrames: number;
-  /** Past the end, repeat the last this many frames; 0 holds the last frame. */
-  readonly loopFrames: number;
-  /** Frames per second, after the engine's "0 means 1". */
-  readonly fps: number;
-  /** Milliseconds per frame, the engine's integer `(int)(1000 / fps)` in single precision. */
-  readonly frameLerp: number;
-  readonly reversed: boolean;
-  /** Always false from a file (the engine's flipflop assignments are commented out). */
-  readonly flipflop: boolean;
-  /** 1-based line of the row; undefined for an animation copied or derived by the engine. */
-  readonly line: number | undefined;
-}
 
 /** A parsed animation.cfg. */
 export interface AnimationConfig {
@@ -141,20 +72,6 @@ export interface AnimationConfig {
   readonly warnings: readonly TextWarning[];
 }
 
-/** Where an animation is at a moment: lerp from `frame` towards `nextFrame` by `t` in [0, 1). */
-export interface FramePosition {
-  readonly frame: number;
-  readonly nextFrame: number;
-  readonly t: number;
-}
-
-interface Token {
-  readonly text: string;
-  readonly line: number;
-}
-
-type Fail = (code: Q3TextErrorCode, detail: string, line: number) => never;
-
 function utf8Length(s: string): number {
   let bytes = 0;
   for (const ch of s) {
@@ -162,87 +79,6 @@ function utf8Length(s: string): number {
     bytes += c < 0x80 ? 1 : c < 0x800 ? 2 : c < 0x10000 ? 3 : 4;
   }
   return bytes;
-}
-
-/**
- * Splits the text as repeated COM_Parse calls do: white space separates, // and block comments
- * are skipped, a quoted token runs to the next quote. Lines count "\n", "\r\n" and a lone "\r".
- */
-function tokenize(text: string, fail: Fail): { tokens: Token[]; lastLine: number } {
-  const tokens: Token[] = [];
-  let pos = text.charCodeAt(0) === BYTE_ORDER_MARK ? 1 : 0;
-  let line = 1;
-  const advance = (): void => {
-    const c = text.charCodeAt(pos++);
-    if (c === CHAR_NEWLINE) line++;
-    else if (c === CHAR_RETURN && text.charCodeAt(pos) !== CHAR_NEWLINE) line++;
-  };
-  const nonAscii = (): never => {
-    const c = text.codePointAt(pos) ?? 0;
-    const hex = c.toString(16).toUpperCase().padStart(4, '0');
-    return fail(
-      'INVALID_CHARACTER',
-      `non-ASCII character U+${hex} outside a comment or quotes`,
-      line,
-    );
-  };
-
-  const nul = text.indexOf('\0');
-  if (nul >= 0) {
-    const nulLine = text.slice(0, nul).split(/\r\n|\r|\n/).length;
-    fail('INVALID_CHARACTER', 'NUL character (the engine would stop reading here)', nulLine);
-  }
-
-  while (pos < text.length) {
-    const c = text.charCodeAt(pos);
-    if (c <= CHAR_SPACE) {
-      advance();
-      continue;
-    }
-    if (c >= FIRST_NON_ASCII) nonAscii();
-    if (c === CHAR_SLASH && text.charCodeAt(pos + 1) === CHAR_SLASH) {
-      while (pos < text.length && text.charCodeAt(pos) !== CHAR_NEWLINE) advance();
-      continue;
-    }
-    if (c === CHAR_SLASH && text.charCodeAt(pos + 1) === CHAR_STAR) {
-      const start = line;
-      pos += 2;
-      while (!text.startsWith('*/', pos)) {
-        if (pos >= text.length) fail('UNTERMINATED_COMMENT', '/* never closed', start);
-        advance();
-      }
-      pos += 2;
-      continue;
-    }
-    const start = line;
-    if (c === CHAR_QUOTE) {
-      advance();
-      const from = pos;
-      while (pos < text.length && text.charCodeAt(pos) !== CHAR_QUOTE) advance();
-      if (pos >= text.length) fail('UNTERMINATED_QUOTE', 'quoted token never closed', start);
-      const value = text.slice(from, pos);
-      advance();
-      if (value === '') {
-        fail(
-          'EMPTY_TOKEN',
-          'empty quoted token (the engine reads it as the end of the file)',
-          start,
-        );
-      }
-      tokens.push({ text: value, line: start });
-      continue;
-    }
-    // A word runs to white space only: "0//x" is one token, as in COM_ParseExt.
-    const from = pos;
-    while (pos < text.length) {
-      const w = text.charCodeAt(pos);
-      if (w <= CHAR_SPACE) break;
-      if (w >= FIRST_NON_ASCII) nonAscii();
-      pos++;
-    }
-    tokens.push({ text: text.slice(from, pos), line: start });
-  }
-  return { tokens, lastLine: line };
 }
 
 /** The engine's `(int)(1000 / fps)` with fps a C float. */
@@ -530,47 +366,4 @@ function engineAnimations(animations: readonly Animation[]): Animation[] {
     flag('FLAG_STAND', 16, 5, 0, 20, false),
     flag('FLAG_STAND2RUN', 16, 5, 1, 15, true),
   ];
-}
-
-/** The frame CG_RunLerpFrame shows `step` frame times into an animation. */
-function frameAtStep(anim: Animation, step: number): number {
-  const n = anim.numFrames;
-  const total = anim.flipflop ? n * 2 : n;
-  let f = step;
-  if (f >= total) {
-    f -= total;
-    // As the engine: the loop offset uses the undoubled count even for flipflop.
-    f = anim.loopFrames > 0 ? (f % anim.loopFrames) + n - anim.loopFrames : total - 1;
-  }
-  if (anim.reversed) return anim.firstFrame + n - 1 - f;
-  if (anim.flipflop && f >= n) return anim.firstFrame + n - 1 - (f % n);
-  return anim.firstFrame + f;
-}
-
-/**
- * Which frames an animation shows `elapsedMs` after it reached its first frame, by the rule of
- * cgame's CG_RunLerpFrame: frame k is shown at k * frameLerp; past the end an animation with
- * loopFrames > 0 repeats its last loopFrames frames, one without holds its last frame (t is then
- * 0); a reversed one plays from its last frame down. Simplified: stateless, so the engine's
- * initial lerp from the previous animation (initialLerp ms before the first frame), its speed
- * scale and its clamping to late client frames are left to the caller. Negative times count as 0.
- * A 0-frame animation gives firstFrame - 1 (or firstFrame reversed), as the engine computes it.
- *
- * @example
- * frameForTime(cfg.byName.LEGS_RUN, 250) // { frame: …, nextFrame: …, t: 0.75 }
- */
-export function frameForTime(anim: Animation, elapsedMs: number): FramePosition {
-  if (Number.isNaN(elapsedMs) || elapsedMs === Number.POSITIVE_INFINITY) {
-    throw new RangeError(`frameForTime: elapsedMs must be finite, got ${elapsedMs}`);
-  }
-  if (!(anim.frameLerp > 0)) {
-    // CG_RunLerpFrame returns without stepping ("shouldn't happen"); a parsed file never has it.
-    return { frame: anim.firstFrame, nextFrame: anim.firstFrame, t: 0 };
-  }
-  const elapsed = Math.max(0, elapsedMs);
-  const step = Math.floor(elapsed / anim.frameLerp);
-  const frame = frameAtStep(anim, step);
-  const nextFrame = frameAtStep(anim, step + 1);
-  const t = frame === nextFrame ? 0 : elapsed / anim.frameLerp - step;
-  return { frame, nextFrame, t };
 }

@@ -4,21 +4,24 @@
  * included; where the engine silently truncates or drops input, this parser throws instead.
  */
 import { asciiLower, MAX_QPATH } from './q3.js';
+import {
+  BYTE_ORDER_MARK,
+  CHAR_NEWLINE,
+  CHAR_QUOTE,
+  CHAR_RETURN,
+  CHAR_SLASH,
+  CHAR_SPACE,
+  CHAR_STAR,
+  FIRST_NON_ASCII,
+  type Token,
+} from './q3-tokens.js';
 import { Q3TextError, type Q3TextErrorCode, type TextWarning } from './text-error.js';
 
 /** ioquake3's MAX_SKIN_SURFACES (tr_local.h): entries past this many are dropped by the engine. */
 export const MAX_SKIN_SURFACES = 256;
 
 const LABEL = 'skin';
-const BYTE_ORDER_MARK = 0xfeff;
-const CHAR_SPACE = 0x20;
-const CHAR_NEWLINE = 0x0a;
-const CHAR_RETURN = 0x0d;
-const CHAR_QUOTE = 0x22;
 const CHAR_COMMA = 0x2c;
-const CHAR_SLASH = 0x2f;
-const CHAR_STAR = 0x2a;
-const FIRST_NON_ASCII = 0x80;
 
 /** One surface line of a skin, in file order; duplicates kept. */
 export interface SkinEntry {
@@ -49,11 +52,6 @@ export interface SkinFileName {
   readonly part: 'lower' | 'upper' | 'head' | (string & {});
   /** The skin name, lowercased: everything after the first "_", e.g. 'default', 'red'. */
   readonly skin: string;
-}
-
-interface Token {
-  readonly text: string;
-  readonly line: number;
 }
 
 /** A cursor over skin text that reads tokens the way `CommaParse` does. */
