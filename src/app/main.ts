@@ -46,36 +46,40 @@ scene.add(sun);
 
 const textures = new TGALoader();
 
-function materialFactory(skin: Skin) {
+/** Materials from a skin; `pending` settles when every texture has loaded or fallen back. */
+function materialFactory(skin: Skin, pending: Promise<void>[]) {
   return (surfaceName: string, shaders: readonly string[]): Material => {
     const path = skinShaderFor(skin, surfaceName) || shaders[0];
     const material = new MeshLambertMaterial({ color: 0xffffff });
-    if (path) {
-      textures.load(
-        `${import.meta.env.BASE_URL}${path.replace(/\\/g, '/')}`,
+    if (!path) {
+      material.color.setHex(FALLBACK_COLOR);
+      return material;
+    }
+    const url = `${import.meta.env.BASE_URL}${path.replace(/\\/g, '/')}`;
+    pending.push(
+      textures.loadAsync(url).then(
         (texture) => {
           texture.colorSpace = SRGBColorSpace;
           material.map = texture;
           material.needsUpdate = true;
-          render();
         },
-        undefined,
         () => {
           material.color.setHex(FALLBACK_COLOR);
-          render();
         },
-      );
-    }
+      ),
+    );
     return material;
   };
 }
 
-function assemble(player: PlayerFiles): Object3D {
-  const lower = modelObject(player.lower, materialFactory(player.skins.lower));
-  const upper = modelObject(player.upper, materialFactory(player.skins.upper));
-  const head = modelObject(player.head, materialFactory(player.skins.head));
+async function assemble(player: PlayerFiles): Promise<Object3D> {
+  const pending: Promise<void>[] = [];
+  const lower = modelObject(player.lower, materialFactory(player.skins.lower, pending));
+  const upper = modelObject(player.upper, materialFactory(player.skins.upper, pending));
+  const head = modelObject(player.head, materialFactory(player.skins.head, pending));
   attachAtTag(upper, player.upper, 'tag_head', head);
   attachAtTag(lower, player.lower, 'tag_torso', upper);
+  await Promise.all(pending);
   return lower;
 }
 
@@ -114,7 +118,7 @@ async function start(): Promise<void> {
   setStatus('Loading the sample model…', 'loading');
   try {
     const player = await fetchPlayer(SAMPLE);
-    const object = assemble(player);
+    const object = await assemble(player);
     scene.add(object);
     object.updateMatrixWorld(true);
     frameObject(object);

@@ -40,8 +40,10 @@ test('the page renders the sample model with WebGL2', async ({ page }) => {
   expect(context.webgl2).toBe(true);
   expect(context.lost).toBe(false);
 
-  // Let the textures arrive and a few frames draw.
-  await page.waitForTimeout(500);
+  // The page reports ready once every texture has loaded; let two frames draw with them.
+  await page.evaluate(
+    () => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))),
+  );
   const { png, at } = await canvasPixels(page);
 
   // Background in the corners.
