@@ -1,10 +1,7 @@
 import {
   Box3,
   Color,
-  DirectionalLight,
-  HemisphereLight,
-  type Material,
-  MeshLambertMaterial,
+  type DataTexture,
   type Object3D,
   PerspectiveCamera,
   Scene,
@@ -14,13 +11,14 @@ import {
 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { TGALoader } from 'three/examples/jsm/loaders/TGALoader.js';
+import { frameForTime } from '../formats/animation-time.js';
+import type { MD3Surface } from '../formats/md3/types.js';
 import { type Skin, skinShaderFor } from '../formats/skin.js';
-import { attachAtTag, modelObject } from '../three/player.js';
+import { MD3Object, type SurfaceLook } from '../three/md3-object.js';
+import { averageColor } from '../toon/ramp.js';
 import { fetchPlayer, type PlayerFiles } from './sample.js';
 
 const SAMPLE = `${import.meta.env.BASE_URL}models/players/toonbot`;
-/** Shown for a surface whose texture is missing: clearly not black. */
-const FALLBACK_COLOR = 0xff00ff;
 
 const canvas = document.querySelector<HTMLCanvasElement>('#view')!;
 const status = document.querySelector<HTMLParagraphElement>('#status')!;
@@ -39,56 +37,65 @@ const camera = new PerspectiveCamera(40, 1, 1, 1000);
 camera.position.set(60, 20, 90);
 const controls = new OrbitControls(camera, canvas);
 controls.enableDamping = true;
-scene.add(new HemisphereLight(0xffffff, 0x404050, 1.4));
-const sun = new DirectionalLight(0xffffff, 2.2);
-sun.position.set(50, 80, 60);
-scene.add(sun);
 
 const textures = new TGALoader();
 
-/** Materials from a skin; `pending` settles when every texture has loaded or fallen back. */
-function materialFactory(skin: Skin, pending: Promise<void>[]) {
-  return (surfaceName: string, shaders: readonly string[]): Material => {
-    const path = skinShaderFor(skin, surfaceName) || shaders[0];
-    const material = new MeshLambertMaterial({ color: 0xffffff });
-    if (!path) {
-      material.color.setHex(FALLBACK_COLOR);
-      return material;
-    }
-    const url = `${import.meta.env.BASE_URL}${path.replace(/\\/g, '/')}`;
-    pending.push(
-      textures.loadAsync(url).then(
-        (texture) => {
-          texture.colorSpace = SRGBColorSpace;
-          material.map = texture;
-          material.needsUpdate = true;
-        },
-        () => {
-          material.color.setHex(FALLBACK_COLOR);
-        },
-      ),
-    );
-    return material;
-  };
+/** Loads every texture a skin names; a texture that fails to load is left out (fallback colour). */
+async function skinLooks(
+  skin: Skin,
+  surfaces: readonly MD3Surface[],
+): Promise<Map<string, SurfaceLook>> {
+  const looks = new Map<string, SurfaceLook>();
+  await Promise.all(
+    surfaces.map(async (surface) => {
+      const path = skinShaderFor(skin, surface.name) || surface.shaders[0]?.name;
+      if (!path) return;
+      try {
+        const texture: DataTexture = await textures.loadAsync(
+          `${import.meta.env.BASE_URL}${path.replace(/\\/g, '/')}`,
+        );
+        texture.colorSpace = SRGBColorSpace;
+        const { data, width, height } = texture.image;
+        // Implicit Quake 3 shaders are opaque: the engine ignores TGA alpha.
+        const color = averageColor(data as Uint8Array, width, height, { ignoreAlpha: true });
+        looks.set(surface.name, { color, map: texture });
+      } catch {
+        // Missing texture: MD3Object draws the surface in its fallback colour.
+      }
+    }),
+  );
+  return looks;
 }
 
-async function assemble(player: PlayerFiles): Promise<Object3D> {
-  const pending: Promise<void>[] = [];
-  const lower = modelObject(player.lower, materialFactory(player.skins.lower, pending));
-  const upper = modelObject(player.upper, materialFactory(player.skins.upper, pending));
-  const head = modelObject(player.head, materialFactory(player.skins.head, pending));
-  attachAtTag(upper, player.upper, 'tag_head', head);
-  attachAtTag(lower, player.lower, 'tag_torso', upper);
-  await Promise.all(pending);
-  return lower;
+interface Player {
+  root: Object3D;
+  lower: MD3Object;
+  upper: MD3Object;
+  head: MD3Object;
+}
+
+async function assemble(files: PlayerFiles): Promise<Player> {
+  const part = async (model: PlayerFiles['lower'], skin: Skin) => {
+    const looks = await skinLooks(skin, model.surfaces);
+    return new MD3Object(model, {
+      look: (s) => looks.get(s.name),
+      outline: { mode: 'backface', width: 3 },
+    });
+  };
+  const [lower, upper, head] = await Promise.all([
+    part(files.lower, files.skins.lower),
+    part(files.upper, files.skins.upper),
+    part(files.head, files.skins.head),
+  ]);
+  upper.tags.get('tag_head')?.add(head);
+  lower.tags.get('tag_torso')?.add(upper);
+  return { root: lower, lower, upper, head };
 }
 
 function resize(): void {
   const { clientWidth: w, clientHeight: h } = canvas;
-  if (
-    canvas.width !== Math.round(w * renderer.getPixelRatio()) ||
-    canvas.height !== Math.round(h * renderer.getPixelRatio())
-  ) {
+  const ratio = renderer.getPixelRatio();
+  if (canvas.width !== Math.round(w * ratio) || canvas.height !== Math.round(h * ratio)) {
     renderer.setSize(w, h, false);
     camera.aspect = w / Math.max(1, h);
     camera.updateProjectionMatrix();
@@ -114,15 +121,34 @@ function frameObject(object: Object3D): void {
   controls.update();
 }
 
+let player: Player | undefined;
+let playerCfg: PlayerFiles['animation'] | undefined;
+/** Animation time in ms; `pause(ms)` freezes it there (tests and screenshots). */
+let paused: number | undefined;
+const started = performance.now();
+
+function animate(now: number): void {
+  if (!player) return;
+  const time = paused ?? now - started;
+  if (!playerCfg) return;
+  const legs = frameForTime(playerCfg.byName.LEGS_WALK, time);
+  // The gesture holds its last frame: replay it every two seconds.
+  const torso = frameForTime(playerCfg.byName.TORSO_GESTURE, time % 2000);
+  player.lower.setFrame(legs.frame, legs.nextFrame, legs.t);
+  player.upper.setFrame(torso.frame, torso.nextFrame, torso.t);
+}
+
 async function start(): Promise<void> {
   setStatus('Loading the sample model…', 'loading');
   try {
-    const player = await fetchPlayer(SAMPLE);
-    const object = await assemble(player);
-    scene.add(object);
-    object.updateMatrixWorld(true);
-    frameObject(object);
-    const surfaces = [player.lower, player.upper, player.head].reduce(
+    const files = await fetchPlayer(SAMPLE);
+    playerCfg = files.animation;
+    player = await assemble(files);
+    scene.add(player.root);
+    animate(performance.now());
+    player.root.updateMatrixWorld(true);
+    frameObject(player.root);
+    const surfaces = [files.lower, files.upper, files.head].reduce(
       (n, m) => n + m.surfaces.length,
       0,
     );
@@ -130,7 +156,8 @@ async function start(): Promise<void> {
   } catch (error) {
     setStatus(error instanceof Error ? error.message : String(error), 'error');
   }
-  renderer.setAnimationLoop(() => {
+  renderer.setAnimationLoop((now) => {
+    animate(now);
     controls.update();
     render();
   });
@@ -148,11 +175,20 @@ function project(name: string, fx = 0.5, fy = 0.5, fz = 0.5): { x: number; y: nu
   return { x: ((p.x + 1) / 2) * canvas.clientWidth, y: ((1 - p.y) / 2) * canvas.clientHeight };
 }
 
+function pause(ms: number | undefined): void {
+  paused = ms;
+}
+
 declare global {
   interface Window {
-    md3toon?: { renderer: WebGLRenderer; project: typeof project; render: typeof render };
+    md3toon?: {
+      renderer: WebGLRenderer;
+      project: typeof project;
+      render: typeof render;
+      pause: typeof pause;
+    };
   }
 }
-window.md3toon = { renderer, project, render };
+window.md3toon = { renderer, project, render, pause };
 window.addEventListener('resize', render);
 void start();

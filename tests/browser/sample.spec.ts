@@ -3,6 +3,13 @@ import { PNG } from 'pngjs';
 
 type RGB = [number, number, number];
 
+const BACKGROUND: RGB = [0x20, 0x24, 0x2c];
+function isBackground([r, g, b]: RGB): boolean {
+  return (
+    Math.abs(r - BACKGROUND[0]) + Math.abs(g - BACKGROUND[1]) + Math.abs(b - BACKGROUND[2]) < 12
+  );
+}
+
 async function canvasPixels(page: Page): Promise<{ png: PNG; at: (x: number, y: number) => RGB }> {
   const png = PNG.sync.read(await page.locator('#view').screenshot());
   const at = (x: number, y: number): RGB => {
@@ -28,6 +35,8 @@ test('the page renders the sample model with WebGL2', async ({ page }) => {
   await page.goto('/');
   await expect(page.locator('body')).toHaveAttribute('data-status', 'ready', { timeout: 30_000 });
   await expect(page.locator('#status')).toHaveText(/toonbot: 3 parts, 6 surfaces/);
+  // Freeze the animation at its start, so that the picture does not depend on timing.
+  await page.evaluate(() => window.md3toon?.pause(0));
 
   const context = await page.evaluate(() => {
     const gl = window.md3toon?.renderer.getContext();
@@ -73,6 +82,28 @@ test('the page renders the sample model with WebGL2', async ({ page }) => {
     if (b > r + 50 && b > g + 30) bluest++;
   }
   expect(bluest, 'blue leg pixels on the legs row').toBeGreaterThan(6);
+
+  // Cel shading: the torso shows two tones of one colour (lit and shadow), not a gradient.
+  const row: RGB[] = [];
+  for (let x = 0; x < png.width; x++) row.push(at(x, t.y));
+  const reds = row.filter(([r, g, b]) => r > g + 60 && r > b + 60);
+  const distinct = new Set(reds.map((c) => c.join(',')));
+  expect(
+    distinct.size,
+    `torso tones on row ${t.y}: ${[...distinct].join(' ')}`,
+  ).toBeLessThanOrEqual(6);
+
+  // Outline: walking out from the torso's centre, the last pixels before the background are
+  // dark (the rim), on both sides.
+  for (const step of [-1, 1]) {
+    let x = Math.round(t.x);
+    while (x > 0 && x < png.width - 1 && !isBackground(at(x, t.y))) x += step;
+    const rim = [1, 2, 3].map((k) => at(x - step * k, t.y));
+    expect(
+      rim.some(([r, g, b]) => r + g + b < 90),
+      `rim pixels left of ${x}: ${rim.map((c) => c.join(',')).join(' ')}`,
+    ).toBe(true);
+  }
 
   // Most of the picture is model, not background: count non-background pixels.
   let model = 0;

@@ -1,0 +1,190 @@
+import {
+  BufferAttribute,
+  BufferGeometry,
+  Mesh,
+  Object3D,
+  type ShaderMaterial,
+  Sphere,
+  type Texture,
+  Vector3,
+} from 'three';
+import { indicesToCCW, positionsToYUp, tagMatrixYUp } from '../formats/md3/coords.js';
+import type { MD3Model, MD3Surface } from '../formats/md3/types.js';
+import { buildEdges } from '../geometry/edges.js';
+import { lerpTag, type TagOrientation } from '../geometry/tags.js';
+import { weldSurface } from '../geometry/weld.js';
+import { buildRamp, type RampOptions, type RGB } from '../toon/ramp.js';
+import {
+  type CelMaterialOptions,
+  createCelMaterial,
+  createFrameUniforms,
+  type FrameUniforms,
+} from './cel-material.js';
+import { createFrameTexture, packFrames } from './frame-texture.js';
+import { createOutline, type OutlineMode, type OutlineOptions } from './outline.js';
+import { createRampTexture } from './ramp-texture.js';
+
+/** What a surface is coloured with: its texture's average colour, and the texture itself. */
+export interface SurfaceLook {
+  color: RGB;
+  map?: Texture | null;
+}
+
+export interface MD3ObjectOptions {
+  /** The look of each surface (by name as in the file); a missing one gets `fallbackColor`. */
+  look?: (surface: MD3Surface) => SurfaceLook | undefined;
+  /** A clear colour for surfaces without a texture: not black. */
+  fallbackColor?: RGB;
+  ramp?: RampOptions;
+  /** `flat`: the report's single average colour; `texture`: the texture times the tone. */
+  colorMode?: 'flat' | 'texture';
+  light?: Pick<CelMaterialOptions, 'lightDirection' | 'lightSpace' | 'perFragment'>;
+  outline?: (Omit<OutlineOptions, 'mode'> & { mode?: OutlineMode | 'none' }) | undefined;
+}
+
+export const MD3_OBJECT_DEFAULTS = Object.freeze({
+  fallbackColor: [1, 0, 1] as RGB,
+  colorMode: 'flat' as const,
+});
+
+/** One surface: its cel mesh and outline, animated together by shared uniforms. */
+export class MD3SurfaceObject extends Object3D {
+  readonly surface: MD3Surface;
+  readonly frame: FrameUniforms;
+  readonly cel: Mesh<BufferGeometry, ShaderMaterial>;
+  readonly outline: Mesh | undefined;
+  readonly #owned: { dispose(): void }[] = [];
+
+  constructor(surface: MD3Surface, options: MD3ObjectOptions) {
+    super();
+    this.name = surface.name;
+    this.surface = surface;
+    const packed = packFrames(surface);
+    const frames = createFrameTexture(packed);
+    this.frame = createFrameUniforms(frames, surface.numVerts);
+    const look = options.look?.(surface);
+    const color = look?.color ?? options.fallbackColor ?? MD3_OBJECT_DEFAULTS.fallbackColor;
+    const textured =
+      (options.colorMode ?? MD3_OBJECT_DEFAULTS.colorMode) === 'texture' && look?.map;
+    const ramp = createRampTexture(
+      buildRamp(textured ? [1, 1, 1] : color, options.ramp),
+      options.ramp?.size ?? 256,
+    );
+    const geometry = surfaceGeometry(surface);
+    const material = createCelMaterial(this.frame, {
+      ramp,
+      map: textured ? look.map : null,
+      ...options.light,
+    });
+    this.cel = new Mesh(geometry, material);
+    this.cel.name = surface.name;
+    this.add(this.cel);
+    this.#owned.push(frames, ramp, geometry, material);
+
+    const mode = options.outline?.mode ?? 'backface';
+    if (mode !== 'none' && surface.indices.length > 0) {
+      const weld = weldSurface(surface);
+      const edges = buildEdges(surface, weld);
+      const outline = createOutline(surface, weld, edges, this.frame, geometry.boundingSphere!, {
+        ...options.outline,
+        mode,
+      });
+      // Its quad's corners are not the surface: bound it by the surface for culling and boxes.
+      geometry.computeBoundingBox();
+      outline.geometry.boundingBox = geometry.boundingBox!.clone();
+      this.outline = outline;
+      this.add(outline);
+      this.#owned.push(outline.geometry, outline.material);
+    }
+  }
+
+  /** Shows frame `a` blended towards `b` by `t`: three uniforms, no buffer uploads. */
+  setFrames(a: number, b: number, t: number): void {
+    this.frame.md3FrameA.value = a;
+    this.frame.md3FrameB.value = b;
+    this.frame.md3Lerp.value = t;
+  }
+
+  override dispose(): void {
+    for (const o of this.#owned) o.dispose();
+  }
+}
+
+/**
+ * Geometry of a GPU-animated surface: the index in three.js winding and the uv; positions are
+ * fetched from the frame texture by gl_VertexID. A frame-0 position attribute is kept for
+ * three.js (draw counts, raycasting), and the bounding sphere covers every frame.
+ */
+function surfaceGeometry(surface: MD3Surface): BufferGeometry {
+  const geometry = new BufferGeometry();
+  const n = surface.numVerts * 3;
+  geometry.setAttribute(
+    'position',
+    new BufferAttribute(positionsToYUp(surface.positions.subarray(0, n)), 3),
+  );
+  const uv = new Float32Array(surface.numVerts * 2);
+  for (let i = 0; i < uv.length; i += 2) {
+    uv[i] = surface.st[i];
+    uv[i + 1] = 1 - surface.st[i + 1];
+  }
+  geometry.setAttribute('uv', new BufferAttribute(uv, 2));
+  geometry.setIndex(new BufferAttribute(indicesToCCW(surface.indices), 1));
+  let radius = 0;
+  const p = surface.positions;
+  for (let i = 0; i < p.length; i += 3)
+    radius = Math.max(radius, Math.hypot(p[i], p[i + 1], p[i + 2]));
+  geometry.boundingSphere = new Sphere(new Vector3(), radius);
+  geometry.name = surface.name;
+  return geometry;
+}
+
+/**
+ * An MD3 model as an Object3D: one {@link MD3SurfaceObject} per surface and one Object3D per
+ * tag (named after it) that follows the animation, for attaching other parts.
+ */
+export class MD3Object extends Object3D {
+  readonly model: MD3Model;
+  readonly surfaces: MD3SurfaceObject[];
+  readonly tags: Map<string, Object3D> = new Map();
+  readonly #tag: TagOrientation = { origin: new Float32Array(3), axis: new Float32Array(9) };
+  readonly #matrix = new Float32Array(16);
+
+  constructor(model: MD3Model, options: MD3ObjectOptions = {}) {
+    super();
+    this.name = model.name;
+    this.model = model;
+    this.surfaces = model.surfaces.map((s) => new MD3SurfaceObject(s, options));
+    for (const s of this.surfaces) this.add(s);
+    model.tags.names.forEach((name) => {
+      const tag = new Object3D();
+      tag.name = name;
+      tag.matrixAutoUpdate = false;
+      this.tags.set(name, tag);
+      this.add(tag);
+    });
+    this.setFrame(0, 0, 0);
+  }
+
+  get numFrames(): number {
+    return this.model.frames.length;
+  }
+
+  /** Frame `a` blended towards `b` by `t` in [0, 1]; frames are clamped to the model's. */
+  setFrame(a: number, b: number, t: number): void {
+    const last = this.model.frames.length - 1;
+    const fa = Math.min(Math.max(0, Math.floor(a)), last);
+    const fb = Math.min(Math.max(0, Math.floor(b)), last);
+    for (const s of this.surfaces) s.setFrames(fa, fb, t);
+    let i = 0;
+    for (const tag of this.tags.values()) {
+      lerpTag(this.model.tags, i++, fa, fb, t, this.#tag);
+      tagMatrixYUp(this.#tag.origin, this.#tag.axis, 0, this.#matrix);
+      tag.matrix.fromArray(this.#matrix);
+      tag.matrixWorldNeedsUpdate = true;
+    }
+  }
+
+  override dispose(): void {
+    for (const s of this.surfaces) s.dispose();
+  }
+}

@@ -1,0 +1,19 @@
+import frameFetch from '../../shaders/frame-fetch.glsl?raw';
+import animate from '../../shaders/md3-animate.glsl?raw';
+
+const CHUNKS: Record<string, string> = {
+  md3_frame_fetch: frameFetch,
+  md3_animate: animate,
+};
+
+/**
+ * Resolves `#include <md3_*>` lines with the project's GLSL chunks (three.js resolves its own
+ * chunks, such as `<colorspace_fragment>`, itself).
+ */
+export function resolveIncludes(source: string): string {
+  return source.replace(/^[ \t]*#include <(md3_\w+)>/gm, (_, name: string) => {
+    const chunk = CHUNKS[name];
+    if (chunk === undefined) throw new Error(`md3-toon: unknown shader chunk <${name}>`);
+    return chunk;
+  });
+}
