@@ -9,10 +9,12 @@ import {
   Vector3,
 } from 'three';
 import { indicesToCCW, positionsToYUp, tagMatrixYUp } from '../formats/md3/coords.js';
+import { encodeNormal } from '../formats/md3/normals.js';
 import type { MD3Model, MD3Surface } from '../formats/md3/types.js';
 import { buildEdges } from '../geometry/edges.js';
+import { computeNormals } from '../geometry/normals.js';
 import { lerpTag, type TagOrientation } from '../geometry/tags.js';
-import { weldSurface } from '../geometry/weld.js';
+import { type Weld, weldSurface } from '../geometry/weld.js';
 import { buildRamp, type RampOptions, type RGB } from '../toon/ramp.js';
 import {
   type CelMaterialOptions,
@@ -40,12 +42,31 @@ export interface MD3ObjectOptions {
   colorMode?: 'flat' | 'texture';
   light?: Pick<CelMaterialOptions, 'lightDirection' | 'lightSpace' | 'perFragment'>;
   outline?: (Omit<OutlineOptions, 'mode'> & { mode?: OutlineMode | 'none' }) | undefined;
+  /**
+   * `file`: the normals stored in the file; `computed`: area-weighted face normals of every
+   * frame over welded vertices (the founding report's way; smooth across UV seams).
+   */
+  normals?: 'file' | 'computed';
 }
 
 export const MD3_OBJECT_DEFAULTS = Object.freeze({
   fallbackColor: [1, 0, 1] as RGB,
   colorMode: 'flat' as const,
+  normals: 'file' as const,
 });
+
+/**
+ * The surface with its normal codes replaced by computed normals, encoded as the file's
+ * lat/lng codes (1/256 turn steps, the format's own precision) for the frame texture.
+ */
+function withComputedNormals(surface: MD3Surface, weld: Weld): MD3Surface {
+  const normals = computeNormals(surface, weld);
+  const packedNormals = new Uint16Array(surface.packedNormals.length);
+  for (let i = 0; i < packedNormals.length; i++) {
+    packedNormals[i] = encodeNormal(normals[i * 3], normals[i * 3 + 1], normals[i * 3 + 2]);
+  }
+  return { ...surface, normals, packedNormals };
+}
 
 /** One surface: its cel mesh and outline, animated together by shared uniforms. */
 export class MD3SurfaceObject extends Object3D {
@@ -59,7 +80,9 @@ export class MD3SurfaceObject extends Object3D {
     super();
     this.name = surface.name;
     this.surface = surface;
-    const packed = packFrames(surface);
+    const weld = weldSurface(surface);
+    const computed = (options.normals ?? MD3_OBJECT_DEFAULTS.normals) === 'computed';
+    const packed = packFrames(computed ? withComputedNormals(surface, weld) : surface);
     const frames = createFrameTexture(packed);
     this.frame = createFrameUniforms(frames, surface.numVerts);
     const look = options.look?.(surface);
@@ -83,7 +106,6 @@ export class MD3SurfaceObject extends Object3D {
 
     const mode = options.outline?.mode ?? 'backface';
     if (mode !== 'none' && surface.indices.length > 0) {
-      const weld = weldSurface(surface);
       const edges = buildEdges(surface, weld);
       const outline = createOutline(surface, weld, edges, this.frame, geometry.boundingSphere!, {
         ...options.outline,
@@ -167,6 +189,22 @@ export class MD3Object extends Object3D {
 
   get numFrames(): number {
     return this.model.frames.length;
+  }
+
+  #frame = 0;
+
+  /**
+   * The frame as one number: `2.25` shows frame 2 blended a quarter of the way to frame 3.
+   * A plain property, so three.js's AnimationMixer can drive it (track name `.frame`).
+   */
+  get frame(): number {
+    return this.#frame;
+  }
+
+  set frame(value: number) {
+    this.#frame = value;
+    const a = Math.floor(value);
+    this.setFrame(a, Math.min(a + 1, this.model.frames.length - 1), value - a);
   }
 
   /** Frame `a` blended towards `b` by `t` in [0, 1]; frames are clamped to the model's. */
