@@ -1,11 +1,24 @@
-import { statSync } from 'node:fs';
 import { readFile, stat } from 'node:fs/promises';
 import { parseArgs } from 'node:util';
 import { diagnoseLODs, type MD3Diagnostic } from '../formats/md3/diagnostics.js';
-import { MD3Error } from '../formats/md3/errors.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
-import { normalizePK3Path, PK3Archive, PK3Error } from '../formats/pk3.js';
+import { normalizePK3Path, PK3Archive } from '../formats/pk3.js';
+import {
+  type CLIIO,
+  EXIT_INPUT,
+  EXIT_OK,
+  EXIT_USAGE,
+  isFileSync,
+  isParseArgsError,
+  MD3_MAGIC,
+  PROGRAM,
+  splitTarget,
+  startsWith,
+  UsageError,
+  userMessage,
+  ZIP_MAGIC,
+} from './common.js';
 import {
   formatSummary,
   formatSummaryJSON,
@@ -14,22 +27,15 @@ import {
   type SummaryOptions,
   summarizeModel,
 } from './inspect.js';
+import { render } from './render.js';
 
-/** Where the CLI writes. Each call is a whole chunk of text, newlines included. */
-export interface CLIIO {
-  stdout: (s: string) => void;
-  stderr: (s: string) => void;
-}
-
-/** Exit codes: 0 success, 1 bad input (a file that cannot be read or parsed), 2 usage error. */
-export const EXIT_OK = 0;
-export const EXIT_INPUT = 1;
-export const EXIT_USAGE = 2;
+export { type CLIIO, EXIT_INPUT, EXIT_OK, EXIT_USAGE, splitTarget, type Target } from './common.js';
 
 export const USAGE = `Usage: md3-toon <command> [options]
 
 Commands:
   inspect <target>...   summarise MD3 models
+  render <target>       draw a model cel-shaded to a PNG (md3-toon render --help)
   help                  print this help
 
 A target is one of:
@@ -46,68 +52,6 @@ Options for inspect:
 Exit status: 0 success, 1 an input could not be read or parsed (one line on stderr per
 failure; the models that could be read are still printed), 2 usage error.
 `;
-
-const PROGRAM = 'md3-toon';
-
-/** A command-line mistake: reported with a hint, exit code 2. */
-class UsageError extends Error {}
-
-/** Where a target's model(s) live. */
-export type Target =
-  { kind: 'file'; path: string } | { kind: 'member'; archive: string; member: string };
-
-/**
- * Splits `archive.pk3:member` only where the part before the colon ends in ".pk3" and is an
- * existing file, and only when the whole argument is not itself a file: so `C:\q3\pak0.pk3:x.md3`
- * and a file named `a:b.md3` both work. The leftmost such colon wins.
- *
- * @example
- * splitTarget('pak2.pk3:models/a.md3', (p) => p === 'pak2.pk3')
- * // { kind: 'member', archive: 'pak2.pk3', member: 'models/a.md3' }
- */
-export function splitTarget(arg: string, isFile: (path: string) => boolean): Target {
-  if (isFile(arg)) return { kind: 'file', path: arg };
-  for (let i = arg.indexOf(':'); i >= 0; i = arg.indexOf(':', i + 1)) {
-    const archive = arg.slice(0, i);
-    if (/\.pk3$/i.test(archive) && isFile(archive)) {
-      const member = arg.slice(i + 1);
-      return member === '' ? { kind: 'file', path: archive } : { kind: 'member', archive, member };
-    }
-  }
-  return { kind: 'file', path: arg };
-}
-
-function isFileSync(path: string): boolean {
-  try {
-    return statSync(path).isFile();
-  } catch {
-    return false;
-  }
-}
-
-/** An error the user can act on, as one line: the library's message or the system's. */
-function describe(error: unknown): string | undefined {
-  if (error instanceof MD3Error || error instanceof PK3Error) return error.message;
-  if (error instanceof Error && 'code' in error) {
-    switch (error.code) {
-      case 'ENOENT':
-        return 'no such file';
-      case 'EISDIR':
-        return 'is a directory, not an .md3 or .pk3 file';
-      case 'EACCES':
-      case 'EPERM':
-        return 'permission denied';
-    }
-  }
-  return undefined;
-}
-
-const ZIP_MAGIC = [0x50, 0x4b];
-const MD3_MAGIC = [0x49, 0x44, 0x50, 0x33];
-
-function startsWith(bytes: Uint8Array, magic: readonly number[]): boolean {
-  return magic.every((b, i) => bytes[i] === b);
-}
 
 /** An archive by name or by content; a file starting "IDP3" is a model whatever its name. */
 function isArchive(path: string, bytes: Uint8Array): boolean {
@@ -147,7 +91,7 @@ function attempt<T>(report: Reporter, label: string, fn: () => T): T | undefined
   try {
     return fn();
   } catch (error) {
-    const message = describe(error);
+    const message = userMessage(error);
     if (message === undefined) throw error;
     report.error(label, message);
     return undefined;
@@ -163,7 +107,7 @@ async function readInput(report: Reporter, label: string, path: string) {
     }
     return new Uint8Array(await readFile(path));
   } catch (error) {
-    const message = describe(error);
+    const message = userMessage(error);
     if (message === undefined) throw error;
     report.error(label, message);
     return undefined;
@@ -184,7 +128,7 @@ function archiveLODDiagnostics(
     try {
       lods.push(parseMD3(archive.read(path)));
     } catch (error) {
-      if (describe(error) === undefined) throw error;
+      if (userMessage(error) === undefined) throw error;
     }
   }
   return diagnoseLODs(base, lods);
@@ -299,16 +243,6 @@ async function inspect(args: string[], io: CLIIO): Promise<number> {
   return report.failed ? EXIT_INPUT : EXIT_OK;
 }
 
-/** node:util parseArgs's own errors (unknown option, missing value) are usage errors. */
-function isParseArgsError(error: unknown): error is Error {
-  return (
-    error instanceof TypeError &&
-    'code' in error &&
-    typeof error.code === 'string' &&
-    error.code.startsWith('ERR_PARSE_ARGS')
-  );
-}
-
 function parseInspectArgs(args: string[]) {
   return parseArgs({
     args,
@@ -346,6 +280,8 @@ export async function main(argv: string[], io: CLIIO): Promise<number> {
         return EXIT_OK;
       case 'inspect':
         return await inspect(rest, io);
+      case 'render':
+        return await render(rest, io);
       default:
         throw new UsageError(`unknown command "${command}"`);
     }

@@ -1,0 +1,87 @@
+/** What the commands share: where they write, exit codes, targets and one-line errors. */
+import { statSync } from 'node:fs';
+import { MD3Error } from '../formats/md3/errors.js';
+import { PK3Error } from '../formats/pk3.js';
+
+/** Where the CLI writes. Each call is a whole chunk of text, newlines included. */
+export interface CLIIO {
+  stdout: (s: string) => void;
+  stderr: (s: string) => void;
+}
+
+/** Exit codes: 0 success, 1 bad input (a file that cannot be read or parsed), 2 usage error. */
+export const EXIT_OK = 0;
+export const EXIT_INPUT = 1;
+export const EXIT_USAGE = 2;
+
+export const PROGRAM = 'md3-toon';
+
+/** A command-line mistake: reported with a hint, exit code 2. */
+export class UsageError extends Error {}
+
+/** Where a target's model(s) live. */
+export type Target =
+  { kind: 'file'; path: string } | { kind: 'member'; archive: string; member: string };
+
+/**
+ * Splits `archive.pk3:member` only where the part before the colon ends in ".pk3" and is an
+ * existing file, and only when the whole argument is not itself a file: so `C:\q3\pak0.pk3:x.md3`
+ * and a file named `a:b.md3` both work. The leftmost such colon wins.
+ *
+ * @example
+ * splitTarget('pak2.pk3:models/a.md3', (p) => p === 'pak2.pk3')
+ * // { kind: 'member', archive: 'pak2.pk3', member: 'models/a.md3' }
+ */
+export function splitTarget(arg: string, isFile: (path: string) => boolean): Target {
+  if (isFile(arg)) return { kind: 'file', path: arg };
+  for (let i = arg.indexOf(':'); i >= 0; i = arg.indexOf(':', i + 1)) {
+    const archive = arg.slice(0, i);
+    if (/\.pk3$/i.test(archive) && isFile(archive)) {
+      const member = arg.slice(i + 1);
+      return member === '' ? { kind: 'file', path: archive } : { kind: 'member', archive, member };
+    }
+  }
+  return { kind: 'file', path: arg };
+}
+
+export function isFileSync(path: string): boolean {
+  try {
+    return statSync(path).isFile();
+  } catch {
+    return false;
+  }
+}
+
+/** An error the user can act on, as one line: the library's message or the system's. */
+export function userMessage(error: unknown): string | undefined {
+  if (error instanceof MD3Error || error instanceof PK3Error) return error.message;
+  if (error instanceof Error && 'code' in error) {
+    switch (error.code) {
+      case 'ENOENT':
+        return 'no such file';
+      case 'EISDIR':
+        return 'is a directory, not an .md3 or .pk3 file';
+      case 'EACCES':
+      case 'EPERM':
+        return 'permission denied';
+    }
+  }
+  return undefined;
+}
+
+export const ZIP_MAGIC = [0x50, 0x4b];
+export const MD3_MAGIC = [0x49, 0x44, 0x50, 0x33];
+
+export function startsWith(bytes: Uint8Array, magic: readonly number[]): boolean {
+  return magic.every((b, i) => bytes[i] === b);
+}
+
+/** node:util parseArgs's own errors (unknown option, missing value) are usage errors. */
+export function isParseArgsError(error: unknown): error is Error {
+  return (
+    error instanceof TypeError &&
+    'code' in error &&
+    typeof error.code === 'string' &&
+    error.code.startsWith('ERR_PARSE_ARGS')
+  );
+}
