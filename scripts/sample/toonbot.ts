@@ -24,14 +24,14 @@ const deg = (d: number) => (d * Math.PI) / 180;
 
 function legSwing(frame: number): number {
   if (frame >= 1 && frame <= 4)
-    return deg(28) * Math.sin(((frame - 1) * Math.PI) / 2 + Math.PI / 4);
+    return deg(28) * Math.sin(((frame - 1) * Math.PI) / 2 + Math.PI / 8);
   if (frame === 6) return deg(3);
   return 0;
 }
 
 function hipBob(frame: number): number {
   if (frame >= 1 && frame <= 4)
-    return 0.75 * Math.abs(Math.cos(((frame - 1) * Math.PI) / 2 + Math.PI / 4));
+    return 0.75 * Math.abs(Math.cos(((frame - 1) * Math.PI) / 2 + Math.PI / 8));
   return frame === 6 ? -0.25 : 0;
 }
 
