@@ -1,0 +1,212 @@
+/**
+ * The page's settings from its URL query, e.g. `?tones=3&outline=silhouette&width=6&frame=2.5`.
+ * Pure (no DOM, no three.js): every value is validated, and one that is missing takes its
+ * default; one that is invalid takes its default too, with a warning, so a bad URL never breaks
+ * the page.
+ */
+
+export type Vec3 = [number, number, number];
+
+export interface AppParams {
+  /** Number of cel tones, 2..8. */
+  tones: number;
+  /** `tones - 1` strictly ascending values in [0, 1]; undefined: evenly spaced. */
+  thresholds: number[] | undefined;
+  /** Each darker tone is the previous times this, in linear light, in [0, 1]. */
+  shading: number;
+  /** Towards the light (not normalised; not all zero). */
+  light: Vec3;
+  lightSpace: 'world' | 'view';
+  outline: 'backface' | 'silhouette' | 'none';
+  /** Outline width in CSS pixels, (0, 64]. */
+  width: number;
+  /** Outline colour, 0xrrggbb. */
+  outlineColor: number;
+  /** Silhouette mode's crease angle in degrees, [0, 180]. */
+  crease: number;
+  normals: 'file' | 'computed';
+  color: 'flat' | 'texture';
+  /** A fixed frame (e.g. 2.5) for the lower and upper parts; undefined: animated. */
+  frame: number | undefined;
+  /** Background colour, 0xrrggbb. */
+  background: number;
+  /**
+   * One .md3 to show instead of the sample (a path on this site, e.g. `/models/x/head.md3`),
+   * drawn in `fallback` colour: a bare model names no textures the page could find.
+   */
+  model: string | undefined;
+  /** Picture only, no status line (md3-toon render). */
+  render: boolean;
+}
+
+export const APP_DEFAULTS: Readonly<AppParams> = Object.freeze({
+  tones: 2,
+  thresholds: undefined,
+  shading: 0.5,
+  light: [0.4, 0.8, 0.6] as Vec3,
+  lightSpace: 'world' as const,
+  outline: 'backface' as const,
+  width: 3,
+  outlineColor: 0x000000,
+  crease: 60,
+  normals: 'file' as const,
+  color: 'flat' as const,
+  frame: undefined,
+  background: 0x20242c,
+  model: undefined,
+  render: false,
+});
+
+export const PARAM_NAMES = [
+  'tones',
+  'thresholds',
+  'shading',
+  'light',
+  'lightSpace',
+  'outline',
+  'width',
+  'outlineColor',
+  'crease',
+  'normals',
+  'color',
+  'frame',
+  'background',
+  'model',
+  'render',
+] as const;
+
+export const MAX_OUTLINE_WIDTH = 64;
+
+/** A finite decimal number (no hex, no empty string, no `Infinity`). */
+function parseNumber(text: string): number | undefined {
+  const t = text.trim();
+  if (!/^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i.test(t)) return undefined;
+  const n = Number(t);
+  return Number.isFinite(n) ? n : undefined;
+}
+
+function parseList(text: string): number[] | undefined {
+  const parts = text.split(',');
+  const values = parts.map(parseNumber);
+  return values.every((v) => v !== undefined) ? (values as number[]) : undefined;
+}
+
+/** `rgb`, `rrggbb`, with or without `#` (write `%23` in a URL) or `0x`. */
+export function parseHexColor(text: string): number | undefined {
+  const m = /^(?:#|0x)?([0-9a-f]{3}|[0-9a-f]{6})$/i.exec(text.trim());
+  if (!m) return undefined;
+  const hex = m[1].length === 3 ? [...m[1]].map((c) => c + c).join('') : m[1];
+  return Number.parseInt(hex, 16);
+}
+
+function oneOf<T extends string>(choices: readonly T[]) {
+  return (text: string): T | undefined =>
+    (choices as readonly string[]).includes(text.trim()) ? (text.trim() as T) : undefined;
+}
+
+function inRange(min: number, max: number, integer = false) {
+  return (text: string): number | undefined => {
+    const n = parseNumber(text);
+    if (n === undefined || n < min || n > max || (integer && !Number.isInteger(n)))
+      return undefined;
+    return n;
+  };
+}
+
+export type Warn = (message: string) => void;
+
+/**
+ * Parses a query string (`?a=1&b=2`, with or without `?`) or URLSearchParams. Unknown names are
+ * ignored with a warning; so is a value that does not parse or is out of range.
+ */
+export function parseParams(
+  query: string | URLSearchParams,
+  warn: Warn = (m) => console.warn(m),
+): AppParams {
+  const search = typeof query === 'string' ? new URLSearchParams(query) : query;
+  const params: AppParams = { ...APP_DEFAULTS, light: [...APP_DEFAULTS.light] };
+  const names = new Set<string>(PARAM_NAMES);
+  for (const name of new Set(search.keys())) {
+    if (!names.has(name)) warn(`md3-toon: unknown parameter "${name}" ignored`);
+  }
+
+  /** The last value given for `name`, parsed; undefined (with a warning) if it does not parse. */
+  function read<T>(
+    name: (typeof PARAM_NAMES)[number],
+    parse: (text: string) => T | undefined,
+    expected: string,
+  ): T | undefined {
+    const all = search.getAll(name);
+    if (all.length === 0) return undefined;
+    const text = all[all.length - 1];
+    const value = parse(text);
+    if (value === undefined) {
+      warn(`md3-toon: ${name}=${JSON.stringify(text)} ignored: expected ${expected}`);
+    }
+    return value;
+  }
+
+  params.tones = read('tones', inRange(2, 8, true), 'an integer in 2..8') ?? params.tones;
+  const thresholds = read(
+    'thresholds',
+    (t) => {
+      const list = parseList(t);
+      if (!list || list.length !== params.tones - 1) return undefined;
+      for (let i = 0; i < list.length; i++) {
+        if (list[i] < 0 || list[i] > 1 || (i > 0 && list[i] <= list[i - 1])) return undefined;
+      }
+      return list;
+    },
+    `${params.tones - 1} strictly ascending numbers in [0, 1] (one fewer than tones)`,
+  );
+  if (thresholds) params.thresholds = thresholds;
+  params.shading = read('shading', inRange(0, 1), 'a number in [0, 1]') ?? params.shading;
+  params.light =
+    read(
+      'light',
+      (t) => {
+        const v = parseList(t);
+        return v && v.length === 3 && v.some((c) => c !== 0) ? (v as Vec3) : undefined;
+      },
+      'x,y,z, not all zero',
+    ) ?? params.light;
+  params.lightSpace =
+    read('lightSpace', oneOf(['world', 'view'] as const), 'world or view') ?? params.lightSpace;
+  params.outline =
+    read(
+      'outline',
+      oneOf(['backface', 'silhouette', 'none'] as const),
+      'backface, silhouette or none',
+    ) ?? params.outline;
+  params.width =
+    read(
+      'width',
+      (t) => {
+        const n = parseNumber(t);
+        return n !== undefined && n > 0 && n <= MAX_OUTLINE_WIDTH ? n : undefined;
+      },
+      `a number in (0, ${MAX_OUTLINE_WIDTH}] (CSS pixels)`,
+    ) ?? params.width;
+  params.outlineColor =
+    read('outlineColor', parseHexColor, 'a hex colour such as 000000 or %23ff0') ??
+    params.outlineColor;
+  params.crease = read('crease', inRange(0, 180), 'degrees in [0, 180]') ?? params.crease;
+  params.normals =
+    read('normals', oneOf(['file', 'computed'] as const), 'file or computed') ?? params.normals;
+  params.color =
+    read('color', oneOf(['flat', 'texture'] as const), 'flat or texture') ?? params.color;
+  params.frame =
+    read('frame', inRange(0, Number.MAX_SAFE_INTEGER), 'a frame number >= 0, such as 2.5') ??
+    params.frame;
+  params.background =
+    read('background', parseHexColor, 'a hex colour such as 20242c') ?? params.background;
+  // Same-site paths only: the page never fetches from another origin because of its URL.
+  params.model =
+    read(
+      'model',
+      (t) => (/^\/(?!\/)[^\\]*\.md3$/i.test(t) ? t : undefined),
+      'a path on this site ending in .md3',
+    ) ?? params.model;
+  params.render = read('render', oneOf(['0', '1'] as const), '0 or 1') === '1';
+  return params;
+}

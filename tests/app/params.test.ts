@@ -1,0 +1,131 @@
+import { describe, expect, it } from 'vitest';
+import { APP_DEFAULTS, parseHexColor, parseParams } from '../../src/app/params.js';
+
+function parse(query: string) {
+  const warnings: string[] = [];
+  const params = parseParams(query, (m) => warnings.push(m));
+  return { params, warnings };
+}
+
+describe('parseParams', () => {
+  it('gives the defaults for an empty query, without warnings', () => {
+    for (const q of ['', '?']) {
+      const { params, warnings } = parse(q);
+      expect(params).toEqual(APP_DEFAULTS);
+      expect(warnings).toEqual([]);
+    }
+  });
+
+  it('does not share the default light array', () => {
+    const { params } = parse('');
+    params.light[0] = 99;
+    expect(APP_DEFAULTS.light[0]).toBe(0.4);
+  });
+
+  it('reads every parameter', () => {
+    const { params, warnings } = parse(
+      '?tones=3&thresholds=0.2,0.6&shading=0.3&light=1,-2,0.5&lightSpace=view' +
+        '&outline=silhouette&width=6&outlineColor=%23ff8000&crease=45&normals=computed' +
+        '&color=texture&frame=2.5&background=fff',
+    );
+    expect(warnings).toEqual([]);
+    expect(params).toEqual({
+      tones: 3,
+      thresholds: [0.2, 0.6],
+      shading: 0.3,
+      light: [1, -2, 0.5],
+      lightSpace: 'view',
+      outline: 'silhouette',
+      width: 6,
+      outlineColor: 0xff8000,
+      crease: 45,
+      normals: 'computed',
+      color: 'texture',
+      frame: 2.5,
+      background: 0xffffff,
+      model: undefined,
+      render: false,
+    });
+  });
+
+  it('accepts URLSearchParams, and takes the last of repeated values', () => {
+    expect(parseParams(new URLSearchParams('tones=4&tones=5'), () => {}).tones).toBe(5);
+  });
+
+  it.each([
+    ['tones=1', 'tones'],
+    ['tones=9', 'tones'],
+    ['tones=2.5', 'tones'],
+    ['tones=', 'tones'],
+    ['tones=0x3', 'tones'],
+    ['thresholds=0.5,0.7', 'thresholds'],
+    ['tones=3&thresholds=0.7,0.2', 'thresholds'],
+    ['tones=3&thresholds=0.2,0.2', 'thresholds'],
+    ['tones=3&thresholds=0.2,1.5', 'thresholds'],
+    ['tones=3&thresholds=0.2,', 'thresholds'],
+    ['shading=-0.1', 'shading'],
+    ['shading=2', 'shading'],
+    ['light=1,2', 'light'],
+    ['light=0,0,0', 'light'],
+    ['light=1,2,x', 'light'],
+    ['light=1,2,3,4', 'light'],
+    ['lightSpace=camera', 'lightSpace'],
+    ['outline=dashed', 'outline'],
+    ['width=0', 'width'],
+    ['width=-3', 'width'],
+    ['width=65', 'width'],
+    ['width=Infinity', 'width'],
+    ['width=abc', 'width'],
+    ['outlineColor=red', 'outlineColor'],
+    ['outlineColor=12345', 'outlineColor'],
+    ['crease=181', 'crease'],
+    ['crease=-1', 'crease'],
+    ['normals=smooth', 'normals'],
+    ['color=rainbow', 'color'],
+    ['frame=-1', 'frame'],
+    ['frame=NaN', 'frame'],
+    ['background=%23gg0000', 'background'],
+  ])('ignores %s with a warning', (query, name) => {
+    const { params, warnings } = parse(query);
+    expect(warnings).toHaveLength(1);
+    expect(warnings[0]).toContain(`${name}=`);
+    const key = name as keyof typeof APP_DEFAULTS;
+    expect(params[key]).toEqual(APP_DEFAULTS[key]);
+  });
+
+  it('warns about unknown parameters and keeps the valid ones', () => {
+    const { params, warnings } = parse('bogus=1&tones=4&width=nope');
+    expect(params.tones).toBe(4);
+    expect(params.width).toBe(APP_DEFAULTS.width);
+    expect(warnings).toHaveLength(2);
+    expect(warnings[0]).toContain('"bogus"');
+  });
+
+  it('checks thresholds against the given tones', () => {
+    expect(parse('tones=4&thresholds=0.1,0.5,0.9').params.thresholds).toEqual([0.1, 0.5, 0.9]);
+    // Invalid tones fall back to 2: then one threshold is expected.
+    expect(parse('tones=12&thresholds=0.3').params).toMatchObject({ tones: 2, thresholds: [0.3] });
+  });
+
+  it('accepts frame 0 and whole frames', () => {
+    expect(parse('frame=0').params.frame).toBe(0);
+    expect(parse('frame=3').params.frame).toBe(3);
+    expect(parse('frame=1e0').params.frame).toBe(1);
+  });
+});
+
+describe('parseHexColor', () => {
+  it.each([
+    ['000000', 0],
+    ['#20242c', 0x20242c],
+    ['0xFF8000', 0xff8000],
+    ['f80', 0xff8800],
+    ['#ABC', 0xaabbcc],
+  ])('%s', (text, value) => {
+    expect(parseHexColor(text)).toBe(value);
+  });
+
+  it.each(['', '#', 'ff', 'ffff', 'fffffff', 'xyz', '#12345g'])('rejects %j', (text) => {
+    expect(parseHexColor(text)).toBeUndefined();
+  });
+});
