@@ -9,6 +9,9 @@ const port = Number(process.env.MD3TOON_TEST_PORT ?? 4178);
 
 export default defineConfig({
   testDir: 'tests/browser',
+  // Baselines of toHaveScreenshot, without the platform in the name: CI renders on the same kind
+  // of Linux machine with the same Chromium and SwiftShader.
+  snapshotPathTemplate: 'tests/browser/__screenshots__/{testFilePath}/{arg}{ext}',
   timeout: 60_000,
   workers: 1,
   reporter: process.env.CI ? 'list' : 'line',

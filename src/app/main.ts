@@ -12,13 +12,18 @@ import {
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { TGALoader } from 'three/examples/jsm/loaders/TGALoader.js';
 import { frameForTime } from '../formats/animation-time.js';
+import { positionsToYUp } from '../formats/md3/coords.js';
+import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Surface } from '../formats/md3/types.js';
 import { type Skin, skinShaderFor } from '../formats/skin.js';
-import { MD3Object, type SurfaceLook } from '../three/md3-object.js';
+import { MD3Object, type MD3ObjectOptions, type SurfaceLook } from '../three/md3-object.js';
 import { averageColor } from '../toon/ramp.js';
+import { type AppParams, parseParams } from './params.js';
 import { fetchPlayer, type PlayerFiles } from './sample.js';
 
 const SAMPLE = `${import.meta.env.BASE_URL}models/players/toonbot`;
+/** The page's settings, from its URL query (see params.ts); invalid ones warn and default. */
+const params = parseParams(window.location.search);
 
 const canvas = document.querySelector<HTMLCanvasElement>('#view')!;
 const status = document.querySelector<HTMLParagraphElement>('#status')!;
@@ -32,7 +37,8 @@ function setStatus(text: string, state: 'loading' | 'ready' | 'error'): void {
 const renderer = new WebGLRenderer({ canvas, antialias: true });
 renderer.setPixelRatio(window.devicePixelRatio);
 const scene = new Scene();
-scene.background = new Color(0x20242c);
+scene.background = new Color(params.background);
+document.body.style.background = `#${params.background.toString(16).padStart(6, '0')}`;
 const camera = new PerspectiveCamera(40, 1, 1, 1000);
 camera.position.set(60, 20, 90);
 const controls = new OrbitControls(camera, canvas);
@@ -74,13 +80,26 @@ interface Player {
   head: MD3Object;
 }
 
-async function assemble(files: PlayerFiles): Promise<Player> {
+/** MD3Object's options for the page's settings. */
+function objectOptions(p: AppParams): Omit<MD3ObjectOptions, 'look'> {
+  return {
+    ramp: {
+      tones: p.tones,
+      ...(p.thresholds ? { thresholds: p.thresholds } : {}),
+      shadingFactor: p.shading,
+    },
+    colorMode: p.color,
+    light: { lightDirection: new Vector3(...p.light), lightSpace: p.lightSpace },
+    outline: { mode: p.outline, width: p.width, color: p.outlineColor, creaseAngle: p.crease },
+    normals: p.normals,
+  };
+}
+
+async function assemble(files: PlayerFiles, p: AppParams): Promise<Player> {
+  const options = objectOptions(p);
   const part = async (model: PlayerFiles['lower'], skin: Skin) => {
     const looks = await skinLooks(skin, model.surfaces);
-    return new MD3Object(model, {
-      look: (s) => looks.get(s.name),
-      outline: { mode: 'backface', width: 3 },
-    });
+    return new MD3Object(model, { ...options, look: (s) => looks.get(s.name) });
   };
   const [lower, upper, head] = await Promise.all([
     part(files.lower, files.skins.lower),
@@ -108,7 +127,10 @@ function render(): void {
 }
 
 function frameObject(object: Object3D): void {
-  const box = new Box3().setFromObject(object);
+  frameBox(new Box3().setFromObject(object));
+}
+
+function frameBox(box: Box3): void {
   const center = box.getCenter(new Vector3());
   const size = box.getSize(new Vector3()).length();
   controls.target.copy(center);
@@ -127,10 +149,14 @@ let playerCfg: PlayerFiles['animation'] | undefined;
 let paused: number | undefined;
 const started = performance.now();
 
-function animate(now: number): void {
-  if (!player) return;
-  const time = paused ?? now - started;
-  if (!playerCfg) return;
+/** Poses the player at animation time `time` (ms), or at the fixed `frame=` of the URL. */
+function pose(time: number, frame: number | undefined): void {
+  if (!player || !playerCfg) return;
+  if (frame !== undefined) {
+    player.lower.frame = frame;
+    player.upper.frame = frame;
+    return;
+  }
   const legs = frameForTime(playerCfg.byName.LEGS_WALK, time);
   // The gesture holds its last frame: replay it every two seconds.
   const torso = frameForTime(playerCfg.byName.TORSO_GESTURE, time % 2000);
@@ -138,21 +164,37 @@ function animate(now: number): void {
   player.upper.setFrame(torso.frame, torso.nextFrame, torso.t);
 }
 
+function animate(now: number): void {
+  pose(paused ?? now - started, params.frame);
+}
+
+/** A neutral colour for a bare model's surfaces (no skin, so no textures to look for). */
+const BARE_COLOR: [number, number, number] = [0.72, 0.75, 0.82];
+
+/** `model=`: one .md3 instead of the sample, through the same parser a user's file goes through. */
+async function startModel(url: string): Promise<void> {
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
+  const model = parseMD3(await response.arrayBuffer());
+  const object = new MD3Object(model, { ...objectOptions(params), fallbackColor: BARE_COLOR });
+  scene.add(object);
+  object.frame = Math.min(params.frame ?? 0, object.numFrames - 1);
+  // Frame the camera on the shown frame's stored bounds: the geometry's are frame 0's.
+  const { min, max } = model.frames[Math.floor(object.frame)];
+  const corners = positionsToYUp(new Float32Array([...min, ...max]));
+  frameBox(new Box3().setFromArray(corners));
+  setStatus(
+    `${model.name || url}: ${model.surfaces.length} surfaces, ${model.frames.length} frames`,
+    'ready',
+  );
+}
+
 async function start(): Promise<void> {
+  if (params.render) status.hidden = true;
   setStatus('Loading the sample model…', 'loading');
   try {
-    const files = await fetchPlayer(SAMPLE);
-    playerCfg = files.animation;
-    player = await assemble(files);
-    scene.add(player.root);
-    animate(performance.now());
-    player.root.updateMatrixWorld(true);
-    frameObject(player.root);
-    const surfaces = [files.lower, files.upper, files.head].reduce(
-      (n, m) => n + m.surfaces.length,
-      0,
-    );
-    setStatus(`toonbot: 3 parts, ${surfaces} surfaces`, 'ready');
+    if (params.model !== undefined) await startModel(params.model);
+    else await startSample();
   } catch (error) {
     setStatus(error instanceof Error ? error.message : String(error), 'error');
   }
@@ -161,6 +203,24 @@ async function start(): Promise<void> {
     controls.update();
     render();
   });
+}
+
+async function startSample(): Promise<void> {
+  const files = await fetchPlayer(SAMPLE);
+  playerCfg = files.animation;
+  player = await assemble(files, params);
+  scene.add(player.root);
+  // Frame the camera on the first frame of the animation, whatever the time or `frame=`, so
+  // that the view is the same on every load.
+  pose(0, undefined);
+  player.root.updateMatrixWorld(true);
+  frameObject(player.root);
+  animate(performance.now());
+  const surfaces = [files.lower, files.upper, files.head].reduce(
+    (n, m) => n + m.surfaces.length,
+    0,
+  );
+  setStatus(`toonbot: 3 parts, ${surfaces} surfaces`, 'ready');
 }
 
 /** Where a point of a surface's bounding box lands on screen, in CSS pixels. */
@@ -186,9 +246,11 @@ declare global {
       project: typeof project;
       render: typeof render;
       pause: typeof pause;
+      /** The settings the page was built with (after validation). */
+      params: AppParams;
     };
   }
 }
-window.md3toon = { renderer, project, render, pause };
+window.md3toon = { renderer, project, render, pause, params };
 window.addEventListener('resize', render);
 void start();
