@@ -4,6 +4,7 @@
  *   npm run bench                     # print
  *   npm run bench -- --save           # and write bench/results/<date>.json (git-ignored)
  *   npm run bench -- --passes 30 --warmup 5
+ *   npm run bench -- --render-frames 30 --render-warmup 5
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { arch, cpus, loadavg, platform } from 'node:os';
@@ -11,6 +12,7 @@ import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
 import { runParseBenchmark } from './parse.js';
+import { runRenderBenchmark } from './render.js';
 
 function count(value: string | undefined, name: string): number | undefined {
   if (value === undefined) return undefined;
@@ -23,10 +25,14 @@ const { values } = parseArgs({
     save: { type: 'boolean' },
     passes: { type: 'string' },
     warmup: { type: 'string' },
+    'render-frames': { type: 'string' },
+    'render-warmup': { type: 'string' },
   },
 });
 const passes = count(values.passes, 'passes');
 const warmupPasses = count(values.warmup, 'warmup');
+const renderFrames = count(values['render-frames'], 'render-frames');
+const renderWarmup = count(values['render-warmup'], 'render-warmup');
 
 const date = new Date().toISOString();
 const cpu = cpus();
@@ -44,6 +50,10 @@ const parse = runParseBenchmark({
   ...(passes === undefined ? {} : { passes }),
   ...(warmupPasses === undefined ? {} : { warmupPasses }),
 });
+const render = await runRenderBenchmark({
+  ...(renderFrames === undefined ? {} : { frames: renderFrames }),
+  ...(renderWarmup === undefined ? {} : { warmupFrames: renderWarmup }),
+});
 machine.loadAfter = Math.round(loadavg()[0] * 100) / 100;
 
 /**
@@ -57,7 +67,7 @@ const allocator = Object.fromEntries(
   ]),
 );
 
-const doc = { date, node: process.version, machine, allocator, results: { parse } };
+const doc = { date, node: process.version, machine, allocator, results: { parse, render } };
 const text = `${JSON.stringify(doc, null, 2)}\n`;
 process.stdout.write(text);
 

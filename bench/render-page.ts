@@ -1,0 +1,390 @@
+/**
+ * The render benchmark's page (bench/render.html, built and served by bench/render.ts).
+ *
+ * Two ways to draw the same animated MD3 part, in the same canvas, one after the other:
+ *  - `md3Object`: this project's MD3Object (frames in an RGBA16I texture, cel ShaderMaterial,
+ *    back-face outline as instanced quads);
+ *  - `morphOutlineEffect`: three.js's own way, as MD2Loader builds it: one absolute morph target
+ *    (position and normal) per frame, MeshToonMaterial with a 2-tone gradient map, drawn through
+ *    OutlineEffect (a second, inverted-hull pass).
+ * Each is timed on the full model and on a 1-frame copy of it (same vertices and triangles).
+ */
+import {
+  AmbientLight,
+  Box3,
+  BufferAttribute,
+  BufferGeometry,
+  Color,
+  DataTexture,
+  DirectionalLight,
+  Mesh,
+  MeshToonMaterial,
+  NearestFilter,
+  type Object3D,
+  PerspectiveCamera,
+  RedFormat,
+  Scene,
+  Vector3,
+  WebGLRenderer,
+} from 'three';
+import { OutlineEffect } from 'three/examples/jsm/effects/OutlineEffect.js';
+import { indicesToCCW, positionsToYUp } from '../src/formats/md3/coords.js';
+import { parseMD3 } from '../src/formats/md3/read.js';
+import type { MD3Model } from '../src/formats/md3/types.js';
+import { MD3Object } from '../src/three/md3-object.js';
+import type { RGB } from '../src/toon/ramp.js';
+import type {
+  GpuBytes,
+  ModeTiming,
+  RenderBenchPage,
+  RenderPageOptions,
+  RenderPageResult,
+  Stats,
+} from './render-types.js';
+
+const COLOR: RGB = [0.8, 0.55, 0.35];
+
+/** Frame 0 of the model only: the same vertices and triangles, one frame and its tags. */
+function firstFrameOnly(model: MD3Model): MD3Model {
+  const tagCount = model.tags.names.length;
+  return {
+    ...model,
+    frames: model.frames.slice(0, 1),
+    tags: {
+      names: model.tags.names,
+      origins: model.tags.origins.slice(0, tagCount * 3),
+      axes: model.tags.axes.slice(0, tagCount * 9),
+    },
+    surfaces: model.surfaces.map((s) => ({
+      ...s,
+      numFrames: 1,
+      positions: s.positions.slice(0, s.numVerts * 3),
+      normals: s.normals.slice(0, s.numVerts * 3),
+      packedNormals: s.packedNormals.slice(0, s.numVerts),
+    })),
+  };
+}
+
+function stats(values: number[]): Stats {
+  const sorted = [...values].sort((a, b) => a - b);
+  const mid = sorted.length >> 1;
+  const median = sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
+  const round = (v: number) => Math.round(v * 1000) / 1000;
+  return { median: round(median), min: round(sorted[0]), max: round(sorted[sorted.length - 1]) };
+}
+
+interface Mode {
+  /** Shows animation time `value` (in frames). */
+  setFrame(value: number): void;
+  render(): void;
+  numFrames: number;
+}
+
+/** A mesh per surface with every frame as an absolute morph target, as MD2Loader does. */
+function morphMeshes(model: MD3Model, gradientMap: DataTexture): Mesh[] {
+  return model.surfaces.map((s) => {
+    const n = s.numVerts * 3;
+    const geometry = new BufferGeometry();
+    geometry.setAttribute(
+      'position',
+      new BufferAttribute(positionsToYUp(s.positions.slice(0, n)), 3),
+    );
+    geometry.setAttribute('normal', new BufferAttribute(positionsToYUp(s.normals.slice(0, n)), 3));
+    const uv = new Float32Array(s.numVerts * 2);
+    for (let i = 0; i < uv.length; i += 2) {
+      uv[i] = s.st[i];
+      uv[i + 1] = 1 - s.st[i + 1];
+    }
+    geometry.setAttribute('uv', new BufferAttribute(uv, 2));
+    geometry.setIndex(new BufferAttribute(indicesToCCW(s.indices), 1));
+    const positions: BufferAttribute[] = [];
+    const normals: BufferAttribute[] = [];
+    for (let f = 0; f < s.numFrames; f++) {
+      const from = f * n;
+      positions.push(new BufferAttribute(positionsToYUp(s.positions.slice(from, from + n)), 3));
+      normals.push(new BufferAttribute(positionsToYUp(s.normals.slice(from, from + n)), 3));
+    }
+    geometry.morphAttributes.position = positions;
+    geometry.morphAttributes.normal = normals;
+    geometry.computeBoundingSphere();
+    const material = new MeshToonMaterial({ color: new Color(...COLOR), gradientMap });
+    const mesh = new Mesh(geometry, material);
+    mesh.name = s.name;
+    mesh.updateMorphTargets();
+    return mesh;
+  });
+}
+
+function attributeBytes(geometry: BufferGeometry): Record<string, number> {
+  const out: Record<string, number> = {};
+  for (const [name, attribute] of Object.entries(geometry.attributes)) {
+    out[name] = (attribute as BufferAttribute).array.byteLength;
+  }
+  if (geometry.index) out.index = geometry.index.array.byteLength;
+  return out;
+}
+
+function add(parts: Record<string, number>, key: string, bytes: number): void {
+  parts[key] = (parts[key] ?? 0) + bytes;
+}
+
+function total(parts: Record<string, number>): GpuBytes {
+  return { parts, total: Object.values(parts).reduce((a, b) => a + b, 0) };
+}
+
+/** Frame textures, the cel mesh's buffers and the outline's instance buffers (ramps apart). */
+function md3ObjectBytes(object: MD3Object): { counted: GpuBytes; ramps: number } {
+  const parts: Record<string, number> = {};
+  let ramps = 0;
+  for (const s of object.surfaces) {
+    add(parts, 'frameTextures', (s.frame.md3Frames.value.image.data as Int16Array).byteLength);
+    for (const [name, bytes] of Object.entries(attributeBytes(s.cel.geometry))) {
+      add(parts, `cel.${name}`, bytes);
+    }
+    if (s.outline) {
+      for (const [name, bytes] of Object.entries(attributeBytes(s.outline.geometry))) {
+        add(parts, `outline.${name}`, bytes);
+      }
+    }
+    const ramp = s.cel.material.uniforms.ramp?.value as DataTexture | undefined;
+    if (ramp?.image?.data) ramps += (ramp.image.data as Uint8Array).byteLength;
+  }
+  return { counted: total(parts), ramps };
+}
+
+/**
+ * Morph meshes: base attributes, the morph attributes as stored (frames × verts × 24 bytes), and
+ * what three.js actually uploads on WebGL2: one RGBA32F texture array (WebGLMorphtargets), 16
+ * bytes per vertex per attribute (position, normal) per frame.
+ */
+function morphBytes(meshes: Mesh[], maxTextureSize: number): GpuBytes & { morphTexture: number } {
+  const parts: Record<string, number> = {};
+  let morphTexture = 0;
+  for (const mesh of meshes) {
+    const geometry = mesh.geometry;
+    for (const [name, bytes] of Object.entries(attributeBytes(geometry))) add(parts, name, bytes);
+    let morph = 0;
+    for (const list of Object.values(geometry.morphAttributes)) {
+      for (const a of list) morph += (a as BufferAttribute).array.byteLength;
+    }
+    add(parts, 'morphAttributes', morph);
+    const count = geometry.morphAttributes.position?.length ?? 0;
+    let width = geometry.attributes.position.count * 2;
+    let height = 1;
+    if (width > maxTextureSize) {
+      height = Math.ceil(width / maxTextureSize);
+      width = maxTextureSize;
+    }
+    morphTexture += width * height * 16 * count;
+  }
+  return { ...total(parts), morphTexture };
+}
+
+function frame(): Promise<void> {
+  return new Promise((resolve) => requestAnimationFrame(() => resolve()));
+}
+
+const page: RenderBenchPage = {
+  async run(options: RenderPageOptions): Promise<RenderPageResult> {
+    const canvas = document.querySelector<HTMLCanvasElement>('#view')!;
+    const bytes = new Uint8Array(await (await fetch(options.modelUrl)).arrayBuffer());
+    const full = parseMD3(bytes);
+    const single = firstFrameOnly(full);
+
+    const renderer = new WebGLRenderer({ canvas, antialias: options.antialias });
+    renderer.setPixelRatio(1);
+    renderer.setSize(options.width, options.height);
+    renderer.setClearColor(0x808080);
+    const gl = renderer.getContext() as WebGL2RenderingContext;
+    const pixel = new Uint8Array(4);
+    const finish = () => gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
+    const debug = gl.getExtension('WEBGL_debug_renderer_info');
+    const maxTextureSize = renderer.capabilities.maxTextureSize;
+
+    // The camera frames frame 0's bounds (file coordinates turned Y up), 80% of the height.
+    const box = new Box3();
+    for (const s of full.surfaces) {
+      const p = positionsToYUp(s.positions.slice(0, s.numVerts * 3));
+      for (let i = 0; i < p.length; i += 3)
+        box.expandByPoint(new Vector3(p[i], p[i + 1], p[i + 2]));
+    }
+    const center = box.getCenter(new Vector3());
+    const size = box.getSize(new Vector3());
+    const camera = new PerspectiveCamera(40, options.width / options.height, 1, 1000);
+    const half = (Math.max(size.y, size.x / camera.aspect) / 2) * 1.25;
+    const distance = half / Math.tan((camera.fov * Math.PI) / 360) + size.z / 2;
+    camera.position.set(center.x + distance * 0.35, center.y, center.z + distance);
+    camera.lookAt(center);
+    camera.updateMatrixWorld();
+
+    const md3Mode = (model: MD3Model, outline = true): Mode & { object: MD3Object } => {
+      const scene = new Scene();
+      const object = new MD3Object(model, {
+        look: () => ({ color: COLOR }),
+        ...(outline ? {} : { outline: { mode: 'none' as const } }),
+      });
+      scene.add(object);
+      return {
+        object,
+        numFrames: model.frames.length,
+        setFrame: (value) => {
+          object.frame = value;
+        },
+        render: () => renderer.render(scene, camera),
+      };
+    };
+
+    const gradientMap = new DataTexture(new Uint8Array([90, 255]), 2, 1, RedFormat);
+    gradientMap.minFilter = NearestFilter;
+    gradientMap.magFilter = NearestFilter;
+    gradientMap.generateMipmaps = false;
+    gradientMap.needsUpdate = true;
+    // OutlineEffect's thickness is in clip space (its default 0.003 is ~1 px here): ~3 px, as
+    // MD3Object's default 3 CSS px.
+    const effect = new OutlineEffect(renderer, { defaultThickness: 3 / (options.height / 2) });
+
+    const morphMode = (model: MD3Model, outline: boolean): Mode & { meshes: Mesh[] } => {
+      const scene = new Scene();
+      scene.add(new AmbientLight(0xffffff, 0.6));
+      const light = new DirectionalLight(0xffffff, 2);
+      light.position.set(1, 2, 3);
+      scene.add(light);
+      const meshes = morphMeshes(model, gradientMap);
+      for (const m of meshes) scene.add(m as Object3D);
+      const last = model.frames.length - 1;
+      let prevA = 0;
+      let prevB = 0;
+      return {
+        meshes,
+        numFrames: model.frames.length,
+        setFrame: (value) => {
+          const a = Math.min(Math.floor(value), last);
+          const b = Math.min(a + 1, last);
+          const t = value - Math.floor(value);
+          for (const m of meshes) {
+            const influences = m.morphTargetInfluences!;
+            influences[prevA] = 0;
+            influences[prevB] = 0;
+            influences[a] = 1 - t;
+            influences[b] += t;
+          }
+          prevA = a;
+          prevB = b;
+        },
+        render: outline ? () => effect.render(scene, camera) : () => renderer.render(scene, camera),
+      };
+    };
+
+    /** Renders `count` frames after `warmup` untimed ones, one per animation frame. */
+    const measure = async (
+      mode: Mode,
+      warmup: number,
+      count: number,
+      into: { wall: number[]; js: number[]; drawCalls: number; triangles: number },
+    ): Promise<void> => {
+      let value = 0;
+      const span = Math.max(1, mode.numFrames - 1);
+      for (let i = 0; i < warmup + count; i++) {
+        await frame();
+        const t0 = performance.now();
+        mode.setFrame(value);
+        renderer.info.reset();
+        mode.render();
+        const t1 = performance.now();
+        finish();
+        const t2 = performance.now();
+        value = (value + options.step) % span;
+        if (i >= warmup) {
+          into.js.push(t1 - t0);
+          into.wall.push(t2 - t0);
+        }
+        into.drawCalls = renderer.info.render.calls;
+        into.triangles = renderer.info.render.triangles;
+      }
+    };
+
+    const a = md3Mode(full);
+    const b = morphMode(full, true);
+    const modeList: [string, Mode][] = [
+      ['md3Object', a],
+      ['morphOutlineEffect', b],
+      ['md3Object1Frame', md3Mode(single)],
+      ['morphOutlineEffect1Frame', morphMode(single, true)],
+      ['md3ObjectNoOutline', md3Mode(full, false)],
+      ['morphNoOutline', morphMode(full, false)],
+    ];
+    // OutlineEffect renders twice: count both passes' draws.
+    renderer.info.autoReset = false;
+    const acc = new Map(
+      modeList.map(([name]) => [
+        name,
+        { wall: [] as number[], js: [] as number[], drawCalls: 0, triangles: 0 },
+      ]),
+    );
+    // Rounds in alternating order (ABC…, …CBA), so that drift of the machine falls on all modes.
+    const perRound = Math.ceil(options.frames / options.rounds);
+    for (let r = 0; r < options.rounds; r++) {
+      const order = r % 2 === 0 ? modeList : [...modeList].reverse();
+      for (const [name, mode] of order)
+        await measure(mode, options.warmupFrames, perRound, acc.get(name)!);
+    }
+    // A check that each mode draws something: pixels not of the clear colour, at frame 0.
+    const all = new Uint8Array(options.width * options.height * 4);
+    const covered = new Map<string, number>();
+    for (const [name, mode] of modeList) {
+      mode.setFrame(0);
+      mode.render();
+      gl.readPixels(0, 0, options.width, options.height, gl.RGBA, gl.UNSIGNED_BYTE, all);
+      let n = 0;
+      for (let i = 0; i < all.length; i += 4) {
+        if (all[i] !== 0x80 || all[i + 1] !== 0x80 || all[i + 2] !== 0x80) n++;
+      }
+      covered.set(name, n);
+    }
+    const round = (v: number) => Math.round(v * 1000) / 1000;
+    const modes: Record<string, ModeTiming> = {};
+    for (const [name, t] of acc) {
+      modes[name] = {
+        wallMs: stats(t.wall),
+        jsMs: stats(t.js),
+        drawCalls: t.drawCalls,
+        triangles: t.triangles,
+        coveredPixels: covered.get(name) ?? 0,
+        samples: { wallMs: t.wall.map(round), jsMs: t.js.map(round) },
+      };
+    }
+
+    const aBytes = md3ObjectBytes(a.object);
+    const bBytes = morphBytes(b.meshes, maxTextureSize);
+    const verts = full.surfaces.reduce((n, s) => n + s.numVerts, 0);
+    return {
+      crossOriginIsolated: window.crossOriginIsolated,
+      webgl: {
+        renderer: debug ? String(gl.getParameter(debug.UNMASKED_RENDERER_WEBGL)) : 'unknown',
+        version: String(gl.getParameter(gl.VERSION)),
+        maxTextureSize,
+      },
+      model: {
+        frames: full.frames.length,
+        surfaces: full.surfaces.length,
+        verts,
+        triangles: full.surfaces.reduce((n, s) => n + s.indices.length / 3, 0),
+        fileBytes: bytes.byteLength,
+      },
+      modes,
+      gpuBytes: {
+        md3Object: aBytes.counted,
+        md3ObjectRamps: total({ ramps: aBytes.ramps }),
+        morph: { parts: bBytes.parts, total: bBytes.total },
+        morphAsUploaded: total({
+          ...Object.fromEntries(
+            Object.entries(bBytes.parts).filter(([k]) => k !== 'morphAttributes'),
+          ),
+          morphTexture: bBytes.morphTexture,
+        }),
+      },
+    };
+  },
+};
+
+(window as unknown as { md3Bench: RenderBenchPage }).md3Bench = page;

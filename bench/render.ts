@@ -1,0 +1,232 @@
+/**
+ * Render benchmark: MD3Object (cel + back-face outline, frames in a texture) against three.js's
+ * own way (morph targets, MeshToonMaterial, OutlineEffect), same page, same canvas, same model,
+ * in headless Chromium on SwiftShader (a CPU rasteriser: its times are CPU times).
+ *
+ * bench/render.html is built with Vite into a temporary folder and served by Vite's preview
+ * server, which also serves the model's bytes from the OpenArena pack at /bench-model.md3.
+ */
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { build, type Plugin, preview } from 'vite';
+import { PK3Archive } from '../src/formats/pk3.js';
+import { OPENARENA_PK3, readOpenArenaPk3 } from '../tests/utils/openarena.js';
+import type { RenderBenchPage, RenderPageOptions, RenderPageResult } from './render-types.js';
+
+export interface RenderBenchOptions {
+  model?: string;
+  warmupFrames?: number;
+  frames?: number;
+}
+
+export const RENDER_BENCH_DEFAULTS = Object.freeze({
+  model: 'models/players/sergei/upper.md3',
+  warmupFrames: 10,
+  frames: 60,
+});
+
+/**
+ * `jsGrowth`: MD3Object's JS ms per frame with every frame over a 1-frame copy, at most this
+ * (1 = no growth; the slack is timer noise). `bytesPerFileByte`: MD3Object's GPU bytes over the
+ * file's.
+ */
+export const RENDER_TARGETS = Object.freeze({ jsGrowth: 1.25, bytesPerFileByte: 2 });
+
+const CHROMIUM_ARGS = [
+  '--use-angle=swiftshader',
+  '--enable-unsafe-swiftshader',
+  '--ignore-gpu-blocklist',
+  '--no-sandbox',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--no-first-run',
+];
+
+type Timing = Omit<RenderPageResult['modes'][string], 'samples'> & {
+  samples?: RenderPageResult['modes'][string]['samples'];
+};
+
+export interface RenderBenchResult {
+  source: string;
+  model: string;
+  browser: string;
+  webgl: RenderPageResult['webgl'];
+  canvas: { width: number; height: number; deviceScaleFactor: number; antialias: boolean };
+  crossOriginIsolated: boolean;
+  warmupFrames: number;
+  frames: number;
+  rounds: number;
+  stepFramesPerRender: number;
+  modelInfo: RenderPageResult['model'];
+  modes: Record<string, Timing>;
+  gpuBytes: RenderPageResult['gpuBytes'];
+  /** GPU bytes over the MD3 file's bytes. */
+  perFileByte: {
+    md3Object: number;
+    morph: number;
+    morphAsUploaded: number;
+  };
+  /** (b) morph targets + OutlineEffect over (a) MD3Object. */
+  ratios: {
+    wallMs: number;
+    jsMs: number;
+    gpuBytes: number;
+    gpuBytesAsUploaded: number;
+    wallMs1Frame: number;
+    jsMs1Frame: number;
+  };
+  /** JS ms per frame, full model over its 1-frame copy. */
+  jsGrowth: { md3Object: number; morphOutlineEffect: number };
+  targets: typeof RENDER_TARGETS;
+  pass: { jsGrowth: boolean; bytesPerFileByte: boolean };
+  totalSeconds: number;
+}
+
+const r3 = (v: number) => Math.round(v * 1000) / 1000;
+
+export async function runRenderBenchmark(
+  options: RenderBenchOptions = {},
+): Promise<RenderBenchResult> {
+  const started = performance.now();
+  const { model, warmupFrames, frames } = { ...RENDER_BENCH_DEFAULTS, ...options };
+  const archive = PK3Archive.open(readOpenArenaPk3());
+  const modelBytes = archive.read(model);
+  const root = fileURLToPath(new URL('..', import.meta.url));
+  const outDir = mkdtempSync(join(tmpdir(), 'md3-toon-bench-'));
+  const serveModel: Plugin = {
+    name: 'md3-toon-bench-model',
+    configurePreviewServer(server) {
+      server.middlewares.use('/bench-model.md3', (_req, res) => {
+        res.setHeader('Content-Type', 'application/octet-stream');
+        res.end(Buffer.from(modelBytes));
+      });
+      server.middlewares.use('/favicon.ico', (_req, res) => {
+        res.statusCode = 204;
+        res.end();
+      });
+    },
+  };
+  const shared = { root, configFile: false as const, logLevel: 'silent' as const };
+  try {
+    await build({
+      ...shared,
+      build: {
+        outDir,
+        emptyOutDir: true,
+        target: 'es2022',
+        rollupOptions: { input: join(root, 'bench/render.html') },
+      },
+    });
+    const server = await preview({
+      ...shared,
+      plugins: [serveModel],
+      build: { outDir },
+      // Cross-origin isolation gives performance.now() 5 µs steps instead of 100 µs.
+      preview: {
+        host: '127.0.0.1',
+        port: 0,
+        strictPort: false,
+        headers: {
+          'Cross-Origin-Opener-Policy': 'same-origin',
+          'Cross-Origin-Embedder-Policy': 'require-corp',
+        },
+      },
+    });
+    const address = server.httpServer.address();
+    if (!address || typeof address === 'string') throw new Error('bench: no preview address');
+    const base = `http://127.0.0.1:${address.port}`;
+    const browser = await chromium.launch({
+      executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium',
+      args: CHROMIUM_ARGS,
+    });
+    try {
+      const canvas = { width: 1280, height: 720, deviceScaleFactor: 1, antialias: false };
+      const page = await browser.newPage({
+        viewport: { width: canvas.width, height: canvas.height },
+        deviceScaleFactor: canvas.deviceScaleFactor,
+      });
+      const errors: string[] = [];
+      page.on('pageerror', (e) => errors.push(String(e)));
+      page.on('console', (m) => {
+        if (m.type() === 'error' || m.type() === 'warning') errors.push(m.text());
+      });
+      await page.goto(`${base}/bench/render.html`);
+      await page.waitForFunction(() => 'md3Bench' in window);
+      const pageOptions: RenderPageOptions = {
+        modelUrl: '/bench-model.md3',
+        width: canvas.width,
+        height: canvas.height,
+        antialias: canvas.antialias,
+        warmupFrames,
+        frames,
+        rounds: 2,
+        step: 0.37,
+      };
+      const result = await page.evaluate(
+        (o) => (window as unknown as { md3Bench: RenderBenchPage }).md3Bench.run(o),
+        pageOptions,
+      );
+      if (errors.length > 0) process.stderr.write(`bench: page said:\n${errors.join('\n')}\n`);
+      const m = result.modes;
+      const a = m.md3Object;
+      const b = m.morphOutlineEffect;
+      const g = result.gpuBytes;
+      const fileBytes = result.model.fileBytes;
+      const jsGrowthA = r3(a.jsMs.median / m.md3Object1Frame.jsMs.median);
+      const perFile = r3(g.md3Object.total / fileBytes);
+      return {
+        source: OPENARENA_PK3,
+        model,
+        browser: `chromium ${browser.version()}`,
+        webgl: result.webgl,
+        canvas,
+        crossOriginIsolated: result.crossOriginIsolated,
+        warmupFrames,
+        frames,
+        rounds: pageOptions.rounds,
+        stepFramesPerRender: pageOptions.step,
+        modelInfo: result.model,
+        modes: Object.fromEntries(
+          Object.entries(m).map(([k, v]) => [
+            k,
+            k === 'md3Object' || k === 'morphOutlineEffect' ? v : { ...v, samples: undefined },
+          ]),
+        ),
+        gpuBytes: g,
+        perFileByte: {
+          md3Object: perFile,
+          morph: r3(g.morph.total / fileBytes),
+          morphAsUploaded: r3(g.morphAsUploaded.total / fileBytes),
+        },
+        ratios: {
+          wallMs: r3(b.wallMs.median / a.wallMs.median),
+          jsMs: r3(b.jsMs.median / a.jsMs.median),
+          gpuBytes: r3(g.morph.total / g.md3Object.total),
+          gpuBytesAsUploaded: r3(g.morphAsUploaded.total / g.md3Object.total),
+          wallMs1Frame: r3(
+            m.morphOutlineEffect1Frame.wallMs.median / m.md3Object1Frame.wallMs.median,
+          ),
+          jsMs1Frame: r3(m.morphOutlineEffect1Frame.jsMs.median / m.md3Object1Frame.jsMs.median),
+        },
+        jsGrowth: {
+          md3Object: jsGrowthA,
+          morphOutlineEffect: r3(b.jsMs.median / m.morphOutlineEffect1Frame.jsMs.median),
+        },
+        targets: RENDER_TARGETS,
+        pass: {
+          jsGrowth: jsGrowthA <= RENDER_TARGETS.jsGrowth,
+          bytesPerFileByte: perFile <= RENDER_TARGETS.bytesPerFileByte,
+        },
+        totalSeconds: Math.round((performance.now() - started) / 100) / 10,
+      };
+    } finally {
+      await browser.close();
+      await server.close();
+    }
+  } finally {
+    rmSync(outDir, { recursive: true, force: true });
+  }
+}
