@@ -3,7 +3,7 @@
  *
  * Two ways to draw the same animated MD3 part, in the same canvas, one after the other:
  *  - `md3Object`: this project's MD3Object (frames in an RGBA16I texture, cel ShaderMaterial,
- *    back-face outline as instanced quads);
+ *    back-face outline as screen-space quads);
  *  - `morphOutlineEffect`: three.js's own way, as MD2Loader builds it: one absolute morph target
  *    (position and normal) per frame, MeshToonMaterial with a 2-tone gradient map, drawn through
  *    OutlineEffect (a second, inverted-hull pass).
@@ -132,7 +132,7 @@ function total(parts: Record<string, number>): GpuBytes {
   return { parts, total: Object.values(parts).reduce((a, b) => a + b, 0) };
 }
 
-/** Frame textures, the cel mesh's buffers and the outline's instance buffers (ramps apart). */
+/** Frame textures, the cel mesh's buffers and the outline's quad buffers (ramps apart). */
 function md3ObjectBytes(object: MD3Object): { counted: GpuBytes; ramps: number } {
   const parts: Record<string, number> = {};
   let ramps = 0;

@@ -1,4 +1,4 @@
-// Outline edges as screen-space quads (WebGL2 draws no lines wider than 1 px). Each instance is
+// Outline edges as screen-space quads (WebGL2 draws no lines wider than 1 px). Each quad is
 // one edge of the welded mesh with its two faces; whether it is drawn is decided here, per frame,
 // from the same frame texture the surface is animated with: no per-frame CPU work.
 precision highp float;
@@ -11,25 +11,27 @@ precision highp isampler2D;
 uniform vec2 resolution; // drawing buffer, device pixels
 uniform float lineWidth; // device pixels
 
-in ivec2 edgeEnds;    // the edge's vertices
-in ivec3 faceA;       // the first face's vertices, counter-clockwise
-in ivec3 faceB;       // the second face's, or x = -1 on a boundary
+// The edge (a, b), the third vertex c of its first face and d of its second (-1 on a boundary):
+// four fetches per quad corner instead of six for two whole faces.
+in ivec4 edgeVertices;
+// +1 where the face runs a -> b -> c (resp. b -> a -> d) counter-clockwise, else -1.
+in vec2 edgeWinding;
 in float edgeCrease;  // 1 where the dihedral angle passes the crease threshold
-
-bool frontFacing(ivec3 face) {
-  vec3 a = (modelViewMatrix * vec4(md3AnimatedPosition(face.x), 1.0)).xyz;
-  vec3 b = (modelViewMatrix * vec4(md3AnimatedPosition(face.y), 1.0)).xyz;
-  vec3 c = (modelViewMatrix * vec4(md3AnimatedPosition(face.z), 1.0)).xyz;
-  return dot(cross(b - a, c - a), -a) > 0.0;
-}
 
 void main() {
   // The quad corner (three.js's `position`): x 0 at the edge's first end, 1 at its second; y -1
   // or +1 across it.
   vec2 corner = position.xy;
-  bool boundary = faceB.x < 0;
-  bool frontA = frontFacing(faceA);
-  bool frontB = boundary ? frontA : frontFacing(faceB);
+  bool boundary = edgeVertices.w < 0;
+  vec3 a = (modelViewMatrix * vec4(md3AnimatedPosition(edgeVertices.x), 1.0)).xyz;
+  vec3 b = (modelViewMatrix * vec4(md3AnimatedPosition(edgeVertices.y), 1.0)).xyz;
+  vec3 c = (modelViewMatrix * vec4(md3AnimatedPosition(edgeVertices.z), 1.0)).xyz;
+  bool frontA = edgeWinding.x * dot(cross(b - a, c - a), -a) > 0.0;
+  bool frontB = frontA;
+  if (!boundary) {
+    vec3 d = (modelViewMatrix * vec4(md3AnimatedPosition(edgeVertices.w), 1.0)).xyz;
+    frontB = edgeWinding.y * dot(cross(a - b, d - b), -b) > 0.0;
+  }
 #ifdef OUTLINE_SILHOUETTE
   // Lake et al.: one face front and one back, plus boundaries and creases.
   bool draw = frontA != frontB || (boundary && frontA) || (edgeCrease > 0.5 && (frontA || frontB));
@@ -41,8 +43,8 @@ void main() {
     gl_Position = vec4(0.0, 0.0, 2.0, 1.0); // outside the clip volume: nothing is drawn
     return;
   }
-  vec4 c0 = projectionMatrix * modelViewMatrix * vec4(md3AnimatedPosition(edgeEnds.x), 1.0);
-  vec4 c1 = projectionMatrix * modelViewMatrix * vec4(md3AnimatedPosition(edgeEnds.y), 1.0);
+  vec4 c0 = projectionMatrix * vec4(a, 1.0);
+  vec4 c1 = projectionMatrix * vec4(b, 1.0);
   vec2 s0 = c0.xy / c0.w * resolution * 0.5;
   vec2 s1 = c1.xy / c1.w * resolution * 0.5;
   vec2 along = s1 - s0;

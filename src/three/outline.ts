@@ -1,10 +1,9 @@
 import {
   BufferAttribute,
+  BufferGeometry,
   Color,
   type ColorRepresentation,
   DoubleSide,
-  InstancedBufferAttribute,
-  InstancedBufferGeometry,
   IntType,
   Mesh,
   ShaderMaterial,
@@ -43,34 +42,68 @@ const QUAD_CORNERS = new Float32Array([0, -1, 0, 0, 1, 0, 1, -1, 0, 1, 1, 0]);
 const QUAD_INDEX = [0, 2, 1, 1, 2, 3];
 
 /**
- * The per-edge instance data: the edge's two vertices and its two faces, counter-clockwise in
- * three.js's winding (the file's (a, b, c) becomes (a, c, b)). Built once at load.
+ * The per-edge instance data, built once at load: the edge's vertices a and b, the third vertex
+ * c of its first face and d of its second (-1 on a boundary), and for each face whether it runs
+ * a -> b -> c (b -> a -> d) counter-clockwise in three.js's winding (+1) or the other way (-1).
+ * The file's (i, j, k) is counter-clockwise as (i, k, j).
  */
 export function outlineInstances(surface: MD3Surface, weld: Weld, edges: EdgeList) {
   const { indices } = surface;
-  const ends = new Int32Array(edges.count * 2);
-  const faceA = new Int32Array(edges.count * 3);
-  const faceB = new Int32Array(edges.count * 3);
+  const { remap, representative } = weld;
+  const vertices = new Int32Array(edges.count * 4);
+  const winding = new Float32Array(edges.count * 2);
+  /** The face's vertex opposite the edge, and its winding sign relative to (from, to). */
+  const opposite = (face: number, from: number, to: number): [number, number] => {
+    const ccw = [indices[face * 3], indices[face * 3 + 2], indices[face * 3 + 1]];
+    for (let k = 0; k < 3; k++) {
+      const p = remap[ccw[k]];
+      const q = remap[ccw[(k + 1) % 3]];
+      if (p === from && q === to) return [ccw[(k + 2) % 3], 1];
+      if (p === to && q === from) return [ccw[(k + 2) % 3], -1];
+    }
+    return [ccw[0], 1];
+  };
   for (let e = 0; e < edges.count; e++) {
-    ends[e * 2] = weld.representative[edges.a[e]];
-    ends[e * 2 + 1] = weld.representative[edges.b[e]];
-    const f = edges.faceA[e] * 3;
-    faceA.set([indices[f], indices[f + 2], indices[f + 1]], e * 3);
-    const g = edges.faceB[e];
-    if (g === NO_FACE) faceB.set([-1, -1, -1], e * 3);
-    else faceB.set([indices[g * 3], indices[g * 3 + 2], indices[g * 3 + 1]], e * 3);
+    const a = edges.a[e];
+    const b = edges.b[e];
+    const [c, sa] = opposite(edges.faceA[e], a, b);
+    vertices[e * 4] = representative[a];
+    vertices[e * 4 + 1] = representative[b];
+    vertices[e * 4 + 2] = c;
+    winding[e * 2] = sa;
+    if (edges.faceB[e] === NO_FACE) {
+      vertices[e * 4 + 3] = -1;
+      winding[e * 2 + 1] = 1;
+    } else {
+      const [d, sb] = opposite(edges.faceB[e], b, a);
+      vertices[e * 4 + 3] = d;
+      winding[e * 2 + 1] = sb;
+    }
   }
-  return { ends, faceA, faceB };
+  return { vertices, winding };
 }
 
-function intAttribute(array: Int32Array, size: number): InstancedBufferAttribute {
-  const attribute = new InstancedBufferAttribute(array, size);
-  attribute.gpuType = IntType;
+/**
+ * Repeats each edge's data on the four corners of its quad. A plain (not instanced) draw: in
+ * SwiftShader an instanced draw of a few thousand quads was measured about 3x slower than the
+ * surface itself, and on GPUs one plain draw costs the same.
+ */
+function perCorner(array: Int32Array | Float32Array, size: number, count: number) {
+  const out = new (array.constructor as Int32ArrayConstructor | Float32ArrayConstructor)(
+    count * 4 * size,
+  );
+  for (let e = 0; e < count; e++) {
+    for (let k = 0; k < 4; k++) {
+      for (let c = 0; c < size; c++) out[(e * 4 + k) * size + c] = array[e * size + c];
+    }
+  }
+  const attribute = new BufferAttribute(out, size);
+  if (out instanceof Int32Array) attribute.gpuType = IntType;
   return attribute;
 }
 
 /**
- * The outline of one surface: an instanced quad per edge, drawn before the surface (lower
+ * The outline of one surface: a quad per edge, drawn before the surface (lower
  * renderOrder) and pushed back a little in depth, so the surface's front faces hide every part
  * of a line but the rim without fighting it for the same depth.
  */
@@ -81,18 +114,22 @@ export function createOutline(
   frame: FrameUniforms,
   bounds: Sphere,
   options: OutlineOptions = {},
-): Mesh<InstancedBufferGeometry, ShaderMaterial> {
+): Mesh<BufferGeometry, ShaderMaterial> {
   const o = { ...OUTLINE_DEFAULTS, ...options };
-  const { ends, faceA, faceB } = outlineInstances(surface, weld, edges);
+  const { vertices, winding } = outlineInstances(surface, weld, edges);
   const crease = creaseEdges(edges, surface, 0, o.creaseAngle);
-  const geometry = new InstancedBufferGeometry();
-  geometry.setAttribute('position', new BufferAttribute(QUAD_CORNERS, 3));
-  geometry.setIndex(QUAD_INDEX);
-  geometry.setAttribute('edgeEnds', intAttribute(ends, 2));
-  geometry.setAttribute('faceA', intAttribute(faceA, 3));
-  geometry.setAttribute('faceB', intAttribute(faceB, 3));
-  geometry.setAttribute('edgeCrease', new InstancedBufferAttribute(Float32Array.from(crease), 1));
-  geometry.instanceCount = edges.count;
+  const geometry = new BufferGeometry();
+  const corners = new Float32Array(edges.count * 12);
+  const index = new Uint32Array(edges.count * 6);
+  for (let e = 0; e < edges.count; e++) {
+    corners.set(QUAD_CORNERS, e * 12);
+    for (let k = 0; k < 6; k++) index[e * 6 + k] = e * 4 + QUAD_INDEX[k];
+  }
+  geometry.setAttribute('position', new BufferAttribute(corners, 3));
+  geometry.setIndex(new BufferAttribute(index, 1));
+  geometry.setAttribute('edgeVertices', perCorner(vertices, 4, edges.count));
+  geometry.setAttribute('edgeWinding', perCorner(winding, 2, edges.count));
+  geometry.setAttribute('edgeCrease', perCorner(Float32Array.from(crease), 1, edges.count));
   geometry.boundingSphere = bounds.clone();
 
   const material = new ShaderMaterial({
