@@ -12,7 +12,6 @@ import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
 import { runParseBenchmark } from './parse.js';
-import { runRenderBenchmark } from './render.js';
 
 function count(value: string | undefined, name: string): number | undefined {
   if (value === undefined) return undefined;
@@ -50,6 +49,9 @@ const parse = runParseBenchmark({
   ...(passes === undefined ? {} : { passes }),
   ...(warmupPasses === undefined ? {} : { warmupPasses }),
 });
+// Loaded only after the parse benchmark: with Vite and Playwright imported first, parseMD3
+// measured 377-464 MB/s instead of 887-889 on this 2-core machine.
+const { runRenderBenchmark } = await import('./render.js');
 const render = await runRenderBenchmark({
   ...(renderFrames === undefined ? {} : { frames: renderFrames }),
   ...(renderWarmup === undefined ? {} : { warmupFrames: renderWarmup }),
