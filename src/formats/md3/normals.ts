@@ -28,10 +28,14 @@ function engineSinTable(): Float32Array {
   return sinTable;
 }
 
-/** The engine's sine and cosine of a lat or lng byte (256 entries each, 1 KiB: stays in L1). */
+/**
+ * The engine's sine and cosine of a lat or lng byte (256 entries each, 4 KiB: stays in L1).
+ * Float64 holding the float table's exact values: loads need no conversion, and a product of two
+ * floats is exact in double, so rounding it to float on store gives the engine's float product.
+ */
 export interface NormalTables {
-  sin: Float32Array;
-  cos: Float32Array;
+  sin: Float64Array;
+  cos: Float64Array;
 }
 
 /**
@@ -43,8 +47,8 @@ export interface NormalTables {
 export function normalTables(): NormalTables {
   if (byteTables === undefined) {
     const table = engineSinTable();
-    const sin = new Float32Array(256);
-    const cos = new Float32Array(256);
+    const sin = new Float64Array(256);
+    const cos = new Float64Array(256);
     for (let b = 0; b < 256; b++) {
       const a = b * (FUNCTABLE_SIZE / 256);
       sin[b] = table[a];
