@@ -1,10 +1,11 @@
 import { defineConfig } from '@playwright/test';
+import { CHROMIUM_ARGS, CHROMIUM_PATH } from './src/cli/chromium.js';
 
 /**
  * Browser tests run the system Chromium (Debian's `chromium`; override with CHROMIUM_PATH) with
  * WebGL2 on SwiftShader, a CPU rasteriser: deterministic on one machine, slow on big canvases.
  */
-const executablePath = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
+const executablePath = CHROMIUM_PATH;
 const port = Number(process.env.MD3TOON_TEST_PORT ?? 4178);
 
 export default defineConfig({
@@ -21,15 +22,7 @@ export default defineConfig({
     deviceScaleFactor: 1,
     launchOptions: {
       executablePath,
-      args: [
-        '--use-angle=swiftshader',
-        '--enable-unsafe-swiftshader',
-        '--ignore-gpu-blocklist',
-        '--no-sandbox',
-        '--disable-background-networking',
-        '--disable-component-update',
-        '--no-first-run',
-      ],
+      args: [...CHROMIUM_ARGS],
     },
   },
   webServer: {

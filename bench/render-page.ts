@@ -28,7 +28,7 @@ import {
   WebGLRenderer,
 } from 'three';
 import { OutlineEffect } from 'three/examples/jsm/effects/OutlineEffect.js';
-import { indicesToCCW, positionsToYUp } from '../src/formats/md3/coords.js';
+import { indicesToCCW, positionsToYUp, stToUV } from '../src/formats/md3/coords.js';
 import { parseMD3 } from '../src/formats/md3/read.js';
 import type { MD3Model } from '../src/formats/md3/types.js';
 import { MD3Object } from '../src/three/md3-object.js';
@@ -90,12 +90,7 @@ function morphMeshes(model: MD3Model, gradientMap: DataTexture): Mesh[] {
       new BufferAttribute(positionsToYUp(s.positions.slice(0, n)), 3),
     );
     geometry.setAttribute('normal', new BufferAttribute(positionsToYUp(s.normals.slice(0, n)), 3));
-    const uv = new Float32Array(s.numVerts * 2);
-    for (let i = 0; i < uv.length; i += 2) {
-      uv[i] = s.st[i];
-      uv[i + 1] = 1 - s.st[i + 1];
-    }
-    geometry.setAttribute('uv', new BufferAttribute(uv, 2));
+    geometry.setAttribute('uv', new BufferAttribute(stToUV(s.st), 2));
     geometry.setIndex(new BufferAttribute(indicesToCCW(s.indices), 1));
     const positions: BufferAttribute[] = [];
     const normals: BufferAttribute[] = [];

@@ -6,12 +6,14 @@
  * bench/render.html is built with Vite into a temporary folder and served by Vite's preview
  * server, which also serves the model's bytes from the OpenArena pack at /bench-model.md3.
  */
+
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { build, type Plugin, preview } from 'vite';
+import { CHROMIUM_ARGS, CHROMIUM_PATH } from '../src/cli/chromium.js';
 import { PK3Archive } from '../src/formats/pk3.js';
 import { OPENARENA_PK3, readOpenArenaPk3 } from '../tests/utils/openarena.js';
 import type { RenderBenchPage, RenderPageOptions, RenderPageResult } from './render-types.js';
@@ -34,16 +36,6 @@ export const RENDER_BENCH_DEFAULTS = Object.freeze({
  * file's.
  */
 export const RENDER_TARGETS = Object.freeze({ jsGrowth: 1.25, bytesPerFileByte: 2 });
-
-const CHROMIUM_ARGS = [
-  '--use-angle=swiftshader',
-  '--enable-unsafe-swiftshader',
-  '--ignore-gpu-blocklist',
-  '--no-sandbox',
-  '--disable-background-networking',
-  '--disable-component-update',
-  '--no-first-run',
-];
 
 type Timing = Omit<RenderPageResult['modes'][string], 'samples'> & {
   samples?: RenderPageResult['modes'][string]['samples'];
@@ -139,8 +131,8 @@ export async function runRenderBenchmark(
     if (!address || typeof address === 'string') throw new Error('bench: no preview address');
     const base = `http://127.0.0.1:${address.port}`;
     const browser = await chromium.launch({
-      executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium',
-      args: CHROMIUM_ARGS,
+      executablePath: CHROMIUM_PATH,
+      args: [...CHROMIUM_ARGS],
     });
     try {
       const canvas = { width: 1280, height: 720, deviceScaleFactor: 1, antialias: false };

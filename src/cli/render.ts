@@ -13,6 +13,7 @@ import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
 import { parseMD3 } from '../formats/md3/read.js';
 import { normalizePK3Path, PK3Archive } from '../formats/pk3.js';
+import { CHROMIUM_ARGS, CHROMIUM_PATH } from './chromium.js';
 import {
   type CLIIO,
   EXIT_INPUT,
@@ -177,7 +178,7 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   if (!existsSync(join(APP_DIR, 'index.html'))) {
     return fail(`the page is not built (${APP_DIR}): run npm run build`);
   }
-  const executablePath = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
+  const executablePath = CHROMIUM_PATH;
   if (!existsSync(executablePath)) {
     return fail(
       `Chromium not found at ${executablePath}: install Debian's chromium or set CHROMIUM_PATH`,
@@ -192,12 +193,7 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   const { server, origin } = await serve(bytes);
   const browser = await chromium.launch({
     executablePath,
-    args: [
-      '--use-angle=swiftshader',
-      '--enable-unsafe-swiftshader',
-      '--no-sandbox',
-      '--disable-background-networking',
-    ],
+    args: [...CHROMIUM_ARGS],
   });
   try {
     const page = await browser.newPage({ viewport: { width, height }, deviceScaleFactor: 1 });

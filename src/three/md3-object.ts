@@ -8,7 +8,7 @@ import {
   type Texture,
   Vector3,
 } from 'three';
-import { indicesToCCW, positionsToYUp, tagMatrixYUp } from '../formats/md3/coords.js';
+import { indicesToCCW, positionsToYUp, stToUV, tagMatrixYUp } from '../formats/md3/coords.js';
 import { encodeNormal } from '../formats/md3/normals.js';
 import type { MD3Model, MD3Surface } from '../formats/md3/types.js';
 import { buildEdges } from '../geometry/edges.js';
@@ -133,7 +133,7 @@ export class MD3SurfaceObject extends Object3D {
 }
 
 /**
- * Geometry of a GPU-animated surface: the index in three.js winding and the uv; positions are
+ * Geometry of a GPU-animated surface: the index in three.js winding and the uv (v = 1 - t); positions are
  * fetched from the frame texture by gl_VertexID. A frame-0 position attribute is kept for
  * three.js (draw counts, raycasting), and the bounding sphere covers every frame.
  */
@@ -144,12 +144,7 @@ function surfaceGeometry(surface: MD3Surface): BufferGeometry {
     'position',
     new BufferAttribute(positionsToYUp(surface.positions.subarray(0, n)), 3),
   );
-  const uv = new Float32Array(surface.numVerts * 2);
-  for (let i = 0; i < uv.length; i += 2) {
-    uv[i] = surface.st[i];
-    uv[i + 1] = 1 - surface.st[i + 1];
-  }
-  geometry.setAttribute('uv', new BufferAttribute(uv, 2));
+  geometry.setAttribute('uv', new BufferAttribute(stToUV(surface.st), 2));
   geometry.setIndex(new BufferAttribute(indicesToCCW(surface.indices), 1));
   let radius = 0;
   const p = surface.positions;

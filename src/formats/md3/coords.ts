@@ -63,3 +63,18 @@ export function tagMatrixYUp(
   out[15] = 1;
   return out;
 }
+
+/**
+ * Texture coordinates as three.js wants them: Quake's t = 0 is the top of the image, three.js's
+ * v = 0 the bottom, so v = 1 - t.
+ */
+export function stToUV(
+  st: Float32Array,
+  out: Float32Array = new Float32Array(st.length),
+): Float32Array {
+  for (let i = 0; i < st.length; i += 2) {
+    out[i] = st[i];
+    out[i + 1] = 1 - st[i + 1];
+  }
+  return out;
+}
