@@ -80,9 +80,12 @@ export class MD3SurfaceObject extends Object3D {
     super();
     this.name = surface.name;
     this.surface = surface;
-    const weld = weldSurface(surface);
     const computed = (options.normals ?? MD3_OBJECT_DEFAULTS.normals) === 'computed';
-    const packed = packFrames(computed ? withComputedNormals(surface, weld) : surface);
+    const mode = options.outline?.mode ?? 'backface';
+    const outlined = mode !== 'none' && surface.indices.length > 0;
+    // Welding is only needed for computed normals and the outline's edge list.
+    const weld = computed || outlined ? weldSurface(surface) : undefined;
+    const packed = packFrames(computed && weld ? withComputedNormals(surface, weld) : surface);
     const frames = createFrameTexture(packed);
     this.frame = createFrameUniforms(frames, surface.numVerts);
     const look = options.look?.(surface);
@@ -104,8 +107,7 @@ export class MD3SurfaceObject extends Object3D {
     this.add(this.cel);
     this.#owned.push(frames, ramp, geometry, material);
 
-    const mode = options.outline?.mode ?? 'backface';
-    if (mode !== 'none' && surface.indices.length > 0) {
+    if (outlined && weld) {
       const edges = buildEdges(surface, weld);
       const outline = createOutline(surface, weld, edges, this.frame, geometry.boundingSphere!, {
         ...options.outline,
@@ -163,6 +165,8 @@ export class MD3Object extends Object3D {
   readonly model: MD3Model;
   readonly surfaces: MD3SurfaceObject[];
   readonly tags: Map<string, Object3D> = new Map();
+  /** One per tag of the file, in its order (names may repeat; `tags` keeps the first). */
+  readonly #tagObjects: Object3D[] = [];
   readonly #tag: TagOrientation = { origin: new Float32Array(3), axis: new Float32Array(9) };
   readonly #matrix = new Float32Array(16);
 
@@ -176,7 +180,9 @@ export class MD3Object extends Object3D {
       const tag = new Object3D();
       tag.name = name;
       tag.matrixAutoUpdate = false;
-      this.tags.set(name, tag);
+      // The first tag of a name wins, as the engine's lookup; every tag is still posed.
+      if (!this.tags.has(name)) this.tags.set(name, tag);
+      this.#tagObjects.push(tag);
       this.add(tag);
     });
     this.setFrame(0, 0, 0);
@@ -208,9 +214,9 @@ export class MD3Object extends Object3D {
     const fa = Math.min(Math.max(0, Math.floor(a)), last);
     const fb = Math.min(Math.max(0, Math.floor(b)), last);
     for (const s of this.surfaces) s.setFrames(fa, fb, t);
-    let i = 0;
-    for (const tag of this.tags.values()) {
-      lerpTag(this.model.tags, i++, fa, fb, t, this.#tag);
+    for (let i = 0; i < this.#tagObjects.length; i++) {
+      const tag = this.#tagObjects[i];
+      lerpTag(this.model.tags, i, fa, fb, t, this.#tag);
       tagMatrixYUp(this.#tag.origin, this.#tag.axis, 0, this.#matrix);
       tag.matrix.fromArray(this.#matrix);
       tag.matrixWorldNeedsUpdate = true;
