@@ -1,0 +1,392 @@
+/**
+ * One case-insensitive file lookup over the content a user gave: loose files, pk3 archives and
+ * .pk3dir folders, layered as the engine's search path layers a game directory
+ * (FS_AddGameDirectory in code/qcommon/files.c).
+ */
+
+import { SUPPORTED_IMAGE_EXTENSIONS } from './image.js';
+import {
+  normalizePK3Path,
+  openPK3,
+  type PK3Archive,
+  type PK3Entry,
+  PK3Error,
+  type PK3Options,
+} from './pk3.js';
+import { imageCandidates, isLoadableQ3Path, normalizeQ3Path } from './shader-path.js';
+import { decodeLatin1 } from './zip.js';
+
+/** A loose file: its path from the game folder (baseq3, baseoa) and its bytes or a reader. */
+export interface VFSFile {
+  /** Any case, "\" or "/"; `x.pk3dir/models/a.md3` is mounted as `models/a.md3`. */
+  readonly path: string;
+  /** The contents, when already in memory. */
+  readonly bytes?: Uint8Array;
+  /** Reads the contents on demand (a browser File's `arrayBuffer`, say); called on each read. */
+  readonly read?: () => Promise<Uint8Array> | Uint8Array;
+}
+
+/** Stable codes of {@link VFSError}: match on these, not on messages. */
+export type VFSErrorCode =
+  /** No source has that path. */
+  | 'NOT_FOUND'
+  /** A loose file was given with neither `bytes` nor `read`. */
+  | 'NO_CONTENT'
+  /** A loose file's `read` threw, rejected or gave something other than a Uint8Array. */
+  | 'READ_FAILED';
+
+/**
+ * The error {@link VirtualFS} throws for a path it cannot produce. Faults inside an archive
+ * (a bad CRC, a corrupt deflate stream) stay {@link PK3Error}s.
+ *
+ * @example
+ * try { await vfs.read('models/players/sarge/lower.md3') }
+ * catch (e) { if (e instanceof VFSError && e.code === 'NOT_FOUND') … }
+ */
+export class VFSError extends Error {
+  override readonly name = 'VFSError';
+  readonly code: VFSErrorCode;
+  /** The path as the caller asked for it. */
+  readonly path: string;
+
+  constructor(code: VFSErrorCode, message: string, path: string, options?: { cause?: unknown }) {
+    super(`vfs: "${path}": ${message}`, options);
+    this.code = code;
+    this.path = path;
+  }
+}
+
+/** Something {@link VirtualFS.addFiles} skipped: an archive that would not open. */
+export interface VFSProblem {
+  /** The archive's path as given. */
+  readonly source: string;
+  /** A {@link PK3Error}, or a {@link VFSError} when its bytes could not be read. */
+  readonly error: Error;
+}
+
+/** What one {@link VirtualFS.addFiles} call mounted. */
+export interface VFSAddResult {
+  /** Loose files, .pk3dir folders' files included. */
+  readonly files: number;
+  /** Archives opened, in mount order (later wins). */
+  readonly archives: readonly string[];
+  /** .pk3dir folders, in mount order. */
+  readonly folders: readonly string[];
+  /** Archives that failed to open and were skipped. */
+  readonly problems: readonly VFSProblem[];
+}
+
+/** Counters that show what reading has cost so far. */
+export interface VFSStats {
+  /** Archive entries extracted (inflated, or copied when stored). */
+  readonly inflated: number;
+  /** Bytes those extractions produced. */
+  readonly bytesInflated: number;
+}
+
+/** The part of a {@link VirtualFS} that lookups need: a PK3Archive fits it too. */
+export interface FileLookup {
+  has(path: string): boolean;
+}
+
+type Item =
+  | { readonly kind: 'entry'; readonly archive: PK3Archive; readonly entry: PK3Entry }
+  | { readonly kind: 'file'; readonly file: VFSFile };
+
+/** One layer of the search path: an archive, a .pk3dir folder, or a batch's loose files. */
+interface Mount {
+  readonly label: string;
+  readonly items: ReadonlyMap<string, Item>;
+}
+
+/** One add call: its mounts in priority order, lowest first; slots fill as archives open. */
+interface Batch {
+  readonly mounts: (Mount | undefined)[];
+}
+
+interface Resolved {
+  readonly mount: Mount;
+  readonly item: Item;
+}
+
+const PK3DIR = '.pk3dir';
+
+/**
+ * A virtual file system over user-given content with the engine's lookup rules: paths compare
+ * case-insensitively with "\" equal to "/" ({@link normalizeQ3Path}), and later sources override
+ * earlier ones, as a pk3 later in the pak order overrides an earlier one.
+ *
+ * Each `addFiles` call is one game directory: its .pk3 files and .pk3dir folders mount in the
+ * engine's name order (FS_PathCmp: case-insensitive, upper-case folded), and its other loose files
+ * on top of them, as the engine searches a directory before its paks. Each call (and each
+ * `addPK3`) overrides every earlier one, in call order even while archives are still being read.
+ *
+ * Lazy: opening an archive reads only its central directory; an entry is inflated only when
+ * read, and {@link stats} counts every extraction. Nothing is cached: cache in the caller.
+ *
+ * @example
+ * const vfs = new VirtualFS();
+ * vfs.addPK3(pak0, 'pak0.pk3');
+ * await vfs.addFiles([...input.files].map((f) => ({ path: f.webkitRelativePath || f.name,
+ *   read: async () => new Uint8Array(await f.arrayBuffer()) })), 'dropped');
+ * const skin = parseSkin(await vfs.readText('models/players/sarge/head_default.skin'));
+ */
+export class VirtualFS implements FileLookup {
+  readonly #batches: Batch[] = [];
+  readonly #problems: VFSProblem[] = [];
+  #index: Map<string, Resolved> | undefined;
+  #inflated = 0;
+  #bytesInflated = 0;
+
+  /**
+   * Mounts one archive over everything added so far. Reads only its central directory.
+   *
+   * @param label - what {@link sourceOf} reports for its files
+   * @throws {@link PK3Error} when the archive is malformed
+   */
+  addPK3(bytes: Uint8Array, label = 'archive.pk3', options?: PK3Options): void {
+    const archive = openPK3(bytes, options);
+    this.#batches.push({ mounts: [archiveMount(archive, label)] });
+    this.#index = undefined;
+  }
+
+  /**
+   * Mounts a batch of loose files over everything added so far: files whose path ends in ".pk3"
+   * are opened as archives (their central directory only) and files under a `*.pk3dir/` folder
+   * are mounted at the root; see the class notes for the order. Files given with `bytes` are
+   * visible at once; archives given only with `read` become visible when the promise settles.
+   * An archive that fails to open is skipped and reported in the result and in
+   * {@link problems}; the promise never rejects.
+   *
+   * @param label - what {@link sourceOf} reports for the batch's loose files
+   * @param options - limits for the batch's archives
+   */
+  addFiles(files: Iterable<VFSFile>, label = 'files', options?: PK3Options): Promise<VFSAddResult> {
+    const { loose, layers, count } = classify(files);
+    const batch: Batch = { mounts: [] };
+    this.#batches.push(batch);
+    this.#index = undefined;
+    const problems: VFSProblem[] = [];
+    const pending: Promise<void>[] = [];
+    const mountArchive = (slot: number, file: VFSFile, bytes: Uint8Array): void => {
+      try {
+        batch.mounts[slot] = archiveMount(openPK3(bytes, options), file.path);
+        this.#index = undefined;
+      } catch (error) {
+        if (!(error instanceof PK3Error)) throw error;
+        problems.push({ source: file.path, error });
+      }
+    };
+    layers.forEach((layer, slot) => {
+      if (layer.kind === 'folder') {
+        batch.mounts[slot] = { label: layer.key, items: layer.items };
+      } else if (layer.file.bytes !== undefined) {
+        mountArchive(slot, layer.file, layer.file.bytes);
+      } else {
+        const { file } = layer;
+        pending.push(
+          readLoose(file, file.path).then(
+            (bytes) => mountArchive(slot, file, bytes),
+            (error: VFSError) => {
+              problems.push({ source: file.path, error });
+            },
+          ),
+        );
+      }
+    });
+    batch.mounts[layers.length] = { label, items: loose };
+
+    return Promise.all(pending).then(() => {
+      this.#problems.push(...problems);
+      return {
+        files: count,
+        archives: layers.flatMap((l, slot) =>
+          l.kind === 'archive' && batch.mounts[slot] !== undefined ? [l.file.path] : [],
+        ),
+        folders: layers.flatMap((l) => (l.kind === 'folder' ? [l.key] : [])),
+        problems,
+      };
+    });
+  }
+
+  /** Archives {@link addFiles} skipped so far, in the order they failed. */
+  get problems(): readonly VFSProblem[] {
+    return this.#problems;
+  }
+
+  /** A snapshot of the read counters. */
+  get stats(): VFSStats {
+    return { inflated: this.#inflated, bytesInflated: this.#bytesInflated };
+  }
+
+  /** Whether any source has `path` (a file, not a directory). */
+  has(path: string): boolean {
+    return this.#lookup().has(normalizeQ3Path(path));
+  }
+
+  /**
+   * The contents of the file `path` resolves to: an archive entry is inflated now and counted in
+   * {@link stats}; a loose file's bytes are returned as given (not copied) or read now.
+   *
+   * @throws {@link VFSError} `NOT_FOUND`, `NO_CONTENT` or `READ_FAILED`; {@link PK3Error} for an
+   *   archive entry that fails its checks
+   */
+  async read(path: string): Promise<Uint8Array> {
+    const found = this.#lookup().get(normalizeQ3Path(path));
+    if (found === undefined) throw new VFSError('NOT_FOUND', 'not found in any source', path);
+    const { item } = found;
+    if (item.kind === 'file') return readLoose(item.file, path);
+    const data = item.archive.read(item.entry);
+    this.#inflated++;
+    this.#bytesInflated += data.length;
+    return data;
+  }
+
+  /**
+   * {@link read}, decoded as latin1: one character per byte, never lossy, as the engine's text
+   * parsers see bytes.
+   */
+  async readText(path: string): Promise<string> {
+    return decodeLatin1(await this.read(path));
+  }
+
+  /**
+   * Every path that resolves, normalised and sorted, optionally only those under `prefix`
+   * (compared after normalising it: `list('Models\\Players')` lists `models/players/…`).
+   */
+  list(prefix = ''): string[] {
+    const p = normalizeQ3Path(prefix);
+    return [...this.#lookup().keys()].filter((k) => k.startsWith(p)).sort();
+  }
+
+  /**
+   * Where `path` resolves: the label of its archive (as given to addPK3, or its path in
+   * addFiles), of its .pk3dir folder, or of the addFiles batch; undefined when nothing has it.
+   */
+  sourceOf(path: string): string | undefined {
+    return this.#lookup().get(normalizeQ3Path(path))?.mount.label;
+  }
+
+  #lookup(): Map<string, Resolved> {
+    if (this.#index !== undefined) return this.#index;
+    const index = new Map<string, Resolved>();
+    for (const batch of this.#batches) {
+      for (const mount of batch.mounts) {
+        if (mount === undefined) continue;
+        for (const [key, item] of mount.items) index.set(key, { mount, item });
+      }
+    }
+    this.#index = index;
+    return index;
+  }
+}
+
+/**
+ * The first image file the engine would load for a shader name with no .shader script, among
+ * the formats this project shows (tga, jpg, jpeg, png, in that order after the name's own
+ * extension; see {@link imageCandidates}); undefined when none exists, or for '' and names the
+ * engine refuses to open.
+ *
+ * @example
+ * findImage(vfs, 'models\\players\\sarge\\band') // 'models/players/sarge/band.tga'
+ */
+export function findImage(files: FileLookup, shaderName: string): string | undefined {
+  if (!isLoadableQ3Path(shaderName)) return undefined;
+  for (const candidate of imageCandidates(shaderName)) {
+    const ext = candidate.slice(candidate.lastIndexOf('.') + 1);
+    if (!(SUPPORTED_IMAGE_EXTENSIONS as readonly string[]).includes(ext)) continue;
+    if (files.has(candidate)) return candidate;
+  }
+  return undefined;
+}
+
+/** A pk3 or .pk3dir of one addFiles batch, keyed by its normalised path for sorting. */
+type Layer =
+  | { readonly kind: 'archive'; readonly key: string; readonly file: VFSFile }
+  | { readonly kind: 'folder'; readonly key: string; readonly items: Map<string, Item> };
+
+/**
+ * Splits a batch into loose files, .pk3dir folders (the first path segment ending in ".pk3dir",
+ * with at least a file below it) and .pk3 archives, the last two in the engine's mount order.
+ */
+function classify(files: Iterable<VFSFile>): {
+  loose: Map<string, Item>;
+  layers: Layer[];
+  count: number;
+} {
+  const loose = new Map<string, Item>();
+  const folders = new Map<string, Map<string, Item>>();
+  const layers: Layer[] = [];
+  let count = 0;
+  for (const file of files) {
+    const key = normalizePK3Path(file.path);
+    if (key === '' || key.endsWith('/')) continue;
+    const segments = key.split('/');
+    const dir = segments.findIndex((s, i) => i < segments.length - 1 && s.endsWith(PK3DIR));
+    if (dir >= 0) {
+      const name = segments.slice(0, dir + 1).join('/');
+      let items = folders.get(name);
+      if (items === undefined) {
+        items = new Map();
+        folders.set(name, items);
+        layers.push({ kind: 'folder', key: name, items });
+      }
+      items.set(segments.slice(dir + 1).join('/'), { kind: 'file', file });
+      count++;
+    } else if (key.endsWith('.pk3')) {
+      layers.push({ kind: 'archive', key, file });
+    } else {
+      loose.set(key, { kind: 'file', file });
+      count++;
+    }
+  }
+  layers.sort((a, b) => comparePaths(a.key, b.key));
+  return { loose, layers, count };
+}
+
+function archiveMount(archive: PK3Archive, label: string): Mount {
+  return {
+    label,
+    items: new Map(
+      archive.list().map((entry) => [entry.path, { kind: 'entry', archive, entry }] as const),
+    ),
+  };
+}
+
+async function readLoose(file: VFSFile, path: string): Promise<Uint8Array> {
+  if (file.bytes !== undefined) return file.bytes;
+  if (file.read === undefined) {
+    throw new VFSError('NO_CONTENT', `loose file "${file.path}" has neither bytes nor read`, path);
+  }
+  let data: unknown;
+  try {
+    data = await file.read();
+  } catch (cause) {
+    const reason = cause instanceof Error ? cause.message : String(cause);
+    throw new VFSError('READ_FAILED', `reading "${file.path}" failed: ${reason}`, path, { cause });
+  }
+  if (!(data instanceof Uint8Array)) {
+    throw new VFSError('READ_FAILED', `reading "${file.path}" gave no Uint8Array`, path);
+  }
+  return data;
+}
+
+/**
+ * The engine's FS_PathCmp: byte order after folding a-z to upper case and "\" and ":" to "/".
+ * Upper-case folding puts "_" after letters, unlike a lower-case compare.
+ */
+export function comparePaths(a: string, b: string): number {
+  const n = Math.min(a.length, b.length);
+  for (let i = 0; i < n; i++) {
+    const ca = foldPathChar(a.charCodeAt(i));
+    const cb = foldPathChar(b.charCodeAt(i));
+    if (ca !== cb) return ca < cb ? -1 : 1;
+  }
+  return a.length - b.length;
+}
+
+function foldPathChar(c: number): number {
+  if (c >= 0x61 && c <= 0x7a) return c - 0x20;
+  if (c === 0x5c || c === 0x3a) return 0x2f;
+  return c;
+}
