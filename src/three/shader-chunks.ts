@@ -1,9 +1,11 @@
 import frameFetch from '../../shaders/frame-fetch.glsl?raw';
 import animate from '../../shaders/md3-animate.glsl?raw';
+import sketchLight from '../../shaders/sketch-light.glsl?raw';
 
 const CHUNKS: Record<string, string> = {
   md3_frame_fetch: frameFetch,
   md3_animate: animate,
+  md3_sketch_light: sketchLight,
 };
 
 /**
