@@ -5,6 +5,11 @@ uniform vec3 lightDirection;
 #ifdef USE_TEXTURE
 uniform sampler2D map;
 #endif
+#if defined(ALPHA_TEST) || defined(ALPHA_FROM_MAP)
+// The shader script's alphaFunc / blendFunc read the texture's alpha, flat colour or not.
+uniform sampler2D alphaMap;
+uniform int alphaFunc; // 0: GT0, 1: LT128, 2: GE128 (the engine's tests)
+#endif
 
 in vec2 vUv;
 #ifdef SHADE_PER_FRAGMENT
@@ -25,6 +30,14 @@ void main() {
   // The ramp is then a grey scale: the texture's own colours, darkened per tone.
   tone *= texture(map, vUv).rgb;
 #endif
-  gl_FragColor = vec4(tone, 1.0);
+  float alpha = 1.0;
+#if defined(ALPHA_TEST) || defined(ALPHA_FROM_MAP)
+  alpha = texture(alphaMap, vUv).a;
+#endif
+#ifdef ALPHA_TEST
+  if (alphaFunc == 0 ? alpha <= 0.0 : (alphaFunc == 1 ? alpha >= 0.5 : alpha < 0.5)) discard;
+  alpha = 1.0;
+#endif
+  gl_FragColor = vec4(tone, alpha);
   #include <colorspace_fragment>
 }

@@ -1,4 +1,27 @@
-import { type DataTexture, ShaderMaterial, type Texture, Vector3 } from 'three';
+import {
+  AdditiveBlending,
+  type Blending,
+  type BlendingDstFactor,
+  type BlendingSrcFactor,
+  CustomBlending,
+  type DataTexture,
+  DoubleSide,
+  DstAlphaFactor,
+  DstColorFactor,
+  MultiplyBlending,
+  NormalBlending,
+  OneFactor,
+  OneMinusDstAlphaFactor,
+  OneMinusDstColorFactor,
+  OneMinusSrcAlphaFactor,
+  OneMinusSrcColorFactor,
+  ShaderMaterial,
+  SrcAlphaFactor,
+  SrcColorFactor,
+  type Texture,
+  Vector3,
+  ZeroFactor,
+} from 'three';
 import fragmentShader from '../../shaders/cel.frag?raw';
 import vertexShader from '../../shaders/cel.vert?raw';
 import { resolveIncludes } from './shader-chunks.js';
@@ -33,6 +56,46 @@ export interface CelMaterialOptions {
   lightSpace?: 'world' | 'view';
   /** Compute dot(N, L) per fragment instead of per vertex (the report's way). */
   perFragment?: boolean;
+  /** The surface's shader: alpha test, blending, two-sidedness (see SurfaceLook). */
+  look?: {
+    map?: Texture | null;
+    transparency?: 'opaque' | 'alphaTest' | 'blend';
+    alphaFunc?: 'GT0' | 'LT128' | 'GE128';
+    blendFunc?: readonly [string, string];
+    doubleSided?: boolean;
+  };
+}
+
+const GL_FACTORS: Record<string, BlendingSrcFactor | BlendingDstFactor> = {
+  GL_ONE: OneFactor,
+  GL_ZERO: ZeroFactor,
+  GL_SRC_COLOR: SrcColorFactor,
+  GL_ONE_MINUS_SRC_COLOR: OneMinusSrcColorFactor,
+  GL_DST_COLOR: DstColorFactor,
+  GL_ONE_MINUS_DST_COLOR: OneMinusDstColorFactor,
+  GL_SRC_ALPHA: SrcAlphaFactor,
+  GL_ONE_MINUS_SRC_ALPHA: OneMinusSrcAlphaFactor,
+  GL_DST_ALPHA: DstAlphaFactor,
+  GL_ONE_MINUS_DST_ALPHA: OneMinusDstAlphaFactor,
+};
+
+/** alphaFunc as the engine tests it: the fragment is kept when the test passes. */
+const ALPHA_FUNC = { GT0: 0, LT128: 1, GE128: 2 } as const;
+
+/** three.js blending for a shader's blendFunc (GL factor names). */
+function blendingOf(material: ShaderMaterial, func: readonly [string, string]): void {
+  const [src, dst] = func.map((f) => f.toUpperCase());
+  let blending: Blending = CustomBlending;
+  if (src === 'GL_ONE' && dst === 'GL_ONE') blending = AdditiveBlending;
+  else if (src === 'GL_SRC_ALPHA' && dst === 'GL_ONE_MINUS_SRC_ALPHA') blending = NormalBlending;
+  else if (src === 'GL_DST_COLOR' && dst === 'GL_ZERO') blending = MultiplyBlending;
+  material.blending = blending;
+  if (blending === CustomBlending) {
+    material.blendSrc = (GL_FACTORS[src] as BlendingSrcFactor) ?? OneFactor;
+    material.blendDst = (GL_FACTORS[dst] as BlendingDstFactor) ?? ZeroFactor;
+  }
+  // MultiplyBlending in three.js expects premultiplied alpha; the engine's filter does not.
+  if (blending === MultiplyBlending) material.premultipliedAlpha = true;
 }
 
 export const CEL_DEFAULTS = Object.freeze({
@@ -53,13 +116,21 @@ export function createCelMaterial(
   if (options.map) defines.USE_TEXTURE = '';
   if (lightSpace === 'view') defines.LIGHT_VIEW = '';
   if (options.perFragment ?? CEL_DEFAULTS.perFragment) defines.SHADE_PER_FRAGMENT = '';
-  return new ShaderMaterial({
+  const look = options.look;
+  const alphaMap = look?.map ?? null;
+  const alphaTested = look?.transparency === 'alphaTest' && alphaMap;
+  const blended = look?.transparency === 'blend' && alphaMap;
+  if (alphaTested) defines.ALPHA_TEST = '';
+  if (blended) defines.ALPHA_FROM_MAP = '';
+  const material = new ShaderMaterial({
     name: 'md3-toon cel',
     defines,
     uniforms: {
       ...frame,
       ramp: { value: options.ramp },
       map: { value: options.map ?? null },
+      alphaMap: { value: alphaMap },
+      alphaFunc: { value: ALPHA_FUNC[look?.alphaFunc ?? 'GE128'] },
       lightDirection: {
         value: (options.lightDirection ?? new Vector3(0.4, 0.8, 0.6)).clone().normalize(),
       },
@@ -67,4 +138,11 @@ export function createCelMaterial(
     vertexShader: resolveIncludes(vertexShader),
     fragmentShader: resolveIncludes(fragmentShader),
   });
+  if (look?.doubleSided) material.side = DoubleSide;
+  if (blended) {
+    material.transparent = true;
+    material.depthWrite = false;
+    blendingOf(material, look.blendFunc ?? ['GL_SRC_ALPHA', 'GL_ONE_MINUS_SRC_ALPHA']);
+  }
+  return material;
 }

@@ -1,6 +1,8 @@
 import {
   BufferAttribute,
   BufferGeometry,
+  type DataArrayTexture,
+  IntType,
   Mesh,
   Object3D,
   type ShaderMaterial,
@@ -25,11 +27,37 @@ import {
 import { createFrameTexture, packFrames } from './frame-texture.js';
 import { createOutline, type OutlineMode, type OutlineOptions } from './outline.js';
 import { createRampTexture } from './ramp-texture.js';
+import { SketchCPUMesh } from './sketch-cpu.js';
+import {
+  createSketchMaterial,
+  createSketchUniforms,
+  type ResolvedSketchOptions,
+  resolveSketchOptions,
+  type SketchMethod,
+  type SketchOptions,
+  type SketchUniforms,
+  sketchFrequency,
+} from './sketch-material.js';
+import { createDefaultSketchTexture } from './sketch-texture.js';
 
 /** What a surface is coloured with: its texture's average colour, and the texture itself. */
 export interface SurfaceLook {
   color: RGB;
   map?: Texture | null;
+  /** The image file the texture came from (diagnostics, the viewer's information). */
+  image?: string;
+  /**
+   * From the surface's shader script: `alphaTest` (alphaFunc) discards fragments by the
+   * texture's alpha, `blend` (blendFunc) draws blended with no outline; default opaque.
+   */
+  transparency?: 'opaque' | 'alphaTest' | 'blend';
+  /** alphaFunc: GT0, LT128 or GE128 (default GE128). */
+  alphaFunc?: 'GT0' | 'LT128' | 'GE128';
+  alphaTest?: number;
+  /** blendFunc of the shader's first stage, as GL factor names. */
+  blendFunc?: readonly [string, string];
+  /** `cull none` (or twosided): both sides drawn. */
+  doubleSided?: boolean;
 }
 
 export interface MD3ObjectOptions {
@@ -47,12 +75,16 @@ export interface MD3ObjectOptions {
    * frame over welded vertices (the founding report's way; smooth across UV seams).
    */
   normals?: 'file' | 'computed';
+  /** `cel`: the ramp; `sketch`: pencil strokes picked by the same dot product. */
+  style?: 'cel' | 'sketch';
+  sketch?: SketchOptions;
 }
 
 export const MD3_OBJECT_DEFAULTS = Object.freeze({
   fallbackColor: [1, 0, 1] as RGB,
   colorMode: 'flat' as const,
   normals: 'file' as const,
+  style: 'cel' as const,
 });
 
 /**
@@ -68,44 +100,99 @@ function withComputedNormals(surface: MD3Surface, weld: Weld): MD3Surface {
   return { ...surface, normals, packedNormals };
 }
 
-/** One surface: its cel mesh and outline, animated together by shared uniforms. */
+/** What a surface needs to be sketched: the resolved options and the shared stroke texture. */
+interface SurfaceSketch {
+  options: ResolvedSketchOptions;
+  strokes: DataArrayTexture;
+}
+
+/**
+ * One surface: its GPU-animated mesh (cel or sketch material), in sketch mode the CPU-cut mesh
+ * too, and the outline, animated together by shared uniforms.
+ */
 export class MD3SurfaceObject extends Object3D {
   readonly surface: MD3Surface;
   readonly frame: FrameUniforms;
+  /** The surface animated on the GPU: cel-shaded, or sketched per pixel. */
   readonly cel: Mesh<BufferGeometry, ShaderMaterial>;
   readonly outline: Mesh | undefined;
+  /** What the surface is drawn with (texture, colour, shader), as options.look gave it. */
+  readonly look: SurfaceLook | undefined;
+  /** Sketch mode: the uniforms of its materials (thresholds, light, stroke texture). */
+  readonly sketchUniforms: SketchUniforms | undefined;
   readonly #owned: { dispose(): void }[] = [];
+  readonly #sketch: SurfaceSketch | undefined;
+  #sketchCPU: SketchCPUMesh | undefined;
+  #sketchMethod: SketchMethod = 'gpu';
+  #weld: Weld | undefined;
+  #shaded: MD3Surface;
+  #lightSpace: 'world' | 'view';
 
-  constructor(surface: MD3Surface, options: MD3ObjectOptions) {
+  constructor(surface: MD3Surface, options: MD3ObjectOptions, sketch?: SurfaceSketch) {
     super();
     this.name = surface.name;
     this.surface = surface;
+    this.#sketch = sketch;
+    this.#lightSpace = options.light?.lightSpace ?? 'world';
+    this.look = options.look?.(surface);
     const computed = (options.normals ?? MD3_OBJECT_DEFAULTS.normals) === 'computed';
     const mode = options.outline?.mode ?? 'backface';
-    const outlined = mode !== 'none' && surface.indices.length > 0;
-    // Welding is only needed for computed normals and the outline's edge list.
-    const weld = computed || outlined ? weldSurface(surface) : undefined;
-    const packed = packFrames(computed && weld ? withComputedNormals(surface, weld) : surface);
+    const blended = this.look?.transparency === 'blend' && !sketch;
+    const outlined = mode !== 'none' && surface.indices.length > 0 && !blended;
+    // Welding is needed for computed normals, the outline's edge list and the sketch's cut.
+    const weld = computed || outlined || sketch ? weldSurface(surface) : undefined;
+    this.#weld = weld;
+    this.#shaded = computed && weld ? withComputedNormals(surface, weld) : surface;
+    const packed = packFrames(this.#shaded);
     const frames = createFrameTexture(packed);
     this.frame = createFrameUniforms(frames, surface.numVerts);
-    const look = options.look?.(surface);
-    const color = look?.color ?? options.fallbackColor ?? MD3_OBJECT_DEFAULTS.fallbackColor;
-    const textured =
-      (options.colorMode ?? MD3_OBJECT_DEFAULTS.colorMode) === 'texture' && look?.map;
-    const ramp = createRampTexture(
-      buildRamp(textured ? [1, 1, 1] : color, options.ramp),
-      options.ramp?.size ?? 256,
-    );
     const geometry = surfaceGeometry(surface);
-    const material = createCelMaterial(this.frame, {
-      ramp,
-      map: textured ? look.map : null,
-      ...options.light,
-    });
+    this.#owned.push(frames, geometry);
+    let material: ShaderMaterial;
+    if (sketch && weld) {
+      this.sketchUniforms = createSketchUniforms(
+        sketch.strokes,
+        sketch.options,
+        options.light?.lightDirection,
+      );
+      geometry.setAttribute('md3Rep', representativeAttribute(weld));
+      material = createSketchMaterial(this.frame, this.sketchUniforms, {
+        sketch: sketch.options,
+        lightSpace: this.#lightSpace,
+      });
+    } else {
+      const look = this.look;
+      const color = look?.color ?? options.fallbackColor ?? MD3_OBJECT_DEFAULTS.fallbackColor;
+      const textured =
+        (options.colorMode ?? MD3_OBJECT_DEFAULTS.colorMode) === 'texture' && look?.map;
+      const ramp = createRampTexture(
+        buildRamp(textured ? [1, 1, 1] : color, options.ramp),
+        options.ramp?.size ?? 256,
+      );
+      material = createCelMaterial(this.frame, {
+        ramp,
+        map: textured ? look.map : null,
+        ...options.light,
+        ...(look ? { look } : {}),
+      });
+      this.#owned.push(ramp);
+    }
     this.cel = new Mesh(geometry, material);
     this.cel.name = surface.name;
     this.add(this.cel);
-    this.#owned.push(frames, ramp, geometry, material);
+    this.#owned.push(material);
+    if (sketch) {
+      const uniforms = this.sketchUniforms!;
+      const size = sketch.strokes.image.width;
+      this.cel.onBeforeRender = (renderer) => {
+        uniforms.sketchFrequency.value = sketchFrequency(
+          sketch.options,
+          size,
+          renderer.getPixelRatio(),
+        );
+      };
+      this.sketchMethod = sketch.options.method;
+    }
 
     if (outlined && weld) {
       const edges = buildEdges(surface, weld);
@@ -122,6 +209,38 @@ export class MD3SurfaceObject extends Object3D {
     }
   }
 
+  /** Sketch mode: `cpu` draws the exactly cut mesh, `gpu` picks buckets per pixel. */
+  get sketchMethod(): SketchMethod | undefined {
+    return this.#sketch ? this.#sketchMethod : undefined;
+  }
+
+  set sketchMethod(method: SketchMethod | undefined) {
+    const sketch = this.#sketch;
+    if (!sketch || !this.#weld || method === undefined) return;
+    if (method === 'cpu' && !this.#sketchCPU && this.surface.indices.length > 0) {
+      this.#sketchCPU = new SketchCPUMesh(
+        this.#shaded,
+        this.#weld,
+        this.frame,
+        this.sketchUniforms!,
+        sketch.options,
+        this.#lightSpace,
+        this.cel.geometry.boundingSphere!,
+      );
+      if (!this.cel.geometry.boundingBox) this.cel.geometry.computeBoundingBox();
+      this.#sketchCPU.geometry.boundingBox = this.cel.geometry.boundingBox!.clone();
+      this.add(this.#sketchCPU);
+    }
+    this.#sketchMethod = method;
+    this.cel.visible = method === 'gpu';
+    if (this.#sketchCPU) this.#sketchCPU.visible = method === 'cpu';
+  }
+
+  /** The CPU-cut sketch mesh, once the CPU method has been chosen. */
+  get sketchCPU(): SketchCPUMesh | undefined {
+    return this.#sketchCPU;
+  }
+
   /** Shows frame `a` blended towards `b` by `t`: three uniforms, no buffer uploads. */
   setFrames(a: number, b: number, t: number): void {
     this.frame.md3FrameA.value = a;
@@ -131,7 +250,17 @@ export class MD3SurfaceObject extends Object3D {
 
   override dispose(): void {
     for (const o of this.#owned) o.dispose();
+    this.#sketchCPU?.dispose();
   }
+}
+
+/** Per vertex, the vertex whose normal shades it in sketch mode: its welded representative. */
+function representativeAttribute(weld: Weld): BufferAttribute {
+  const rep = new Int32Array(weld.remap.length);
+  for (let v = 0; v < rep.length; v++) rep[v] = weld.representative[weld.remap[v]];
+  const attribute = new BufferAttribute(rep, 1);
+  attribute.gpuType = IntType;
+  return attribute;
 }
 
 /**
@@ -169,12 +298,28 @@ export class MD3Object extends Object3D {
   readonly #tagObjects: Object3D[] = [];
   readonly #tag: TagOrientation = { origin: new Float32Array(3), axis: new Float32Array(9) };
   readonly #matrix = new Float32Array(16);
+  readonly #owned: { dispose(): void }[] = [];
 
   constructor(model: MD3Model, options: MD3ObjectOptions = {}) {
     super();
     this.name = model.name;
     this.model = model;
-    this.surfaces = model.surfaces.map((s) => new MD3SurfaceObject(s, options));
+    let sketch: SurfaceSketch | undefined;
+    if ((options.style ?? MD3_OBJECT_DEFAULTS.style) === 'sketch') {
+      const resolved = resolveSketchOptions(options.sketch);
+      let strokes = options.sketch?.strokes;
+      if (!strokes) {
+        strokes = createDefaultSketchTexture({ buckets: resolved.buckets });
+        this.#owned.push(strokes);
+      }
+      if (strokes.image.depth < resolved.buckets) {
+        throw new Error(
+          `md3-toon sketch: ${resolved.buckets} buckets but ${strokes.image.depth} stroke textures`,
+        );
+      }
+      sketch = { options: resolved, strokes };
+    }
+    this.surfaces = model.surfaces.map((s) => new MD3SurfaceObject(s, options, sketch));
     for (const s of this.surfaces) this.add(s);
     model.tags.names.forEach((name) => {
       const tag = new Object3D();
@@ -196,7 +341,8 @@ export class MD3Object extends Object3D {
 
   /**
    * The frame as one number: `2.25` shows frame 2 blended a quarter of the way to frame 3.
-   * A plain property, so three.js's AnimationMixer can drive it (track name `.frame`).
+   * A plain property, so three.js's AnimationMixer can drive it (track name `.frame`). After
+   * `setFrame(a, b, t)` it reads `a + t`.
    */
   get frame(): number {
     return this.#frame;
@@ -213,6 +359,7 @@ export class MD3Object extends Object3D {
     const last = this.model.frames.length - 1;
     const fa = Math.min(Math.max(0, Math.floor(a)), last);
     const fb = Math.min(Math.max(0, Math.floor(b)), last);
+    this.#frame = fa + t;
     for (const s of this.surfaces) s.setFrames(fa, fb, t);
     for (let i = 0; i < this.#tagObjects.length; i++) {
       const tag = this.#tagObjects[i];
@@ -223,7 +370,17 @@ export class MD3Object extends Object3D {
     }
   }
 
+  /** Sketch mode: switches every surface between the CPU cut and per-pixel buckets. */
+  set sketchMethod(method: SketchMethod) {
+    for (const s of this.surfaces) s.sketchMethod = method;
+  }
+
+  get sketchMethod(): SketchMethod | undefined {
+    return this.surfaces[0]?.sketchMethod;
+  }
+
   override dispose(): void {
     for (const s of this.surfaces) s.dispose();
+    for (const o of this.#owned) o.dispose();
   }
 }
