@@ -1,0 +1,172 @@
+/**
+ * Quake 3 content to three.js: the surfaces' looks (texture and average colour) found as the
+ * engine finds them, from a skin or the model's own shader names, through shader scripts and
+ * image extension fallbacks, over a VirtualFS.
+ */
+import type { Texture } from 'three';
+import { resolveSurfaceShader } from '../formats/catalogue.js';
+import type { MD3Surface } from '../formats/md3/types.js';
+import {
+  buildShaderLibrary,
+  type ShaderLibrary,
+  type SurfaceMaterial,
+  surfaceMaterial,
+} from '../formats/shader-script.js';
+import type { Skin } from '../formats/skin.js';
+import type { VirtualFS } from '../formats/vfs.js';
+import { averageColor, type RGB } from '../toon/ramp.js';
+import type { SurfaceLook } from './md3-object.js';
+import { browserImageDecoder, decodeImage, type ImageDecoder, imageTexture } from './textures.js';
+
+/** Something about the content that is not as the engine expects; it still loads. */
+export interface ContentDiagnostic {
+  code:
+    | 'NO_SHADER'
+    | 'MISSING_IMAGE'
+    | 'BAD_IMAGE'
+    | 'BAD_SKIN'
+    | 'MISSING_SKIN'
+    | 'NO_ANIMATION_CFG'
+    | 'BAD_ANIMATION_CFG'
+    | 'BAD_LOD'
+    | 'MISSING_TAG'
+    | 'SHADER_SCRIPT';
+  /** The file (or `file: surface`) concerned. */
+  where: string;
+  message: string;
+}
+
+export interface ContentOptions {
+  /** Decodes JPG and PNG; default: the browser's (TGA is decoded by the format library). */
+  decoder?: ImageDecoder;
+}
+
+interface LoadedImage {
+  texture: Texture;
+  /** Average colour, alpha-aware. */
+  color: RGB;
+  /** Average colour as if opaque (the engine ignores alpha without a shader that uses it). */
+  opaqueColor: RGB;
+}
+
+/**
+ * Images, shader scripts and textures read from one VirtualFS, each once: share one between
+ * the parts (and players) shown from the same content, and dispose it with them.
+ */
+export class ContentCache {
+  readonly vfs: VirtualFS;
+  readonly #decoder: ImageDecoder;
+  readonly #images = new Map<string, Promise<LoadedImage>>();
+  #shaders: Promise<ShaderLibrary> | undefined;
+
+  constructor(vfs: VirtualFS, options: ContentOptions = {}) {
+    this.vfs = vfs;
+    this.#decoder = options.decoder ?? browserImageDecoder;
+  }
+
+  /**
+   * Every `scripts/*.shader`, as the engine reads them all at start-up (ScanAndLoadShaderFiles):
+   * a skin's path names a script's shader more often than an image.
+   */
+  shaders(): Promise<ShaderLibrary> {
+    this.#shaders ??= (async () => {
+      const paths = this.vfs.list('scripts/').filter((p) => p.endsWith('.shader'));
+      const files = await Promise.all(
+        paths.map(async (path) => ({ path, text: await this.vfs.readText(path) })),
+      );
+      return buildShaderLibrary(files);
+    })();
+    return this.#shaders;
+  }
+
+  /** The texture and average colour of an image file (rejects with ImageError or VFSError). */
+  image(path: string): Promise<LoadedImage> {
+    let image = this.#images.get(path);
+    if (!image) {
+      image = (async () => {
+        const decoded = await decodeImage(await this.vfs.read(path), path, this.#decoder);
+        const { data, width, height } = decoded;
+        return {
+          texture: imageTexture(decoded, { name: path }),
+          color: averageColor(data, width, height),
+          opaqueColor: averageColor(data, width, height, { ignoreAlpha: true }),
+        };
+      })();
+      this.#images.set(path, image);
+    }
+    return image;
+  }
+
+  /**
+   * The look of each surface of a model: the shader the skin (or, without one, the model) names,
+   * resolved through the shader scripts to an image, as R_AddMD3Surfaces and R_FindShader do.
+   * Surfaces whose image is missing get no look (MD3Object's fallback colour) and a diagnostic.
+   */
+  async looks(
+    surfaces: readonly MD3Surface[],
+    skin: Skin | undefined,
+    file: string,
+    diagnostics: ContentDiagnostic[],
+  ): Promise<Map<string, SurfaceLook>> {
+    const library = await this.shaders();
+    const looks = new Map<string, SurfaceLook>();
+    await Promise.all(
+      surfaces.map(async (surface) => {
+        const where = `${file}: ${surface.name}`;
+        const shader = resolveSurfaceShader(skin, surface.name, surface.shaders[0]?.name);
+        if (shader === undefined) {
+          diagnostics.push({
+            code: 'NO_SHADER',
+            where,
+            message: `${where}: ${skin ? 'the skin has no shader for this surface' : 'no shader name'}; the engine draws its default shader`,
+          });
+          return;
+        }
+        const material = surfaceMaterial(library, shader);
+        const path = material.imageCandidates.find((p) => this.vfs.has(p));
+        if (path === undefined) {
+          diagnostics.push({
+            code: 'MISSING_IMAGE',
+            where,
+            message: `${where}: shader "${shader}"${material.defined ? ' (a shader script)' : ''}: no image ${material.imageCandidates.slice(0, 4).join(', ') || '(none named)'}`,
+          });
+          return;
+        }
+        try {
+          const image = await this.image(path);
+          looks.set(surface.name, lookOf(image, material, path));
+        } catch (error) {
+          diagnostics.push({
+            code: 'BAD_IMAGE',
+            where,
+            message: error instanceof Error ? error.message : String(error),
+          });
+        }
+      }),
+    );
+    return looks;
+  }
+
+  /** Frees every texture made (the players using them must be disposed, or not drawn again). */
+  async dispose(): Promise<void> {
+    const images = [...this.#images.values()];
+    this.#images.clear();
+    for (const result of await Promise.allSettled(images)) {
+      if (result.status === 'fulfilled') result.value.texture.dispose();
+    }
+  }
+}
+
+function lookOf(image: LoadedImage, material: SurfaceMaterial, path: string): SurfaceLook {
+  const opaque = material.transparency === 'opaque';
+  return {
+    color: opaque ? image.opaqueColor : image.color,
+    map: image.texture,
+    image: path,
+    transparency: material.transparency,
+    ...(material.alphaTest === undefined ? {} : { alphaTest: material.alphaTest }),
+    ...(material.alphaFunc === undefined ? {} : { alphaFunc: material.alphaFunc }),
+    ...(material.blendFunc === undefined ? {} : { blendFunc: material.blendFunc }),
+    doubleSided: material.cull === 'none',
+  };
+}

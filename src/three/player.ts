@@ -1,0 +1,445 @@
+/**
+ * A Quake 3 player as cgame assembles it: lower, upper on lower's `tag_torso`, head on upper's
+ * `tag_head`, tags interpolated between frames like the engine, legs and torso on their own
+ * animation timelines from animation.cfg, LOD models chosen by hand or by screen size.
+ */
+import { type AnimationClip, type Camera, LOD, Object3D, Vector3 } from 'three';
+import {
+  ANIMATION_NAMES,
+  type AnimationConfig,
+  type AnimationName,
+  frameForTime,
+  parseAnimationCfg,
+} from '../formats/animation-cfg.js';
+import {
+  catalogue,
+  PLAYER_PARTS,
+  type PlayerModel,
+  type PlayerPart,
+} from '../formats/catalogue.js';
+import { diagnoseLODs } from '../formats/md3/diagnostics.js';
+import { parseMD3 } from '../formats/md3/read.js';
+import type { MD3Model } from '../formats/md3/types.js';
+import { parseSkin, type Skin } from '../formats/skin.js';
+import type { VirtualFS } from '../formats/vfs.js';
+import { tagIndex } from '../geometry/tags.js';
+import { createAnimationClips } from './clips.js';
+import type { ContentCache, ContentDiagnostic } from './content.js';
+import { MD3Object, type MD3ObjectOptions } from './md3-object.js';
+
+export type PlayerErrorCode = 'NO_PLAYER' | 'NO_SKIN' | 'BAD_LOD';
+
+/** A player that cannot be shown at all (one that loads with oddities gets diagnostics). */
+export class PlayerError extends Error {
+  override readonly name = 'PlayerError';
+  readonly code: PlayerErrorCode;
+  constructor(code: PlayerErrorCode, message: string) {
+    super(message);
+    this.code = code;
+  }
+}
+
+export interface PlayerOptions extends Omit<MD3ObjectOptions, 'look'> {
+  /** Skin variant: `default`, `red`, `blue`, ... (default `default`). */
+  skin?: string;
+  /**
+   * LOD level 0 (full detail), 1, 2, or `auto`: chosen each frame by the model's projected
+   * size, as the engine's R_ComputeLOD with r_lodscale 5 (only levels all three parts have).
+   */
+  lod?: number | 'auto';
+}
+
+export const PLAYER_DEFAULTS = Object.freeze({ skin: 'default', lod: 0 as number | 'auto' });
+
+/** The engine's default animations (CG_NewClientInfo: legs idle, torso stand). */
+export const DEFAULT_LEGS: AnimationName = 'LEGS_IDLE';
+export const DEFAULT_TORSO: AnimationName = 'TORSO_STAND';
+
+/** r_lodscale's default. */
+const LOD_SCALE = 5;
+
+/**
+ * One part's LOD models; three.js calls update(camera) before each render. Levels are switched
+ * by the engine's rule: flod = (1 - projectedRadius * r_lodscale) * numLods, where projectedRadius
+ * is the frame's bounding radius projected to normalised screen height.
+ */
+export class PartLOD extends LOD {
+  readonly models: MD3Object[];
+  /** Fixed level, or -1 for automatic. */
+  fixed: number;
+  readonly #world = new Vector3();
+  readonly #view = new Vector3();
+
+  constructor(models: MD3Object[], level: number | 'auto') {
+    super();
+    this.models = models;
+    this.fixed = level === 'auto' ? -1 : level;
+    for (let i = 0; i < models.length; i++) this.addLevel(models[i], i);
+    this.autoUpdate = true;
+    this.#show(Math.max(this.fixed, 0));
+  }
+
+  /** The level shown. */
+  get level(): number {
+    return this.getCurrentLevel();
+  }
+
+  override update(camera: Camera): void {
+    if (this.fixed >= 0) {
+      this.#show(this.fixed);
+      return;
+    }
+    const n = this.models.length;
+    const base = this.models[0];
+    const frame = base.model.frames[Math.min(Math.floor(base.frame), base.numFrames - 1)];
+    this.getWorldPosition(this.#world);
+    this.#view.copy(this.#world).applyMatrix4(camera.matrixWorldInverse);
+    const dist = -this.#view.z;
+    let flod = 0;
+    if (dist > 0) {
+      const scale = this.getWorldScale(new Vector3()).x;
+      const projected = Math.min(
+        1,
+        (camera.projectionMatrix.elements[5] * frame.radius * scale) / dist,
+      );
+      flod = 1 - projected * LOD_SCALE;
+    }
+    this.#show(Math.min(n - 1, Math.max(0, Math.trunc(flod * n))));
+  }
+
+  #show(level: number): void {
+    for (let i = 0; i < this.levels.length; i++) this.levels[i].object.visible = i === level;
+    (this as unknown as { _currentLevel: number })._currentLevel = level;
+  }
+}
+
+/** A loaded player; see {@link loadPlayer}. */
+export class MD3Player extends Object3D {
+  readonly info: PlayerModel;
+  readonly skin: string;
+  readonly parts: Readonly<Record<PlayerPart, PartLOD>>;
+  /** animation.cfg, or undefined when the player has none (frame 0 is shown). */
+  readonly animationConfig: AnimationConfig | undefined;
+  readonly diagnostics: readonly ContentDiagnostic[];
+  /** Where upper sits: lower's tag_torso, posed each update. */
+  readonly torsoMount = new Object3D();
+  /** Where head sits: upper's tag_head. */
+  readonly headMount = new Object3D();
+  /** Upper's tag_weapon: attach a weapon here. */
+  readonly weaponMount = new Object3D();
+  #legs: { name: AnimationName; start: number } = { name: DEFAULT_LEGS, start: 0 };
+  #torso: { name: AnimationName; start: number } = { name: DEFAULT_TORSO, start: 0 };
+  #time = 0;
+
+  constructor(
+    info: PlayerModel,
+    skin: string,
+    models: Record<PlayerPart, MD3Object[]>,
+    animations: AnimationConfig | undefined,
+    lod: number | 'auto',
+    diagnostics: ContentDiagnostic[],
+  ) {
+    super();
+    this.name = info.name;
+    this.info = info;
+    this.skin = skin;
+    this.animationConfig = animations;
+    this.diagnostics = diagnostics;
+    const parts = {
+      lower: new PartLOD(models.lower, lod),
+      upper: new PartLOD(models.upper, lod),
+      head: new PartLOD(models.head, lod),
+    };
+    this.parts = parts;
+    for (const [name, part] of Object.entries(parts)) part.name = name;
+    for (const mount of [this.torsoMount, this.headMount, this.weaponMount]) {
+      mount.matrixAutoUpdate = false;
+    }
+    this.torsoMount.name = 'tag_torso';
+    this.headMount.name = 'tag_head';
+    this.weaponMount.name = 'tag_weapon';
+    this.add(parts.lower, this.torsoMount);
+    this.torsoMount.add(parts.upper, this.headMount, this.weaponMount);
+    this.headMount.add(parts.head);
+    this.update(0);
+  }
+
+  /** The animation on the legs and on the torso. */
+  get legsAnimation(): AnimationName {
+    return this.#legs.name;
+  }
+
+  get torsoAnimation(): AnimationName {
+    return this.#torso.name;
+  }
+
+  /**
+   * Starts an animation at `time` (ms, default the last update's): LEGS_ ones on the legs,
+   * TORSO_ ones on the torso, BOTH_ ones on both, as cgame's legsAnim and torsoAnim. Without
+   * an animation.cfg the player keeps showing frame 0.
+   *
+   * @throws RangeError for a name that is no animation of the player's animation.cfg.
+   */
+  play(name: AnimationName, time = this.#time): void {
+    if (
+      !ANIMATION_NAMES.includes(name) ||
+      (this.animationConfig && !this.animationConfig.byName[name])
+    ) {
+      throw new RangeError(`MD3Player.play: no animation "${name}"`);
+    }
+    if (name.startsWith('LEGS_') || name.startsWith('BOTH_')) this.#legs = { name, start: time };
+    if (name.startsWith('TORSO_') || name.startsWith('BOTH_')) this.#torso = { name, start: time };
+    this.update(time);
+  }
+
+  /**
+   * Poses the player at `time` (ms): each timeline's frame by CG_RunLerpFrame's rule
+   * (frameForTime), tags blended between the frames. Without animation.cfg, frame 0.
+   */
+  update(time: number): void {
+    this.#time = time;
+    const cfg = this.animationConfig;
+    const pose = (part: PartLOD, timeline: { name: AnimationName; start: number }) => {
+      let frame = 0;
+      let next = 0;
+      let t = 0;
+      if (cfg) {
+        const p = frameForTime(cfg.byName[timeline.name], time - timeline.start);
+        frame = p.frame;
+        next = p.nextFrame;
+        t = p.t;
+      }
+      for (const model of part.models) model.setFrame(frame, next, t);
+    };
+    pose(this.parts.lower, this.#legs);
+    pose(this.parts.upper, this.#torso);
+    const lower = this.parts.lower.models[0];
+    const upper = this.parts.upper.models[0];
+    mount(this.torsoMount, lower, 'tag_torso');
+    mount(this.headMount, upper, 'tag_head');
+    mount(this.weaponMount, upper, 'tag_weapon');
+  }
+
+  /** Places `object` on a tag of the player (default tag_weapon, in the hand). */
+  attachToTag(object: Object3D, tag: 'tag_weapon' | 'tag_head' | 'tag_torso' = 'tag_weapon'): void {
+    const mounts = {
+      tag_weapon: this.weaponMount,
+      tag_head: this.headMount,
+      tag_torso: this.torsoMount,
+    };
+    mounts[tag].add(object);
+  }
+
+  /** The animations as three.js clips for AnimationMixer, per part (see createAnimationClips). */
+  clips(part: 'lower' | 'upper'): AnimationClip[] {
+    if (!this.animationConfig) return [];
+    return createAnimationClips(this.animationConfig, part, this.parts[part].models[0].numFrames);
+  }
+
+  /** Every part's LOD level 0 MD3Object, for AnimationMixer targets and inspection. */
+  get lower(): MD3Object {
+    return this.parts.lower.models[0];
+  }
+
+  get upper(): MD3Object {
+    return this.parts.upper.models[0];
+  }
+
+  get head(): MD3Object {
+    return this.parts.head.models[0];
+  }
+
+  override dispose(): void {
+    for (const part of PLAYER_PARTS) for (const m of this.parts[part].models) m.dispose();
+  }
+}
+
+/** Copies the pose of a model's tag (already interpolated by setFrame) onto a mount. */
+function mount(target: Object3D, model: MD3Object, tag: string): void {
+  const source = model.tags.get(tag);
+  if (source) target.matrix.copy(source.matrix);
+  else target.matrix.identity();
+  target.matrixWorldNeedsUpdate = true;
+}
+
+/** Finds a player by name (`sarge`) or folder (`models/players/sarge/`, any case, any slash). */
+export function findPlayer(vfs: VirtualFS, which: string): PlayerModel {
+  const name = which.replace(/\\/g, '/').replace(/\/+$/, '').split('/').pop()!.toLowerCase();
+  const { players } = catalogue(vfs);
+  const player = players.find((p) => p.name === name);
+  if (!player) {
+    throw new PlayerError(
+      'NO_PLAYER',
+      `no player "${which}": ${players.length ? `the content has ${players.map((p) => p.name).join(', ')}` : 'the content has no players (models/players/NAME/ with lower, upper and head.md3)'}`,
+    );
+  }
+  return player;
+}
+
+/**
+ * Loads a player from content: its three parts (and their LOD models when asked for), the skin
+ * variant's textures found as the engine finds them, and animation.cfg. Reads only that
+ * player's files and the shader scripts from the VirtualFS.
+ *
+ * Oddities (a surface without a texture, a LOD whose tags or frames differ, no animation.cfg)
+ * are diagnostics on the player, never failures; a missing player or skin variant is a
+ * PlayerError, a broken MD3 its MD3Error (named by file).
+ *
+ * @example
+ * const vfs = new VirtualFS(); vfs.addPK3(bytes, 'pak2-players.pk3');
+ * const sergei = await loadPlayer(new ContentCache(vfs), 'sergei', { skin: 'blue' });
+ * sergei.play('LEGS_RUN'); sergei.update(performance.now());
+ */
+export async function loadPlayer(
+  content: ContentCache,
+  which: string | PlayerModel,
+  options: PlayerOptions = {},
+): Promise<MD3Player> {
+  const vfs = content.vfs;
+  const info = typeof which === 'string' ? findPlayer(vfs, which) : which;
+  const skinName = (options.skin ?? PLAYER_DEFAULTS.skin).toLowerCase();
+  const variant = info.skins.find((s) => s.name === skinName);
+  if (!variant) {
+    throw new PlayerError(
+      'NO_SKIN',
+      `player ${info.name} has no skin "${skinName}": ${info.skins.map((s) => s.name).join(', ') || 'none'}`,
+    );
+  }
+  const lod = options.lod ?? PLAYER_DEFAULTS.lod;
+  const levels = lod === 'auto' ? [0, ...info.lodLevels] : [lod];
+  for (const level of levels) {
+    if (level !== 0 && !info.lodLevels.includes(level)) {
+      throw new PlayerError(
+        'BAD_LOD',
+        `player ${info.name} has no LOD ${level} for all three parts (has 0${info.lodLevels.map((l) => `, ${l}`).join('')})`,
+      );
+    }
+  }
+  const diagnostics: ContentDiagnostic[] = [];
+
+  const readModel = async (path: string): Promise<MD3Model> => {
+    const model = parseMD3(await vfs.read(path));
+    model.name ||= path;
+    return model;
+  };
+  const readSkin = async (part: PlayerPart): Promise<Skin | undefined> => {
+    const path = variant.files[part];
+    if (!path) {
+      diagnostics.push({
+        code: 'MISSING_SKIN',
+        where: info.folder,
+        message: `${info.folder}: no ${part}_${skinName}.skin; ${part} uses its own shaders`,
+      });
+      return undefined;
+    }
+    try {
+      return parseSkin(await vfs.readText(path), path);
+    } catch (error) {
+      diagnostics.push({ code: 'BAD_SKIN', where: path, message: messageOf(error) });
+      return undefined;
+    }
+  };
+  const readAnimations = async (): Promise<AnimationConfig | undefined> => {
+    const path = info.animationCfg;
+    if (!path) {
+      diagnostics.push({
+        code: 'NO_ANIMATION_CFG',
+        where: info.folder,
+        message: `${info.folder}: no animation.cfg; the player stands at frame 0`,
+      });
+      return undefined;
+    }
+    try {
+      return parseAnimationCfg(await vfs.readText(path), path);
+    } catch (error) {
+      diagnostics.push({ code: 'BAD_ANIMATION_CFG', where: path, message: messageOf(error) });
+      return undefined;
+    }
+  };
+
+  const partFiles = (part: PlayerPart) =>
+    levels.map((level) =>
+      level === 0
+        ? info.parts[part].path
+        : info.parts[part].path.replace(/\.md3$/, `_${level}.md3`),
+    );
+  const [animations, ...parts] = await Promise.all([
+    readAnimations(),
+    ...PLAYER_PARTS.map(async (part) => {
+      const files = partFiles(part);
+      const [skin, models] = await Promise.all([readSkin(part), Promise.all(files.map(readModel))]);
+      return { part, files, skin, models };
+    }),
+  ]);
+
+  const objects = {} as Record<PlayerPart, MD3Object[]>;
+  for (const { part, files, skin, models } of parts) {
+    checkParts(part, files, models, diagnostics);
+    objects[part] = await Promise.all(
+      models.map(async (model, i) => {
+        const looks = await content.looks(model.surfaces, skin, files[i], diagnostics);
+        const object = new MD3Object(model, { ...options, look: (s) => looks.get(s.name) });
+        object.name = `${info.name} ${part}${levels[i] ? `_${levels[i]}` : ''}`;
+        return object;
+      }),
+    );
+  }
+  return new MD3Player(info, skinName, objects, animations, lod, diagnostics);
+}
+
+/** LOD models whose frames or tags differ from the base model's, and missing attachment tags. */
+function checkParts(
+  part: PlayerPart,
+  files: string[],
+  models: MD3Model[],
+  diagnostics: ContentDiagnostic[],
+): void {
+  const needed = { lower: ['tag_torso'], upper: ['tag_head', 'tag_weapon'], head: [] }[part];
+  models.forEach((model, i) => {
+    for (const tag of needed) {
+      if (tagIndex(model.tags, tag) < 0) {
+        diagnostics.push({
+          code: 'MISSING_TAG',
+          where: files[i],
+          message: `${files[i]}: no ${tag}; what sits on it stays at the part's origin`,
+        });
+      }
+    }
+  });
+  if (models.length > 1) {
+    for (const d of diagnoseLODs(models[0], models.slice(1))) {
+      diagnostics.push({ code: 'BAD_LOD', where: files[0], message: `${files[0]}: ${d.message}` });
+    }
+  }
+}
+
+function messageOf(error: unknown): string {
+  return error instanceof Error ? error.message : String(error);
+}
+
+/** An MD3 that is not a player part, with what its loading noticed. */
+export interface LoadedModel {
+  object: MD3Object;
+  diagnostics: ContentDiagnostic[];
+}
+
+/**
+ * Loads any MD3 of the content (a weapon, an item, a map object) with its own shaders, as the
+ * engine draws a model without a skin; attach a weapon with `player.attachToTag(object)`.
+ *
+ * @example
+ * const { object } = await loadModel(content, 'models/weapons2/machinegun/machinegun.md3');
+ * player.attachToTag(object, 'tag_weapon');
+ */
+export async function loadModel(
+  content: ContentCache,
+  path: string,
+  options: Omit<MD3ObjectOptions, 'look'> = {},
+): Promise<LoadedModel> {
+  const diagnostics: ContentDiagnostic[] = [];
+  const model = parseMD3(await content.vfs.read(path));
+  const looks = await content.looks(model.surfaces, undefined, path, diagnostics);
+  const object = new MD3Object(model, { ...options, look: (s) => looks.get(s.name) });
+  object.name = path;
+  return { object, diagnostics };
+}
