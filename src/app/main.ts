@@ -1,6 +1,7 @@
 import {
   Box3,
   Color,
+  type DataArrayTexture,
   type DataTexture,
   type Object3D,
   PerspectiveCamera,
@@ -11,12 +12,19 @@ import {
 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { TGALoader } from 'three/examples/jsm/loaders/TGALoader.js';
+import type { AnimationName } from '../formats/animation.js';
 import { frameForTime } from '../formats/animation-time.js';
+import { catalogue, PLAYER_PARTS } from '../formats/catalogue.js';
 import { positionsToYUp } from '../formats/md3/coords.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Surface } from '../formats/md3/types.js';
 import { type Skin, skinShaderFor } from '../formats/skin.js';
+import { type VFSFile, VirtualFS } from '../formats/vfs.js';
+import { ContentCache } from '../three/content.js';
 import { MD3Object, type MD3ObjectOptions, type SurfaceLook } from '../three/md3-object.js';
+import { loadPlayer, type MD3Player } from '../three/player.js';
+import { createDefaultSketchTexture, createSketchTexture } from '../three/sketch-texture.js';
+import { decodeImage } from '../three/textures.js';
 import { averageColor } from '../toon/ramp.js';
 import { type AppParams, parseParams } from './params.js';
 import { fetchPlayer, type PlayerFiles } from './sample.js';
@@ -34,7 +42,7 @@ function setStatus(text: string, state: 'loading' | 'ready' | 'error'): void {
   document.body.dataset.status = state;
 }
 
-const renderer = new WebGLRenderer({ canvas, antialias: true });
+const renderer = new WebGLRenderer({ canvas, antialias: params.antialias });
 renderer.setPixelRatio(window.devicePixelRatio);
 const scene = new Scene();
 scene.background = new Color(params.background);
@@ -80,14 +88,34 @@ interface Player {
   head: MD3Object;
 }
 
+/** Sketch mode's stroke textures, made once and shared by every part of the model. */
+let strokes: DataArrayTexture | undefined;
+
 /** MD3Object's options for the page's settings. */
 function objectOptions(p: AppParams): Omit<MD3ObjectOptions, 'look'> {
+  const sketch = p.mode === 'sketch';
+  if (sketch) strokes ??= createDefaultSketchTexture({ buckets: p.buckets });
   return {
+    style: p.mode,
     ramp: {
       tones: p.tones,
-      ...(p.thresholds ? { thresholds: p.thresholds } : {}),
+      ...(p.thresholds && !sketch ? { thresholds: p.thresholds } : {}),
       shadingFactor: p.shading,
     },
+    ...(sketch
+      ? {
+          sketch: {
+            buckets: p.buckets,
+            ...(p.thresholds ? { thresholds: p.thresholds } : {}),
+            method: p.sketch,
+            mapping: p.mapping,
+            scale: p.strokeScale,
+            blend: p.blend,
+            debugBuckets: p.debug === 'buckets',
+            strokes,
+          },
+        }
+      : {}),
     colorMode: p.color,
     light: { lightDirection: new Vector3(...p.light), lightSpace: p.lightSpace },
     outline: { mode: p.outline, width: p.width, color: p.outlineColor, creaseAngle: p.crease },
@@ -165,7 +193,9 @@ function pose(time: number, frame: number | undefined): void {
 }
 
 function animate(now: number): void {
-  pose(paused ?? now - started, params.frame);
+  const time = paused ?? now - started;
+  if (contentPlayer) contentPlayer.update(params.time ?? time);
+  pose(time, params.frame);
 }
 
 /** A neutral colour for a bare model's surfaces (no skin, so no textures to look for). */
@@ -189,11 +219,94 @@ async function startModel(url: string): Promise<void> {
   );
 }
 
+/** A player from Quake 3 content: `model=` a .pk3 or a folder, `player=`, `skin=`, ... */
+let contentPlayer: MD3Player | undefined;
+
+async function startContent(url: string): Promise<void> {
+  const vfs = new VirtualFS();
+  if (/\.pk3$/i.test(url)) {
+    vfs.addPK3(new Uint8Array(await (await fetchOk(url)).arrayBuffer()), url);
+  } else {
+    await vfs.addFiles(await folderFiles(url), url);
+  }
+  const content = new ContentCache(vfs);
+  const players = catalogue(vfs).players;
+  const which = params.player ?? players[0]?.name;
+  if (which === undefined) throw new Error(`${url}: no player models in it`);
+  const player = await loadPlayer(content, which, {
+    ...objectOptions(params),
+    skin: params.skin,
+    lod: params.lod,
+  });
+  for (const [name, part] of [
+    ['legs', params.legs],
+    ['torso', params.torso],
+  ] as const) {
+    if (part === undefined) continue;
+    try {
+      player.play(part as AnimationName, 0);
+    } catch {
+      console.warn(`md3-toon: ${name}=${part} ignored: ${player.name} has no such animation`);
+    }
+  }
+  contentPlayer = player;
+  scene.add(player);
+  player.update(params.time ?? 0);
+  player.updateMatrixWorld(true);
+  frameObject(player);
+  for (const d of player.diagnostics) console.info(`md3-toon: ${d.message}`);
+  const surfaces = PLAYER_PARTS.reduce((n, p) => n + player.parts[p].models[0].surfaces.length, 0);
+  setStatus(
+    `${player.name} (${player.skin}): 3 parts, ${surfaces} surfaces, ${player.diagnostics.length} diagnostics`,
+    'ready',
+  );
+}
+
+async function fetchOk(url: string): Promise<Response> {
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
+  return response;
+}
+
+/**
+ * A folder URL's files: the URL answers with a JSON array of paths relative to it. Mounted as the
+ * game sees them: below the `models/` in the URL when there is one, else as
+ * `models/players/FOLDER/`. Each file is fetched only when read.
+ */
+async function folderFiles(url: string): Promise<VFSFile[]> {
+  const list: unknown = await (await fetchOk(url)).json();
+  if (!Array.isArray(list) || !list.every((p) => typeof p === 'string')) {
+    throw new Error(`${url}: the folder listing is not a JSON array of file names`);
+  }
+  const base = new URL(url, window.location.href);
+  const at = base.pathname.toLowerCase().lastIndexOf('/models/');
+  const prefix =
+    at >= 0
+      ? base.pathname.slice(at + 1)
+      : `models/players/${base.pathname.split('/').filter(Boolean).pop() ?? 'player'}/`;
+  return (list as string[]).map((path) => ({
+    path: prefix + path,
+    read: async () => new Uint8Array(await (await fetchOk(new URL(path, base).href)).arrayBuffer()),
+  }));
+}
+
+/** `strokes=`: the user's own stroke images, decoded like any texture, one layer each. */
+async function loadStrokes(urls: string[]): Promise<DataArrayTexture> {
+  const images = await Promise.all(
+    urls.map(async (url) =>
+      decodeImage(new Uint8Array(await (await fetchOk(url)).arrayBuffer()), url),
+    ),
+  );
+  return createSketchTexture(images, 256);
+}
+
 async function start(): Promise<void> {
   if (params.render) status.hidden = true;
   setStatus('Loading the sample model…', 'loading');
   try {
-    if (params.model !== undefined) await startModel(params.model);
+    if (params.mode === 'sketch' && params.strokes) strokes = await loadStrokes(params.strokes);
+    if (params.model !== undefined && /\.md3$/i.test(params.model)) await startModel(params.model);
+    else if (params.model !== undefined) await startContent(params.model);
     else await startSample();
   } catch (error) {
     setStatus(error instanceof Error ? error.message : String(error), 'error');

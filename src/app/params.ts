@@ -8,10 +8,29 @@
 export type Vec3 = [number, number, number];
 
 export interface AppParams {
+  /** `cel`: the ramp; `sketch`: pencil strokes. */
+  mode: 'cel' | 'sketch';
   /** Number of cel tones, 2..8. */
   tones: number;
-  /** `tones - 1` strictly ascending values in [0, 1]; undefined: evenly spaced. */
+  /**
+   * Cel: `tones - 1` strictly ascending values in [0, 1]; sketch: `buckets - 1` in [-1, 1].
+   * Undefined: evenly spaced.
+   */
   thresholds: number[] | undefined;
+  /** Number of sketch textures, 2..8. */
+  buckets: number;
+  /** Sketch: `cpu` cuts triangles at bucket boundaries, `gpu` picks per pixel. */
+  sketch: 'cpu' | 'gpu';
+  /** Sketch texture coordinates. */
+  mapping: 'uv' | 'screen' | 'object';
+  /** Sketch stroke size, (0, 16]. */
+  strokeScale: number;
+  /** Sketch: blend band between neighbouring tones, in units of dot(N, L), [0, 1]. */
+  blend: number;
+  /** Sketch: your own stroke images, one per bucket (darkest first), paths on this site. */
+  strokes: string[] | undefined;
+  /** Sketch: `buckets` draws each bucket in a flat colour (its boundaries alone). */
+  debug: 'none' | 'buckets';
   /** Each darker tone is the previous times this, in linear light, in [0, 1]. */
   shading: number;
   /** Towards the light (not normalised; not all zero). */
@@ -31,17 +50,39 @@ export interface AppParams {
   /** Background colour, 0xrrggbb. */
   background: number;
   /**
-   * One .md3 to show instead of the sample (a path on this site, e.g. `/models/x/head.md3`),
-   * drawn in `fallback` colour: a bare model names no textures the page could find.
+   * What to show instead of the sample, a path on this site: one `.md3` (drawn in a neutral
+   * colour: a bare model names no textures the page could find), a `.pk3`, or a folder ending
+   * in `/` whose URL answers with a JSON list of its files (a player folder).
    */
   model: string | undefined;
+  /** With a .pk3 or folder `model`: the player to show (default: the first by name). */
+  player: string | undefined;
+  /** Player skin variant (default `default`). */
+  skin: string;
+  /** Player animations for the legs and the torso (defaults LEGS_IDLE, TORSO_STAND). */
+  legs: string | undefined;
+  torso: string | undefined;
+  /** A fixed animation time in ms for players (default: animated). */
+  time: number | undefined;
+  /** Player LOD: 0, 1, 2 or auto. */
+  lod: number | 'auto';
   /** Picture only, no status line (md3-toon render). */
   render: boolean;
+  /** Multisampled edges (`antialias=0`: one sample a pixel, e.g. to compare renderings). */
+  antialias: boolean;
 }
 
 export const APP_DEFAULTS: Readonly<AppParams> = Object.freeze({
+  mode: 'cel' as const,
   tones: 2,
   thresholds: undefined,
+  buckets: 4,
+  sketch: 'cpu' as const,
+  mapping: 'screen' as const,
+  strokeScale: 1,
+  blend: 0,
+  strokes: undefined,
+  debug: 'none' as const,
   shading: 0.5,
   light: [0.4, 0.8, 0.6] as Vec3,
   lightSpace: 'world' as const,
@@ -54,12 +95,27 @@ export const APP_DEFAULTS: Readonly<AppParams> = Object.freeze({
   frame: undefined,
   background: 0x20242c,
   model: undefined,
+  player: undefined,
+  skin: 'default',
+  legs: undefined,
+  torso: undefined,
+  time: undefined,
+  lod: 0,
   render: false,
+  antialias: true,
 });
 
 export const PARAM_NAMES = [
+  'mode',
   'tones',
   'thresholds',
+  'buckets',
+  'sketch',
+  'mapping',
+  'strokeScale',
+  'blend',
+  'strokes',
+  'debug',
   'shading',
   'light',
   'lightSpace',
@@ -72,7 +128,14 @@ export const PARAM_NAMES = [
   'frame',
   'background',
   'model',
+  'player',
+  'skin',
+  'legs',
+  'torso',
+  'time',
+  'lod',
   'render',
+  'antialias',
 ] as const;
 
 export const MAX_OUTLINE_WIDTH = 64;
@@ -146,20 +209,51 @@ export function parseParams(
     return value;
   }
 
+  params.mode = read('mode', oneOf(['cel', 'sketch'] as const), 'cel or sketch') ?? params.mode;
   params.tones = read('tones', inRange(2, 8, true), 'an integer in 2..8') ?? params.tones;
+  params.buckets = read('buckets', inRange(2, 8, true), 'an integer in 2..8') ?? params.buckets;
+  const sketch = params.mode === 'sketch';
+  const count = (sketch ? params.buckets : params.tones) - 1;
+  const low = sketch ? -1 : 0;
   const thresholds = read(
     'thresholds',
     (t) => {
       const list = parseList(t);
-      if (!list || list.length !== params.tones - 1) return undefined;
+      if (!list || list.length !== count) return undefined;
       for (let i = 0; i < list.length; i++) {
-        if (list[i] < 0 || list[i] > 1 || (i > 0 && list[i] <= list[i - 1])) return undefined;
+        if (list[i] < low || list[i] > 1 || (i > 0 && list[i] <= list[i - 1])) return undefined;
       }
       return list;
     },
-    `${params.tones - 1} strictly ascending numbers in [0, 1] (one fewer than tones)`,
+    `${count} strictly ascending numbers in [${low}, 1] (one fewer than ${sketch ? 'buckets' : 'tones'})`,
   );
   if (thresholds) params.thresholds = thresholds;
+  params.sketch = read('sketch', oneOf(['cpu', 'gpu'] as const), 'cpu or gpu') ?? params.sketch;
+  params.mapping =
+    read('mapping', oneOf(['uv', 'screen', 'object'] as const), 'uv, screen or object') ??
+    params.mapping;
+  params.strokeScale =
+    read(
+      'strokeScale',
+      (t) => {
+        const n = parseNumber(t);
+        return n !== undefined && n > 0 && n <= 16 ? n : undefined;
+      },
+      'a number in (0, 16]',
+    ) ?? params.strokeScale;
+  params.blend = read('blend', inRange(0, 1), 'a number in [0, 1]') ?? params.blend;
+  params.strokes =
+    read(
+      'strokes',
+      (t) => {
+        const list = t.split(',').map((p) => p.trim());
+        const ok = list.every((p) => /^\/(?!\/)[^\\]*\.(png|jpe?g|tga)$/i.test(p));
+        return ok && list.length === params.buckets ? list : undefined;
+      },
+      `${params.buckets} image paths on this site (.png, .jpg or .tga), darkest first, one per bucket`,
+    ) ?? params.strokes;
+  params.debug =
+    read('debug', oneOf(['none', 'buckets'] as const), 'none or buckets') ?? params.debug;
   params.shading = read('shading', inRange(0, 1), 'a number in [0, 1]') ?? params.shading;
   params.light =
     read(
@@ -204,9 +298,26 @@ export function parseParams(
   params.model =
     read(
       'model',
-      (t) => (/^\/(?!\/)[^\\]*\.md3$/i.test(t) ? t : undefined),
-      'a path on this site ending in .md3',
+      (t) => (/^\/(?!\/)[^\\]*(\.md3|\.pk3|\/)$/i.test(t) ? t : undefined),
+      'a path on this site ending in .md3, .pk3 or /',
     ) ?? params.model;
+  const name = (t: string) =>
+    /^[\w.-]{1,64}$/.test(t.trim()) ? t.trim().toLowerCase() : undefined;
+  params.player = read('player', name, 'a player folder name') ?? params.player;
+  params.skin = read('skin', name, 'a skin variant name') ?? params.skin;
+  const animation = (t: string) =>
+    /^(BOTH|LEGS|TORSO)_[A-Z0-9]+$/.test(t.trim()) ? t.trim() : undefined;
+  params.legs = read('legs', animation, 'an animation name such as LEGS_RUN') ?? params.legs;
+  params.torso = read('torso', animation, 'an animation name such as TORSO_ATTACK') ?? params.torso;
+  params.time =
+    read('time', inRange(0, Number.MAX_SAFE_INTEGER), 'milliseconds >= 0') ?? params.time;
+  params.lod =
+    read(
+      'lod',
+      (t) => (t.trim() === 'auto' ? 'auto' : inRange(0, 2, true)(t)),
+      '0, 1, 2 or auto',
+    ) ?? params.lod;
   params.render = read('render', oneOf(['0', '1'] as const), '0 or 1') === '1';
+  params.antialias = read('antialias', oneOf(['0', '1'] as const), '0 or 1') !== '0';
   return params;
 }

@@ -45,7 +45,67 @@ describe('parseParams', () => {
       background: 0xffffff,
       model: undefined,
       render: false,
+      mode: 'cel',
+      buckets: 4,
+      sketch: 'cpu',
+      mapping: 'screen',
+      strokeScale: 1,
+      blend: 0,
+      debug: 'none',
+      strokes: undefined,
+      player: undefined,
+      skin: 'default',
+      legs: undefined,
+      torso: undefined,
+      time: undefined,
+      lod: 0,
+      antialias: true,
     });
+  });
+
+  it('reads the sketch and player parameters', () => {
+    const { params, warnings } = parse(
+      '?mode=sketch&buckets=5&thresholds=-0.5,0,0.4,0.8&sketch=gpu&mapping=object&strokeScale=2' +
+        '&blend=0.1&debug=buckets&antialias=0&model=/pak2.pk3&player=Sergei&skin=blue' +
+        '&legs=LEGS_RUN&torso=TORSO_ATTACK&time=1500&lod=auto',
+    );
+    expect(warnings).toEqual([]);
+    expect(params).toMatchObject({
+      mode: 'sketch',
+      buckets: 5,
+      // Sketch thresholds are values of dot(N, L): negative ones are allowed.
+      thresholds: [-0.5, 0, 0.4, 0.8],
+      sketch: 'gpu',
+      mapping: 'object',
+      strokeScale: 2,
+      blend: 0.1,
+      debug: 'buckets',
+      antialias: false,
+      model: '/pak2.pk3',
+      player: 'sergei',
+      skin: 'blue',
+      legs: 'LEGS_RUN',
+      torso: 'TORSO_ATTACK',
+      time: 1500,
+      lod: 'auto',
+    });
+  });
+
+  it.each([
+    ['mode=sketch&buckets=3&thresholds=0.5', 'thresholds'],
+    ['thresholds=-0.5', 'thresholds'],
+    ['buckets=9', 'buckets'],
+    ['sketch=both', 'sketch'],
+    ['mapping=sphere', 'mapping'],
+    ['strokeScale=0', 'strokeScale'],
+    ['blend=2', 'blend'],
+    ['legs=run', 'legs'],
+    ['lod=3', 'lod'],
+    ['player=../x', 'player'],
+    ['model=//evil.example/x.pk3', 'model'],
+  ])('ignores %s with a warning', (query, name) => {
+    const { warnings } = parse(query);
+    expect(warnings.join('\n')).toMatch(new RegExp(`${name}=`));
   });
 
   it('accepts URLSearchParams, and takes the last of repeated values', () => {

@@ -1,0 +1,120 @@
+/**
+ * Assembled OpenArena players rendered from the real pk3 (served to the page as one archive,
+ * never extracted): cel-shaded from each surface's texture colour, and sketched.
+ */
+import { readFileSync } from 'node:fs';
+import { expect, type Page, test } from '@playwright/test';
+import { resolveSurfaceShader } from '../../src/formats/catalogue.js';
+import { parseMD3 } from '../../src/formats/md3/read.js';
+import { buildShaderLibrary, surfaceMaterial } from '../../src/formats/shader-script.js';
+import { parseSkin } from '../../src/formats/skin.js';
+import { decodeTGA } from '../../src/formats/tga.js';
+import { VirtualFS } from '../../src/formats/vfs.js';
+import { averageColor, buildRamp } from '../../src/toon/ramp.js';
+import { OPENARENA_PK3 } from '../utils/openarena.js';
+import { count, decode, isBackground, isDark, load, type Picture, type RGB } from './pixels.js';
+
+const PACK_URL = '/content/pak2-players.pk3';
+
+async function servePack(page: Page): Promise<void> {
+  const body = readFileSync(OPENARENA_PK3);
+  // By path: a glob could also match the page's own URL, whose query names the pack.
+  await page.route(
+    (url) => url.pathname === PACK_URL,
+    (route) => route.fulfill({ body, contentType: 'application/octet-stream' }),
+  );
+}
+
+/**
+ * Each surface's lit tone in the 2-tone ramp of its texture's average colour, as sRGB bytes,
+ * found here from the format library alone (skin, shader scripts, TGA): what the page must show.
+ */
+async function litTones(player: string): Promise<Map<string, RGB>> {
+  const vfs = new VirtualFS();
+  vfs.addPK3(new Uint8Array(readFileSync(OPENARENA_PK3)), 'pak2-players.pk3');
+  const scripts = vfs.list('scripts/').filter((p) => p.endsWith('.shader'));
+  const library = buildShaderLibrary(
+    await Promise.all(scripts.map(async (path) => ({ path, text: await vfs.readText(path) }))),
+  );
+  const tones = new Map<string, RGB>();
+  for (const part of ['lower', 'upper', 'head']) {
+    const folder = `models/players/${player}/`;
+    const model = parseMD3(await vfs.read(`${folder}${part}.md3`));
+    const skin = parseSkin(await vfs.readText(`${folder}${part}_default.skin`));
+    for (const surface of model.surfaces) {
+      const shader = resolveSurfaceShader(skin, surface.name, surface.shaders[0]?.name);
+      if (!shader) continue;
+      const material = surfaceMaterial(library, shader);
+      const path = material.imageCandidates.find((p) => vfs.has(p));
+      if (!path?.endsWith('.tga')) continue;
+      const image = decodeTGA(await vfs.read(path), path);
+      const color = averageColor(image.data, image.width, image.height, {
+        ignoreAlpha: material.transparency === 'opaque',
+      });
+      const ramp = buildRamp(color);
+      const last = ramp.length - 4;
+      tones.set(surface.name, [ramp[last], ramp[last + 1], ramp[last + 2]]);
+    }
+  }
+  return tones;
+}
+
+function near(c: RGB, t: RGB, tolerance = 6): boolean {
+  return (
+    Math.abs(c[0] - t[0]) <= tolerance &&
+    Math.abs(c[1] - t[1]) <= tolerance &&
+    Math.abs(c[2] - t[2]) <= tolerance
+  );
+}
+
+async function canvas(page: Page): Promise<Picture> {
+  return decode(await page.locator('#view').screenshot());
+}
+
+test('sergei from the pk3, cel-shaded: the colours of his textures, outlined', async ({ page }) => {
+  test.setTimeout(120_000);
+  await servePack(page);
+  await load(page, `model=${PACK_URL}&player=sergei&time=0`);
+  await expect(page.locator('#status')).toHaveText(/sergei \(default\): 3 parts/);
+  await expect(page.locator('#view')).toHaveScreenshot('player-sergei-cel.png', {
+    maxDiffPixels: 30,
+  });
+  const pic = await canvas(page);
+  const model = count(pic, (c) => !isBackground(c));
+  expect(model, 'model pixels').toBeGreaterThan(4000);
+  expect(count(pic, isDark), 'outline pixels').toBeGreaterThan(400);
+  // The lit tone of several surfaces' own texture colours is on screen.
+  const tones = await litTones('sergei');
+  const shown = [...tones].filter(([, tone]) => count(pic, (c) => near(c, tone)) >= 30);
+  expect(
+    shown.length,
+    `lit tones on screen: ${shown.map(([n]) => n).join(', ')}`,
+  ).toBeGreaterThanOrEqual(3);
+});
+
+test('major from the pk3, sketched with the outline; a bad player name is an error', async ({
+  page,
+}) => {
+  test.setTimeout(120_000);
+  await servePack(page);
+  await load(page, `model=${PACK_URL}&player=major&time=0&mode=sketch&buckets=4`);
+  await expect(page.locator('#view')).toHaveScreenshot('player-major-sketch.png', {
+    maxDiffPixels: 30,
+  });
+  const pic = await canvas(page);
+  const model = count(pic, (c) => !isBackground(c));
+  expect(model, 'model pixels').toBeGreaterThan(4000);
+  // Pencil on paper: light paper, grey strokes, black outline.
+  const paper = count(pic, (c) => c[0] + c[1] + c[2] > 3 * 200 && !isBackground(c));
+  const strokes = count(
+    pic,
+    (c) => !isBackground(c) && c[0] + c[1] + c[2] <= 3 * 200 && !isDark(c),
+  );
+  expect(paper / model, 'paper').toBeGreaterThan(0.1);
+  expect(strokes / model, 'strokes').toBeGreaterThan(0.05);
+  expect(count(pic, isDark), 'outline pixels').toBeGreaterThan(400);
+
+  await page.goto(`/?model=${PACK_URL}&player=sarge`);
+  await expect(page.locator('body')).toHaveAttribute('data-status', 'error', { timeout: 30_000 });
+  await expect(page.locator('#status')).toHaveText(/no player "sarge": the content has assassin/);
+});
