@@ -19,6 +19,7 @@ import {
   userMessage,
   ZIP_MAGIC,
 } from './common.js';
+import { readPlayerInput } from './content-input.js';
 import {
   formatSummary,
   formatSummaryJSON,
@@ -27,6 +28,7 @@ import {
   type SummaryOptions,
   summarizeModel,
 } from './inspect.js';
+import { formatPlayer, type PlayerSummary, summarizePlayer } from './inspect-player.js';
 import { render } from './render.js';
 
 export { type CLIIO, EXIT_INPUT, EXIT_OK, EXIT_USAGE, splitTarget, type Target } from './common.js';
@@ -34,14 +36,17 @@ export { type CLIIO, EXIT_INPUT, EXIT_OK, EXIT_USAGE, splitTarget, type Target }
 export const USAGE = `Usage: md3-toon <command> [options]
 
 Commands:
-  inspect <target>...   summarise MD3 models
-  render <target>       draw a model cel-shaded to a PNG (md3-toon render --help)
+  inspect <target>...   summarise MD3 models and players
+  render <target>       draw a model or player cel-shaded or sketched to a PNG
+                        (md3-toon render --help)
   help                  print this help
 
 A target is one of:
   file.md3                          one model
   archive.pk3                       every .md3 in the archive, sorted by path
   archive.pk3:path/in/archive.md3   one member (case-insensitive, "\\" equals "/")
+  archive.pk3:models/players/NAME   a player: parts, skins, LODs, animations
+  folder/models/players/NAME        the same from a folder
 A path that exists as a file is always taken whole, so names containing ":" work.
 
 Options for inspect:
@@ -69,6 +74,15 @@ class Reporter {
   constructor(io: CLIIO, json: boolean) {
     this.#io = io;
     this.#json = json;
+  }
+
+  player(summary: PlayerSummary): void {
+    this.#io.stdout(
+      this.#json
+        ? `${JSON.stringify(summary)}\n`
+        : `${this.#count > 0 ? '\n' : ''}${formatPlayer(summary)}`,
+    );
+    this.#count++;
   }
 
   model(summary: ModelSummary): void {
@@ -181,8 +195,36 @@ function inspectArchive(
   }
 }
 
+/** A player: `archive.pk3:models/players/NAME` or a folder. */
+async function inspectPlayer(
+  report: Reporter,
+  arg: string,
+  source: { archive: string; member: string } | { folder: string },
+): Promise<void> {
+  try {
+    report.player(summarizePlayer(arg, await readPlayerInput(source, 'default')));
+  } catch (error) {
+    report.error(
+      arg,
+      userMessage(error) ?? (error instanceof Error ? error.message : String(error)),
+    );
+  }
+}
+
 async function inspectTarget(report: Reporter, arg: string, options: SummaryOptions) {
   const target = splitTarget(arg, isFileSync);
+  const folder = await stat(target.kind === 'file' ? target.path : '').then(
+    (s) => s.isDirectory(),
+    () => false,
+  );
+  if (target.kind === 'file' && folder) {
+    await inspectPlayer(report, arg, { folder: target.path });
+    return;
+  }
+  if (target.kind === 'member' && !/\.md3$/i.test(target.member)) {
+    await inspectPlayer(report, arg, target);
+    return;
+  }
   if (target.kind === 'file') {
     const bytes = await readInput(report, arg, target.path);
     if (bytes === undefined) return;

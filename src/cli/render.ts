@@ -11,6 +11,7 @@ import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
 import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
+import { parseParams } from '../app/params.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import { normalizePK3Path, PK3Archive } from '../formats/pk3.js';
 import { CHROMIUM_ARGS, CHROMIUM_PATH } from './chromium.js';
@@ -25,26 +26,46 @@ import {
   UsageError,
   userMessage,
 } from './common.js';
+import { readPlayerInput } from './content-input.js';
 
-export const RENDER_USAGE = `Usage: md3-toon render <file.md3 | archive.pk3:path.md3> --out file.png [options]
+export const RENDER_USAGE = `Usage: md3-toon render <model> --out file.png [options]
+  <model>: file.md3, archive.pk3:path.md3, or a player: archive.pk3:models/players/NAME
+  or a models/players/NAME folder (legs, torso and head assembled on their tags)
   --width N --height N          image size in pixels (default 512 x 512)
-  --mode cel                    rendering mode (cel)
-  --tones N                     2..8 tones (default 2)
-  --thresholds a,b,...          tones-1 ascending values of clamp(dot(N, L), 0, 1)
-  --shading-factor F            each darker tone is the colour times F, in linear light (0.5)
+  --mode cel|sketch             cel shading (default) or pencil sketch
+  --tones N                     cel: 2..8 tones (default 2)
+  --thresholds a,b,...          cel: tones-1 ascending values of clamp(dot(N, L), 0, 1);
+                                sketch: buckets-1 ascending values of dot(N, L) in [-1, 1]
+  --shading-factor F            cel: each darker tone is the colour times F, linear light (0.5)
+  --buckets N                   sketch: 2..8 stroke textures (default 4)
+  --sketch cpu|gpu              sketch: exact subdivision on the CPU (default) or per pixel
+  --mapping uv|screen|object    sketch: stroke texture coordinates (default screen)
+  --stroke-scale F              sketch: stroke size, (0, 16] (default 1)
+  --blend W                     sketch: blend band between tones, [0, 1] (default 0: hard)
   --light x,y,z                 towards the light, world axes (Y up)
   --outline backface|silhouette|none   (default backface)
   --outline-width N             in pixels (default 3)
   --outline-color RRGGBB        (default 000000)
   --frame N                     frame, fractions blend towards the next (default 0)
   --normals file|computed       (default file)
+  --color flat|texture          cel: the texture's average colour (default) or texture x tone
+  --skin NAME                   player: skin variant (default default)
+  --legs ANIM --torso ANIM      player: animations (default LEGS_IDLE, TORSO_STAND)
+  --time MS                     player: animation time in ms (default 0)
+  --lod 0|1|2|auto              player: level of detail (default 0)
   --background RRGGBB           (default 20242c)
 Chromium: /usr/bin/chromium, or CHROMIUM_PATH.
 `;
 
 /** Query parameters of the page, from the command's options (the page validates them too). */
 const PARAMS: Record<string, string> = {
+  mode: 'mode',
   tones: 'tones',
+  buckets: 'buckets',
+  sketch: 'sketch',
+  mapping: 'mapping',
+  'stroke-scale': 'strokeScale',
+  blend: 'blend',
   thresholds: 'thresholds',
   'shading-factor': 'shading',
   light: 'light',
@@ -53,10 +74,16 @@ const PARAMS: Record<string, string> = {
   'outline-color': 'outlineColor',
   frame: 'frame',
   normals: 'normals',
+  color: 'color',
+  skin: 'skin',
+  legs: 'legs',
+  torso: 'torso',
+  time: 'time',
+  lod: 'lod',
   background: 'background',
 };
 
-const STRING_OPTIONS = ['out', 'width', 'height', 'mode', ...Object.keys(PARAMS)] as const;
+const STRING_OPTIONS = ['out', 'width', 'height', ...Object.keys(PARAMS)] as const;
 
 /** Where the built page is: dist-app/ beside dist/ (`npm run build`). */
 const APP_DIR = fileURLToPath(new URL('../../dist-app/', import.meta.url));
@@ -81,13 +108,24 @@ function size(value: string | undefined, name: string, fallback: number): number
   return Number(value);
 }
 
-/** Serves the built page and the model on 127.0.0.1 only. */
-function serve(model: Uint8Array): Promise<{ server: Server; origin: string }> {
+/** What the page is given to show: files at URL paths below `/__input/`. */
+type Input = Map<string, () => Promise<Uint8Array | string>>;
+
+/** Serves the built page and the input on 127.0.0.1 only. */
+function serve(input: Input): Promise<{ server: Server; origin: string }> {
   const server = createServer((request, response) => {
     const path = decodeURIComponent(new URL(request.url ?? '/', 'http://x').pathname);
-    if (path === '/__input/model.md3') {
-      response.writeHead(200, { 'content-type': TYPES['.md3'] });
-      response.end(model);
+    const item = input.get(path);
+    if (item) {
+      item().then(
+        (body) => {
+          response.writeHead(200, {
+            'content-type': typeof body === 'string' ? 'application/json' : TYPES['.md3'],
+          });
+          response.end(body);
+        },
+        () => response.writeHead(500).end(),
+      );
       return;
     }
     const file = normalize(join(APP_DIR, path === '/' ? 'index.html' : path));
@@ -113,6 +151,62 @@ function serve(model: Uint8Array): Promise<{ server: Server; origin: string }> {
       resolve({ server, origin: `http://127.0.0.1:${port}` });
     });
   });
+}
+
+/**
+ * The page's `model` (and `player`) for the argument, and the files to serve. A pk3 member or
+ * folder that is not an .md3 is a player.
+ */
+async function readInput(
+  arg: string,
+  values: Record<string, string | boolean | undefined>,
+): Promise<{ input: Input; query: Record<string, string> }> {
+  const target = splitTarget(arg, isFileSync);
+  const skin = typeof values.skin === 'string' ? values.skin.toLowerCase() : 'default';
+  const asPlayer =
+    target.kind === 'member'
+      ? !/\.md3$/i.test(target.member)
+      : await stat(target.path).then(
+          (s) => s.isDirectory(),
+          () => false,
+        );
+  if (!asPlayer) {
+    for (const option of ['skin', 'legs', 'torso', 'time', 'lod']) {
+      if (values[option] !== undefined) {
+        throw new UsageError(`render: --${option} is for players; ${arg} is one .md3`);
+      }
+    }
+    const bytes = await readModel(arg);
+    parseMD3(bytes);
+    return {
+      input: new Map([['/__input/model.md3', async () => bytes]]),
+      query: { model: '/__input/model.md3' },
+    };
+  }
+  const player = await readPlayerInput(
+    target.kind === 'member' ? target : { folder: target.path },
+    skin,
+  );
+  for (const option of ['legs', 'torso'] as const) {
+    const name = values[option];
+    if (typeof name === 'string' && player.animation && !(name in player.animation.byName)) {
+      throw new Error(`--${option} ${name}: player ${player.player.name} has no such animation`);
+    }
+  }
+  const input: Input = new Map();
+  if (player.archive) {
+    const bytes = player.archive;
+    input.set('/__input/archive.pk3', async () => bytes);
+    return { input, query: { model: '/__input/archive.pk3', player: player.player.name } };
+  }
+  const { mount, files } = player.folder!;
+  const base = `/__input/${mount}`;
+  const list = JSON.stringify([...files.keys()]);
+  input.set(base, async () => list);
+  for (const [path, file] of files) {
+    input.set(base + path, async () => new Uint8Array(await readFile(file)));
+  }
+  return { input, query: { model: base, player: player.player.name } };
 }
 
 async function readModel(arg: string): Promise<Uint8Array> {
@@ -156,9 +250,22 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   }
   if (positionals.length !== 1) throw new UsageError('render: give exactly one model');
   if (!values.out) throw new UsageError('render: --out file.png is required');
-  if (values.mode !== undefined && values.mode !== 'cel') {
-    throw new UsageError(`render: --mode "${values.mode}" is not available (cel)`);
+  const query = new URLSearchParams({ model: '/__input/model.md3', render: '1' });
+  const names = new Map<string, string>();
+  for (const [option, param] of Object.entries(PARAMS)) {
+    const value = values[option as keyof typeof values];
+    if (typeof value === 'string') {
+      query.set(param, value);
+      names.set(param, option);
+    }
   }
+  // The page would take its default for a bad value, with a warning: here it is an error.
+  parseParams(query, (warning) => {
+    const [, name, rest] = /^md3-toon: (\w+)=(.*)$/.exec(warning) ?? [];
+    throw new UsageError(
+      `render: --${names.get(name) ?? name} ${(rest ?? warning).replace(' ignored: ', ': ')}`,
+    );
+  });
   const width = size(values.width, 'width', 512);
   const height = size(values.height, 'height', 512);
   const input = positionals[0];
@@ -167,11 +274,11 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     return EXIT_INPUT;
   };
 
-  let bytes: Uint8Array;
+  let served: Awaited<ReturnType<typeof readInput>>;
   try {
-    bytes = await readModel(input);
-    parseMD3(bytes);
+    served = await readInput(input, values);
   } catch (error) {
+    if (error instanceof UsageError) throw error;
     const message = userMessage(error) ?? (error instanceof Error ? error.message : String(error));
     return fail(message);
   }
@@ -185,12 +292,10 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     );
   }
 
-  const query = new URLSearchParams({ model: '/__input/model.md3', render: '1' });
-  for (const [option, param] of Object.entries(PARAMS)) {
-    const value = values[option as keyof typeof values];
-    if (typeof value === 'string') query.set(param, value);
-  }
-  const { server, origin } = await serve(bytes);
+  for (const [key, value] of Object.entries(served.query)) query.set(key, value);
+  // A picture of a moment: players stand at time 0 unless --time says otherwise.
+  if (served.query.player && !query.has('time')) query.set('time', '0');
+  const { server, origin } = await serve(served.input);
   const browser = await chromium.launch({
     executablePath,
     args: [...CHROMIUM_ARGS],

@@ -176,7 +176,11 @@ describe('md3-toon inspect, bad input', () => {
     ['a missing file', 'missing.md3', /missing\.md3: no such file$/m],
     ['a missing archive', 'missing.pk3:x.md3', /missing\.pk3:x\.md3: no such file$/m],
     ['a file that is not an md3', 'notes.txt', /notes\.txt: header: ident is 6e 6f 74 20/],
-    ['a directory', '.', /is a directory/],
+    [
+      'a folder that is no player',
+      '.',
+      /no player ".*" \(models\/players\/NAME\/ with lower, upper and head\.md3\)/,
+    ],
     ['a file named .pk3 that is no zip', 'garbage.pk3', /garbage\.pk3: pk3: /],
     ['an archive without models', 'empty.pk3', /empty\.pk3: the archive holds no \.md3 files$/m],
     ['a missing member', 'pack.pk3:models/test/nope.md3', /no file "models\/test\/nope\.md3"/],

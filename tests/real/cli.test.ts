@@ -1,7 +1,7 @@
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { join } from 'node:path';
+import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { afterAll, describe, expect, it } from 'vitest';
 import type { ModelSummary } from '../../src/cli/inspect.js';
@@ -99,5 +99,39 @@ describe('md3-toon inspect on the OpenArena player pack', () => {
     const lines = r.stderr.trimEnd().split('\n');
     expect(lines).toHaveLength(1);
     expect(lines[0]).toMatch(/^md3-toon: .*lower\.md3: .*\(offset 0x[0-9a-f]+\)$/);
+  });
+});
+
+describe('md3-toon inspect on players', () => {
+  it('summarises a player of the pack and the same player from a folder', () => {
+    const r = cli('inspect', '--json', `${OPENARENA_PK3}:models/players/sergei`);
+    expect(r.stderr).toBe('');
+    expect(r.code).toBe(0);
+    const doc = JSON.parse(r.stdout);
+    expect(doc).toMatchObject({ kind: 'player', name: 'sergei', lodLevels: [1, 2] });
+    expect(doc.skins.map((s: { name: string }) => s.name)).toEqual(['default', 'blue', 'red']);
+    expect(doc.parts.upper.tags).toEqual(['tag_weapon', 'tag_torso', 'tag_head']);
+    expect(doc.animations.length).toBeGreaterThanOrEqual(25);
+
+    // The player's folder, extracted: the same parts, skins and animations.
+    const archive = PK3Archive.open(readOpenArenaPk3());
+    const root = join(temp, 'content');
+    for (const entry of archive.list()) {
+      if (!entry.path.startsWith('models/players/sergei/') || entry.isDirectory) continue;
+      const file = join(root, ...entry.path.split('/'));
+      mkdirSync(dirname(file), { recursive: true });
+      writeFileSync(file, archive.read(entry));
+    }
+    const folder = cli('inspect', '--json', join(root, 'models', 'players', 'sergei'));
+    expect(folder.stderr).toBe('');
+    const fromFolder = JSON.parse(folder.stdout);
+    expect({ ...fromFolder, file: '' }).toEqual({ ...doc, file: '' });
+  });
+
+  it('names the players there are when the one asked for is missing', () => {
+    const r = cli('inspect', `${OPENARENA_PK3}:models/players/sarge`);
+    expect(r.code).toBe(1);
+    expect(r.stderr.trim().split('\n')).toHaveLength(1);
+    expect(r.stderr).toMatch(/no player "sarge" .*there are assassin, beret/);
   });
 });

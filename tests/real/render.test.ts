@@ -63,6 +63,128 @@ describe('md3-toon render', () => {
     expect(dark).toBeGreaterThan(200);
   }, 120_000);
 
+  it('renders it sketched, by the CPU subdivision and per pixel, with the outline', async () => {
+    const shots: PNG[] = [];
+    for (const method of ['cpu', 'gpu']) {
+      const out = join(dir, `sergei-sketch-${method}.png`);
+      const r = await cli(
+        'render',
+        `${OPENARENA_PK3}:models/players/sergei/upper.md3`,
+        '--out',
+        out,
+        '--width',
+        '256',
+        '--height',
+        '256',
+        '--mode',
+        'sketch',
+        '--buckets',
+        '5',
+        '--thresholds',
+        '0,0.25,0.5,0.75',
+        '--sketch',
+        method,
+        '--mapping',
+        'object',
+      );
+      expect(r.stderr).toBe('');
+      expect(r.code).toBe(0);
+      shots.push(PNG.sync.read(readFileSync(out)));
+    }
+    const [cpu, gpu] = shots;
+    let model = 0;
+    let paper = 0;
+    let strokes = 0;
+    let dark = 0;
+    let differ = 0;
+    const background = [cpu.data[0], cpu.data[1], cpu.data[2]];
+    for (let i = 0; i < cpu.data.length; i += 4) {
+      const c = [cpu.data[i], cpu.data[i + 1], cpu.data[i + 2]];
+      if (c.every((v, k) => Math.abs(v - background[k]) < 8)) continue;
+      model++;
+      const sum = c[0] + c[1] + c[2];
+      if (sum > 3 * 200) paper++;
+      else if (sum >= 90) strokes++;
+      else dark++;
+      if (c.some((v, k) => Math.abs(v - gpu.data[i + k]) > 8)) differ++;
+    }
+    // Pencil on paper with an outline: light paper, grey strokes, black lines.
+    expect(model / (256 * 256)).toBeGreaterThan(0.05);
+    expect(paper / model, `paper ${paper} of ${model}`).toBeGreaterThan(0.1);
+    expect(strokes / model, `strokes ${strokes} of ${model}`).toBeGreaterThan(0.05);
+    expect(dark).toBeGreaterThan(200);
+    // The two methods agree but for the boundaries (antialiased in the CPU's picture only).
+    expect(differ / model, `${differ} of ${model} pixels differ`).toBeLessThan(0.1);
+  }, 120_000);
+
+  it('renders an assembled player from the pack, in a chosen skin, pose and time', async () => {
+    const out = join(dir, 'sergei-player.png');
+    const r = await cli(
+      'render',
+      `${OPENARENA_PK3}:models/players/sergei`,
+      '--out',
+      out,
+      '--width',
+      '256',
+      '--height',
+      '256',
+      '--skin',
+      'red',
+      '--legs',
+      'LEGS_RUN',
+      '--torso',
+      'TORSO_ATTACK',
+      '--time',
+      '150',
+      '--color',
+      'texture',
+    );
+    expect(r.stderr).toBe('');
+    expect(r.code).toBe(0);
+    const png = PNG.sync.read(readFileSync(out));
+    const background = [png.data[0], png.data[1], png.data[2]];
+    let model = 0;
+    let reddish = 0;
+    let dark = 0;
+    for (let i = 0; i < png.data.length; i += 4) {
+      const [red, green, blue] = [png.data[i], png.data[i + 1], png.data[i + 2]];
+      if ([red, green, blue].every((v, k) => Math.abs(v - background[k]) < 8)) continue;
+      model++;
+      if (red > green + 40 && red > blue + 40) reddish++;
+      if (red + green + blue < 90) dark++;
+    }
+    // The whole player (taller than one part), in the red skin's textures, outlined.
+    expect(model / (256 * 256)).toBeGreaterThan(0.06);
+    expect(reddish, `red pixels of ${model}`).toBeGreaterThan(100);
+    expect(dark).toBeGreaterThan(200);
+  }, 120_000);
+
+  it('rejects a skin or animation the player does not have, naming those it has', async () => {
+    const target = `${OPENARENA_PK3}:models/players/sergei`;
+    const skin = await cli('render', target, '--out', join(dir, 'x.png'), '--skin', 'pink');
+    expect(skin.code).toBe(1);
+    expect(skin.stderr).toMatch(/has no skin "pink": default, blue, red/);
+    const legs = await cli('render', target, '--out', join(dir, 'x.png'), '--legs', 'LEGS_FLY');
+    expect(legs.code).toBe(1);
+    expect(legs.stderr).toMatch(/--legs LEGS_FLY: player sergei has no such animation/);
+    expect(existsSync(join(dir, 'x.png'))).toBe(false);
+  });
+
+  it('rejects a bad sketch option before starting a browser', async () => {
+    const r = await cli(
+      'render',
+      `${OPENARENA_PK3}:models/players/sergei/upper.md3`,
+      '--out',
+      join(dir, 'x.png'),
+      '--mode',
+      'sketch',
+      '--buckets',
+      '9',
+    );
+    expect(r.code).toBe(2);
+    expect(r.stderr).toMatch(/--buckets "9": expected an integer in 2\.\.8/);
+  });
+
   it('fails with one line and exit code 1 on a broken model, writing nothing', async () => {
     const broken = join(dir, 'broken.md3');
     const sample = readFileSync(

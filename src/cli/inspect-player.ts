@@ -1,0 +1,71 @@
+import type { PlayerInput } from './content-input.js';
+
+/** What `md3-toon inspect` reports about a player (`archive.pk3:models/players/NAME`, a folder). */
+export interface PlayerSummary {
+  kind: 'player';
+  /** The argument as given. */
+  file: string;
+  name: string;
+  folder: string;
+  parts: Record<
+    'lower' | 'upper' | 'head',
+    { file: string; frames: number; surfaces: number; tags: string[]; lods: string[] }
+  >;
+  /** Skin variants, `default` first; `complete` when all three parts have one. */
+  skins: { name: string; complete: boolean; icon: string | null }[];
+  lodLevels: number[];
+  /** animation.cfg's animations (frames after the legs' skip), or null without the file. */
+  animations:
+    | {
+        name: string;
+        firstFrame: number;
+        numFrames: number;
+        loopFrames: number;
+        fps: number;
+        reversed: boolean;
+      }[]
+    | null;
+}
+
+export function summarizePlayer(file: string, input: PlayerInput): PlayerSummary {
+  const { player, models, animation } = input;
+  const part = (name: 'lower' | 'upper' | 'head') => ({
+    file: player.parts[name].path,
+    frames: models[name].frames.length,
+    surfaces: models[name].surfaces.length,
+    tags: models[name].tags.names,
+    lods: [...player.parts[name].lods],
+  });
+  return {
+    kind: 'player',
+    file,
+    name: player.name,
+    folder: player.folder,
+    parts: { lower: part('lower'), upper: part('upper'), head: part('head') },
+    skins: player.skins.map((s) => ({ name: s.name, complete: s.complete, icon: s.icon ?? null })),
+    lodLevels: [...player.lodLevels],
+    animations: animation
+      ? animation.animations.map((a) => ({
+          name: a.name,
+          firstFrame: a.firstFrame,
+          numFrames: a.numFrames,
+          loopFrames: a.loopFrames,
+          fps: a.fps,
+          reversed: a.reversed,
+        }))
+      : null,
+  };
+}
+
+export function formatPlayer(s: PlayerSummary): string {
+  const lines = [
+    `${s.file}: player ${s.name} (${s.folder})`,
+    ...(['lower', 'upper', 'head'] as const).map((p) => {
+      const x = s.parts[p];
+      return `  ${p}: ${x.file}, ${x.frames} frames, ${x.surfaces} surfaces, tags ${x.tags.join(' ') || '-'}${x.lods.length ? `, LODs ${x.lods.join(' ')}` : ''}`;
+    }),
+    `  skins: ${s.skins.map((k) => (k.complete ? k.name : `${k.name} (incomplete)`)).join(', ')}`,
+    `  animations: ${s.animations ? s.animations.length : 'none (no animation.cfg)'}`,
+  ];
+  return `${lines.join('\n')}\n`;
+}
