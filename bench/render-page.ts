@@ -212,11 +212,16 @@ const page: RenderBenchPage = {
     camera.lookAt(center);
     camera.updateMatrixWorld();
 
-    const md3Mode = (model: MD3Model, outline = true): Mode & { object: MD3Object } => {
+    const md3Mode = (
+      model: MD3Model,
+      outline = true,
+      sketch?: 'cpu' | 'gpu',
+    ): Mode & { object: MD3Object } => {
       const scene = new Scene();
       const object = new MD3Object(model, {
         look: () => ({ color: COLOR }),
         ...(outline ? {} : { outline: { mode: 'none' as const } }),
+        ...(sketch ? { style: 'sketch' as const, sketch: { method: sketch, buckets: 4 } } : {}),
       });
       scene.add(object);
       return {
@@ -307,6 +312,10 @@ const page: RenderBenchPage = {
       ['morphOutlineEffect1Frame', morphMode(single, true)],
       ['md3ObjectNoOutline', md3Mode(full, false)],
       ['morphNoOutline', morphMode(full, false)],
+      // Sketch mode, 4 buckets, with the outline: the report's CPU subdivision redone every
+      // frame (the animation moves on each one) against the per-pixel buckets.
+      ['sketchCPU', md3Mode(full, true, 'cpu')],
+      ['sketchGPU', md3Mode(full, true, 'gpu')],
     ];
     // OutlineEffect renders twice: count both passes' draws.
     renderer.info.autoReset = false;

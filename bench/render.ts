@@ -1,7 +1,8 @@
 /**
  * Render benchmark: MD3Object (cel + back-face outline, frames in a texture) against three.js's
- * own way (morph targets, MeshToonMaterial, OutlineEffect), same page, same canvas, same model,
- * in headless Chromium on SwiftShader (a CPU rasteriser: its times are CPU times).
+ * own way (morph targets, MeshToonMaterial, OutlineEffect), and sketch mode's CPU subdivision
+ * against its per-pixel buckets; same page, same canvas, same model, in headless Chromium on
+ * SwiftShader (a CPU rasteriser: its times are CPU times).
  *
  * bench/render.html is built with Vite into a temporary folder and served by Vite's preview
  * server, which also serves the model's bytes from the OpenArena pack at /bench-model.md3.
@@ -70,6 +71,8 @@ export interface RenderBenchResult {
     wallMs1Frame: number;
     jsMs1Frame: number;
   };
+  /** Sketch mode: the CPU subdivision (redone every frame) over the per-pixel buckets. */
+  sketch: { cpuOverGpuWallMs: number; cpuOverGpuJsMs: number };
   /** JS ms per frame, full model over its 1-frame copy. */
   jsGrowth: { md3Object: number; morphOutlineEffect: number };
   targets: typeof RENDER_TARGETS;
@@ -184,7 +187,9 @@ export async function runRenderBenchmark(
         modes: Object.fromEntries(
           Object.entries(m).map(([k, v]) => [
             k,
-            k === 'md3Object' || k === 'morphOutlineEffect' ? v : { ...v, samples: undefined },
+            ['md3Object', 'morphOutlineEffect', 'sketchCPU', 'sketchGPU'].includes(k)
+              ? v
+              : { ...v, samples: undefined },
           ]),
         ),
         gpuBytes: g,
@@ -202,6 +207,10 @@ export async function runRenderBenchmark(
             m.morphOutlineEffect1Frame.wallMs.median / m.md3Object1Frame.wallMs.median,
           ),
           jsMs1Frame: r3(m.morphOutlineEffect1Frame.jsMs.median / m.md3Object1Frame.jsMs.median),
+        },
+        sketch: {
+          cpuOverGpuWallMs: r3(m.sketchCPU.wallMs.median / m.sketchGPU.wallMs.median),
+          cpuOverGpuJsMs: r3(m.sketchCPU.jsMs.median / m.sketchGPU.jsMs.median),
         },
         jsGrowth: {
           md3Object: jsGrowthA,

@@ -1,5 +1,7 @@
 /**
- * Runs every benchmark and prints one JSON document to stdout.
+ * Runs every benchmark and prints one JSON document to stdout: MD3 parsing, sketch subdivision,
+ * rendering (cel against three.js's way, sketch CPU against GPU), and loading a player from a
+ * pk3 (lazy against inflating everything first).
  *
  *   npm run bench                     # print
  *   npm run bench -- --save           # and write bench/results/<date>.json (git-ignored)
@@ -51,11 +53,16 @@ const parse = runParseBenchmark({
 });
 // Loaded only after the parse benchmark: with Vite and Playwright imported first, parseMD3
 // measured 377-464 MB/s instead of 887-889 on this 2-core machine.
+// The subdivision benchmark is CPU-only: run it too before the browser benchmarks.
+const { runSubdivideBench } = await import('./subdivide.js');
+const subdivide = await runSubdivideBench();
 const { runRenderBenchmark } = await import('./render.js');
 const render = await runRenderBenchmark({
   ...(renderFrames === undefined ? {} : { frames: renderFrames }),
   ...(renderWarmup === undefined ? {} : { warmupFrames: renderWarmup }),
 });
+const { runContentBenchmark } = await import('./content.js');
+const content = await runContentBenchmark();
 machine.loadAfter = Math.round(loadavg()[0] * 100) / 100;
 
 /**
@@ -69,7 +76,13 @@ const allocator = Object.fromEntries(
   ]),
 );
 
-const doc = { date, node: process.version, machine, allocator, results: { parse, render } };
+const doc = {
+  date,
+  node: process.version,
+  machine,
+  allocator,
+  results: { parse, subdivide, render, content },
+};
 const text = `${JSON.stringify(doc, null, 2)}\n`;
 process.stdout.write(text);
 

@@ -1,0 +1,189 @@
+/**
+ * Content benchmark: from a pk3's bytes in memory to the first frame of an assembled, textured
+ * player, this project's lazy way (VirtualFS.addPK3, then loadPlayer inflates only what the
+ * player needs) against inflating the whole archive first (fflate's unzipSync, as common viewers
+ * do), in headless Chromium on SwiftShader, alternating in the same run.
+ *
+ * bench/content.html is built with Vite into a temporary folder and served by Vite's preview
+ * server, which also serves the OpenArena player pack at /bench-content.pk3.
+ */
+
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { basename, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { build, type Plugin, preview } from 'vite';
+import { CHROMIUM_ARGS, CHROMIUM_PATH } from '../src/cli/chromium.js';
+import { OPENARENA_PK3, readOpenArenaPk3 } from '../tests/utils/openarena.js';
+import type {
+  ContentBenchPage,
+  ContentPageOptions,
+  ContentPageResult,
+  WayTiming,
+} from './content-types.js';
+
+export interface ContentBenchOptions {
+  /** The player to load (default `sergei`). */
+  player?: string;
+  /** Timed repetitions of each way (default 7). */
+  repetitions?: number;
+  /** Untimed repetitions of each way first (default 1). */
+  warmup?: number;
+}
+
+export const CONTENT_BENCH_DEFAULTS: Readonly<Required<ContentBenchOptions>> = Object.freeze({
+  player: 'sergei',
+  repetitions: 7,
+  warmup: 1,
+});
+
+/**
+ * `lazyMs`: the lazy way's median, bytes in memory to first frame, at most this. `ratio`: the
+ * inflate-everything way's median over the lazy way's, at least this.
+ */
+export const CONTENT_TARGETS = Object.freeze({ lazyMs: 1000, ratio: 5 });
+
+export interface ContentBenchResult {
+  source: string;
+  player: string;
+  browser: string;
+  webgl: ContentPageResult['webgl'];
+  canvas: { width: number; height: number; deviceScaleFactor: number; antialias: boolean };
+  crossOriginIsolated: boolean;
+  gcBetweenRepetitions: boolean;
+  pk3: ContentPageResult['pk3'];
+  warmup: number;
+  repetitions: number;
+  loaded: ContentPageResult['loaded'];
+  ways: { lazy: WayTiming; inflateAll: WayTiming };
+  /** inflateAll's median over lazy's. */
+  ratio: number;
+  targets: typeof CONTENT_TARGETS;
+  pass: { lazyMs: boolean; ratio: boolean };
+  totalSeconds: number;
+}
+
+const r3 = (v: number) => Math.round(v * 1000) / 1000;
+
+export async function runContentBenchmark(
+  options: ContentBenchOptions = {},
+): Promise<ContentBenchResult> {
+  const started = performance.now();
+  const { player, repetitions, warmup } = { ...CONTENT_BENCH_DEFAULTS, ...options };
+  if (!Number.isInteger(repetitions) || repetitions < 1) {
+    throw new RangeError(`bench: repetitions must be a whole number ≥ 1, not ${repetitions}`);
+  }
+  if (!Number.isInteger(warmup) || warmup < 0) {
+    throw new RangeError(`bench: warmup must be a whole number ≥ 0, not ${warmup}`);
+  }
+  const pk3 = readOpenArenaPk3();
+  const root = fileURLToPath(new URL('..', import.meta.url));
+  const outDir = mkdtempSync(join(tmpdir(), 'md3-toon-bench-content-'));
+  const servePk3: Plugin = {
+    name: 'md3-toon-bench-content',
+    configurePreviewServer(server) {
+      server.middlewares.use('/bench-content.pk3', (_req, res) => {
+        res.setHeader('Content-Type', 'application/octet-stream');
+        res.end(Buffer.from(pk3.buffer, pk3.byteOffset, pk3.byteLength));
+      });
+      server.middlewares.use('/favicon.ico', (_req, res) => {
+        res.statusCode = 204;
+        res.end();
+      });
+    },
+  };
+  const shared = { root, configFile: false as const, logLevel: 'silent' as const };
+  try {
+    await build({
+      ...shared,
+      build: {
+        outDir,
+        emptyOutDir: true,
+        target: 'es2022',
+        rollupOptions: { input: join(root, 'bench/content.html') },
+      },
+    });
+    const server = await preview({
+      ...shared,
+      plugins: [servePk3],
+      build: { outDir },
+      // Cross-origin isolation gives performance.now() 5 µs steps instead of 100 µs.
+      preview: {
+        host: '127.0.0.1',
+        port: 0,
+        strictPort: false,
+        headers: {
+          'Cross-Origin-Opener-Policy': 'same-origin',
+          'Cross-Origin-Embedder-Policy': 'require-corp',
+        },
+      },
+    });
+    const address = server.httpServer.address();
+    if (!address || typeof address === 'string') throw new Error('bench: no preview address');
+    const base = `http://127.0.0.1:${address.port}`;
+    const browser = await chromium.launch({
+      executablePath: CHROMIUM_PATH,
+      // gc() in the page: each repetition starts after the previous one's garbage is collected;
+      // performance.memory exact, to show that it was.
+      args: [...CHROMIUM_ARGS, '--js-flags=--expose-gc', '--enable-precise-memory-info'],
+    });
+    const errors: string[] = [];
+    try {
+      const canvas = { width: 640, height: 480, deviceScaleFactor: 1, antialias: false };
+      const page = await browser.newPage({
+        viewport: { width: canvas.width, height: canvas.height },
+        deviceScaleFactor: canvas.deviceScaleFactor,
+      });
+      page.on('pageerror', (e) => errors.push(String(e)));
+      page.on('console', (m) => {
+        if (m.type() === 'error' || m.type() === 'warning') errors.push(m.text());
+      });
+      await page.goto(`${base}/bench/content.html`);
+      await page.waitForFunction(() => 'md3Bench' in window);
+      const pageOptions: ContentPageOptions = {
+        pk3Url: '/bench-content.pk3',
+        label: basename(OPENARENA_PK3),
+        player,
+        width: canvas.width,
+        height: canvas.height,
+        antialias: canvas.antialias,
+        warmup,
+        repetitions,
+      };
+      const result = await page.evaluate(
+        (o) => (window as unknown as { md3Bench: ContentBenchPage }).md3Bench.run(o),
+        pageOptions,
+      );
+      const { lazy, inflateAll } = result.ways;
+      const ratio = r3(inflateAll.ms.median / lazy.ms.median);
+      return {
+        source: OPENARENA_PK3,
+        player,
+        browser: `chromium ${browser.version()}`,
+        webgl: result.webgl,
+        canvas,
+        crossOriginIsolated: result.crossOriginIsolated,
+        gcBetweenRepetitions: result.gcBetweenRepetitions,
+        pk3: result.pk3,
+        warmup,
+        repetitions,
+        loaded: result.loaded,
+        ways: result.ways,
+        ratio,
+        targets: CONTENT_TARGETS,
+        pass: {
+          lazyMs: lazy.ms.median <= CONTENT_TARGETS.lazyMs,
+          ratio: ratio >= CONTENT_TARGETS.ratio,
+        },
+        totalSeconds: Math.round((performance.now() - started) / 100) / 10,
+      };
+    } finally {
+      if (errors.length > 0) process.stderr.write(`bench: page said:\n${errors.join('\n')}\n`);
+      await browser.close();
+      await server.close();
+    }
+  } finally {
+    rmSync(outDir, { recursive: true, force: true });
+  }
+}

@@ -1,0 +1,538 @@
+/**
+ * Subdivision benchmark: {@link subdivide} (the sketch mode's per-update cut into shading
+ * buckets) on (a) every surface of every MD3 in the OpenArena player pack, frame 0, and (b) a
+ * synthetic bumpy UV sphere of 100,000 triangles, at 4 and 8 buckets, with the light moving
+ * every repetition; against a naive polygon clipper that allocates arrays per triangle, measured
+ * in the same run, and with the bytes each update allocates measured (run node with
+ * --expose-gc, as npm run bench does).
+ *
+ *   node --expose-gc --import tsx -e "import('./bench/subdivide.ts')
+ *     .then((m) => m.runSubdivideBench()).then((r) => console.log(JSON.stringify(r, null, 1)))"
+ */
+
+import { performance } from 'node:perf_hooks';
+import { GCProfiler } from 'node:v8';
+import { parseMD3 } from '../src/formats/md3/read.js';
+import { PK3Archive } from '../src/formats/pk3.js';
+import {
+  bucketOf,
+  buildSubdivisionTopology,
+  createSubdivisionBuffers,
+  defaultThresholds,
+  type SubdivisionBuffers,
+  type SubdivisionTopology,
+  subdivide,
+} from '../src/geometry/subdivide.js';
+import { weldSurface } from '../src/geometry/weld.js';
+import { OPENARENA_PK3, readOpenArenaPk3 } from '../tests/utils/openarena.js';
+
+export interface SubdivideBenchOptions {
+  /** Fewer repetitions (for a smoke test): 10 warm-up, 15 timed, 5 of the naive clipper. */
+  quick?: boolean;
+}
+
+interface SubdivideBenchSettings {
+  /** Untimed updates before timing. */
+  warmup: number;
+  /** Timed updates of subdivide, each with its own light. */
+  repetitions: number;
+  /** Timed updates of the naive clipper (with the lights of subdivide's first ones). */
+  naiveRepetitions: number;
+  /** Updates in each allocation measurement. */
+  allocationUpdates: number;
+}
+
+/** 20 warm-up updates: with 5, the first case (the players at 4 buckets) measured 12-19 M/s. */
+export const SUBDIVIDE_BENCH_DEFAULTS: Readonly<SubdivideBenchSettings> = Object.freeze({
+  warmup: 20,
+  repetitions: 21,
+  naiveRepetitions: 15,
+  allocationUpdates: 200,
+});
+
+const QUICK: Readonly<SubdivideBenchSettings> = Object.freeze({
+  warmup: 10,
+  repetitions: 15,
+  naiveRepetitions: 5,
+  allocationUpdates: 50,
+});
+
+/** What the issue asks: input triangles per second, and nothing allocated per update. */
+export const SUBDIVIDE_TARGETS = Object.freeze({ trianglesPerSec: 20e6, bytesPerUpdate: 0 });
+
+/** Rates are in millions of input triangles per second. */
+export interface SubdivideThroughput {
+  medianMTrisPerSec: number;
+  minMTrisPerSec: number;
+  maxMTrisPerSec: number;
+  medianMs: number;
+  /** (max - min) / median: how noisy the machine was. */
+  spread: number;
+  samplesMTrisPerSec: number[];
+}
+
+export interface SubdivideAllocations {
+  updates: number;
+  /**
+   * Heap bytes allocated per update: heap growth over `updates` updates (plus what GCs freed, if
+   * any ran) less that of the same measurement with no update, the least of `tries` tries (the
+   * first can catch V8 still installing optimised code). Null without --expose-gc.
+   */
+  bytesPerUpdate: number | null;
+  /** Whether a garbage collection ran during the measurement that gave `bytesPerUpdate`. */
+  gcRan: boolean;
+  /** Bytes per update of each try. */
+  tries: number[];
+}
+
+export interface SubdivideCase {
+  mesh: 'openarena-players' | 'bumpy-sphere-100k';
+  buckets: number;
+  surfaces: number;
+  inputTriangles: number;
+  inputVertices: number;
+  /** Means over the timed repetitions. */
+  outputTriangles: number;
+  outputVertices: number;
+  subdivide: SubdivideThroughput;
+  naive: SubdivideThroughput;
+  /** subdivide's median rate over the naive clipper's. */
+  ratio: number;
+  allocations: { subdivide: SubdivideAllocations; naive: SubdivideAllocations };
+  /** Both made the same triangles per bucket, with the same area, for the first light. */
+  verified: { triangles: number; naiveTriangles: number; maxBucketAreaError: number };
+  pass: { trianglesPerSec: boolean; zeroAllocation: boolean };
+}
+
+export interface SubdivideBenchResult {
+  source: string;
+  warmup: number;
+  repetitions: number;
+  naiveRepetitions: number;
+  /**
+   * Whether node ran with --expose-gc: then garbage is collected before each of the naive
+   * clipper's timed passes, and allocations are measured.
+   */
+  gcExposed: boolean;
+  cases: SubdivideCase[];
+  targets: typeof SUBDIVIDE_TARGETS;
+  pass: { trianglesPerSec: boolean; zeroAllocation: boolean };
+  totalSeconds: number;
+}
+
+/** One surface's inputs and its buffers. */
+interface Surface {
+  topology: SubdivisionTopology;
+  positions: Float32Array;
+  uvs: Float32Array;
+  normals: Float32Array;
+  shades: Float32Array;
+  out: SubdivisionBuffers;
+}
+
+/** A mesh's surfaces, without buffers yet. */
+type MeshInput = Omit<Surface, 'shades' | 'out'>;
+
+/** Every surface of every MD3 of the pack, frame 0, shaded with its welded normals. */
+function loadPlayers(): MeshInput[] {
+  const archive = PK3Archive.open(readOpenArenaPk3());
+  const entries = archive.list('.md3').sort((a, b) => (a.path < b.path ? -1 : 1));
+  const surfaces: MeshInput[] = [];
+  for (const entry of entries) {
+    for (const s of parseMD3(archive.read(entry)).surfaces) {
+      const weld = weldSurface(s);
+      const normals = new Float32Array(s.numVerts * 3);
+      for (let v = 0; v < s.numVerts; v++) {
+        const r = weld.representative[weld.remap[v]];
+        normals.set(s.normals.subarray(r * 3, r * 3 + 3), v * 3);
+      }
+      surfaces.push({
+        topology: buildSubdivisionTopology(s.indices, s.numVerts, weld.remap),
+        positions: s.positions.slice(0, s.numVerts * 3),
+        uvs: s.st.slice(),
+        normals,
+      });
+    }
+  }
+  return surfaces;
+}
+
+/** Rings and segments of the sphere: 2 * 250 * 200 = 100,000 triangles. */
+const SPHERE_SEGMENTS = 250;
+const SPHERE_RINGS = 200;
+
+/**
+ * A UV sphere with bumps (12 by 9 of them, 8% of the radius), its seam welded, normals by area
+ * weighted face normals: deterministic, and with shading that varies as on a character.
+ */
+function bumpySphere(): MeshInput {
+  const nu = SPHERE_SEGMENTS;
+  const nv = SPHERE_RINGS;
+  const numVerts = (nu + 1) * (nv + 1);
+  const positions = new Float32Array(numVerts * 3);
+  const uvs = new Float32Array(numVerts * 2);
+  const key = new Uint32Array(numVerts);
+  for (let j = 0, v = 0; j <= nv; j++) {
+    for (let i = 0; i <= nu; i++, v++) {
+      const theta = (i / nu) * 2 * Math.PI;
+      const phi = (j / nv) * Math.PI;
+      const r = 1 + 0.08 * Math.sin(12 * theta) * Math.sin(9 * phi);
+      positions[v * 3] = r * Math.sin(phi) * Math.cos(theta);
+      positions[v * 3 + 1] = r * Math.sin(phi) * Math.sin(theta);
+      positions[v * 3 + 2] = r * Math.cos(phi);
+      uvs[v * 2] = i / nu;
+      uvs[v * 2 + 1] = j / nv;
+      key[v] = i === nu ? v - nu : v;
+    }
+  }
+  const indices = new Uint32Array(nu * nv * 6);
+  for (let j = 0, n = 0; j < nv; j++) {
+    for (let i = 0; i < nu; i++) {
+      const a = j * (nu + 1) + i;
+      const c = a + nu + 1;
+      indices.set([a, c, a + 1, a + 1, c, c + 1], n);
+      n += 6;
+    }
+  }
+  const sums = new Float64Array(numVerts * 3);
+  for (let t = 0; t < indices.length; t += 3) {
+    const [a, b, c] = [indices[t] * 3, indices[t + 1] * 3, indices[t + 2] * 3];
+    const u = [0, 1, 2].map((k) => positions[b + k] - positions[a + k]);
+    const w = [0, 1, 2].map((k) => positions[c + k] - positions[a + k]);
+    const n = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+    for (const corner of [indices[t], indices[t + 1], indices[t + 2]]) {
+      for (let k = 0; k < 3; k++) sums[key[corner] * 3 + k] += n[k];
+    }
+  }
+  const normals = new Float32Array(numVerts * 3);
+  for (let v = 0; v < numVerts; v++) {
+    const r = key[v] * 3;
+    const length = Math.hypot(sums[r], sums[r + 1], sums[r + 2]) || 1;
+    for (let k = 0; k < 3; k++) normals[v * 3 + k] = sums[r + k] / length;
+  }
+  return { topology: buildSubdivisionTopology(indices, numVerts, key), positions, uvs, normals };
+}
+
+/**
+ * `shades = dot(normal, light)` for repetition `r`'s light: a direction 35 degrees above the
+ * horizon turning by 0.7 radians a repetition. Numbers in, nothing allocated once optimised.
+ */
+function shade(surface: Surface, r: number): void {
+  const lx = 0.8 * Math.cos(0.7 * r);
+  const ly = 0.8 * Math.sin(0.7 * r);
+  const lz = 0.6;
+  const { normals, shades } = surface;
+  for (let v = 0, n = shades.length; v < n; v++) {
+    shades[v] = normals[v * 3] * lx + normals[v * 3 + 1] * ly + normals[v * 3 + 2] * lz;
+  }
+}
+
+function updateAll(surfaces: Surface[], thresholds: number[]): void {
+  for (let i = 0; i < surfaces.length; i++) {
+    const s = surfaces[i];
+    subdivide(s.topology, s.positions, s.uvs, s.shades, thresholds, s.out);
+  }
+}
+
+/** The naive clipper's output: triangles per bucket as flat arrays, three vertices each. */
+interface NaiveBucket {
+  positions: number[];
+  uvs: number[];
+  shades: number[];
+}
+
+interface NaiveVertex {
+  p: number[];
+  uv: number[];
+  s: number;
+}
+
+/**
+ * The baseline: clips each triangle against each band [t_k, t_(k+1)] with Sutherland-Hodgman
+ * over arrays of vertex objects, and fans each piece into per-bucket arrays. Same triangles as
+ * subdivide (checked), unindexed, allocating as it goes.
+ */
+function naiveSubdivide(surface: Surface, thresholds: number[]): NaiveBucket[] {
+  const { topology, positions, uvs, shades } = surface;
+  const bounds = [Number.NEGATIVE_INFINITY, ...thresholds, Number.POSITIVE_INFINITY];
+  const out: NaiveBucket[] = bounds.slice(1).map(() => ({ positions: [], uvs: [], shades: [] }));
+  const vertex = (i: number): NaiveVertex => ({
+    p: [positions[i * 3], positions[i * 3 + 1], positions[i * 3 + 2]],
+    uv: [uvs[i * 2], uvs[i * 2 + 1]],
+    s: shades[i],
+  });
+  const clip = (poly: NaiveVertex[], t: number, keepAbove: boolean): NaiveVertex[] => {
+    if (!Number.isFinite(t)) return poly;
+    const inside = (v: NaiveVertex) => (keepAbove ? v.s >= t : v.s <= t);
+    const result: NaiveVertex[] = [];
+    poly.forEach((p, j) => {
+      const q = poly[(j + 1) % poly.length];
+      if (inside(p)) result.push(p);
+      if (inside(p) !== inside(q)) {
+        const l = (t - p.s) / (q.s - p.s);
+        // A cut at an endpoint is that vertex, as in subdivide, and is dropped as a repeat.
+        if (l === 0 || l === 1) {
+          result.push(l === 0 ? p : q);
+        } else {
+          result.push({
+            p: p.p.map((x, k) => x * (1 - l) + q.p[k] * l),
+            uv: p.uv.map((x, k) => x * (1 - l) + q.uv[k] * l),
+            s: t,
+          });
+        }
+      }
+    });
+    return result;
+  };
+  for (let t = 0; t < topology.numTriangles; t++) {
+    const poly = [0, 1, 2].map((j) => vertex(topology.indices[t * 3 + j]));
+    const ks = poly.map((v) => bucketOf(v.s, thresholds));
+    for (let k = Math.min(...ks); k <= Math.max(...ks); k++) {
+      const piece = clip(clip(poly, bounds[k], true), bounds[k + 1], false).filter(
+        (v, j, all) => v !== all[(j + 1) % all.length],
+      );
+      for (let j = 1; j + 1 < piece.length; j++) {
+        for (const v of [piece[0], piece[j], piece[j + 1]]) {
+          out[k].positions.push(...v.p);
+          out[k].uvs.push(...v.uv);
+          out[k].shades.push(v.s);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+function triangleArea(p: ArrayLike<number>, a: number, b: number, c: number): number {
+  const u = [0, 1, 2].map((k) => p[b + k] - p[a + k]);
+  const w = [0, 1, 2].map((k) => p[c + k] - p[a + k]);
+  return (
+    Math.hypot(u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]) / 2
+  );
+}
+
+/**
+ * Throws unless subdivide and the naive clipper make as many triangles, covering the same area,
+ * in every bucket.
+ */
+function verify(surfaces: Surface[], thresholds: number[]): SubdivideCase['verified'] {
+  const buckets = thresholds.length + 1;
+  const ours = new Float64Array(buckets);
+  const theirs = new Float64Array(buckets);
+  let triangles = 0;
+  let naiveTriangles = 0;
+  for (const s of surfaces) {
+    shade(s, 0);
+    subdivide(s.topology, s.positions, s.uvs, s.shades, thresholds, s.out);
+    const { out } = s;
+    for (let k = 0; k < buckets; k++) {
+      const start = k * out.bucketCapacity;
+      for (let j = start; j < start + out.bucketCounts[k]; j += 3) {
+        const [a, b, c] = [out.indices[j] * 3, out.indices[j + 1] * 3, out.indices[j + 2] * 3];
+        ours[k] += triangleArea(out.positions, a, b, c);
+      }
+      triangles += out.bucketCounts[k] / 3;
+    }
+    naiveSubdivide(s, thresholds).forEach((bucket, k) => {
+      for (let j = 0; j < bucket.positions.length; j += 9) {
+        theirs[k] += triangleArea(bucket.positions, j, j + 3, j + 6);
+      }
+      naiveTriangles += bucket.shades.length / 3;
+    });
+  }
+  const total = ours.reduce((a, b) => a + b, 0);
+  let maxBucketAreaError = 0;
+  for (let k = 0; k < buckets; k++) {
+    maxBucketAreaError = Math.max(maxBucketAreaError, Math.abs(ours[k] - theirs[k]) / total);
+  }
+  if (!(maxBucketAreaError < 1e-5) || triangles !== naiveTriangles) {
+    throw new Error(
+      `bench: subdivide made ${triangles} triangles, the naive clipper ${naiveTriangles}, ` +
+        `their areas differ by ${maxBucketAreaError}`,
+    );
+  }
+  return { triangles, naiveTriangles, maxBucketAreaError: round(maxBucketAreaError, 9) };
+}
+
+/** Collects garbage when node runs with --expose-gc (npm run bench does). */
+const collect = (globalThis as { gc?: () => void }).gc;
+
+/** Keeps the naive clipper's output alive, so that it is not optimised away. */
+let sink = 0;
+
+/**
+ * Heap bytes allocated by `updates` calls of `update`: heap growth, plus whatever GCs (if any
+ * ran) freed on the way, from node:v8's GCProfiler.
+ */
+function allocated(updates: number, update: (r: number) => void): { bytes: number; gcs: number } {
+  collect?.();
+  const profiler = new GCProfiler();
+  profiler.start();
+  const before = process.memoryUsage().heapUsed;
+  for (let r = 0; r < updates; r++) update(r);
+  const after = process.memoryUsage().heapUsed;
+  const { statistics } = profiler.stop();
+  let freed = 0;
+  for (const gc of statistics) {
+    freed += gc.beforeGC.heapStatistics.usedHeapSize - gc.afterGC.heapStatistics.usedHeapSize;
+  }
+  return { bytes: after - before + freed, gcs: statistics.length };
+}
+
+const ALLOCATION_TRIES = 3;
+
+/** Bytes per update, net of the measurement's own (see {@link SubdivideAllocations}). */
+function measureAllocations(updates: number, update: (r: number) => void): SubdivideAllocations {
+  const tries: number[] = [];
+  let best = { perUpdate: Number.POSITIVE_INFINITY, gcRan: false };
+  for (let i = 0; i < ALLOCATION_TRIES; i++) {
+    const overhead = allocated(0, update).bytes;
+    const { bytes, gcs } = allocated(updates, update);
+    const perUpdate = Math.max(0, bytes - overhead) / updates;
+    tries.push(round(perUpdate, 1));
+    if (perUpdate < best.perUpdate) best = { perUpdate, gcRan: gcs > 0 };
+  }
+  return {
+    updates,
+    bytesPerUpdate: collect ? round(best.perUpdate, 1) : null,
+    gcRan: best.gcRan,
+    tries,
+  };
+}
+
+function median(values: readonly number[]): number {
+  const s = [...values].sort((a, b) => a - b);
+  const mid = s.length >> 1;
+  return s.length % 2 === 1 ? s[mid] : (s[mid - 1] + s[mid]) / 2;
+}
+
+const round = (v: number, digits = 2) => Math.round(v * 10 ** digits) / 10 ** digits;
+
+function throughput(ms: readonly number[], triangles: number): SubdivideThroughput {
+  const rates = ms.map((t) => triangles / 1e6 / (t / 1000));
+  const med = median(rates);
+  return {
+    medianMTrisPerSec: round(med),
+    minMTrisPerSec: round(Math.min(...rates)),
+    maxMTrisPerSec: round(Math.max(...rates)),
+    medianMs: round(median(ms), 3),
+    spread: round((Math.max(...rates) - Math.min(...rates)) / med, 3),
+    samplesMTrisPerSec: rates.map((v) => round(v)),
+  };
+}
+
+function runCase(
+  mesh: SubdivideCase['mesh'],
+  inputs: MeshInput[],
+  buckets: number,
+  settings: Readonly<SubdivideBenchSettings>,
+): SubdivideCase {
+  const surfaces: Surface[] = inputs.map((s) => ({
+    ...s,
+    shades: new Float32Array(s.topology.numVerts),
+    out: createSubdivisionBuffers(s.topology, buckets),
+  }));
+  const thresholds = defaultThresholds(buckets);
+  const inputTriangles = surfaces.reduce((n, s) => n + s.topology.numTriangles, 0);
+  const verified = verify(surfaces, thresholds);
+
+  const timeOurs = (r: number) => {
+    for (const s of surfaces) shade(s, r);
+    const start = performance.now();
+    updateAll(surfaces, thresholds);
+    return performance.now() - start;
+  };
+  const timeNaive = (r: number) => {
+    for (const s of surfaces) shade(s, r);
+    collect?.();
+    const start = performance.now();
+    for (const s of surfaces) sink += naiveSubdivide(s, thresholds).length;
+    return performance.now() - start;
+  };
+  // subdivide's updates in a row, as frames follow each other (with no GC between them: it makes
+  // no garbage, and a collection only evicts its buffers from the caches), then the naive
+  // clipper's: between them, its hundreds of megabytes of garbage would leave subdivide's buffers
+  // out of the caches too (which cost it a third on the players when they were interleaved).
+  for (let r = 1; r <= settings.warmup; r++) timeOurs(r);
+  const ours: number[] = [];
+  let outputTriangles = 0;
+  let outputVertices = 0;
+  for (let r = 1; r <= settings.repetitions; r++) {
+    ours.push(timeOurs(r));
+    for (const s of surfaces) {
+      outputVertices += s.out.vertexCount;
+      for (let k = 0; k < buckets; k++) outputTriangles += s.out.bucketCounts[k] / 3;
+    }
+  }
+  timeNaive(0);
+  const naive: number[] = [];
+  for (let r = 1; r <= settings.naiveRepetitions; r++) naive.push(timeNaive(r));
+
+  const allocations = {
+    subdivide: measureAllocations(settings.allocationUpdates, (u) => {
+      for (let i = 0; i < surfaces.length; i++) shade(surfaces[i], u);
+      updateAll(surfaces, thresholds);
+    }),
+    naive: measureAllocations(1, (u) => {
+      for (const s of surfaces) {
+        shade(s, u);
+        sink += naiveSubdivide(s, thresholds).length;
+      }
+    }),
+  };
+  const a = throughput(ours, inputTriangles);
+  const b = throughput(naive, inputTriangles);
+  return {
+    mesh,
+    buckets,
+    surfaces: surfaces.length,
+    inputTriangles,
+    inputVertices: surfaces.reduce((n, s) => n + s.topology.numVerts, 0),
+    outputTriangles: Math.round(outputTriangles / settings.repetitions),
+    outputVertices: Math.round(outputVertices / settings.repetitions),
+    subdivide: a,
+    naive: b,
+    ratio: round(a.medianMTrisPerSec / b.medianMTrisPerSec, 1),
+    allocations,
+    verified,
+    pass: {
+      trianglesPerSec: a.medianMTrisPerSec * 1e6 >= SUBDIVIDE_TARGETS.trianglesPerSec,
+      zeroAllocation:
+        allocations.subdivide.bytesPerUpdate !== null &&
+        allocations.subdivide.bytesPerUpdate <= SUBDIVIDE_TARGETS.bytesPerUpdate,
+    },
+  };
+}
+
+/**
+ * Subdivision throughput at 4 and 8 buckets on the OpenArena players and a 100k-triangle
+ * sphere, against the naive clipper, with allocations per update.
+ */
+export async function runSubdivideBench(
+  options: SubdivideBenchOptions = {},
+): Promise<SubdivideBenchResult> {
+  const started = performance.now();
+  const settings = options.quick ? QUICK : SUBDIVIDE_BENCH_DEFAULTS;
+  const players = loadPlayers();
+  const sphere = [bumpySphere()];
+  const cases: SubdivideCase[] = [];
+  for (const buckets of [4, 8]) {
+    cases.push(runCase('openarena-players', players, buckets, settings));
+    cases.push(runCase('bumpy-sphere-100k', sphere, buckets, settings));
+  }
+  if (sink < 0) console.error(sink);
+  return {
+    source: OPENARENA_PK3,
+    warmup: settings.warmup,
+    repetitions: settings.repetitions,
+    naiveRepetitions: settings.naiveRepetitions,
+    gcExposed: collect !== undefined,
+    cases,
+    targets: SUBDIVIDE_TARGETS,
+    pass: {
+      trianglesPerSec: cases.every((c) => c.pass.trianglesPerSec),
+      zeroAllocation: cases.every((c) => c.pass.zeroAllocation),
+    },
+    totalSeconds: round((performance.now() - started) / 1000, 1),
+  };
+}
