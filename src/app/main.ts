@@ -1,40 +1,47 @@
-import {
-  Box3,
-  Color,
-  type DataArrayTexture,
-  type DataTexture,
-  type Object3D,
-  PerspectiveCamera,
-  Scene,
-  SRGBColorSpace,
-  Vector3,
-  WebGLRenderer,
-} from 'three';
-import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { TGALoader } from 'three/examples/jsm/loaders/TGALoader.js';
-import type { AnimationName } from '../formats/animation.js';
-import { frameForTime } from '../formats/animation-time.js';
-import { catalogue, PLAYER_PARTS } from '../formats/catalogue.js';
+/**
+ * The viewer page: starts on the bundled sample; drop files, folders or a .pk3 anywhere (or use
+ * Open files…) to see them; the panel tunes every setting live; the settings live in the URL
+ * hash (a link reproduces the view) and in localStorage (a visit resumes the last one).
+ */
+import { Box3, type DataArrayTexture, Vector3 } from 'three';
+import { catalogue } from '../formats/catalogue.js';
 import { positionsToYUp } from '../formats/md3/coords.js';
 import { parseMD3 } from '../formats/md3/read.js';
-import type { MD3Surface } from '../formats/md3/types.js';
-import { type Skin, skinShaderFor } from '../formats/skin.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { ContentCache } from '../three/content.js';
-import { MD3Object, type MD3ObjectOptions, type SurfaceLook } from '../three/md3-object.js';
-import { loadPlayer, type MD3Player } from '../three/player.js';
-import { createDefaultSketchTexture, createSketchTexture } from '../three/sketch-texture.js';
+import { createSketchTexture } from '../three/sketch-texture.js';
 import { decodeImage } from '../three/textures.js';
-import { averageColor } from '../toon/ramp.js';
-import { type AppParams, parseParams } from './params.js';
-import { fetchPlayer, type PlayerFiles } from './sample.js';
+import { filesFromDrop, filesFromList } from './drop.js';
+import { createPanel } from './panel.js';
+import { type AppParams, parseParams, serializeParams } from './params.js';
+import { fetchPlayer } from './sample.js';
+import { type Source, Viewer } from './viewer.js';
 
 const SAMPLE = `${import.meta.env.BASE_URL}models/players/toonbot`;
-/** The page's settings, from its URL query (see params.ts); invalid ones warn and default. */
-const params = parseParams(window.location.search);
+const STORAGE_KEY = 'md3-toon settings';
 
+/**
+ * The settings: the URL query, then the hash (a shared link), else the last visit's. Invalid
+ * values warn and keep their defaults.
+ */
+function initialParams(): AppParams {
+  const query = new URLSearchParams(window.location.search);
+  const hash = new URLSearchParams(window.location.hash.slice(1));
+  const stored = hash.size === 0 && query.size === 0 ? localStorage.getItem(STORAGE_KEY) : null;
+  const merged = new URLSearchParams(stored ?? '');
+  for (const [k, v] of query) merged.set(k, v);
+  for (const [k, v] of hash) merged.set(k, v);
+  return parseParams(merged);
+}
+
+const params = initialParams();
 const canvas = document.querySelector<HTMLCanvasElement>('#view')!;
 const status = document.querySelector<HTMLParagraphElement>('#status')!;
+const info = document.querySelector<HTMLElement>('#info')!;
+const catalogueBox = document.querySelector<HTMLElement>('#catalogue')!;
+const dropOverlay = document.querySelector<HTMLElement>('#drop')!;
+const picker = document.querySelector<HTMLInputElement>('#picker')!;
+const progress = document.querySelector<HTMLProgressElement>('#progress')!;
 
 function setStatus(text: string, state: 'loading' | 'ready' | 'error'): void {
   status.textContent = text;
@@ -42,230 +49,299 @@ function setStatus(text: string, state: 'loading' | 'ready' | 'error'): void {
   document.body.dataset.status = state;
 }
 
-const renderer = new WebGLRenderer({ canvas, antialias: params.antialias });
-renderer.setPixelRatio(window.devicePixelRatio);
-const scene = new Scene();
-scene.background = new Color(params.background);
-document.body.style.background = `#${params.background.toString(16).padStart(6, '0')}`;
-const camera = new PerspectiveCamera(40, 1, 1, 1000);
-camera.position.set(60, 20, 90);
-const controls = new OrbitControls(camera, canvas);
-controls.enableDamping = true;
+const viewer = new Viewer(canvas, params);
+const save = { scale: 1, transparent: false };
 
-const textures = new TGALoader();
-
-/** Loads every texture a skin names; a texture that fails to load is left out (fallback colour). */
-async function skinLooks(
-  skin: Skin,
-  surfaces: readonly MD3Surface[],
-): Promise<Map<string, SurfaceLook>> {
-  const looks = new Map<string, SurfaceLook>();
-  await Promise.all(
-    surfaces.map(async (surface) => {
-      const path = skinShaderFor(skin, surface.name) || surface.shaders[0]?.name;
-      if (!path) return;
-      try {
-        const texture: DataTexture = await textures.loadAsync(
-          `${import.meta.env.BASE_URL}${path.replace(/\\/g, '/')}`,
-        );
-        texture.colorSpace = SRGBColorSpace;
-        const { data, width, height } = texture.image;
-        // Implicit Quake 3 shaders are opaque: the engine ignores TGA alpha.
-        const color = averageColor(data as Uint8Array, width, height, { ignoreAlpha: true });
-        looks.set(surface.name, { color, map: texture });
-      } catch {
-        // Missing texture: MD3Object draws the surface in its fallback colour.
-      }
-    }),
+/** Puts the settings in the hash and localStorage (not the one-shot ones of md3-toon render). */
+function remember(): void {
+  const text = serializeParams(params);
+  history.replaceState(
+    null,
+    '',
+    `${window.location.pathname}${window.location.search}${text ? `#${text}` : ''}`,
   );
-  return looks;
-}
-
-interface Player {
-  root: Object3D;
-  lower: MD3Object;
-  upper: MD3Object;
-  head: MD3Object;
-}
-
-/** Sketch mode's stroke textures, made once and shared by every part of the model. */
-let strokes: DataArrayTexture | undefined;
-
-/** MD3Object's options for the page's settings. */
-function objectOptions(p: AppParams): Omit<MD3ObjectOptions, 'look'> {
-  const sketch = p.mode === 'sketch';
-  if (sketch) strokes ??= createDefaultSketchTexture({ buckets: p.buckets });
-  return {
-    style: p.mode,
-    ramp: {
-      tones: p.tones,
-      ...(p.thresholds && !sketch ? { thresholds: p.thresholds } : {}),
-      shadingFactor: p.shading,
-    },
-    ...(sketch
-      ? {
-          sketch: {
-            buckets: p.buckets,
-            ...(p.thresholds ? { thresholds: p.thresholds } : {}),
-            method: p.sketch,
-            mapping: p.mapping,
-            scale: p.strokeScale,
-            blend: p.blend,
-            debugBuckets: p.debug === 'buckets',
-            strokes,
-          },
-        }
-      : {}),
-    colorMode: p.color,
-    light: { lightDirection: new Vector3(...p.light), lightSpace: p.lightSpace },
-    outline: { mode: p.outline, width: p.width, color: p.outlineColor, creaseAngle: p.crease },
-    normals: p.normals,
-  };
-}
-
-async function assemble(files: PlayerFiles, p: AppParams): Promise<Player> {
-  const options = objectOptions(p);
-  const part = async (model: PlayerFiles['lower'], skin: Skin) => {
-    const looks = await skinLooks(skin, model.surfaces);
-    return new MD3Object(model, { ...options, look: (s) => looks.get(s.name) });
-  };
-  const [lower, upper, head] = await Promise.all([
-    part(files.lower, files.skins.lower),
-    part(files.upper, files.skins.upper),
-    part(files.head, files.skins.head),
-  ]);
-  upper.tags.get('tag_head')?.add(head);
-  lower.tags.get('tag_torso')?.add(upper);
-  return { root: lower, lower, upper, head };
-}
-
-function resize(): void {
-  const { clientWidth: w, clientHeight: h } = canvas;
-  const ratio = renderer.getPixelRatio();
-  if (canvas.width !== Math.round(w * ratio) || canvas.height !== Math.round(h * ratio)) {
-    renderer.setSize(w, h, false);
-    camera.aspect = w / Math.max(1, h);
-    camera.updateProjectionMatrix();
+  try {
+    localStorage.setItem(STORAGE_KEY, text);
+  } catch {
+    // Private windows may refuse storage: the hash still holds the settings.
   }
 }
 
-function render(): void {
-  resize();
-  renderer.render(scene, camera);
+let rebuilding: Promise<void> = Promise.resolve();
+/** Rebuilds for new settings, one rebuild at a time; a failure keeps the previous model. */
+function changed(rebuild: boolean): void {
+  remember();
+  if (!rebuild) return;
+  rebuilding = rebuilding.then(async () => {
+    try {
+      await viewer.rebuild();
+      showInfo();
+    } catch (error) {
+      setStatus(messageOf(error), 'error');
+    }
+  });
 }
 
-function frameObject(object: Object3D): void {
-  frameBox(new Box3().setFromObject(object));
+const panel = params.render
+  ? undefined
+  : createPanel(
+      viewer,
+      {
+        changed,
+        save: () => void savePNG(),
+        resetCamera: () => viewer.frame(),
+        open: () => picker.click(),
+      },
+      save,
+    );
+
+function messageOf(error: unknown): string {
+  return error instanceof Error ? error.message : String(error);
 }
 
-function frameBox(box: Box3): void {
-  const center = box.getCenter(new Vector3());
-  const size = box.getSize(new Vector3()).length();
-  controls.target.copy(center);
-  camera.position
-    .copy(center)
-    .add(new Vector3(0.35, 0.15, 1).normalize().multiplyScalar(size * 1.6));
-  camera.near = size / 100;
-  camera.far = size * 10;
-  camera.updateProjectionMatrix();
-  controls.update();
+/** The counts, the diagnostics and the missing textures of what is shown. */
+function showInfo(): void {
+  const shown = viewer.shown;
+  if (!shown) return;
+  const n = viewer.info();
+  const diagnostics = shown.diagnostics;
+  info.replaceChildren();
+  const line = document.createElement('p');
+  line.textContent =
+    `${shown.label}: ${n.surfaces} surfaces, ${n.vertices} vertices, ${n.triangles} triangles, ` +
+    `${n.frames} frames · ${viewer.renderer.info.render.calls} draw calls · ` +
+    `${viewer.frameMs.toFixed(1)} ms/frame`;
+  info.append(line);
+  if (diagnostics.length > 0) {
+    const details = document.createElement('details');
+    const summary = document.createElement('summary');
+    const missing = diagnostics.filter((d) => d.code === 'MISSING_IMAGE' || d.code === 'NO_SHADER');
+    summary.textContent = `${diagnostics.length} diagnostics (${missing.length} missing textures)`;
+    const list = document.createElement('ul');
+    for (const d of diagnostics) {
+      const item = document.createElement('li');
+      item.textContent = d.message;
+      item.dataset.code = d.code;
+      list.append(item);
+    }
+    details.append(summary, list);
+    info.append(details);
+  }
 }
 
-let player: Player | undefined;
-let playerCfg: PlayerFiles['animation'] | undefined;
-/** Animation time in ms; `pause(ms)` freezes it there (tests and screenshots). */
-let paused: number | undefined;
-const started = performance.now();
+/** Shows a source; on failure, says why and keeps what was shown. */
+async function show(source: Source, label: string): Promise<boolean> {
+  setStatus(`Loading ${label}…`, 'loading');
+  try {
+    await viewer.show(source);
+    setStatus(`${viewer.shown?.label ?? label}: ready`, 'ready');
+    const player = viewer.shown?.player;
+    panel?.refresh(player ? player.info.skins.map((s) => s.name) : undefined);
+    showInfo();
+    return true;
+  } catch (error) {
+    setStatus(`${label}: ${messageOf(error)}`, 'error');
+    return false;
+  }
+}
 
-/** Poses the player at animation time `time` (ms), or at the fixed `frame=` of the URL. */
-function pose(time: number, frame: number | undefined): void {
-  if (!player || !playerCfg) return;
-  if (frame !== undefined) {
-    player.lower.frame = frame;
-    player.upper.frame = frame;
+/** The content's players and models as buttons, when it holds more than one thing. */
+function showCatalogue(content: ContentCache, label: string): void {
+  const cat = viewer.catalogue();
+  catalogueBox.replaceChildren();
+  catalogueBox.hidden = true;
+  if (!cat || cat.players.length + cat.models.length < 2) return;
+  const heading = document.createElement('h2');
+  heading.textContent = label;
+  const list = document.createElement('ul');
+  for (const player of cat.players) {
+    const item = document.createElement('li');
+    const button = document.createElement('button');
+    button.type = 'button';
+    button.textContent = `${player.name} (${player.skins.map((s) => s.name).join(', ')})`;
+    button.dataset.player = player.name;
+    button.addEventListener('click', () => {
+      params.player = player.name;
+      params.skin = player.skins[0]?.name ?? 'default';
+      remember();
+      void show({ kind: 'content', content, label, player: player.name }, player.name);
+    });
+    item.append(button);
+    list.append(item);
+  }
+  for (const model of cat.models) {
+    const item = document.createElement('li');
+    const button = document.createElement('button');
+    button.type = 'button';
+    button.textContent = model.path;
+    button.dataset.model = model.path;
+    button.addEventListener('click', () => {
+      void show({ kind: 'content', content, label, model: model.path }, model.path);
+    });
+    item.append(button);
+    list.append(item);
+  }
+  catalogueBox.append(heading, list);
+  catalogueBox.hidden = false;
+}
+
+/**
+ * What the user gave: one .md3 is shown bare; anything else (a player's files, folders, pk3s)
+ * becomes content, and its first player (or model) is shown.
+ */
+async function open(files: VFSFile[], label: string): Promise<void> {
+  if (files.length === 0) return;
+  const models = files.filter((f) => /\.md3$/i.test(f.path));
+  if (files.length === 1 && models.length === 1) {
+    setStatus(`Loading ${label}…`, 'loading');
+    try {
+      const bytes = await files[0].read!();
+      const model = parseMD3(bytes);
+      await show({ kind: 'model', model, label }, label);
+    } catch (error) {
+      setStatus(`${label}: ${messageOf(error)}`, 'error');
+    }
     return;
   }
-  const legs = frameForTime(playerCfg.byName.LEGS_WALK, time);
-  // The gesture holds its last frame: replay it every two seconds.
-  const torso = frameForTime(playerCfg.byName.TORSO_GESTURE, time % 2000);
-  player.lower.setFrame(legs.frame, legs.nextFrame, legs.t);
-  player.upper.setFrame(torso.frame, torso.nextFrame, torso.t);
-}
-
-function animate(now: number): void {
-  const time = paused ?? now - started;
-  if (contentPlayer) contentPlayer.update(params.time ?? time);
-  pose(time, params.frame);
-}
-
-/** A neutral colour for a bare model's surfaces (no skin, so no textures to look for). */
-const BARE_COLOR: [number, number, number] = [0.72, 0.75, 0.82];
-
-/** `model=`: one .md3 instead of the sample, through the same parser a user's file goes through. */
-async function startModel(url: string): Promise<void> {
-  const response = await fetch(url);
-  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
-  const model = parseMD3(await response.arrayBuffer());
-  const object = new MD3Object(model, { ...objectOptions(params), fallbackColor: BARE_COLOR });
-  scene.add(object);
-  object.frame = Math.min(params.frame ?? 0, object.numFrames - 1);
-  // Frame the camera on the shown frame's stored bounds: the geometry's are frame 0's.
-  const { min, max } = model.frames[Math.floor(object.frame)];
-  const corners = positionsToYUp(new Float32Array([...min, ...max]));
-  frameBox(new Box3().setFromArray(corners));
-  setStatus(
-    `${model.name || url}: ${model.surfaces.length} surfaces, ${model.frames.length} frames`,
-    'ready',
-  );
-}
-
-/** A player from Quake 3 content: `model=` a .pk3 or a folder, `player=`, `skin=`, ... */
-let contentPlayer: MD3Player | undefined;
-
-async function startContent(url: string): Promise<void> {
   const vfs = new VirtualFS();
-  if (/\.pk3$/i.test(url)) {
-    vfs.addPK3(new Uint8Array(await (await fetchOk(url)).arrayBuffer()), url);
-  } else {
-    await vfs.addFiles(await folderFiles(url), url);
+  const result = await vfs.addFiles(await withProgress(files), label);
+  if (
+    result.problems.length > 0 &&
+    result.archives.length === result.problems.length &&
+    result.files === 0
+  ) {
+    setStatus(
+      `${label}: ${result.problems.map((p) => `${p.source}: ${p.error.message}`).join('; ')}`,
+      'error',
+    );
+    return;
   }
   const content = new ContentCache(vfs);
-  const players = catalogue(vfs).players;
-  const which = params.player ?? players[0]?.name;
-  if (which === undefined) throw new Error(`${url}: no player models in it`);
-  const player = await loadPlayer(content, which, {
-    ...objectOptions(params),
-    skin: params.skin,
-    lod: params.lod,
-  });
-  for (const [name, part] of [
-    ['legs', params.legs],
-    ['torso', params.torso],
-  ] as const) {
-    if (part === undefined) continue;
-    try {
-      player.play(part as AnimationName, 0);
-    } catch {
-      console.warn(`md3-toon: ${name}=${part} ignored: ${player.name} has no such animation`);
-    }
+  const cat = catalogue(vfs);
+  const player = cat.players[0]?.name;
+  const model = player ? undefined : cat.models[0]?.path;
+  if (!player && !model) {
+    setStatus(`${label}: no MD3 models in it`, 'error');
+    return;
   }
-  contentPlayer = player;
-  scene.add(player);
-  player.update(params.time ?? 0);
-  player.updateMatrixWorld(true);
-  frameObject(player);
-  for (const d of player.diagnostics) console.info(`md3-toon: ${d.message}`);
-  const surfaces = PLAYER_PARTS.reduce((n, p) => n + player.parts[p].models[0].surfaces.length, 0);
-  setStatus(
-    `${player.name} (${player.skin}): 3 parts, ${surfaces} surfaces, ${player.diagnostics.length} diagnostics`,
-    'ready',
+  const ok = await show(
+    { kind: 'content', content, label, ...(player ? { player } : {}), ...(model ? { model } : {}) },
+    label,
   );
+  if (ok) showCatalogue(content, label);
 }
 
-async function fetchOk(url: string): Promise<Response> {
+/** Reads big files (pk3s) up front with a progress bar; others stay lazy. */
+async function withProgress(files: VFSFile[]): Promise<VFSFile[]> {
+  const big = files.filter((f) => /\.pk3$/i.test(f.path));
+  if (big.length === 0) return files;
+  progress.hidden = false;
+  progress.value = 0;
+  let done = 0;
+  const out = await Promise.all(
+    files.map(async (f) => {
+      if (!/\.pk3$/i.test(f.path) || !f.read) return f;
+      const bytes = await f.read();
+      done++;
+      progress.value = done / big.length;
+      return { path: f.path, bytes };
+    }),
+  );
+  progress.hidden = true;
+  return out;
+}
+
+async function savePNG(): Promise<void> {
+  const c = viewer.renderer.domElement;
+  const blob = await viewer.snapshot(c.width * save.scale, c.height * save.scale, save.transparent);
+  const link = document.createElement('a');
+  link.href = URL.createObjectURL(blob);
+  link.download = `${(viewer.shown?.label ?? 'md3-toon').replace(/[^\w.-]+/g, '_')}.png`;
+  link.click();
+  setTimeout(() => URL.revokeObjectURL(link.href), 1000);
+}
+
+// Drag and drop anywhere on the page.
+let dragDepth = 0;
+window.addEventListener('dragenter', (e) => {
+  e.preventDefault();
+  dragDepth++;
+  dropOverlay.hidden = false;
+});
+window.addEventListener('dragover', (e) => e.preventDefault());
+window.addEventListener('dragleave', () => {
+  dragDepth = Math.max(0, dragDepth - 1);
+  if (dragDepth === 0) dropOverlay.hidden = true;
+});
+window.addEventListener('drop', (e) => {
+  e.preventDefault();
+  dragDepth = 0;
+  dropOverlay.hidden = true;
+  if (!e.dataTransfer) return;
+  void filesFromDrop(e.dataTransfer).then((files) =>
+    open(files, files.length === 1 ? files[0].path : `${files.length} files`),
+  );
+});
+picker.addEventListener('change', () => {
+  const files = filesFromList(picker.files);
+  void open(files, files.length === 1 ? files[0].path : `${files.length} files`);
+  picker.value = '';
+});
+
+// Keyboard: space play/pause, arrows step, 1/2 modes, R reset the camera.
+window.addEventListener('keydown', (e) => {
+  if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) return;
+  if (e.key === ' ') {
+    viewer.playing = !viewer.playing;
+    e.preventDefault();
+  } else if (e.key === 'ArrowRight' || e.key === 'ArrowLeft') {
+    viewer.playing = false;
+    viewer.time = Math.max(0, viewer.time + (e.key === 'ArrowRight' ? 50 : -50));
+  } else if (e.key === '1' || e.key === '2') {
+    params.mode = e.key === '1' ? 'cel' : 'sketch';
+    panel?.refresh();
+    changed(true);
+  } else if (e.key === 'r' || e.key === 'R') {
+    viewer.frame();
+  }
+});
+
+/** `strokes=`: the user's own stroke images, decoded like any texture, one layer each. */
+async function loadStrokes(urls: string[]): Promise<DataArrayTexture> {
+  const images = await Promise.all(
+    urls.map(async (url) => {
+      const response = await fetch(url);
+      if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
+      return decodeImage(new Uint8Array(await response.arrayBuffer()), url);
+    }),
+  );
+  return createSketchTexture(images, 256);
+}
+
+/** `model=`: a .md3, a .pk3 or a folder listing on this site. */
+async function startFromURL(url: string): Promise<void> {
   const response = await fetch(url);
   if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
-  return response;
+  if (/\.md3$/i.test(url)) {
+    const model = parseMD3(await response.arrayBuffer());
+    // A bare model from a URL holds a frame (0 unless frame= says), framed on its bounds.
+    params.frame ??= 0;
+    await viewer.show({ kind: 'model', model, label: url }, false);
+    const { min, max } = model.frames[Math.min(Math.floor(params.frame), model.frames.length - 1)];
+    viewer.frame(new Box3().setFromArray(positionsToYUp(new Float32Array([...min, ...max]))));
+    return;
+  }
+  const vfs = new VirtualFS();
+  if (/\.pk3$/i.test(url)) {
+    vfs.addPK3(new Uint8Array(await response.arrayBuffer()), url);
+  } else {
+    await vfs.addFiles(await folderFiles(url, await response.json()), url);
+  }
+  const content = new ContentCache(vfs);
+  const player = params.player ?? catalogue(vfs).players[0]?.name;
+  if (player === undefined) throw new Error(`${url}: no player models in it`);
+  await viewer.show({ kind: 'content', content, label: url, player });
+  showCatalogue(content, url);
 }
 
 /**
@@ -273,8 +349,7 @@ async function fetchOk(url: string): Promise<Response> {
  * game sees them: below the `models/` in the URL when there is one, else as
  * `models/players/FOLDER/`. Each file is fetched only when read.
  */
-async function folderFiles(url: string): Promise<VFSFile[]> {
-  const list: unknown = await (await fetchOk(url)).json();
+async function folderFiles(url: string, list: unknown): Promise<VFSFile[]> {
   if (!Array.isArray(list) || !list.every((p) => typeof p === 'string')) {
     throw new Error(`${url}: the folder listing is not a JSON array of file names`);
   }
@@ -286,84 +361,95 @@ async function folderFiles(url: string): Promise<VFSFile[]> {
       : `models/players/${base.pathname.split('/').filter(Boolean).pop() ?? 'player'}/`;
   return (list as string[]).map((path) => ({
     path: prefix + path,
-    read: async () => new Uint8Array(await (await fetchOk(new URL(path, base).href)).arrayBuffer()),
+    read: async () => {
+      const r = await fetch(new URL(path, base).href);
+      if (!r.ok) throw new Error(`${path}: HTTP ${r.status}`);
+      return new Uint8Array(await r.arrayBuffer());
+    },
   }));
 }
 
-/** `strokes=`: the user's own stroke images, decoded like any texture, one layer each. */
-async function loadStrokes(urls: string[]): Promise<DataArrayTexture> {
-  const images = await Promise.all(
-    urls.map(async (url) =>
-      decodeImage(new Uint8Array(await (await fetchOk(url)).arrayBuffer()), url),
-    ),
-  );
-  return createSketchTexture(images, 256);
-}
-
 async function start(): Promise<void> {
-  if (params.render) status.hidden = true;
+  if (params.render) {
+    status.hidden = true;
+    info.hidden = true;
+  }
   setStatus('Loading the sample model…', 'loading');
   try {
-    if (params.mode === 'sketch' && params.strokes) strokes = await loadStrokes(params.strokes);
-    if (params.model !== undefined && /\.md3$/i.test(params.model)) await startModel(params.model);
-    else if (params.model !== undefined) await startContent(params.model);
-    else await startSample();
+    if (params.mode === 'sketch' && params.strokes) {
+      viewer.setStrokes(await loadStrokes(params.strokes), params.buckets);
+    }
+    if (params.model !== undefined) await startFromURL(params.model);
+    else await viewer.show({ kind: 'sample', files: await fetchPlayer(SAMPLE) });
+    // The sample is framed on its first frame, whatever the time or `frame=`.
+    const shown = viewer.shown;
+    setStatus(
+      shown?.player
+        ? `${shown.label}: 3 parts, ${viewer.info().surfaces} surfaces, ${shown.diagnostics.length} diagnostics`
+        : viewer.source?.kind === 'sample'
+          ? `toonbot: 3 parts, ${viewer.info().surfaces} surfaces`
+          : `${shown?.objects[0]?.model.name || params.model}: ${viewer.info().surfaces} surfaces, ${viewer.info().frames} frames`,
+      'ready',
+    );
+    panel?.refresh(shown?.player ? shown.player.info.skins.map((s) => s.name) : undefined);
+    showInfo();
   } catch (error) {
-    setStatus(error instanceof Error ? error.message : String(error), 'error');
+    setStatus(messageOf(error), 'error');
   }
-  renderer.setAnimationLoop((now) => {
-    animate(now);
-    controls.update();
-    render();
+  let lastInfo = 0;
+  viewer.renderer.setAnimationLoop((now) => {
+    viewer.update(paused ?? now);
+    viewer.controls.update();
+    viewer.render();
+    if (now - lastInfo > 1000 && !params.render) {
+      lastInfo = now;
+      showInfo();
+    }
   });
 }
 
-async function startSample(): Promise<void> {
-  const files = await fetchPlayer(SAMPLE);
-  playerCfg = files.animation;
-  player = await assemble(files, params);
-  scene.add(player.root);
-  // Frame the camera on the first frame of the animation, whatever the time or `frame=`, so
-  // that the view is the same on every load.
-  pose(0, undefined);
-  player.root.updateMatrixWorld(true);
-  frameObject(player.root);
-  animate(performance.now());
-  const surfaces = [files.lower, files.upper, files.head].reduce(
-    (n, m) => n + m.surfaces.length,
-    0,
-  );
-  setStatus(`toonbot: 3 parts, ${surfaces} surfaces`, 'ready');
+/** Animation time frozen at `ms` (tests and screenshots), or running again with undefined. */
+let paused: number | undefined;
+function pause(ms: number | undefined): void {
+  paused = ms;
+  viewer.playing = ms === undefined;
+  if (ms !== undefined) viewer.time = ms;
 }
 
 /** Where a point of a surface's bounding box lands on screen, in CSS pixels. */
 function project(name: string, fx = 0.5, fy = 0.5, fz = 0.5): { x: number; y: number } | undefined {
-  const object = scene.getObjectByName(name);
+  const object = viewer.scene.getObjectByName(name);
   if (!object) return undefined;
   const box = new Box3().setFromObject(object);
   const p = new Vector3(fx, fy, fz)
     .multiply(box.getSize(new Vector3()))
     .add(box.min)
-    .project(camera);
+    .project(viewer.camera);
   return { x: ((p.x + 1) / 2) * canvas.clientWidth, y: ((1 - p.y) / 2) * canvas.clientHeight };
-}
-
-function pause(ms: number | undefined): void {
-  paused = ms;
 }
 
 declare global {
   interface Window {
     md3toon?: {
-      renderer: WebGLRenderer;
+      renderer: Viewer['renderer'];
+      viewer: Viewer;
       project: typeof project;
-      render: typeof render;
+      render: () => void;
       pause: typeof pause;
-      /** The settings the page was built with (after validation). */
+      /** The settings (after validation), live. */
       params: AppParams;
+      snapshot: Viewer['snapshot'];
     };
   }
 }
-window.md3toon = { renderer, project, render, pause, params };
-window.addEventListener('resize', render);
+window.md3toon = {
+  renderer: viewer.renderer,
+  viewer,
+  project,
+  render: () => viewer.render(),
+  pause,
+  params,
+  snapshot: (w, h, t) => viewer.snapshot(w, h, t),
+};
+window.addEventListener('resize', () => viewer.render());
 void start();

@@ -321,3 +321,26 @@ export function parseParams(
   params.antialias = read('antialias', oneOf(['0', '1'] as const), '0 or 1') !== '0';
   return params;
 }
+
+/**
+ * The settings that differ from the defaults as a query string (no `?`), the inverse of
+ * parseParams: `parseParams(serializeParams(p))` gives `p` back. The page keeps it in its URL hash
+ * and in localStorage, so that a link reproduces the view and a visit resumes the last one.
+ */
+export function serializeParams(params: AppParams): string {
+  const out = new URLSearchParams();
+  const hex = (n: number) => n.toString(16).padStart(6, '0');
+  for (const name of PARAM_NAMES) {
+    if (name === 'render') continue;
+    const value = params[name];
+    const fallback = APP_DEFAULTS[name];
+    if (JSON.stringify(value) === JSON.stringify(fallback) || value === undefined) continue;
+    let text: string;
+    if (name === 'outlineColor' || name === 'background') text = hex(value as number);
+    else if (typeof value === 'boolean') text = value ? '1' : '0';
+    else if (Array.isArray(value)) text = value.join(',');
+    else text = String(value);
+    out.set(name, text);
+  }
+  return out.toString();
+}

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { APP_DEFAULTS, parseHexColor, parseParams } from '../../src/app/params.js';
+import { APP_DEFAULTS, parseHexColor, parseParams, serializeParams } from '../../src/app/params.js';
 
 function parse(query: string) {
   const warnings: string[] = [];
@@ -187,5 +187,21 @@ describe('parseHexColor', () => {
 
   it.each(['', '#', 'ff', 'ffff', 'fffffff', 'xyz', '#12345g'])('rejects %j', (text) => {
     expect(parseHexColor(text)).toBeUndefined();
+  });
+});
+
+describe('serializeParams', () => {
+  it('writes only what differs from the defaults, and parses back to the same settings', () => {
+    expect(serializeParams(parse('').params)).toBe('');
+    const query =
+      'mode=sketch&buckets=5&thresholds=-0.5,0,0.4,0.8&sketch=gpu&mapping=object&strokeScale=2' +
+      '&blend=0.1&light=1,-2,0.5&outlineColor=ff8000&background=ffffff&antialias=0&lod=auto' +
+      '&model=/pak2.pk3&player=sergei&skin=blue&legs=LEGS_RUN&time=1500&frame=2.5';
+    const { params } = parse(query);
+    const text = serializeParams(params);
+    const again = parse(text);
+    expect(again.warnings).toEqual([]);
+    expect(again.params).toEqual(params);
+    expect(text).not.toMatch(/tones=|render=/);
   });
 });

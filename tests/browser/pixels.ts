@@ -64,7 +64,9 @@ export function watch(page: Page): { errors: string[]; warnings: string[] } {
 export async function load(page: Page, query: string): Promise<void> {
   await page.goto(`/?${query}`);
   await expect(page.locator('body')).toHaveAttribute('data-status', 'ready', { timeout: 30_000 });
-  await page.addStyleTag({ content: '#status { visibility: hidden; }' });
+  await page.addStyleTag({
+    content: '#status, [data-ui], .lil-gui { visibility: hidden; }',
+  });
   await page.evaluate(
     () => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))),
   );

@@ -1,0 +1,83 @@
+/**
+ * Files the user gives the page, by drag and drop (files, several files, whole folders) or the
+ * file picker, as VirtualFS files read only when needed.
+ */
+import type { VFSFile } from '../formats/vfs.js';
+
+/** A File as a VirtualFS file at `path` (its bytes are read on demand). */
+function vfsFile(path: string, file: File): VFSFile {
+  return { path, read: async () => new Uint8Array(await file.arrayBuffer()) };
+}
+
+/**
+ * Every file of a drop, folders walked to the bottom. Chromium hands a directory's entries over
+ * in batches (readEntries returns at most 100 at a time): read until it returns none.
+ */
+export async function filesFromDrop(transfer: DataTransfer): Promise<VFSFile[]> {
+  const entries: FileSystemEntry[] = [];
+  const loose: File[] = [];
+  for (const item of Array.from(transfer.items)) {
+    if (item.kind !== 'file') continue;
+    const entry = item.webkitGetAsEntry?.();
+    if (entry) entries.push(entry);
+    else {
+      const file = item.getAsFile();
+      if (file) loose.push(file);
+    }
+  }
+  if (entries.length === 0 && loose.length === 0) return filesFromList(transfer.files);
+  const out: VFSFile[] = loose.map((f) => vfsFile(f.name, f));
+  const walk = async (entry: FileSystemEntry, prefix: string): Promise<void> => {
+    if (entry.isFile) {
+      const file = await new Promise<File>((resolve, reject) =>
+        (entry as FileSystemFileEntry).file(resolve, reject),
+      );
+      out.push(vfsFile(prefix + entry.name, file));
+      return;
+    }
+    if (!entry.isDirectory) return;
+    const reader = (entry as FileSystemDirectoryEntry).createReader();
+    for (;;) {
+      const batch = await new Promise<FileSystemEntry[]>((resolve, reject) =>
+        reader.readEntries(resolve, reject),
+      );
+      if (batch.length === 0) break;
+      for (const child of batch) await walk(child, `${prefix}${entry.name}/`);
+    }
+  };
+  for (const entry of entries) await walk(entry, '');
+  return mountPlayerFolders(out);
+}
+
+/** The picker's files (with `webkitdirectory`, their relative paths). */
+export function filesFromList(list: FileList | null): VFSFile[] {
+  const files = Array.from(list ?? []).map((f) => vfsFile(f.webkitRelativePath || f.name, f));
+  return mountPlayerFolders(files);
+}
+
+/**
+ * Paths as the game sees them: below the first `models/` folder when there is one (a dropped
+ * `baseq3/models/players/sarge`), else, for a dropped player folder (`sarge/lower.md3`, or loose
+ * lower/upper/head.md3), under `models/players/NAME/`.
+ */
+export function mountPlayerFolders(files: VFSFile[]): VFSFile[] {
+  return files.map((f) => {
+    const path = f.path.replace(/\\/g, '/');
+    const lower = path.toLowerCase();
+    const at = lower.startsWith('models/') ? 0 : lower.indexOf('/models/') + 1;
+    if (at > 0 || lower.startsWith('models/')) return { ...f, path: path.slice(at) };
+    if (/\.pk3$/i.test(path) || lower.includes('.pk3dir/') || lower.startsWith('scripts/'))
+      return f;
+    const parts = path.split('/');
+    const isPart = /^(lower|upper|head)(_\d)?\.md3$|\.skin$|^animation\.cfg$/i;
+    if (parts.length === 2) return { ...f, path: `models/players/${parts[0]}/${parts[1]}` };
+    if (
+      parts.length === 1 &&
+      files.some((g) => /^lower\.md3$/i.test(g.path)) &&
+      (isPart.test(path) || /\.(tga|jpe?g|png)$/i.test(path))
+    ) {
+      return { ...f, path: `models/players/dropped/${path}` };
+    }
+    return f;
+  });
+}

@@ -1,0 +1,181 @@
+/**
+ * The viewer's settings panel (lil-gui): every control edits the page's settings (AppParams) or
+ * the viewer's playback state, and says whether the model must be rebuilt or only redrawn.
+ */
+import GUI from 'lil-gui';
+import { ANIMATION_NAMES } from '../formats/animation.js';
+import type { AppParams, Vec3 } from './params.js';
+import type { Viewer } from './viewer.js';
+
+export interface PanelActions {
+  /** The settings changed: rebuild the model (`rebuild`) or only update the view. */
+  changed(rebuild: boolean): void;
+  save(): void;
+  resetCamera(): void;
+  open(): void;
+}
+
+/** Light direction as azimuth and elevation in degrees, and back. */
+export function toAngles([x, y, z]: Vec3): { azimuth: number; elevation: number } {
+  const length = Math.hypot(x, y, z) || 1;
+  return {
+    azimuth: Math.round((Math.atan2(x, z) * 180) / Math.PI),
+    elevation: Math.round((Math.asin(y / length) * 180) / Math.PI),
+  };
+}
+
+export function fromAngles(azimuth: number, elevation: number): Vec3 {
+  const a = (azimuth * Math.PI) / 180;
+  const e = (elevation * Math.PI) / 180;
+  const r = (v: number) => Math.round(v * 1000) / 1000;
+  return [r(Math.cos(e) * Math.sin(a)), r(Math.sin(e)), r(Math.cos(e) * Math.cos(a))];
+}
+
+const hex = (n: number) => `#${n.toString(16).padStart(6, '0')}`;
+
+/** Builds the panel for the viewer's settings; `refresh()` re-reads them (after a load). */
+export function createPanel(
+  viewer: Viewer,
+  actions: PanelActions,
+  save: { scale: number; transparent: boolean },
+  container?: HTMLElement,
+) {
+  const gui = new GUI({ title: 'md3-toon', ...(container ? { container } : {}) });
+  gui.domElement.dataset.ui = 'panel';
+  const p = viewer.params;
+  const rebuild = () => actions.changed(true);
+  const redraw = () => actions.changed(false);
+
+  gui.add(actions, 'open').name('Open files…');
+  gui.add(p, 'mode', ['cel', 'sketch']).name('Mode').onChange(rebuild);
+
+  const cel = gui.addFolder('Cel');
+  cel
+    .add(p, 'tones', 2, 8, 1)
+    .name('Tones')
+    .onChange(() => {
+      p.thresholds = undefined;
+      rebuild();
+    });
+  cel.add(p, 'shading', 0, 1, 0.01).name('Shading factor').onChange(rebuild);
+  cel.add(p, 'color', ['flat', 'texture']).name('Colour').onChange(rebuild);
+  cel.add(p, 'normals', ['file', 'computed']).name('Normals').onChange(rebuild);
+
+  const sketch = gui.addFolder('Sketch');
+  sketch
+    .add(p, 'buckets', 2, 8, 1)
+    .name('Buckets')
+    .onChange(() => {
+      p.thresholds = undefined;
+      p.strokes = undefined;
+      rebuild();
+    });
+  sketch.add(p, 'sketch', ['cpu', 'gpu']).name('Method').onChange(rebuild);
+  sketch.add(p, 'mapping', ['screen', 'uv', 'object']).name('Mapping').onChange(rebuild);
+  sketch.add(p, 'strokeScale', 0.25, 8, 0.05).name('Stroke scale').onChange(rebuild);
+  sketch.add(p, 'blend', 0, 0.5, 0.01).name('Blend band').onChange(rebuild);
+  sketch.add(p, 'debug', ['none', 'buckets']).name('Show buckets').onChange(rebuild);
+
+  const outline = gui.addFolder('Outline');
+  outline.add(p, 'outline', ['backface', 'silhouette', 'none']).name('Method').onChange(rebuild);
+  outline.add(p, 'width', 0.5, 16, 0.5).name('Width (px)').onChange(rebuild);
+  const lineColor = { value: hex(p.outlineColor) };
+  outline
+    .addColor(lineColor, 'value')
+    .name('Colour')
+    .onChange((v: string) => {
+      p.outlineColor = Number.parseInt(v.slice(1), 16);
+      rebuild();
+    });
+  outline.add(p, 'crease', 0, 180, 1).name('Crease angle').onChange(rebuild);
+
+  const light = gui.addFolder('Light');
+  const angles = toAngles(p.light);
+  const setLight = () => {
+    p.light = fromAngles(angles.azimuth, angles.elevation);
+    rebuild();
+  };
+  light.add(angles, 'azimuth', -180, 180, 1).name('Azimuth').onChange(setLight);
+  light.add(angles, 'elevation', -90, 90, 1).name('Elevation').onChange(setLight);
+  light.add(p, 'lightSpace', ['world', 'view']).name('Follows camera as').onChange(rebuild);
+
+  const animation = gui.addFolder('Animation');
+  const names = ['(default)', ...ANIMATION_NAMES];
+  const anims = { legs: p.legs ?? '(default)', torso: p.torso ?? '(default)' };
+  animation
+    .add(
+      anims,
+      'legs',
+      names.filter((n) => !n.startsWith('TORSO_') && !n.startsWith('FLAG_')),
+    )
+    .name('Legs')
+    .onChange((v: string) => {
+      p.legs = v === '(default)' ? undefined : v;
+      rebuild();
+    });
+  animation
+    .add(
+      anims,
+      'torso',
+      names.filter((n) => !n.startsWith('LEGS_') && !n.startsWith('FLAG_')),
+    )
+    .name('Torso')
+    .onChange((v: string) => {
+      p.torso = v === '(default)' ? undefined : v;
+      rebuild();
+    });
+  animation.add(viewer, 'playing').name('Play').listen().onChange(redraw);
+  animation.add(viewer, 'speed', 0, 4, 0.05).name('Speed').onChange(redraw);
+  animation.add(viewer, 'interpolate').name('Interpolate frames').onChange(redraw);
+  animation
+    .add(viewer, 'time', 0, 20000, 1)
+    .name('Time (ms)')
+    .listen()
+    .onChange(() => {
+      viewer.playing = false;
+      redraw();
+    });
+
+  const model = gui.addFolder('Model');
+  let skin = model.add(p, 'skin', [p.skin]).name('Skin').onChange(rebuild);
+  model.add(p, 'lod', [0, 1, 2, 'auto']).name('LOD').onChange(rebuild);
+
+  const view = gui.addFolder('View');
+  const bg = { value: hex(p.background) };
+  view
+    .addColor(bg, 'value')
+    .name('Background')
+    .onChange((v: string) => {
+      p.background = Number.parseInt(v.slice(1), 16);
+      viewer.applyView();
+      redraw();
+    });
+  view.add(viewer.controls, 'autoRotate').name('Auto-rotate');
+  view
+    .add(viewer.camera, 'fov', 10, 100, 1)
+    .name('Field of view')
+    .onChange(() => {
+      viewer.camera.updateProjectionMatrix();
+      redraw();
+    });
+  view.add(actions, 'resetCamera').name('Reset camera (R)');
+  view.add(save, 'scale', [1, 2, 4]).name('PNG size ×');
+  view.add(save, 'transparent').name('PNG transparent');
+  view.add(actions, 'save').name('Save PNG');
+
+  for (const folder of [cel, sketch, outline, light, animation, model, view]) folder.close();
+  // On a phone the panel starts folded to its title bar, over the top of the view.
+  if (window.innerWidth < 700) gui.close();
+
+  return {
+    gui,
+    /** Re-reads the settings and offers the shown player's skins. */
+    refresh(skins: string[] = [p.skin]): void {
+      skin = skin
+        .options(skins.length > 0 ? skins : [p.skin])
+        .name('Skin')
+        .onChange(rebuild);
+      for (const c of gui.controllersRecursive()) c.updateDisplay();
+    },
+  };
+}
