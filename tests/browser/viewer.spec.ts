@@ -1,0 +1,170 @@
+/**
+ * The drag-and-drop viewer: drops through a synthetic DataTransfer, the catalogue, the panel's
+ * effect on the picture, the settings in the URL hash, errors that keep the previous model, and
+ * the PNG snapshot.
+ */
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { expect, type Page, test } from '@playwright/test';
+import { PNG } from 'pngjs';
+import { OPENARENA_PK3 } from '../utils/openarena.js';
+import { count, decode, isBackground, isDark, load, type Picture } from './pixels.js';
+
+const SAMPLE = fileURLToPath(new URL('../../public/models/players/toonbot/', import.meta.url));
+
+/** Drops files (served to the page at /drop/NAME) on the page as one DataTransfer. */
+async function drop(page: Page, files: Record<string, Buffer>): Promise<void> {
+  for (const [name, body] of Object.entries(files)) {
+    await page.route(
+      (url) => url.pathname === `/drop/${name}`,
+      (route) => route.fulfill({ body, contentType: 'application/octet-stream' }),
+    );
+  }
+  await page.evaluate(async (names) => {
+    const transfer = new DataTransfer();
+    for (const name of names) {
+      const bytes = await (await fetch(`/drop/${name}`)).arrayBuffer();
+      transfer.items.add(new File([bytes], name));
+    }
+    window.dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, bubbles: true }));
+  }, Object.keys(files));
+}
+
+async function ready(page: Page, text: RegExp): Promise<void> {
+  await expect(page.locator('#status')).toHaveText(text, { timeout: 60_000 });
+  await expect(page.locator('body')).toHaveAttribute('data-status', 'ready');
+  await page.evaluate(() => window.md3toon?.pause(0));
+  await page.evaluate(
+    () => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))),
+  );
+}
+
+async function canvas(page: Page): Promise<Picture> {
+  return decode(await page.locator('#view').screenshot());
+}
+
+function modelPixels(pic: Picture): number {
+  return count(pic, (c) => !isBackground(c));
+}
+
+function differ(a: Picture, b: Picture): number {
+  let n = 0;
+  for (let i = 0; i < a.png.data.length; i += 4) {
+    if (a.png.data.readUInt32BE(i) !== b.png.data.readUInt32BE(i)) n++;
+  }
+  return n;
+}
+
+test('drop one .md3, then a player folder set; a corrupt file keeps what was shown', async ({
+  page,
+}) => {
+  test.setTimeout(120_000);
+  await load(page, '');
+  // One bare model.
+  await drop(page, { 'head.md3': readFileSync(`${SAMPLE}head.md3`) });
+  await ready(page, /head\.md3: ready/);
+  const head = await canvas(page);
+  expect(modelPixels(head)).toBeGreaterThan(1500);
+
+  // A player's files, loose: mounted as a player folder, textured from its skin.
+  const files: Record<string, Buffer> = {};
+  for (const name of [
+    'lower.md3',
+    'upper.md3',
+    'head.md3',
+    'lower_default.skin',
+    'upper_default.skin',
+    'head_default.skin',
+    'animation.cfg',
+  ]) {
+    files[name] = readFileSync(`${SAMPLE}${name}`);
+  }
+  await drop(page, files);
+  await ready(page, /dropped \(default\): ready/);
+  const player = await canvas(page);
+  expect(modelPixels(player)).toBeGreaterThan(1500);
+  // All three parts, six surfaces, not the one head.
+  await expect(page.locator('#info')).toContainText(/6 surfaces/);
+  expect(differ(player, head)).toBeGreaterThan(1000);
+
+  // A corrupt file: its error in the page, the player still on screen, the page still working.
+  await drop(page, { 'broken.md3': readFileSync(`${SAMPLE}head.md3`).subarray(0, 300) });
+  await expect(page.locator('#status')).toHaveText(/broken\.md3: .*header/, { timeout: 30_000 });
+  await expect(page.locator('body')).toHaveAttribute('data-status', 'error');
+  await page.evaluate(() => window.md3toon?.render());
+  expect(differ(await canvas(page), player)).toBeLessThan(50);
+});
+
+test('drop the real pk3, pick a player from the catalogue', async ({ page }) => {
+  test.setTimeout(180_000);
+  await load(page, '');
+  await page.addStyleTag({ content: '[data-ui] { visibility: visible !important; }' });
+  await drop(page, { 'pak2-players.pk3': readFileSync(OPENARENA_PK3) });
+  await ready(page, /assassin \(default\): ready/);
+  await expect(page.locator('#catalogue button[data-player]')).toHaveCount(12);
+  await page.locator('#catalogue button[data-player="sergei"]').click();
+  await ready(page, /sergei \(default\): ready/);
+  await page.addStyleTag({ content: '[data-ui], .lil-gui { visibility: hidden; }' });
+  const pic = await canvas(page);
+  expect(modelPixels(pic)).toBeGreaterThan(3000);
+  expect(count(pic, isDark)).toBeGreaterThan(300);
+  await expect(page.locator('#info')).toContainText(/surfaces, \d+ vertices/);
+});
+
+test('panel settings change the picture as they should, and live in a link', async ({ page }) => {
+  test.setTimeout(120_000);
+  await load(page, 'frame=1');
+  const thin = await canvas(page);
+  // A wider outline through the settings, as the panel sets them: more dark pixels.
+  await page.evaluate(async () => {
+    const md3 = window.md3toon!;
+    md3.params.width = 8;
+    await md3.viewer.rebuild();
+  });
+  await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => done(null))));
+  const wide = await canvas(page);
+  expect(count(wide, isDark)).toBeGreaterThan(count(thin, isDark) * 1.5);
+
+  // The panel's own controls: mode to sketch (paper-white pixels appear), then the hash.
+  await page.addStyleTag({ content: '.lil-gui { visibility: visible !important; }' });
+  await page.locator('.lil-gui.lil-root > .lil-title').click();
+  const mode = page
+    .locator('.lil-controller')
+    .filter({ has: page.locator('.lil-name', { hasText: /^Mode$/ }) })
+    .locator('select');
+  await mode.selectOption('sketch');
+  await expect.poll(() => page.evaluate(() => window.location.hash)).toMatch(/mode=sketch/);
+  const hash = await page.evaluate(() => window.location.hash);
+  expect(hash).toMatch(/width=8/);
+  await page.addStyleTag({ content: '.lil-gui { visibility: hidden !important; }' });
+  await page.waitForTimeout(500);
+  await page.evaluate(() => window.md3toon?.render());
+  const sketched = await canvas(page);
+  const paper = (p: Picture) => count(p, (c) => c[0] > 200 && c[1] > 195 && c[2] > 180);
+  expect(paper(sketched)).toBeGreaterThan(paper(wide) + 500);
+
+  // The shared link in a fresh page gives the same picture.
+  const fresh = await page.context().newPage();
+  await load(fresh, `frame=1${hash}`);
+  expect(differ(await canvas(fresh), sketched)).toBeLessThan(30);
+  await fresh.close();
+});
+
+test('save a PNG of the requested size, transparent when asked', async ({ page }) => {
+  await load(page, 'frame=1');
+  const png = await page.evaluate(async () => {
+    const blob = await window.md3toon!.snapshot(640, 480, true);
+    return Array.from(new Uint8Array(await blob.arrayBuffer()));
+  });
+  const image = PNG.sync.read(Buffer.from(png));
+  expect([image.width, image.height]).toEqual([640, 480]);
+  let clear = 0;
+  let opaque = 0;
+  for (let i = 3; i < image.data.length; i += 4) {
+    if (image.data[i] === 0) clear++;
+    if (image.data[i] === 255) opaque++;
+  }
+  // Transparent around the model, opaque on it.
+  expect(clear).toBeGreaterThan(640 * 480 * 0.5);
+  expect(opaque).toBeGreaterThan(5000);
+});
