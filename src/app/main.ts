@@ -150,7 +150,8 @@ function showCatalogue(content: ContentCache, label: string): void {
   const cat = viewer.catalogue();
   catalogueBox.replaceChildren();
   catalogueBox.hidden = true;
-  if (!cat || cat.players.length + cat.models.length < 2) return;
+  // md3-toon render wants the picture alone.
+  if (params.render || !cat || cat.players.length + cat.models.length < 2) return;
   const heading = document.createElement('h2');
   heading.textContent = label;
   const list = document.createElement('ul');
