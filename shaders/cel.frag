@@ -38,6 +38,9 @@ void main() {
   if (alphaFunc == 0 ? alpha <= 0.0 : (alphaFunc == 1 ? alpha >= 0.5 : alpha < 0.5)) discard;
   alpha = 1.0;
 #endif
+#ifdef DEBUG_NORMALS
+  tone = normalize(vNormal) * 0.5 + 0.5;
+#endif
   gl_FragColor = vec4(tone, alpha);
   #include <colorspace_fragment>
 }

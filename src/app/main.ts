@@ -12,7 +12,7 @@ import { ContentCache } from '../three/content.js';
 import { createSketchTexture } from '../three/sketch-texture.js';
 import { decodeImage } from '../three/textures.js';
 import { filesFromDrop, filesFromList } from './drop.js';
-import { createPanel } from './panel.js';
+import { createPanel, fromAngles, toAngles } from './panel.js';
 import { type AppParams, parseParams, serializeParams } from './params.js';
 import { fetchPlayer } from './sample.js';
 import { type Source, Viewer } from './viewer.js';
@@ -136,7 +136,10 @@ async function show(source: Source, label: string): Promise<boolean> {
     await viewer.show(source);
     setStatus(`${viewer.shown?.label ?? label}: ready`, 'ready');
     const player = viewer.shown?.player;
-    panel?.refresh(player ? player.info.skins.map((s) => s.name) : undefined);
+    panel?.refresh(
+      player ? player.info.skins.map((s) => s.name) : undefined,
+      viewer.catalogue()?.models.map((m) => m.path) ?? [],
+    );
     showInfo();
     return true;
   } catch (error) {
@@ -161,6 +164,8 @@ function showCatalogue(content: ContentCache, label: string): void {
     button.type = 'button';
     button.textContent = `${player.name} (${player.skins.map((s) => s.name).join(', ')})`;
     button.dataset.player = player.name;
+    const icon = player.skins[0]?.icon;
+    if (icon) void addIcon(content, icon, button);
     button.addEventListener('click', () => {
       params.player = player.name;
       params.skin = player.skins[0]?.name ?? 'default';
@@ -184,6 +189,28 @@ function showCatalogue(content: ContentCache, label: string): void {
   }
   catalogueBox.append(heading, list);
   catalogueBox.hidden = false;
+}
+
+/** The player's icon (icon_default.tga) before its name, 24 px. */
+async function addIcon(content: ContentCache, path: string, button: HTMLElement): Promise<void> {
+  try {
+    const { texture } = await content.image(path);
+    const { data, width, height } = texture.image as ImageData;
+    const full = document.createElement('canvas');
+    full.width = width;
+    full.height = height;
+    full
+      .getContext('2d')
+      ?.putImageData(new ImageData(new Uint8ClampedArray(data), width, height), 0, 0);
+    const img = document.createElement('img');
+    img.src = full.toDataURL();
+    img.alt = '';
+    img.width = 24;
+    img.height = 24;
+    button.prepend(img);
+  } catch {
+    // No icon: the name alone.
+  }
 }
 
 /**
@@ -289,7 +316,38 @@ picker.addEventListener('change', () => {
   picker.value = '';
 });
 
-// Keyboard: space play/pause, arrows step, 1/2 modes, R reset the camera.
+// Shift-drag in the view moves the light (azimuth, elevation); plain drags orbit as usual.
+let lightDrag: { x: number; y: number } | undefined;
+canvas.addEventListener('pointerdown', (e) => {
+  if (!e.shiftKey) return;
+  lightDrag = { x: e.clientX, y: e.clientY };
+  viewer.controls.enabled = false;
+  canvas.setPointerCapture(e.pointerId);
+});
+canvas.addEventListener('pointermove', (e) => {
+  if (!lightDrag) return;
+  const { azimuth, elevation } = toAngles(params.light);
+  const az = azimuth + (e.clientX - lightDrag.x) * 0.5;
+  const el = Math.max(-89, Math.min(89, elevation - (e.clientY - lightDrag.y) * 0.5));
+  lightDrag = { x: e.clientX, y: e.clientY };
+  viewer.setLight(fromAngles(((az + 540) % 360) - 180, el));
+  panel?.syncLight();
+});
+canvas.addEventListener('pointerup', () => {
+  if (!lightDrag) return;
+  lightDrag = undefined;
+  viewer.controls.enabled = true;
+  remember();
+});
+
+const MODE_KEYS: Record<string, AppParams['mode']> = {
+  '1': 'cel',
+  '2': 'sketch',
+  '3': 'plain',
+  '4': 'normals',
+};
+
+// Keyboard: space play/pause, arrows step, 1-4 modes, R reset the camera.
 window.addEventListener('keydown', (e) => {
   if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) return;
   if (e.key === ' ') {
@@ -298,9 +356,9 @@ window.addEventListener('keydown', (e) => {
   } else if (e.key === 'ArrowRight' || e.key === 'ArrowLeft') {
     viewer.playing = false;
     viewer.time = Math.max(0, viewer.time + (e.key === 'ArrowRight' ? 50 : -50));
-  } else if (e.key === '1' || e.key === '2') {
-    params.mode = e.key === '1' ? 'cel' : 'sketch';
-    panel?.refresh();
+  } else if (e.key in MODE_KEYS) {
+    params.mode = MODE_KEYS[e.key];
+    for (const c of panel?.gui.controllersRecursive() ?? []) c.updateDisplay();
     changed(true);
   } else if (e.key === 'r' || e.key === 'R') {
     viewer.frame();

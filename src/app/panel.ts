@@ -47,7 +47,7 @@ export function createPanel(
   const redraw = () => actions.changed(false);
 
   gui.add(actions, 'open').name('Open files…');
-  gui.add(p, 'mode', ['cel', 'sketch']).name('Mode').onChange(rebuild);
+  gui.add(p, 'mode', ['cel', 'sketch', 'plain', 'normals']).name('Mode').onChange(rebuild);
 
   const cel = gui.addFolder('Cel');
   cel
@@ -57,7 +57,22 @@ export function createPanel(
       p.thresholds = undefined;
       rebuild();
     });
+  const thresholds = { text: p.thresholds?.join(', ') ?? '' };
+  const setThresholds = (text: string) => {
+    const values = text
+      .split(/[\s,]+/)
+      .filter(Boolean)
+      .map(Number);
+    const count = (p.mode === 'sketch' ? p.buckets : p.tones) - 1;
+    const ok =
+      values.length === count &&
+      values.every((v, i) => Number.isFinite(v) && (i === 0 || v > values[i - 1]));
+    p.thresholds = text.trim() === '' ? undefined : ok ? values : p.thresholds;
+    rebuild();
+  };
+  cel.add(thresholds, 'text').name('Thresholds').onFinishChange(setThresholds);
   cel.add(p, 'shading', 0, 1, 0.01).name('Shading factor').onChange(rebuild);
+  cel.add(p, 'shade', ['vertex', 'fragment']).name('dot(N, L) per').onChange(rebuild);
   cel.add(p, 'color', ['flat', 'texture']).name('Colour').onChange(rebuild);
   cel.add(p, 'normals', ['file', 'computed']).name('Normals').onChange(rebuild);
 
@@ -92,8 +107,8 @@ export function createPanel(
   const light = gui.addFolder('Light');
   const angles = toAngles(p.light);
   const setLight = () => {
-    p.light = fromAngles(angles.azimuth, angles.elevation);
-    rebuild();
+    viewer.setLight(fromAngles(angles.azimuth, angles.elevation));
+    redraw();
   };
   light.add(angles, 'azimuth', -180, 180, 1).name('Azimuth').onChange(setLight);
   light.add(angles, 'elevation', -90, 90, 1).name('Elevation').onChange(setLight);
@@ -139,6 +154,18 @@ export function createPanel(
   const model = gui.addFolder('Model');
   let skin = model.add(p, 'skin', [p.skin]).name('Skin').onChange(rebuild);
   model.add(p, 'lod', [0, 1, 2, 'auto']).name('LOD').onChange(rebuild);
+  const weapon = { path: '(none)' };
+  let weaponControl = model
+    .add(weapon, 'path', ['(none)'])
+    .name('Weapon')
+    .onChange((v: string) => void viewer.setWeapon(v === '(none)' ? undefined : v));
+  const debug = () => {
+    viewer.applyDebug();
+    redraw();
+  };
+  model.add(viewer.debug, 'wireframe').name('Wireframe').onChange(debug);
+  model.add(viewer.debug, 'tags').name('Show tags').onChange(debug);
+  model.add(viewer.debug, 'bounds').name('Show bounds').onChange(debug);
 
   const view = gui.addFolder('View');
   const bg = { value: hex(p.background) };
@@ -170,7 +197,17 @@ export function createPanel(
   return {
     gui,
     /** Re-reads the settings and offers the shown player's skins. */
-    refresh(skins: string[] = [p.skin]): void {
+    /** The light's angles from the settings (after the light was dragged in the view). */
+    syncLight(): void {
+      Object.assign(angles, toAngles(p.light));
+      for (const c of light.controllers) c.updateDisplay();
+    },
+    refresh(skins: string[] = [p.skin], models: string[] = []): void {
+      weapon.path = '(none)';
+      weaponControl = weaponControl
+        .options(['(none)', ...models])
+        .name('Weapon')
+        .onChange((v: string) => void viewer.setWeapon(v === '(none)' ? undefined : v));
       skin = skin
         .options(skins.length > 0 ? skins : [p.skin])
         .name('Skin')

@@ -8,8 +8,13 @@
 export type Vec3 = [number, number, number];
 
 export interface AppParams {
-  /** `cel`: the ramp; `sketch`: pencil strokes. */
-  mode: 'cel' | 'sketch';
+  /**
+   * `cel`: the ramp; `sketch`: pencil strokes; `plain`: the textures unshaded; `normals`: the
+   * normals as colours (a debug view).
+   */
+  mode: 'cel' | 'sketch' | 'plain' | 'normals';
+  /** Cel: dot(N, L) per `vertex` (the report's way) or per `fragment`. */
+  shade: 'vertex' | 'fragment';
   /** Number of cel tones, 2..8. */
   tones: number;
   /**
@@ -74,6 +79,7 @@ export interface AppParams {
 
 export const APP_DEFAULTS: Readonly<AppParams> = Object.freeze({
   mode: 'cel' as const,
+  shade: 'vertex' as const,
   tones: 2,
   thresholds: undefined,
   buckets: 4,
@@ -107,6 +113,7 @@ export const APP_DEFAULTS: Readonly<AppParams> = Object.freeze({
 
 export const PARAM_NAMES = [
   'mode',
+  'shade',
   'tones',
   'thresholds',
   'buckets',
@@ -209,7 +216,14 @@ export function parseParams(
     return value;
   }
 
-  params.mode = read('mode', oneOf(['cel', 'sketch'] as const), 'cel or sketch') ?? params.mode;
+  params.mode =
+    read(
+      'mode',
+      oneOf(['cel', 'sketch', 'plain', 'normals'] as const),
+      'cel, sketch, plain or normals',
+    ) ?? params.mode;
+  params.shade =
+    read('shade', oneOf(['vertex', 'fragment'] as const), 'vertex or fragment') ?? params.shade;
   params.tones = read('tones', inRange(2, 8, true), 'an integer in 2..8') ?? params.tones;
   params.buckets = read('buckets', inRange(2, 8, true), 'an integer in 2..8') ?? params.buckets;
   const sketch = params.mode === 'sketch';

@@ -5,10 +5,13 @@
  * leaves the previous model on screen.
  */
 import {
+  AxesHelper,
   Box3,
+  BoxHelper,
   Color,
   type DataArrayTexture,
   type DataTexture,
+  Mesh,
   type Object3D,
   PerspectiveCamera,
   Scene,
@@ -43,6 +46,7 @@ interface Shown {
   root: Object3D;
   objects: MD3Object[];
   player?: MD3Player;
+  weapon?: MD3Object;
   sample?: { lower: MD3Object; upper: MD3Object };
   diagnostics: ContentDiagnostic[];
   label: string;
@@ -68,6 +72,10 @@ export class Viewer {
   autoRotate = false;
   /** ms per frame, smoothed. */
   frameMs = 0;
+  /** Debug views: triangle edges, the tags' axes, the bounding box. */
+  readonly debug = { wireframe: false, tags: false, bounds: false };
+  #helpers: Object3D[] = [];
+  #bounds: BoxHelper | undefined;
   #strokes: DataArrayTexture | undefined;
   #strokesBuckets = 0;
   #last = performance.now();
@@ -98,12 +106,14 @@ export class Viewer {
       this.#strokesBuckets = p.buckets;
     }
     return {
-      style: p.mode,
+      style: sketch ? 'sketch' : 'cel',
+      // Plain: one tone (no darkening), texture colours; normals: the debug view.
       ramp: {
         tones: p.tones,
         ...(p.thresholds && !sketch ? { thresholds: p.thresholds } : {}),
-        shadingFactor: p.shading,
+        shadingFactor: p.mode === 'plain' ? 1 : p.shading,
       },
+      ...(p.mode === 'normals' ? { debugNormals: true } : {}),
       ...(sketch
         ? {
             sketch: {
@@ -118,8 +128,12 @@ export class Viewer {
             },
           }
         : {}),
-      colorMode: p.color,
-      light: { lightDirection: new Vector3(...p.light), lightSpace: p.lightSpace },
+      colorMode: p.mode === 'plain' ? 'texture' : p.color,
+      light: {
+        lightDirection: new Vector3(...p.light),
+        lightSpace: p.lightSpace,
+        perFragment: p.shade === 'fragment' || p.mode === 'normals',
+      },
       outline: { mode: p.outline, width: p.width, color: p.outlineColor, creaseAngle: p.crease },
       normals: p.normals,
     };
@@ -169,10 +183,80 @@ export class Viewer {
       this.scene.remove(this.shown.root);
       for (const o of this.shown.objects) o.dispose();
       this.shown.player?.dispose();
+      this.shown.weapon?.dispose();
     }
     this.shown = next;
     this.scene.add(next.root);
     this.update(0);
+    this.applyDebug();
+  }
+
+  /** Moves the light without rebuilding: every material's lightDirection uniform. */
+  setLight(light: [number, number, number]): void {
+    this.params.light = light;
+    const direction = new Vector3(...light).normalize();
+    this.shown?.root.traverse((o) => {
+      if (!(o instanceof Mesh)) return;
+      for (const m of Array.isArray(o.material) ? o.material : [o.material]) {
+        const uniform = (m as { uniforms?: Record<string, { value: unknown }> }).uniforms
+          ?.lightDirection;
+        if (uniform?.value instanceof Vector3) uniform.value.copy(direction);
+      }
+    });
+  }
+
+  /** Puts another model of the content (a weapon) on the player's tag_weapon, or removes it. */
+  async setWeapon(path: string | undefined): Promise<void> {
+    const shown = this.shown;
+    if (!shown?.player || this.source?.kind !== 'content') return;
+    shown.weapon?.removeFromParent();
+    shown.weapon?.dispose();
+    shown.weapon = undefined;
+    if (!path) return;
+    const { object, diagnostics } = await loadModel(
+      this.source.content,
+      path,
+      this.objectOptions(),
+    );
+    shown.player.attachToTag(object, 'tag_weapon');
+    shown.weapon = object;
+    shown.diagnostics.push(...diagnostics);
+  }
+
+  /** Shows or hides the debug views for what is shown. */
+  applyDebug(): void {
+    for (const h of this.#helpers) {
+      h.removeFromParent();
+      (h as AxesHelper).dispose?.();
+    }
+    this.#helpers = [];
+    this.#bounds = undefined;
+    const root = this.shown?.root;
+    if (!root) return;
+    root.traverse((o) => {
+      if (o instanceof Mesh) {
+        for (const m of Array.isArray(o.material) ? o.material : [o.material]) {
+          if ('wireframe' in m) m.wireframe = this.debug.wireframe;
+        }
+      }
+    });
+    if (this.debug.tags) {
+      const size = new Box3().setFromObject(root).getSize(new Vector3()).length() / 12;
+      const tags: Object3D[] = [];
+      root.traverse((o) => {
+        if (o.name.startsWith('tag_')) tags.push(o);
+      });
+      for (const tag of tags) {
+        const axes = new AxesHelper(size);
+        tag.add(axes);
+        this.#helpers.push(axes);
+      }
+    }
+    if (this.debug.bounds) {
+      this.#bounds = new BoxHelper(root, 0xffff00);
+      this.scene.add(this.#bounds);
+      this.#helpers.push(this.#bounds);
+    }
   }
 
   async #build(source: Source): Promise<Shown> {
@@ -312,6 +396,7 @@ export class Viewer {
 
   render(): void {
     this.resize();
+    this.#bounds?.update();
     const t0 = performance.now();
     this.renderer.render(this.scene, this.camera);
     const ms = performance.now() - t0;

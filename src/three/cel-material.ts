@@ -56,6 +56,8 @@ export interface CelMaterialOptions {
   lightSpace?: 'world' | 'view';
   /** Compute dot(N, L) per fragment instead of per vertex (the report's way). */
   perFragment?: boolean;
+  /** Draw the (per-fragment) normal as a colour: n * 0.5 + 0.5, a debug view. */
+  debugNormals?: boolean;
   /** The surface's shader: alpha test, blending, two-sidedness (see SurfaceLook). */
   look?: {
     map?: Texture | null;
@@ -116,6 +118,10 @@ export function createCelMaterial(
   if (options.map) defines.USE_TEXTURE = '';
   if (lightSpace === 'view') defines.LIGHT_VIEW = '';
   if (options.perFragment ?? CEL_DEFAULTS.perFragment) defines.SHADE_PER_FRAGMENT = '';
+  if (options.debugNormals) {
+    defines.SHADE_PER_FRAGMENT = '';
+    defines.DEBUG_NORMALS = '';
+  }
   const look = options.look;
   const alphaMap = look?.map ?? null;
   const alphaTested = look?.transparency === 'alphaTest' && alphaMap;

@@ -77,6 +77,8 @@ export interface MD3ObjectOptions {
   normals?: 'file' | 'computed';
   /** `cel`: the ramp; `sketch`: pencil strokes picked by the same dot product. */
   style?: 'cel' | 'sketch';
+  /** Cel style: draw the normals as colours instead (a debug view). */
+  debugNormals?: boolean;
   sketch?: SketchOptions;
 }
 
@@ -174,6 +176,7 @@ export class MD3SurfaceObject extends Object3D {
         map: textured ? look.map : null,
         ...options.light,
         ...(look ? { look } : {}),
+        ...(options.debugNormals ? { debugNormals: true } : {}),
       });
       this.#owned.push(ramp);
     }

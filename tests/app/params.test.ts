@@ -46,6 +46,7 @@ describe('parseParams', () => {
       model: undefined,
       render: false,
       mode: 'cel',
+      shade: 'vertex',
       buckets: 4,
       sketch: 'cpu',
       mapping: 'screen',

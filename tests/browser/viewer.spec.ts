@@ -168,3 +168,69 @@ test('save a PNG of the requested size, transparent when asked', async ({ page }
   expect(clear).toBeGreaterThan(640 * 480 * 0.5);
   expect(opaque).toBeGreaterThan(5000);
 });
+
+test('modes, per-fragment shading, debug views, light dragging and keys each change the picture', async ({
+  page,
+}) => {
+  test.setTimeout(180_000);
+  await load(page, 'frame=1');
+  const base = await canvas(page);
+  const set = async (change: string) => {
+    await page.evaluate(async (code) => {
+      const md3 = window.md3toon!;
+      new Function('md3', code)(md3);
+      await md3.viewer.rebuild();
+      md3.viewer.applyDebug();
+      md3.render();
+    }, change);
+    return canvas(page);
+  };
+  const greenish = (p: Picture) => count(p, (c) => c[1] > c[0] + 40 && c[1] > 120);
+  // Normals as colours: the sample's red torso and blue legs give way to normal colours.
+  const normals = await set("md3.params.mode = 'normals'");
+  expect(greenish(normals)).toBeGreaterThan(greenish(base) + 500);
+  // Plain: textures unshaded, so fewer distinct dark tones than cel's two.
+  const plain = await set("md3.params.mode = 'plain'");
+  expect(differ(plain, base)).toBeGreaterThan(500);
+  // Per-fragment dot(N, L): the tone boundary moves.
+  const fragment = await set("md3.params.mode = 'cel'; md3.params.shade = 'fragment'");
+  expect(differ(fragment, base)).toBeGreaterThan(50);
+  // Wireframe: triangle edges instead of filled surfaces (at this size the small sample's
+  // edges still cover most of it, so the check is that the picture changed a lot).
+  const wire = await set("md3.params.shade = 'vertex'; md3.viewer.debug.wireframe = true");
+  expect(differ(wire, base)).toBeGreaterThan(1000);
+  // Bounds: a yellow box around the model.
+  const bounds = await set('md3.viewer.debug.wireframe = false; md3.viewer.debug.bounds = true');
+  const yellow = (p: Picture) => count(p, (c) => c[0] > 200 && c[1] > 200 && c[2] < 80);
+  expect(yellow(bounds)).toBeGreaterThan(yellow(base) + 100);
+  await set('md3.viewer.debug.bounds = false');
+
+  // Shift-drag moves the light: a new direction in the settings, another picture.
+  const before = await page.evaluate(() => [...window.md3toon!.params.light]);
+  const box = (await page.locator('#view').boundingBox())!;
+  await page.keyboard.down('Shift');
+  await page.mouse.move(box.x + 100, box.y + 160);
+  await page.mouse.down();
+  await page.mouse.move(box.x + 220, box.y + 120, { steps: 5 });
+  await page.mouse.up();
+  await page.keyboard.up('Shift');
+  const after = await page.evaluate(() => [...window.md3toon!.params.light]);
+  expect(after).not.toEqual(before);
+  await page.evaluate(() => window.md3toon?.render());
+  expect(differ(await canvas(page), base)).toBeGreaterThan(100);
+
+  // Keys: 2 is sketch mode, kept in the hash.
+  await page.keyboard.press('2');
+  await expect.poll(() => page.evaluate(() => window.location.hash)).toMatch(/mode=sketch/);
+});
+
+test('the catalogue of the real pk3 shows the players with their icons', async ({ page }) => {
+  test.setTimeout(180_000);
+  await load(page, '');
+  await page.addStyleTag({ content: '[data-ui] { visibility: visible !important; }' });
+  await drop(page, { 'pak2-players.pk3': readFileSync(OPENARENA_PK3) });
+  await ready(page, /assassin \(default\): ready/);
+  await expect(page.locator('#catalogue button[data-player] img')).toHaveCount(12, {
+    timeout: 30_000,
+  });
+});
