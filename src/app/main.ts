@@ -191,6 +191,24 @@ function showCatalogue(content: ContentCache, label: string): void {
   catalogueBox.hidden = false;
 }
 
+/** Dropped images as sketch mode's stroke textures, one bucket each (sorted by name). */
+async function openStrokes(files: VFSFile[]): Promise<void> {
+  setStatus(`Loading ${files.length} stroke images…`, 'loading');
+  try {
+    const sorted = [...files].sort((a, b) => (a.path < b.path ? -1 : 1));
+    const images = await Promise.all(sorted.map(async (f) => decodeImage(await f.read!(), f.path)));
+    viewer.setStrokes(createSketchTexture(images, 256), images.length);
+    params.mode = 'sketch';
+    params.buckets = images.length;
+    params.thresholds = undefined;
+    for (const c of panel?.gui.controllersRecursive() ?? []) c.updateDisplay();
+    await viewer.rebuild();
+    setStatus(`sketch strokes: ${sorted.map((f) => f.path).join(', ')}`, 'ready');
+  } catch (error) {
+    setStatus(`stroke images: ${messageOf(error)}`, 'error');
+  }
+}
+
 /** The player's icon (icon_default.tga) before its name, 24 px. */
 async function addIcon(content: ContentCache, path: string, button: HTMLElement): Promise<void> {
   try {
@@ -219,6 +237,15 @@ async function addIcon(content: ContentCache, path: string, button: HTMLElement)
  */
 async function open(files: VFSFile[], label: string): Promise<void> {
   if (files.length === 0) return;
+  // Only images, 2 to 8 of them: the user's own stroke textures, darkest first by file name.
+  if (
+    files.length >= 2 &&
+    files.length <= 8 &&
+    files.every((f) => /\.(png|jpe?g|tga)$/i.test(f.path))
+  ) {
+    await openStrokes(files);
+    return;
+  }
   const models = files.filter((f) => /\.md3$/i.test(f.path));
   if (files.length === 1 && models.length === 1) {
     setStatus(`Loading ${label}…`, 'loading');

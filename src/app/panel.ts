@@ -92,7 +92,7 @@ export function createPanel(
   sketch.add(p, 'debug', ['none', 'buckets']).name('Show buckets').onChange(rebuild);
 
   const outline = gui.addFolder('Outline');
-  outline.add(p, 'outline', ['backface', 'silhouette', 'none']).name('Method').onChange(rebuild);
+  outline.add(p, 'outline', ['backface', 'silhouette', 'none']).name('Outline').onChange(rebuild);
   outline.add(p, 'width', 0.5, 16, 0.5).name('Width (px)').onChange(rebuild);
   const lineColor = { value: hex(p.outlineColor) };
   outline

@@ -102,6 +102,7 @@ export class Viewer {
   objectOptions(p: AppParams = this.params): Omit<MD3ObjectOptions, 'look'> {
     const sketch = p.mode === 'sketch';
     if (sketch && (!this.#strokes || this.#strokesBuckets < p.buckets)) {
+      this.#strokes?.dispose();
       this.#strokes = createDefaultSketchTexture({ buckets: p.buckets });
       this.#strokesBuckets = p.buckets;
     }
@@ -141,6 +142,7 @@ export class Viewer {
 
   /** The user's own stroke texture (sketch mode), used until the bucket count changes. */
   setStrokes(texture: DataArrayTexture, buckets: number): void {
+    if (this.#strokes && this.#strokes !== texture) this.#strokes.dispose();
     this.#strokes = texture;
     this.#strokesBuckets = buckets;
   }
@@ -156,8 +158,16 @@ export class Viewer {
    */
   async show(source: Source, frame = true): Promise<void> {
     const next = await this.#build(source);
+    const previous = this.source;
     this.source = source;
     this.#swap(next);
+    // Content opened before (its textures) goes with what showed it.
+    if (
+      previous?.kind === 'content' &&
+      (source.kind !== 'content' || source.content !== previous.content)
+    ) {
+      void previous.content.dispose();
+    }
     if (frame) {
       // Framed on the first frame of the animation, whatever the time or `frame=`, so that the
       // view is the same on every load.

@@ -234,3 +234,123 @@ test('the catalogue of the real pk3 shows the players with their icons', async (
     timeout: 30_000,
   });
 });
+
+test('every panel control that draws changes the picture', async ({ page }) => {
+  test.setTimeout(300_000);
+  await load(page, 'frame=1');
+  await page.addStyleTag({ content: '.lil-gui { visibility: hidden !important; }' });
+  // Each control set through lil-gui (setValue fires its onChange, as a click would), the model
+  // rebuilt, the picture compared with the one before. Controls that do not draw at a fixed
+  // frame (play, speed, interpolation, time, skin and LOD of the one-skin sample, weapon,
+  // auto-rotate) and the buttons are left out.
+  const changes: [string, unknown][] = [
+    ['Mode', 'sketch'],
+    ['Buckets', 6],
+    ['Method', 'gpu'],
+    ['Mapping', 'object'],
+    ['Stroke scale', 3],
+    ['Blend band', 0.2],
+    ['Show buckets', 'buckets'],
+    ['Mode', 'cel'],
+    ['Tones', 4],
+    ['Thresholds', '0.2, 0.5, 0.8'],
+    ['Shading factor', 0.1],
+    ['dot(N, L) per', 'fragment'],
+    ['Colour', 'texture'],
+    ['Normals', 'computed'],
+    ['Width (px)', 7],
+    // The crease angle is silhouette mode's.
+    ['Outline', 'silhouette'],
+    ['Crease angle', 20],
+    ['Azimuth', 120],
+    ['Elevation', -30],
+    ['Follows camera as', 'view'],
+    ['Background', '#ffffff'],
+    ['Field of view', 70],
+    ['Wireframe', true],
+    ['Show tags', true],
+    ['Show bounds', true],
+  ];
+  let previous = await canvas(page);
+  const unchanged: string[] = [];
+  for (const [name, value] of changes) {
+    await page.evaluate(
+      async ([n, v]) => {
+        const gui = document.querySelector('.lil-gui.lil-root');
+        const rows = [...(gui?.querySelectorAll('.lil-controller') ?? [])];
+        const row = rows.find((r) => r.querySelector('.lil-name')?.textContent === n);
+        if (!row) throw new Error(`no control "${n}"`);
+        const input = row.querySelector<HTMLInputElement | HTMLSelectElement>('select, input');
+        if (!input) throw new Error(`control "${n}" has no input`);
+        if (input instanceof HTMLInputElement && input.type === 'checkbox') {
+          input.checked = v as boolean;
+          input.dispatchEvent(new Event('change', { bubbles: true }));
+        } else if (input instanceof HTMLSelectElement) {
+          const option = [...input.options].find((o) => o.textContent === String(v));
+          if (!option) throw new Error(`control "${n}" has no option ${v}`);
+          input.value = option.value;
+          input.dispatchEvent(new Event('change', { bubbles: true }));
+        } else {
+          input.value = String(v);
+          input.dispatchEvent(new Event('input', { bubbles: true }));
+          input.dispatchEvent(new Event('change', { bubbles: true }));
+          input.dispatchEvent(new Event('blur'));
+        }
+        await new Promise((done) => setTimeout(done, 300));
+        window.md3toon?.render();
+      },
+      [name, value] as const,
+    );
+    await page.waitForTimeout(200);
+    const next = await canvas(page);
+    if (differ(next, previous) < 20) unchanged.push(name);
+    previous = next;
+  }
+  expect(unchanged, 'controls that did not change the picture').toEqual([]);
+  // And the settings they made are in the link.
+  const hash = await page.evaluate(() => window.location.hash);
+  expect(hash).toMatch(/tones=4/);
+  expect(hash).toMatch(/width=7/);
+  expect(hash).toMatch(/background=ffffff/);
+});
+
+test('Save PNG downloads the view at the chosen size', async ({ page }) => {
+  await load(page, 'frame=1');
+  await page.addStyleTag({ content: '.lil-gui { visibility: visible !important; }' });
+  await page.locator('.lil-gui.lil-root > .lil-title').click();
+  await page.locator('.lil-gui .lil-title', { hasText: 'View' }).click();
+  const scale = page
+    .locator('.lil-controller')
+    .filter({ has: page.locator('.lil-name', { hasText: /^PNG size ×$/ }) })
+    .locator('select');
+  await scale.selectOption({ label: '2' });
+  const [download] = await Promise.all([
+    page.waitForEvent('download'),
+    page.locator('.lil-controller', { hasText: 'Save PNG' }).locator('button').click(),
+  ]);
+  const image = PNG.sync.read(readFileSync((await download.path())!));
+  expect([image.width, image.height]).toEqual([640, 640]);
+  expect(download.suggestedFilename()).toBe('toonbot.png');
+});
+
+test('dropped images become the stroke textures', async ({ page }) => {
+  await load(page, 'frame=1&antialias=0');
+  const files: Record<string, Buffer> = {};
+  const colours = [
+    [30, 30, 150],
+    [30, 150, 30],
+    [150, 30, 30],
+  ];
+  colours.forEach((c, k) => {
+    const png = new PNG({ width: 4, height: 4 });
+    for (let i = 0; i < 16; i++) png.data.set([...c, 255], i * 4);
+    files[`stroke-${k}.png`] = PNG.sync.write(png);
+  });
+  await drop(page, files);
+  await ready(page, /sketch strokes: stroke-0\.png, stroke-1\.png, stroke-2\.png/);
+  const pic = await canvas(page);
+  for (const c of colours) {
+    const n = count(pic, (p) => p.every((v, i) => Math.abs(v - c[i]) <= 2));
+    expect(n, `pixels of ${c}`).toBeGreaterThan(200);
+  }
+});
