@@ -4,9 +4,38 @@
  */
 import type { VFSFile } from '../formats/vfs.js';
 
+/** Called while a big file (a pk3) is read: bytes read so far, of `total`. */
+export type ReadProgress = (path: string, loaded: number, total: number) => void;
+
+let progress: ReadProgress | undefined;
+
+/** Where reading progress of big files goes (the page's progress bar). */
+export function onReadProgress(callback: ReadProgress | undefined): void {
+  progress = callback;
+}
+
+/** Files from this size up report their reading progress. */
+const PROGRESS_BYTES = 4 * 1024 * 1024;
+
 /** A File as a VirtualFS file at `path` (its bytes are read on demand). */
 function vfsFile(path: string, file: File): VFSFile {
-  return { path, read: async () => new Uint8Array(await file.arrayBuffer()) };
+  return {
+    path,
+    read: async () => {
+      if (file.size < PROGRESS_BYTES || !progress) return new Uint8Array(await file.arrayBuffer());
+      const out = new Uint8Array(file.size);
+      const reader = file.stream().getReader();
+      let loaded = 0;
+      for (;;) {
+        const { done, value } = await reader.read();
+        if (done) break;
+        out.set(value, loaded);
+        loaded += value.byteLength;
+        progress(path, loaded, file.size);
+      }
+      return out;
+    },
+  };
 }
 
 /**

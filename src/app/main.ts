@@ -11,7 +11,7 @@ import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { ContentCache } from '../three/content.js';
 import { createSketchTexture } from '../three/sketch-texture.js';
 import { decodeImage } from '../three/textures.js';
-import { filesFromDrop, filesFromList } from './drop.js';
+import { filesFromDrop, filesFromList, onReadProgress } from './drop.js';
 import { createPanel, fromAngles, toAngles } from './panel.js';
 import { type AppParams, parseParams, serializeParams } from './params.js';
 import { fetchPlayer } from './sample.js';
@@ -286,24 +286,34 @@ async function open(files: VFSFile[], label: string): Promise<void> {
   if (ok) showCatalogue(content, label);
 }
 
-/** Reads big files (pk3s) up front with a progress bar; others stay lazy. */
+/** Reads pk3s up front (their central directory is needed at once) with a progress bar. */
 async function withProgress(files: VFSFile[]): Promise<VFSFile[]> {
-  const big = files.filter((f) => /\.pk3$/i.test(f.path));
+  const big = files.filter((f) => /\.pk3$/i.test(f.path) && f.read);
   if (big.length === 0) return files;
+  const loaded = new Map<string, [number, number]>();
   progress.hidden = false;
   progress.value = 0;
-  let done = 0;
-  const out = await Promise.all(
-    files.map(async (f) => {
-      if (!/\.pk3$/i.test(f.path) || !f.read) return f;
-      const bytes = await f.read();
-      done++;
-      progress.value = done / big.length;
-      return { path: f.path, bytes };
-    }),
-  );
-  progress.hidden = true;
-  return out;
+  onReadProgress((path, done, total) => {
+    loaded.set(path, [done, total]);
+    let a = 0;
+    let b = 0;
+    for (const [d, t] of loaded.values()) {
+      a += d;
+      b += t;
+    }
+    progress.value = b > 0 ? a / b : 0;
+    setStatus(`Reading ${path}: ${Math.round((100 * done) / total)}%`, 'loading');
+  });
+  try {
+    return await Promise.all(
+      files.map(async (f) =>
+        /\.pk3$/i.test(f.path) && f.read ? { path: f.path, bytes: await f.read() } : f,
+      ),
+    );
+  } finally {
+    onReadProgress(undefined);
+    progress.hidden = true;
+  }
 }
 
 async function savePNG(): Promise<void> {

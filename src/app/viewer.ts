@@ -94,8 +94,12 @@ export class Viewer {
 
   /** Settings that need no rebuild: background, field of view. */
   applyView(): void {
-    this.scene.background = new Color(this.params.background);
+    const background = new Color(this.params.background);
+    this.scene.background = background;
     document.body.style.background = `#${this.params.background.toString(16).padStart(6, '0')}`;
+    // Text over the view stays readable on a light background.
+    const { r, g, b } = background;
+    document.body.dataset.theme = 0.2126 * r + 0.7152 * g + 0.0722 * b > 0.35 ? 'light' : 'dark';
   }
 
   /** MD3Object's options for the settings. */
