@@ -426,8 +426,10 @@ export class Viewer {
     this.shown.root.updateMatrixWorld(true);
     box ??= new Box3().setFromObject(this.shown.root);
     if (box.isEmpty()) return;
+    this.resize();
     const center = box.getCenter(new Vector3());
-    const size = box.getSize(new Vector3()).length();
+    // Back off further in a portrait view (a phone), where the width is what limits.
+    const size = box.getSize(new Vector3()).length() * Math.max(1, 1 / this.camera.aspect);
     this.controls.target.copy(center);
     this.camera.position
       .copy(center)
