@@ -8,14 +8,11 @@
  * server, which also serves the OpenArena player pack at /bench-content.pk3.
  */
 
-import { mkdtempSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { basename, join } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { basename } from 'node:path';
 import { chromium } from 'playwright-core';
-import { build, type Plugin, preview } from 'vite';
 import { CHROMIUM_ARGS, CHROMIUM_PATH } from '../src/cli/chromium.js';
 import { OPENARENA_PK3, readOpenArenaPk3 } from '../tests/utils/openarena.js';
+import { serveBenchPage } from './bench-page.js';
 import type {
   ContentBenchPage,
   ContentPageOptions,
@@ -78,50 +75,9 @@ export async function runContentBenchmark(
     throw new RangeError(`bench: warmup must be a whole number ≥ 0, not ${warmup}`);
   }
   const pk3 = readOpenArenaPk3();
-  const root = fileURLToPath(new URL('..', import.meta.url));
-  const outDir = mkdtempSync(join(tmpdir(), 'md3-toon-bench-content-'));
-  const servePk3: Plugin = {
-    name: 'md3-toon-bench-content',
-    configurePreviewServer(server) {
-      server.middlewares.use('/bench-content.pk3', (_req, res) => {
-        res.setHeader('Content-Type', 'application/octet-stream');
-        res.end(Buffer.from(pk3.buffer, pk3.byteOffset, pk3.byteLength));
-      });
-      server.middlewares.use('/favicon.ico', (_req, res) => {
-        res.statusCode = 204;
-        res.end();
-      });
-    },
-  };
-  const shared = { root, configFile: false as const, logLevel: 'silent' as const };
+  const served = await serveBenchPage('bench/content.html', { '/bench-content.pk3': pk3 });
   try {
-    await build({
-      ...shared,
-      build: {
-        outDir,
-        emptyOutDir: true,
-        target: 'es2022',
-        rollupOptions: { input: join(root, 'bench/content.html') },
-      },
-    });
-    const server = await preview({
-      ...shared,
-      plugins: [servePk3],
-      build: { outDir },
-      // Cross-origin isolation gives performance.now() 5 µs steps instead of 100 µs.
-      preview: {
-        host: '127.0.0.1',
-        port: 0,
-        strictPort: false,
-        headers: {
-          'Cross-Origin-Opener-Policy': 'same-origin',
-          'Cross-Origin-Embedder-Policy': 'require-corp',
-        },
-      },
-    });
-    const address = server.httpServer.address();
-    if (!address || typeof address === 'string') throw new Error('bench: no preview address');
-    const base = `http://127.0.0.1:${address.port}`;
+    const { base } = served;
     const browser = await chromium.launch({
       executablePath: CHROMIUM_PATH,
       // gc() in the page: each repetition starts after the previous one's garbage is collected;
@@ -181,9 +137,8 @@ export async function runContentBenchmark(
     } finally {
       if (errors.length > 0) process.stderr.write(`bench: page said:\n${errors.join('\n')}\n`);
       await browser.close();
-      await server.close();
     }
   } finally {
-    rmSync(outDir, { recursive: true, force: true });
+    await served.close();
   }
 }

@@ -8,15 +8,11 @@
  * server, which also serves the model's bytes from the OpenArena pack at /bench-model.md3.
  */
 
-import { mkdtempSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join } from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
-import { build, type Plugin, preview } from 'vite';
 import { CHROMIUM_ARGS, CHROMIUM_PATH } from '../src/cli/chromium.js';
 import { PK3Archive } from '../src/formats/pk3.js';
 import { OPENARENA_PK3, readOpenArenaPk3 } from '../tests/utils/openarena.js';
+import { serveBenchPage } from './bench-page.js';
 import type { RenderBenchPage, RenderPageOptions, RenderPageResult } from './render-types.js';
 
 export interface RenderBenchOptions {
@@ -89,50 +85,9 @@ export async function runRenderBenchmark(
   const { model, warmupFrames, frames } = { ...RENDER_BENCH_DEFAULTS, ...options };
   const archive = PK3Archive.open(readOpenArenaPk3());
   const modelBytes = archive.read(model);
-  const root = fileURLToPath(new URL('..', import.meta.url));
-  const outDir = mkdtempSync(join(tmpdir(), 'md3-toon-bench-'));
-  const serveModel: Plugin = {
-    name: 'md3-toon-bench-model',
-    configurePreviewServer(server) {
-      server.middlewares.use('/bench-model.md3', (_req, res) => {
-        res.setHeader('Content-Type', 'application/octet-stream');
-        res.end(Buffer.from(modelBytes));
-      });
-      server.middlewares.use('/favicon.ico', (_req, res) => {
-        res.statusCode = 204;
-        res.end();
-      });
-    },
-  };
-  const shared = { root, configFile: false as const, logLevel: 'silent' as const };
+  const served = await serveBenchPage('bench/render.html', { '/bench-model.md3': modelBytes });
   try {
-    await build({
-      ...shared,
-      build: {
-        outDir,
-        emptyOutDir: true,
-        target: 'es2022',
-        rollupOptions: { input: join(root, 'bench/render.html') },
-      },
-    });
-    const server = await preview({
-      ...shared,
-      plugins: [serveModel],
-      build: { outDir },
-      // Cross-origin isolation gives performance.now() 5 µs steps instead of 100 µs.
-      preview: {
-        host: '127.0.0.1',
-        port: 0,
-        strictPort: false,
-        headers: {
-          'Cross-Origin-Opener-Policy': 'same-origin',
-          'Cross-Origin-Embedder-Policy': 'require-corp',
-        },
-      },
-    });
-    const address = server.httpServer.address();
-    if (!address || typeof address === 'string') throw new Error('bench: no preview address');
-    const base = `http://127.0.0.1:${address.port}`;
+    const { base } = served;
     const browser = await chromium.launch({
       executablePath: CHROMIUM_PATH,
       args: [...CHROMIUM_ARGS],
@@ -225,9 +180,8 @@ export async function runRenderBenchmark(
       };
     } finally {
       await browser.close();
-      await server.close();
     }
   } finally {
-    rmSync(outDir, { recursive: true, force: true });
+    await served.close();
   }
 }

@@ -14,6 +14,7 @@ export * from './formats/animation-cfg.js';
 export * from './formats/catalogue.js';
 export * from './formats/image.js';
 export * from './formats/md3/index.js';
+export * from './formats/mount.js';
 export * from './formats/pk3.js';
 export * from './formats/shader-path.js';
 export * from './formats/shader-script.js';

@@ -7,6 +7,7 @@ import { Box3, type DataArrayTexture, Vector3 } from 'three';
 import { catalogue } from '../formats/catalogue.js';
 import { positionsToYUp } from '../formats/md3/coords.js';
 import { parseMD3 } from '../formats/md3/read.js';
+import { folderMount } from '../formats/mount.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { ContentCache } from '../three/content.js';
 import { createSketchTexture } from '../three/sketch-texture.js';
@@ -450,11 +451,7 @@ async function folderFiles(url: string, list: unknown): Promise<VFSFile[]> {
     throw new Error(`${url}: the folder listing is not a JSON array of file names`);
   }
   const base = new URL(url, window.location.href);
-  const at = base.pathname.toLowerCase().lastIndexOf('/models/');
-  const prefix =
-    at >= 0
-      ? base.pathname.slice(at + 1)
-      : `models/players/${base.pathname.split('/').filter(Boolean).pop() ?? 'player'}/`;
+  const prefix = folderMount(decodeURIComponent(base.pathname));
   return (list as string[]).map((path) => ({
     path: prefix + path,
     read: async () => {

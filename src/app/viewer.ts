@@ -358,6 +358,11 @@ export class Viewer {
     return looks;
   }
 
+  /** With interpolation off: the frame shown whole, not blended towards the next. */
+  readonly #snap = (o: MD3Object): void => {
+    if (!this.interpolate) o.setFrame(Math.floor(o.frame), Math.floor(o.frame), 0);
+  };
+
   /** Poses what is shown at the viewer's time (or the settings' fixed frame or time). */
   update(now: number): void {
     const dt = Math.min(100, Math.max(0, now - this.#last));
@@ -366,13 +371,12 @@ export class Viewer {
     const shown = this.shown;
     if (!shown) return;
     const p = this.params;
-    const snap = (o: MD3Object) => {
-      if (!this.interpolate) o.setFrame(Math.floor(o.frame), Math.floor(o.frame), 0);
-    };
+    const snap = this.#snap;
     if (shown.player) {
       shown.player.update(p.time ?? this.time);
       if (!this.interpolate) {
-        for (const part of Object.values(shown.player.parts)) for (const m of part.models) snap(m);
+        const { lower, upper, head } = shown.player.parts;
+        for (const part of [lower, upper, head]) for (const m of part.models) snap(m);
       }
     } else if (shown.sample && this.source?.kind === 'sample') {
       const { lower, upper } = shown.sample;

@@ -5,11 +5,12 @@
  * fails with one line before any browser starts.
  */
 import { readdir, readFile, stat } from 'node:fs/promises';
-import { basename, join, relative, resolve, sep } from 'node:path';
+import { join, relative, resolve, sep } from 'node:path';
 import { type AnimationConfig, parseAnimationCfg } from '../formats/animation-cfg.js';
 import { catalogue, PLAYER_PARTS, type PlayerModel } from '../formats/catalogue.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
+import { folderMount } from '../formats/mount.js';
 import { VirtualFS } from '../formats/vfs.js';
 
 /** A player folder's files, as URL paths below the server's `/__input/` and their disk paths. */
@@ -51,13 +52,7 @@ export async function readFolder(path: string): Promise<FolderFiles> {
     }
   };
   await walk(root);
-  const parts = root.split(sep).map((p) => p.toLowerCase());
-  const at = parts.lastIndexOf('models');
-  const mount =
-    at >= 0 && at < parts.length - 1
-      ? `${root.split(sep).slice(at).join('/')}/`
-      : `models/players/${basename(root)}/`;
-  return { mount, files };
+  return { mount: folderMount(root), files };
 }
 
 /**

@@ -69,6 +69,7 @@ export class PartLOD extends LOD {
   fixed: number;
   readonly #world = new Vector3();
   readonly #view = new Vector3();
+  readonly #scale = new Vector3();
 
   constructor(models: MD3Object[], level: number | 'auto') {
     super();
@@ -97,7 +98,7 @@ export class PartLOD extends LOD {
     const dist = -this.#view.z;
     let flod = 0;
     if (dist > 0) {
-      const scale = this.getWorldScale(new Vector3()).x;
+      const scale = this.getWorldScale(this.#scale).x;
       const projected = Math.min(
         1,
         (camera.projectionMatrix.elements[5] * frame.radius * scale) / dist,

@@ -8,7 +8,7 @@ import { fileURLToPath } from 'node:url';
 import { expect, type Page, test } from '@playwright/test';
 import { PNG } from 'pngjs';
 import { OPENARENA_PK3 } from '../utils/openarena.js';
-import { count, decode, isBackground, isDark, load, type Picture } from './pixels.js';
+import { count, decode, isBackground, isDark, isRed, load, type Picture, tones } from './pixels.js';
 
 const SAMPLE = fileURLToPath(new URL('../../public/models/players/toonbot/', import.meta.url));
 
@@ -192,6 +192,10 @@ test('modes, per-fragment shading, debug views, light dragging and keys each cha
   // Plain: textures unshaded, so fewer distinct dark tones than cel's two.
   const plain = await set("md3.params.mode = 'plain'");
   expect(differ(plain, base)).toBeGreaterThan(500);
+  // Unshaded: the red torso in one tone instead of cel's lit and shaded two.
+  const all = { x0: 0, y0: 0, x1: base.width - 1, y1: base.height - 1 };
+  expect(tones(base, isRed, all, 40).length).toBeGreaterThanOrEqual(2);
+  expect(tones(plain, isRed, all, 40).length).toBeLessThan(tones(base, isRed, all, 40).length);
   // Per-fragment dot(N, L): the tone boundary moves.
   const fragment = await set("md3.params.mode = 'cel'; md3.params.shade = 'fragment'");
   expect(differ(fragment, base)).toBeGreaterThan(50);

@@ -6,7 +6,7 @@ import { PK3Archive } from '../../src/formats/pk3.js';
 import { parseSkin, type Skin } from '../../src/formats/skin.js';
 import { decodeTGA } from '../../src/formats/tga.js';
 import { findImage, VirtualFS } from '../../src/formats/vfs.js';
-import { readOpenArenaPk3 } from '../utils/openarena.js';
+import { OPENARENA_PLAYERS as PLAYERS, readOpenArenaPk3 } from '../utils/openarena.js';
 
 const PACK = readOpenArenaPk3();
 const LABEL = 'pak2-players.pk3';
@@ -16,21 +16,6 @@ function openPack(): VirtualFS {
   vfs.addPK3(PACK, LABEL);
   return vfs;
 }
-
-const PLAYERS = [
-  'assassin',
-  'beret',
-  'gargoyle',
-  'kyonshi',
-  'liz',
-  'major',
-  'merman',
-  'penguin',
-  'sergei',
-  'skelebot',
-  'smarine',
-  'tony',
-];
 
 /**
  * The shaders the pack's scripts/*.shader define, each with its first stage image: enough to tell

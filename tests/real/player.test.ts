@@ -7,7 +7,7 @@ import { ContentCache } from '../../src/three/content.js';
 import type { MD3Object } from '../../src/three/md3-object.js';
 import { loadPlayer, type MD3Player, PlayerError } from '../../src/three/player.js';
 import type { ImageDecoder } from '../../src/three/textures.js';
-import { readOpenArenaPk3 } from '../utils/openarena.js';
+import { OPENARENA_PLAYERS as PLAYERS, readOpenArenaPk3 } from '../utils/openarena.js';
 
 const PACK = readOpenArenaPk3();
 
@@ -21,21 +21,6 @@ function open(): ContentCache {
   vfs.addPK3(PACK, 'pak2-players.pk3');
   return new ContentCache(vfs, { decoder: noBrowserDecoder });
 }
-
-const PLAYERS = [
-  'assassin',
-  'beret',
-  'gargoyle',
-  'kyonshi',
-  'liz',
-  'major',
-  'merman',
-  'penguin',
-  'sergei',
-  'skelebot',
-  'smarine',
-  'tony',
-];
 
 /**
  * Default-skin surfaces this pack itself leaves without a texture: tony's skins have no line for

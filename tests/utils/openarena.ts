@@ -16,3 +16,19 @@ export function readOpenArenaPk3(): Uint8Array {
   }
   return new Uint8Array(readFileSync(OPENARENA_PK3));
 }
+
+/** The 12 players of the pack, in name order. */
+export const OPENARENA_PLAYERS = [
+  'assassin',
+  'beret',
+  'gargoyle',
+  'kyonshi',
+  'liz',
+  'major',
+  'merman',
+  'penguin',
+  'sergei',
+  'skelebot',
+  'smarine',
+  'tony',
+] as const;
