@@ -197,10 +197,9 @@ async function openStrokes(files: VFSFile[]): Promise<void> {
   setStatus(`Loading ${files.length} stroke images…`, 'loading');
   try {
     const sorted = [...files].sort((a, b) => (a.path < b.path ? -1 : 1));
-    const images = await Promise.all(sorted.map(async (f) => decodeImage(await f.read!(), f.path)));
-    viewer.setStrokes(createSketchTexture(images, 256), images.length);
+    viewer.setStrokes(await strokeTexture(sorted), sorted.length);
     params.mode = 'sketch';
-    params.buckets = images.length;
+    params.buckets = sorted.length;
     params.thresholds = undefined;
     for (const c of panel?.gui.controllersRecursive() ?? []) c.updateDisplay();
     await viewer.rebuild();
@@ -405,14 +404,19 @@ window.addEventListener('keydown', (e) => {
 
 /** `strokes=`: the user's own stroke images, decoded like any texture, one layer each. */
 async function loadStrokes(urls: string[]): Promise<DataArrayTexture> {
-  const images = await Promise.all(
-    urls.map(async (url) => {
-      const response = await fetch(url);
-      if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
-      return decodeImage(new Uint8Array(await response.arrayBuffer()), url);
-    }),
-  );
+  return strokeTexture(urls.map((url) => ({ path: url, read: () => fetchBytes(url) })));
+}
+
+/** Stroke images, in the given order (darkest first), as one texture array layer each. */
+async function strokeTexture(files: VFSFile[]): Promise<DataArrayTexture> {
+  const images = await Promise.all(files.map(async (f) => decodeImage(await f.read!(), f.path)));
   return createSketchTexture(images, 256);
+}
+
+async function fetchBytes(url: string): Promise<Uint8Array> {
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
+  return new Uint8Array(await response.arrayBuffer());
 }
 
 /** `model=`: a .md3, a .pk3 or a folder listing on this site. */
@@ -454,11 +458,7 @@ async function folderFiles(url: string, list: unknown): Promise<VFSFile[]> {
   const prefix = folderMount(decodeURIComponent(base.pathname));
   return (list as string[]).map((path) => ({
     path: prefix + path,
-    read: async () => {
-      const r = await fetch(new URL(path, base).href);
-      if (!r.ok) throw new Error(`${path}: HTTP ${r.status}`);
-      return new Uint8Array(await r.arrayBuffer());
-    },
+    read: () => fetchBytes(new URL(path, base).href),
   }));
 }
 
