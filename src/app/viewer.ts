@@ -1,92 +1,26 @@
 /**
- * The page's scene: what is shown (the bundled sample, one .md3, or a player or model from
- * Quake 3 content), rebuilt from the settings whenever they change, animated each frame.
- * Loading something new replaces what was shown only once it has loaded: a file that fails
- * leaves the previous model on screen.
+ * The page's view: a {@link Stage} drawn by its own renderer on the page's canvas, with orbit
+ * controls, the page background following the settings, and PNG snapshots.
  */
-import {
-  AxesHelper,
-  Box3,
-  BoxHelper,
-  Color,
-  type DataArrayTexture,
-  type DataTexture,
-  Mesh,
-  type Object3D,
-  PerspectiveCamera,
-  Scene,
-  SRGBColorSpace,
-  Vector3,
-  WebGLRenderer,
-  WebGLRenderTarget,
-} from 'three';
+import { type Box3, Color, WebGLRenderer } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { TGALoader } from 'three/examples/jsm/loaders/TGALoader.js';
-import type { AnimationName } from '../formats/animation.js';
-import { frameForTime } from '../formats/animation-time.js';
-import { type Catalogue, catalogue } from '../formats/catalogue.js';
-import type { MD3Model, MD3Surface } from '../formats/md3/types.js';
-import { type Skin, skinShaderFor } from '../formats/skin.js';
-import type { ContentCache, ContentDiagnostic } from '../three/content.js';
-import { MD3Object, type MD3ObjectOptions, type SurfaceLook } from '../three/md3-object.js';
-import { loadModel, loadPlayer, type MD3Player } from '../three/player.js';
-import { createDefaultSketchTexture } from '../three/sketch-texture.js';
-import { averageColor } from '../toon/ramp.js';
+import { renderToBlob } from '../three/snapshot.js';
 import type { AppParams } from './params.js';
-import type { PlayerFiles } from './sample.js';
+import { Stage } from './stage.js';
 
-/** What the viewer shows, before it is built into three.js objects. */
-export type Source =
-  | { kind: 'sample'; files: PlayerFiles }
-  | { kind: 'model'; model: MD3Model; label: string }
-  | { kind: 'content'; content: ContentCache; label: string; player?: string; model?: string };
+export type { Source } from './stage.js';
 
-/** What is on screen, built from a source and the settings. */
-interface Shown {
-  root: Object3D;
-  objects: MD3Object[];
-  player?: MD3Player;
-  weapon?: MD3Object;
-  sample?: { lower: MD3Object; upper: MD3Object };
-  diagnostics: ContentDiagnostic[];
-  label: string;
-}
-
-/** A neutral colour for a bare model's surfaces (no skin, so no textures to look for). */
-const BARE_COLOR: [number, number, number] = [0.72, 0.75, 0.82];
-
-export class Viewer {
+export class Viewer extends Stage {
   readonly renderer: WebGLRenderer;
-  readonly scene = new Scene();
-  readonly camera = new PerspectiveCamera(40, 1, 1, 1000);
-  readonly controls: OrbitControls;
-  params: AppParams;
-  source: Source | undefined;
-  shown: Shown | undefined;
-  /** Animation time in ms, advanced by `speed` while playing. */
-  time = 0;
-  playing = true;
-  speed = 1;
-  /** Step between frames instead of blending them. */
-  interpolate = true;
+  override controls: OrbitControls;
   autoRotate = false;
   /** ms per frame, smoothed. */
   frameMs = 0;
-  /** Debug views: triangle edges, the tags' axes, the bounding box. */
-  readonly debug = { wireframe: false, tags: false, bounds: false };
-  #helpers: Object3D[] = [];
-  #bounds: BoxHelper | undefined;
-  #strokes: DataArrayTexture | undefined;
-  #strokesBuckets = 0;
-  #last = performance.now();
-  #sampleLooks = new Map<string, Map<string, SurfaceLook>>();
-  readonly #textures = new TGALoader();
 
   constructor(canvas: HTMLCanvasElement, params: AppParams) {
-    this.params = params;
+    super(params);
     this.renderer = new WebGLRenderer({ canvas, antialias: params.antialias });
     this.renderer.setPixelRatio(window.devicePixelRatio);
-    this.camera.position.set(60, 20, 90);
     this.controls = new OrbitControls(this.camera, canvas);
     this.controls.enableDamping = true;
     this.applyView();
@@ -102,305 +36,6 @@ export class Viewer {
     document.body.dataset.theme = 0.2126 * r + 0.7152 * g + 0.0722 * b > 0.35 ? 'light' : 'dark';
   }
 
-  /** MD3Object's options for the settings. */
-  objectOptions(p: AppParams = this.params): Omit<MD3ObjectOptions, 'look'> {
-    const sketch = p.mode === 'sketch';
-    if (sketch && (!this.#strokes || this.#strokesBuckets < p.buckets)) {
-      this.#strokes?.dispose();
-      this.#strokes = createDefaultSketchTexture({ buckets: p.buckets });
-      this.#strokesBuckets = p.buckets;
-    }
-    return {
-      style: sketch ? 'sketch' : 'cel',
-      // Plain: one tone (no darkening), texture colours; normals: the debug view.
-      ramp: {
-        tones: p.tones,
-        ...(p.thresholds && !sketch ? { thresholds: p.thresholds } : {}),
-        shadingFactor: p.mode === 'plain' ? 1 : p.shading,
-      },
-      ...(p.mode === 'normals' ? { debugNormals: true } : {}),
-      ...(sketch
-        ? {
-            sketch: {
-              buckets: p.buckets,
-              ...(p.thresholds ? { thresholds: p.thresholds } : {}),
-              method: p.sketch,
-              mapping: p.mapping,
-              scale: p.strokeScale,
-              blend: p.blend,
-              debugBuckets: p.debug === 'buckets',
-              ...(this.#strokes ? { strokes: this.#strokes } : {}),
-            },
-          }
-        : {}),
-      colorMode: p.mode === 'plain' ? 'texture' : p.color,
-      light: {
-        lightDirection: new Vector3(...p.light),
-        lightSpace: p.lightSpace,
-        perFragment: p.shade === 'fragment' || p.mode === 'normals',
-      },
-      outline: { mode: p.outline, width: p.width, color: p.outlineColor, creaseAngle: p.crease },
-      normals: p.normals,
-    };
-  }
-
-  /** The user's own stroke texture (sketch mode), used until the bucket count changes. */
-  setStrokes(texture: DataArrayTexture, buckets: number): void {
-    if (this.#strokes && this.#strokes !== texture) this.#strokes.dispose();
-    this.#strokes = texture;
-    this.#strokesBuckets = buckets;
-  }
-
-  /** What the current content holds (players, skins, models), for the catalogue. */
-  catalogue(): Catalogue | undefined {
-    return this.source?.kind === 'content' ? catalogue(this.source.content.vfs) : undefined;
-  }
-
-  /**
-   * Shows `source` with the current settings; replaces what is shown only when it has built.
-   * @throws whatever loading threw (the caller shows it; the previous model stays).
-   */
-  async show(source: Source, frame = true): Promise<void> {
-    const next = await this.#build(source);
-    const previous = this.source;
-    this.source = source;
-    this.#swap(next);
-    // Content opened before (its textures) goes with what showed it.
-    if (
-      previous?.kind === 'content' &&
-      (source.kind !== 'content' || source.content !== previous.content)
-    ) {
-      void previous.content.dispose();
-    }
-    if (frame) {
-      // Framed on the first frame of the animation, whatever the time or `frame=`, so that the
-      // view is the same on every load.
-      const fixed = this.params.frame;
-      const time = this.time;
-      this.params.frame = undefined;
-      this.time = 0;
-      this.update(this.#last);
-      this.frame();
-      this.params.frame = fixed;
-      this.time = time;
-      this.update(this.#last);
-    }
-  }
-
-  /** Rebuilds what is shown for new settings (a failure keeps the old build). */
-  async rebuild(): Promise<void> {
-    if (this.source) this.#swap(await this.#build(this.source));
-  }
-
-  #swap(next: Shown): void {
-    if (this.shown) {
-      this.scene.remove(this.shown.root);
-      for (const o of this.shown.objects) o.dispose();
-      this.shown.player?.dispose();
-      this.shown.weapon?.dispose();
-    }
-    this.shown = next;
-    this.scene.add(next.root);
-    this.update(0);
-    this.applyDebug();
-  }
-
-  /** Moves the light without rebuilding: every material's lightDirection uniform. */
-  setLight(light: [number, number, number]): void {
-    this.params.light = light;
-    const direction = new Vector3(...light).normalize();
-    this.shown?.root.traverse((o) => {
-      if (!(o instanceof Mesh)) return;
-      for (const m of Array.isArray(o.material) ? o.material : [o.material]) {
-        const uniform = (m as { uniforms?: Record<string, { value: unknown }> }).uniforms
-          ?.lightDirection;
-        if (uniform?.value instanceof Vector3) uniform.value.copy(direction);
-      }
-    });
-  }
-
-  /** Puts another model of the content (a weapon) on the player's tag_weapon, or removes it. */
-  async setWeapon(path: string | undefined): Promise<void> {
-    const shown = this.shown;
-    if (!shown?.player || this.source?.kind !== 'content') return;
-    shown.weapon?.removeFromParent();
-    shown.weapon?.dispose();
-    shown.weapon = undefined;
-    if (!path) return;
-    const { object, diagnostics } = await loadModel(
-      this.source.content,
-      path,
-      this.objectOptions(),
-    );
-    shown.player.attachToTag(object, 'tag_weapon');
-    shown.weapon = object;
-    shown.diagnostics.push(...diagnostics);
-  }
-
-  /** Shows or hides the debug views for what is shown. */
-  applyDebug(): void {
-    for (const h of this.#helpers) {
-      h.removeFromParent();
-      (h as AxesHelper).dispose?.();
-    }
-    this.#helpers = [];
-    this.#bounds = undefined;
-    const root = this.shown?.root;
-    if (!root) return;
-    root.traverse((o) => {
-      if (o instanceof Mesh) {
-        for (const m of Array.isArray(o.material) ? o.material : [o.material]) {
-          if ('wireframe' in m) m.wireframe = this.debug.wireframe;
-        }
-      }
-    });
-    if (this.debug.tags) {
-      const size = new Box3().setFromObject(root).getSize(new Vector3()).length() / 12;
-      const tags: Object3D[] = [];
-      root.traverse((o) => {
-        if (o.name.startsWith('tag_')) tags.push(o);
-      });
-      for (const tag of tags) {
-        const axes = new AxesHelper(size);
-        tag.add(axes);
-        this.#helpers.push(axes);
-      }
-    }
-    if (this.debug.bounds) {
-      this.#bounds = new BoxHelper(root, 0xffff00);
-      this.scene.add(this.#bounds);
-      this.#helpers.push(this.#bounds);
-    }
-  }
-
-  async #build(source: Source): Promise<Shown> {
-    const options = this.objectOptions();
-    if (source.kind === 'model') {
-      const object = new MD3Object(source.model, { ...options, fallbackColor: BARE_COLOR });
-      return { root: object, objects: [object], diagnostics: [], label: source.label };
-    }
-    if (source.kind === 'sample') {
-      const f = source.files;
-      const part = async (name: string, model: MD3Model, skin: Skin) => {
-        let looks = this.#sampleLooks.get(name);
-        if (!looks) {
-          looks = await this.#skinLooks(skin, model.surfaces);
-          this.#sampleLooks.set(name, looks);
-        }
-        const l = looks;
-        return new MD3Object(model, { ...options, look: (s) => l.get(s.name) });
-      };
-      const [lower, upper, head] = await Promise.all([
-        part('lower', f.lower, f.skins.lower),
-        part('upper', f.upper, f.skins.upper),
-        part('head', f.head, f.skins.head),
-      ]);
-      upper.tags.get('tag_head')?.add(head);
-      lower.tags.get('tag_torso')?.add(upper);
-      return {
-        root: lower,
-        objects: [lower, upper, head],
-        sample: { lower, upper },
-        diagnostics: [],
-        label: 'toonbot',
-      };
-    }
-    const p = this.params;
-    if (source.model) {
-      const { object, diagnostics } = await loadModel(source.content, source.model, options);
-      return { root: object, objects: [object], diagnostics, label: source.model };
-    }
-    const which = source.player ?? catalogue(source.content.vfs).players[0]?.name;
-    if (which === undefined) throw new Error(`${source.label}: no player models in it`);
-    const player = await loadPlayer(source.content, which, {
-      ...options,
-      skin: p.skin,
-      lod: p.lod,
-    });
-    for (const name of [p.legs, p.torso]) {
-      if (name === undefined) continue;
-      try {
-        player.play(name as AnimationName, 0);
-      } catch {
-        console.warn(`md3-toon: ${name} ignored: ${player.name} has no such animation`);
-      }
-    }
-    return {
-      root: player,
-      objects: [],
-      player,
-      diagnostics: [...player.diagnostics],
-      label: `${player.name} (${player.skin})`,
-    };
-  }
-
-  /** Loads every texture a skin names; a texture that fails to load is left out (fallback colour). */
-  async #skinLooks(skin: Skin, surfaces: readonly MD3Surface[]): Promise<Map<string, SurfaceLook>> {
-    const looks = new Map<string, SurfaceLook>();
-    await Promise.all(
-      surfaces.map(async (surface) => {
-        const path = skinShaderFor(skin, surface.name) || surface.shaders[0]?.name;
-        if (!path) return;
-        try {
-          const texture: DataTexture = await this.#textures.loadAsync(
-            `${import.meta.env.BASE_URL}${path.replace(/\\/g, '/')}`,
-          );
-          texture.colorSpace = SRGBColorSpace;
-          const { data, width, height } = texture.image;
-          // Implicit Quake 3 shaders are opaque: the engine ignores TGA alpha.
-          const color = averageColor(data as Uint8Array, width, height, { ignoreAlpha: true });
-          looks.set(surface.name, { color, map: texture });
-        } catch {
-          // Missing texture: MD3Object draws the surface in its fallback colour.
-        }
-      }),
-    );
-    return looks;
-  }
-
-  /** With interpolation off: the frame shown whole, not blended towards the next. */
-  readonly #snap = (o: MD3Object): void => {
-    if (!this.interpolate) o.setFrame(Math.floor(o.frame), Math.floor(o.frame), 0);
-  };
-
-  /** Poses what is shown at the viewer's time (or the settings' fixed frame or time). */
-  update(now: number): void {
-    const dt = Math.min(100, Math.max(0, now - this.#last));
-    this.#last = now;
-    if (this.playing) this.time += dt * this.speed;
-    const shown = this.shown;
-    if (!shown) return;
-    const p = this.params;
-    const snap = this.#snap;
-    if (shown.player) {
-      shown.player.update(p.time ?? this.time);
-      if (!this.interpolate) {
-        const { lower, upper, head } = shown.player.parts;
-        for (const part of [lower, upper, head]) for (const m of part.models) snap(m);
-      }
-    } else if (shown.sample && this.source?.kind === 'sample') {
-      const { lower, upper } = shown.sample;
-      if (p.frame !== undefined) {
-        lower.frame = p.frame;
-        upper.frame = p.frame;
-      } else {
-        const cfg = this.source.files.animation;
-        const legs = frameForTime(cfg.byName.LEGS_WALK, this.time);
-        // The gesture holds its last frame: replay it every two seconds.
-        const torso = frameForTime(cfg.byName.TORSO_GESTURE, this.time % 2000);
-        lower.setFrame(legs.frame, legs.nextFrame, legs.t);
-        upper.setFrame(torso.frame, torso.nextFrame, torso.t);
-      }
-      snap(lower);
-      snap(upper);
-    } else if (shown.objects[0]) {
-      const o = shown.objects[0];
-      if (p.frame !== undefined) o.frame = Math.min(p.frame, o.numFrames - 1);
-      else o.frame = (this.time / 100) % Math.max(1, o.numFrames - 1);
-      snap(o);
-    }
-  }
-
   resize(): void {
     const canvas = this.renderer.domElement;
     const { clientWidth: w, clientHeight: h } = canvas;
@@ -414,94 +49,28 @@ export class Viewer {
 
   render(): void {
     this.resize();
-    this.#bounds?.update();
+    this.updateHelpers();
     const t0 = performance.now();
     this.renderer.render(this.scene, this.camera);
     const ms = performance.now() - t0;
     this.frameMs = this.frameMs === 0 ? ms : this.frameMs * 0.9 + ms * 0.1;
   }
 
-  /**
-   * Aims the camera at what is shown (or at `box`), at its first frame, from the same side
-   * every time.
-   */
-  frame(box?: Box3): void {
-    if (!this.shown) return;
-    this.shown.root.updateMatrixWorld(true);
-    box ??= new Box3().setFromObject(this.shown.root);
-    if (box.isEmpty()) return;
+  override frame(box?: Box3): void {
     this.resize();
-    const center = box.getCenter(new Vector3());
-    // Back off further in a portrait view (a phone), where the width is what limits.
-    const size = box.getSize(new Vector3()).length() * Math.max(1, 1 / this.camera.aspect);
-    this.controls.target.copy(center);
-    this.camera.position
-      .copy(center)
-      .add(new Vector3(0.35, 0.15, 1).normalize().multiplyScalar(size * 1.6));
-    this.camera.near = size / 100;
-    this.camera.far = size * 10;
-    this.camera.updateProjectionMatrix();
-    this.controls.update();
+    super.frame(box);
   }
 
   /**
    * The view as a PNG of `width` x `height` pixels (default the canvas's), drawn again at that
    * size into an offscreen target, with a transparent background when asked.
    */
-  async snapshot(width?: number, height?: number, transparent = false): Promise<Blob> {
+  snapshot(width?: number, height?: number, transparent = false): Promise<Blob> {
     const canvas = this.renderer.domElement;
-    const w = Math.round(width ?? canvas.width);
-    const h = Math.round(height ?? canvas.height);
-    const target = new WebGLRenderTarget(w, h, { samples: 4, colorSpace: SRGBColorSpace });
-    const background = this.scene.background;
-    const aspect = this.camera.aspect;
-    try {
-      if (transparent) this.scene.background = null;
-      this.camera.aspect = w / h;
-      this.camera.updateProjectionMatrix();
-      this.renderer.setRenderTarget(target);
-      this.renderer.setClearColor(0x000000, transparent ? 0 : 1);
-      this.renderer.clear();
-      this.renderer.render(this.scene, this.camera);
-      const pixels = new Uint8Array(w * h * 4);
-      this.renderer.readRenderTargetPixels(target, 0, 0, w, h, pixels);
-      const out = new OffscreenCanvas(w, h);
-      const context = out.getContext('2d')!;
-      const image = context.createImageData(w, h);
-      // WebGL rows run bottom to top.
-      for (let y = 0; y < h; y++) {
-        image.data.set(pixels.subarray((h - 1 - y) * w * 4, (h - y) * w * 4), y * w * 4);
-      }
-      context.putImageData(image, 0, 0);
-      return await out.convertToBlob({ type: 'image/png' });
-    } finally {
-      this.renderer.setRenderTarget(null);
-      this.renderer.setClearColor(0x000000, 1);
-      this.scene.background = background;
-      this.camera.aspect = aspect;
-      this.camera.updateProjectionMatrix();
-      target.dispose();
-    }
-  }
-
-  /** Counts for the information panel. */
-  info(): { surfaces: number; vertices: number; triangles: number; frames: number } {
-    const objects: MD3Object[] = [];
-    const shown = this.shown;
-    if (shown?.player) objects.push(shown.player.lower, shown.player.upper, shown.player.head);
-    else if (shown) objects.push(...shown.objects);
-    let surfaces = 0;
-    let vertices = 0;
-    let triangles = 0;
-    let frames = 0;
-    for (const o of objects) {
-      frames = Math.max(frames, o.numFrames);
-      for (const s of o.model.surfaces) {
-        surfaces++;
-        vertices += s.numVerts;
-        triangles += s.indices.length / 3;
-      }
-    }
-    return { surfaces, vertices, triangles, frames };
+    return renderToBlob(this.renderer, this.scene, this.camera, {
+      width: width ?? canvas.width,
+      height: height ?? canvas.height,
+      transparent,
+    });
   }
 }

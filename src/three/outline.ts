@@ -9,6 +9,7 @@ import {
   ShaderMaterial,
   type Sphere,
   Vector2,
+  Vector4,
 } from 'three';
 import fragmentShader from '../../shaders/outline.frag?raw';
 import vertexShader from '../../shaders/outline.vert?raw';
@@ -151,10 +152,12 @@ export function createOutline(
   const mesh = new Mesh(geometry, material);
   mesh.name = `${surface.name} outline`;
   mesh.renderOrder = -1;
-  const size = new Vector2();
+  const viewport = new Vector4();
   mesh.onBeforeRender = (renderer) => {
-    renderer.getDrawingBufferSize(size);
-    material.uniforms.resolution.value.copy(size);
+    // The viewport drawn into, in device pixels: the whole canvas, a render target, or one
+    // element's corner of the shared canvas.
+    renderer.getCurrentViewport(viewport);
+    material.uniforms.resolution.value.set(viewport.z, viewport.w);
     material.uniforms.lineWidth.value = o.width * renderer.getPixelRatio();
   };
   return mesh;
