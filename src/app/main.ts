@@ -7,7 +7,6 @@ import { Box3, type DataArrayTexture, Vector3 } from 'three';
 import { catalogue } from '../formats/catalogue.js';
 import { positionsToYUp } from '../formats/md3/coords.js';
 import { parseMD3 } from '../formats/md3/read.js';
-import { folderMount } from '../formats/mount.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { ContentCache } from '../three/content.js';
 import { createSketchTexture } from '../three/sketch-texture.js';
@@ -15,6 +14,7 @@ import { decodeImage } from '../three/textures.js';
 import { filesFromDrop, filesFromList, onReadProgress } from './drop.js';
 import { createPanel, fromAngles, toAngles } from './panel.js';
 import { type AppParams, parseParams, serializeParams } from './params.js';
+import { fetchBytes, loadFromURL } from './remote.js';
 import { fetchPlayer } from './sample.js';
 import { type Source, Viewer } from './viewer.js';
 
@@ -413,18 +413,10 @@ async function strokeTexture(files: VFSFile[]): Promise<DataArrayTexture> {
   return createSketchTexture(images, 256);
 }
 
-async function fetchBytes(url: string): Promise<Uint8Array> {
-  const response = await fetch(url);
-  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
-  return new Uint8Array(await response.arrayBuffer());
-}
-
 /** `model=`: a .md3, a .pk3 or a folder listing on this site. */
 async function startFromURL(url: string): Promise<void> {
-  const response = await fetch(url);
-  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
   if (/\.md3$/i.test(url)) {
-    const model = parseMD3(await response.arrayBuffer());
+    const model = parseMD3(await fetchBytes(url));
     // A bare model from a URL holds a frame (0 unless frame= says), framed on its bounds.
     params.frame ??= 0;
     await viewer.show({ kind: 'model', model, label: url }, false);
@@ -432,34 +424,20 @@ async function startFromURL(url: string): Promise<void> {
     viewer.frame(new Box3().setFromArray(positionsToYUp(new Float32Array([...min, ...max]))));
     return;
   }
-  const vfs = new VirtualFS();
-  if (/\.pk3$/i.test(url)) {
-    vfs.addPK3(new Uint8Array(await response.arrayBuffer()), url);
-  } else {
-    await vfs.addFiles(await folderFiles(url, await response.json()), url);
-  }
-  const content = new ContentCache(vfs);
-  const player = params.player ?? catalogue(vfs).players[0]?.name;
+  // A .pk3 or a player folder (listed as JSON, or read file by file).
+  const { source } = await loadFromURL(url, {
+    skin: params.skin,
+    listing: 'first',
+    onProgress: (fraction) => {
+      progress.hidden = fraction >= 1;
+      progress.value = fraction;
+    },
+  });
+  const content = source.content;
+  const player = params.player ?? source.player ?? catalogue(content.vfs).players[0]?.name;
   if (player === undefined) throw new Error(`${url}: no player models in it`);
   await viewer.show({ kind: 'content', content, label: url, player });
   showCatalogue(content, url);
-}
-
-/**
- * A folder URL's files: the URL answers with a JSON array of paths relative to it. Mounted as the
- * game sees them: below the `models/` in the URL when there is one, else as
- * `models/players/FOLDER/`. Each file is fetched only when read.
- */
-async function folderFiles(url: string, list: unknown): Promise<VFSFile[]> {
-  if (!Array.isArray(list) || !list.every((p) => typeof p === 'string')) {
-    throw new Error(`${url}: the folder listing is not a JSON array of file names`);
-  }
-  const base = new URL(url, window.location.href);
-  const prefix = folderMount(decodeURIComponent(base.pathname));
-  return (list as string[]).map((path) => ({
-    path: prefix + path,
-    read: () => fetchBytes(new URL(path, base).href),
-  }));
 }
 
 async function start(): Promise<void> {

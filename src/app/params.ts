@@ -145,6 +145,8 @@ export const PARAM_NAMES = [
   'antialias',
 ] as const;
 
+export type ParamName = (typeof PARAM_NAMES)[number];
+
 export const MAX_OUTLINE_WIDTH = 64;
 
 /** A finite decimal number (no hex, no empty string, no `Infinity`). */
@@ -192,6 +194,7 @@ export type Warn = (message: string) => void;
 export function parseParams(
   query: string | URLSearchParams,
   warn: Warn = (m) => console.warn(m),
+  label: (name: ParamName) => string = (name) => name,
 ): AppParams {
   const search = typeof query === 'string' ? new URLSearchParams(query) : query;
   const params: AppParams = { ...APP_DEFAULTS, light: [...APP_DEFAULTS.light] };
@@ -202,7 +205,7 @@ export function parseParams(
 
   /** The last value given for `name`, parsed; undefined (with a warning) if it does not parse. */
   function read<T>(
-    name: (typeof PARAM_NAMES)[number],
+    name: ParamName,
     parse: (text: string) => T | undefined,
     expected: string,
   ): T | undefined {
@@ -211,7 +214,7 @@ export function parseParams(
     const text = all[all.length - 1];
     const value = parse(text);
     if (value === undefined) {
-      warn(`md3-toon: ${name}=${JSON.stringify(text)} ignored: expected ${expected}`);
+      warn(`md3-toon: ${label(name)}=${JSON.stringify(text)} ignored: expected ${expected}`);
     }
     return value;
   }

@@ -7,9 +7,7 @@ import {
   NumberKeyframeTrack,
 } from 'three';
 import type { Animation, AnimationConfig } from '../formats/animation-cfg.js';
-
-/** The MD3 of a Quake 3 player an animation drives. */
-export type PlayerPart = 'lower' | 'upper' | 'head';
+import type { PlayerPart } from '../formats/catalogue.js';
 
 /**
  * How a clip repeats, as animation.cfg's loop column says: `repeat` (loopFrames === numFrames)

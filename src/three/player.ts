@@ -18,6 +18,7 @@ import {
   type PlayerPart,
 } from '../formats/catalogue.js';
 import { diagnoseLODs } from '../formats/md3/diagnostics.js';
+import { MD3Error } from '../formats/md3/errors.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
 import { parseSkin, type Skin } from '../formats/skin.js';
@@ -319,7 +320,7 @@ export async function loadPlayer(
   const diagnostics: ContentDiagnostic[] = [];
 
   const readModel = async (path: string): Promise<MD3Model> => {
-    const model = parseMD3(await vfs.read(path));
+    const model = parseInFile(path, await vfs.read(path));
     model.name ||= path;
     return model;
   };
@@ -438,9 +439,21 @@ export async function loadModel(
   options: Omit<MD3ObjectOptions, 'look'> = {},
 ): Promise<LoadedModel> {
   const diagnostics: ContentDiagnostic[] = [];
-  const model = parseMD3(await content.vfs.read(path));
+  const model = parseInFile(path, await content.vfs.read(path));
   const looks = await content.looks(model.surfaces, undefined, path, diagnostics);
   const object = new MD3Object(model, { ...options, look: (s) => looks.get(s.name) });
   object.name = path;
   return { object, diagnostics };
+}
+
+/** parseMD3, its MD3Error's message prefixed with the file's path (as MD3Loader does). */
+export function parseInFile(path: string, bytes: Uint8Array): MD3Model {
+  try {
+    return parseMD3(bytes);
+  } catch (error) {
+    if (error instanceof MD3Error && !error.message.startsWith(`${path}: `)) {
+      error.message = `${path}: ${error.message}`;
+    }
+    throw error;
+  }
 }

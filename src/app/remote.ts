@@ -1,0 +1,466 @@
+/**
+ * Content from URLs, for the page's `model=` and the `<md3-viewer>` element's `src`: one
+ * `.md3`, a `.pk3` (optionally `#path/in/archive`), or a player folder ending in `/`, fetched
+ * with byte progress and mounted in a VirtualFS as the game would see it.
+ *
+ * A folder URL that answers with a JSON array of file names is mounted as listed (each file
+ * fetched when read). Any other folder (a plain static server) is read the way the engine
+ * loads a player: `lower.md3`, `upper.md3`, `head.md3`, `animation.cfg`, the skin's three
+ * `.skin` files, then every image the skins and the models name, looked for from the game
+ * folder above the URL's `models/` (and beside the model when the URL has none).
+ */
+import { catalogue } from '../formats/catalogue.js';
+import type { MD3Model } from '../formats/md3/types.js';
+import { folderMount } from '../formats/mount.js';
+import { imageCandidates, normalizeQ3Path } from '../formats/shader-path.js';
+import { parseSkin } from '../formats/skin.js';
+import { type VFSFile, VirtualFS } from '../formats/vfs.js';
+import { ContentCache } from '../three/content.js';
+import { parseInFile } from '../three/player.js';
+import type { Source } from './stage.js';
+
+/** Stable codes of {@link RemoteError}. */
+export type RemoteErrorCode =
+  /** The server answered with an error status, or the request failed (network, CORS). */
+  | 'HTTP'
+  /** The URL is none of the kinds this reads (.md3, .pk3, folder ending in `/`). */
+  | 'BAD_URL'
+  /** The archive or folder has no such model or player, or none at all. */
+  | 'NOT_FOUND';
+
+/** A URL that could not be read, or whose content holds nothing to show. */
+export class RemoteError extends Error {
+  override readonly name = 'RemoteError';
+  readonly code: RemoteErrorCode;
+  readonly url: string;
+  /** The HTTP status, for `HTTP` errors that got an answer. */
+  readonly status: number | undefined;
+  /**
+   * The file is not there: 404 or 410, or an HTML page where a file was asked for (what a
+   * server that falls back to its index.html answers for a missing file).
+   */
+  readonly missing: boolean;
+
+  constructor(
+    code: RemoteErrorCode,
+    url: string,
+    message: string,
+    options?: { status?: number; missing?: boolean; cause?: unknown },
+  ) {
+    super(`${url}: ${message}`, options?.cause === undefined ? {} : { cause: options.cause });
+    this.code = code;
+    this.url = url;
+    this.status = options?.status;
+    this.missing = options?.missing ?? (this.status === 404 || this.status === 410);
+  }
+}
+
+export interface RemoteOptions {
+  /** What relative URLs are relative to (default: the document's URL). */
+  base?: string;
+  /** The player skin variant a folder URL reads (default `default`). */
+  skin?: string;
+  signal?: AbortSignal;
+  /** Called with the fraction of the bytes read so far, 0..1, never decreasing. */
+  onProgress?: (fraction: number) => void;
+  /** Fetches (default: the global fetch). */
+  fetch?: typeof fetch;
+  /**
+   * A folder URL: `first` asks the folder for a JSON listing before anything else (a server made
+   * for it); `fallback` (default) reads the player's files by name and asks for a listing only
+   * when there is no lower.md3 (so a plain static server sees no request that fails).
+   */
+  listing?: 'first' | 'fallback';
+}
+
+/** What a URL gave: a source for {@link Stage.show}, and the player or model it names. */
+export interface RemoteContent {
+  source: Extract<Source, { kind: 'content' }>;
+  /** The single model's parsed file, for a `.md3` URL. */
+  model?: MD3Model;
+}
+
+/** Sums byte counts over several requests into one never-decreasing fraction. */
+class Progress {
+  readonly #files = new Map<string, { done: number; total: number }>();
+  readonly #report: ((fraction: number) => void) | undefined;
+  #last = 0;
+
+  constructor(report: ((fraction: number) => void) | undefined) {
+    this.#report = report;
+  }
+
+  track(url: string): (done: number, total: number) => void {
+    return (done, total) => {
+      this.#files.set(url, { done, total: Math.max(done, total) });
+      let d = 0;
+      let t = 0;
+      for (const f of this.#files.values()) {
+        d += f.done;
+        t += f.total;
+      }
+      // Short of 1 until everything is read: more requests may follow.
+      const fraction = Math.min(0.99, t > 0 ? d / t : 0);
+      if (fraction > this.#last) {
+        this.#last = fraction;
+        this.#report?.(fraction);
+      }
+    };
+  }
+
+  finish(): void {
+    this.#last = 1;
+    this.#report?.(1);
+  }
+}
+
+/**
+ * Fetches `url` whole, reporting `(bytesRead, bytesExpected)` as it arrives (expected from
+ * Content-Length; 0 when the server does not say).
+ * @throws RemoteError `HTTP` for an error status or a failed request; the signal's reason when aborted
+ */
+export async function fetchBytes(
+  url: string,
+  options: {
+    signal?: AbortSignal;
+    onBytes?: (done: number, total: number) => void;
+    fetch?: typeof fetch;
+  } = {},
+): Promise<Uint8Array> {
+  const response = await request(url, options);
+  return readBody(url, response, options.onBytes);
+}
+
+async function request(
+  url: string,
+  options: { signal?: AbortSignal; fetch?: typeof fetch },
+): Promise<Response> {
+  let response: Response;
+  try {
+    response = await (options.fetch ?? fetch)(url, {
+      ...(options.signal ? { signal: options.signal } : {}),
+    });
+  } catch (error) {
+    if (options.signal?.aborted) throw options.signal.reason;
+    throw new RemoteError('HTTP', url, `request failed (${messageOf(error)})`, { cause: error });
+  }
+  if (!response.ok) {
+    throw new RemoteError('HTTP', url, `HTTP ${response.status}`, { status: response.status });
+  }
+  const type = response.headers.get('content-type') ?? '';
+  if (
+    /^text\/html/i.test(type) &&
+    !/\.html?$/i.test(new URL(response.url || url, 'http://x/').pathname)
+  ) {
+    await response.body?.cancel();
+    throw new RemoteError(
+      'HTTP',
+      url,
+      'the server answered with an HTML page, not the file (is the path right?)',
+      {
+        status: response.status,
+        missing: true,
+      },
+    );
+  }
+  return response;
+}
+
+async function readBody(
+  url: string,
+  response: Response,
+  onBytes: ((done: number, total: number) => void) | undefined,
+): Promise<Uint8Array> {
+  const length = Number(response.headers.get('content-length') ?? 0);
+  // Compressed answers give the compressed length: not a total to count decoded bytes against.
+  const encoded = (response.headers.get('content-encoding') ?? 'identity') !== 'identity';
+  const total = Number.isFinite(length) && !encoded ? length : 0;
+  const reader = response.body?.getReader();
+  if (!reader) {
+    const bytes = new Uint8Array(await response.arrayBuffer());
+    onBytes?.(bytes.length, bytes.length);
+    return bytes;
+  }
+  const chunks: Uint8Array[] = [];
+  let done = 0;
+  onBytes?.(0, total);
+  try {
+    for (;;) {
+      const next = await reader.read();
+      if (next.done) break;
+      chunks.push(next.value);
+      done += next.value.length;
+      onBytes?.(done, total);
+    }
+  } catch (error) {
+    throw new RemoteError('HTTP', url, `reading failed (${messageOf(error)})`, { cause: error });
+  }
+  if (chunks.length === 1) return chunks[0];
+  const bytes = new Uint8Array(done);
+  let at = 0;
+  for (const c of chunks) {
+    bytes.set(c, at);
+    at += c.length;
+  }
+  onBytes?.(done, done);
+  return bytes;
+}
+
+function messageOf(error: unknown): string {
+  return error instanceof Error ? error.message : String(error);
+}
+
+/**
+ * Reads what `src` names and mounts it, ready to show:
+ * - `x.md3`: that model with the textures its shaders name;
+ * - `x.pk3`: its first player (else its first model); `x.pk3#models/players/sergei/` that
+ *   player, `x.pk3#sergei` likewise, `x.pk3#models/weapons2/shotgun/shotgun.md3` that model;
+ * - `folder/`: the player in it.
+ *
+ * @throws RemoteError (HTTP, BAD_URL, NOT_FOUND); PK3Error, MD3Error and the other format
+ *   errors for content that does not parse
+ */
+export async function loadFromURL(
+  src: string,
+  options: RemoteOptions = {},
+): Promise<RemoteContent> {
+  const hash = src.indexOf('#');
+  const path = hash >= 0 ? src.slice(0, hash) : src;
+  const inside = hash >= 0 ? decodeURIComponent(src.slice(hash + 1)) : '';
+  let url: URL;
+  try {
+    url = new URL(path, options.base ?? globalThis.location?.href);
+  } catch {
+    throw new RemoteError('BAD_URL', src, 'not a URL');
+  }
+  const pathname = decodeURIComponent(url.pathname);
+  const progress = new Progress(options.onProgress);
+  const get = (u: string) =>
+    fetchBytes(u, {
+      ...(options.signal ? { signal: options.signal } : {}),
+      ...(options.fetch ? { fetch: options.fetch } : {}),
+      onBytes: progress.track(u),
+    });
+  let result: RemoteContent;
+  if (/\.pk3$/i.test(pathname)) {
+    const vfs = new VirtualFS();
+    vfs.addPK3(await get(url.href), pathname.slice(pathname.lastIndexOf('/') + 1));
+    result = { source: pick(vfs, src, inside) };
+  } else if (/\.md3$/i.test(pathname)) {
+    result = await md3FromURL(url, pathname, get);
+  } else if (pathname.endsWith('/')) {
+    result = { source: await folderFromURL(url, pathname, get, options) };
+  } else {
+    throw new RemoteError('BAD_URL', src, 'expected a .md3, a .pk3 or a folder ending in /');
+  }
+  progress.finish();
+  return result;
+}
+
+/** The player or model `inside` names in an archive, or its first player, or its first model. */
+function pick(vfs: VirtualFS, src: string, inside: string): RemoteContent['source'] {
+  const content = new ContentCache(vfs);
+  const label = src;
+  const wanted = normalizeQ3Path(inside.trim());
+  if (wanted.endsWith('.md3')) {
+    if (!vfs.has(wanted)) throw new RemoteError('NOT_FOUND', src, `no ${wanted} in it`);
+    return { kind: 'content', content, label, model: wanted };
+  }
+  if (wanted !== '') {
+    const parts = wanted.split('/').filter(Boolean);
+    const player = parts[parts.length - 1];
+    if (!vfs.has(`models/players/${player}/lower.md3`)) {
+      throw new RemoteError('NOT_FOUND', src, `no player ${player} in it`);
+    }
+    return { kind: 'content', content, label, player };
+  }
+  const cat = catalogue(vfs);
+  const player = cat.players[0]?.name;
+  if (player !== undefined) return { kind: 'content', content, label, player };
+  const model = cat.models[0]?.path;
+  if (model !== undefined) return { kind: 'content', content, label, model };
+  throw new RemoteError('NOT_FOUND', src, 'no MD3 models in it');
+}
+
+type Get = (url: string) => Promise<Uint8Array>;
+
+/** The game folder above the URL's `models/`, when it has one. */
+function gameRoot(url: URL, pathname: string): URL | undefined {
+  const at = pathname.toLowerCase().lastIndexOf('/models/');
+  if (at < 0) return undefined;
+  return new URL(pathname.slice(0, at + 1), url);
+}
+
+/**
+ * Fetches the image each shader name is found as (its own extension, then the others the
+ * engine tries), from the game folder or else beside `folder`, and returns them as VFS files
+ * at the names' paths. An image found nowhere is left out (the surface shows its fallback).
+ */
+async function fetchImages(
+  names: Iterable<string>,
+  root: URL | undefined,
+  folder: URL,
+  get: Get,
+): Promise<VFSFile[]> {
+  const unique = new Map<string, string>();
+  for (const name of names) {
+    const written = name.replaceAll('\\', '/').replace(/^\//, '');
+    if (written !== '' && !written.includes('..')) unique.set(normalizeQ3Path(written), written);
+  }
+  const found = await Promise.all(
+    [...unique.values()].map(async (written) => {
+      const candidates = imageCandidates(written).filter((c) => /\.(tga|jpe?g|png)$/i.test(c));
+      for (const candidate of candidates) {
+        // The name as written (servers are case-sensitive), with the candidate's extension.
+        const stem = written.replace(/\.[^./]*$/, '');
+        const file = `${stem}${candidate.slice(candidate.lastIndexOf('.'))}`;
+        const base = file.slice(file.lastIndexOf('/') + 1);
+        const urls = root ? [new URL(file, root).href] : [new URL(base, folder).href];
+        for (const u of urls) {
+          try {
+            return { path: normalizeQ3Path(file), bytes: await get(u) };
+          } catch (error) {
+            if (!(error instanceof RemoteError && error.missing)) throw error;
+          }
+        }
+      }
+      return undefined;
+    }),
+  );
+  return found.filter((f): f is { path: string; bytes: Uint8Array } => f !== undefined);
+}
+
+async function md3FromURL(url: URL, pathname: string, get: Get): Promise<RemoteContent> {
+  const bytes = await get(url.href);
+  const model = parseInFile(pathname, bytes);
+  const root = gameRoot(url, pathname);
+  const slash = pathname.lastIndexOf('/');
+  // Mounted where the game has it: from the URL's models/ on, else as its folder's.
+  const at = root
+    ? normalizeQ3Path(pathname.slice(pathname.toLowerCase().lastIndexOf('/models/')))
+    : normalizeQ3Path(`${folderMount(pathname.slice(0, slash + 1))}${pathname.slice(slash + 1)}`);
+  const shaderNames = model.surfaces.flatMap((s) => s.shaders.map((sh) => sh.name));
+  const images = await fetchImages(shaderNames, root, new URL('./', url), get);
+  const vfs = new VirtualFS();
+  await vfs.addFiles([{ path: at, bytes }, ...images], url.href);
+  return {
+    source: { kind: 'content', content: new ContentCache(vfs), label: url.href, model: at },
+    model,
+  };
+}
+
+const PARTS = ['lower', 'upper', 'head'] as const;
+
+/**
+ * A player folder's files by the names the engine loads: the three parts, the skin's .skin
+ * files, animation.cfg, and every image the skins and models name.
+ */
+async function playerFiles(
+  url: URL,
+  pathname: string,
+  mount: string,
+  get: Get,
+  options: RemoteOptions,
+): Promise<VFSFile[]> {
+  const skin = options.skin ?? 'default';
+  const names = [
+    ...PARTS.map((p) => `${p}.md3`),
+    ...PARTS.map((p) => `${p}_${skin}.skin`),
+    'animation.cfg',
+  ];
+  // lower.md3 first: a folder without it is no player, and says so before other requests.
+  const lower = { path: `${mount}lower.md3`, bytes: await get(new URL('lower.md3', url).href) };
+  const files = await Promise.all(
+    names.slice(1).map(async (name) => {
+      try {
+        return { path: mount + name, bytes: await get(new URL(name, url).href) };
+      } catch (error) {
+        // Only the models must be there: a missing skin or animation.cfg is the loader's
+        // to report (as the engine would).
+        if (name.endsWith('.md3') || !(error instanceof RemoteError && error.missing)) {
+          throw error;
+        }
+        return undefined;
+      }
+    }),
+  );
+  const present = [lower, ...files.filter((f): f is { path: string; bytes: Uint8Array } => !!f)];
+  const shaderNames: string[] = [];
+  for (const f of present) {
+    if (f.path.endsWith('.skin')) {
+      const text = new TextDecoder('latin1').decode(f.bytes);
+      for (const shader of parseSkin(text, f.path).surfaces.values()) shaderNames.push(shader);
+    } else if (f.path.endsWith('.md3')) {
+      for (const s of parseInFile(f.path, f.bytes).surfaces) {
+        for (const sh of s.shaders) shaderNames.push(sh.name);
+      }
+    }
+  }
+  const images = await fetchImages(shaderNames, gameRoot(url, pathname), url, get);
+  return [...present, ...images];
+}
+
+async function folderFromURL(
+  url: URL,
+  pathname: string,
+  get: Get,
+  options: RemoteOptions,
+): Promise<RemoteContent['source']> {
+  const mount = folderMount(pathname);
+  const label = url.href;
+  const vfs = new VirtualFS();
+  let listed = options.listing === 'first' ? await folderListing(url, options) : undefined;
+  if (!listed) {
+    try {
+      await vfs.addFiles(await playerFiles(url, pathname, mount, get, options), label);
+    } catch (error) {
+      if (!(error instanceof RemoteError && error.missing)) throw error;
+      listed = options.listing === 'first' ? undefined : await folderListing(url, options);
+      if (!listed) throw error;
+    }
+  }
+  if (listed) {
+    await vfs.addFiles(
+      listed.map((name) => ({
+        path: mount + name,
+        read: () => get(new URL(name, url).href),
+      })),
+      label,
+    );
+  }
+  const player = mount.split('/').filter(Boolean).pop() ?? 'player';
+  if (!vfs.has(`${mount}lower.md3`)) {
+    throw new RemoteError('NOT_FOUND', url.href, 'no lower.md3 in this player folder');
+  }
+  return { kind: 'content', content: new ContentCache(vfs), label, player };
+}
+
+/**
+ * The folder's JSON listing (an array of names relative to it), when its URL answers with one;
+ * undefined for anything else (an HTML index, an error).
+ */
+async function folderListing(url: URL, options: RemoteOptions): Promise<string[] | undefined> {
+  let response: Response;
+  try {
+    response = await (options.fetch ?? fetch)(url.href, {
+      headers: { accept: 'application/json' },
+      ...(options.signal ? { signal: options.signal } : {}),
+    });
+  } catch {
+    if (options.signal?.aborted) throw options.signal.reason;
+    return undefined;
+  }
+  if (!response.ok || !/json/i.test(response.headers.get('content-type') ?? '')) {
+    await response.body?.cancel();
+    return undefined;
+  }
+  const list: unknown = await response.json();
+  if (!Array.isArray(list) || !list.every((p) => typeof p === 'string')) {
+    throw new RemoteError(
+      'BAD_URL',
+      url.href,
+      'the folder listing is not a JSON array of file names',
+    );
+  }
+  return list as string[];
+}
