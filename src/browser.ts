@@ -1,0 +1,26 @@
+/**
+ * md3-toon for bundlers (Vite, webpack, esbuild: the package's `browser` entry and
+ * `md3-toon/browser`): the format library, the three.js renderer (loader, materials, players,
+ * outlines, sketch rendering) and the `<md3-viewer>` element class, with three.js as a peer
+ * dependency. Nothing is defined on import: call `defineMD3Viewer()`.
+ *
+ * @example
+ * import { defineMD3Viewer, MD3Loader, createCelMaterial } from 'md3-toon/browser';
+ * defineMD3Viewer();
+ */
+
+export { fetchBytes, loadFromURL, RemoteError, type RemoteErrorCode } from './app/remote.js';
+export { type Source, Stage } from './app/stage.js';
+export {
+  defineMD3Viewer,
+  errorCode,
+  MD3ViewerElement,
+  type MD3ViewerErrorCode,
+  type MD3ViewerErrorDetail,
+  type MD3ViewerEventMap,
+  type MD3ViewerLoadDetail,
+  type MD3ViewerProgressDetail,
+} from './element/md3-viewer.js';
+export { SharedRenderer, sharedRenderer } from './element/shared-renderer.js';
+export * from './index.js';
+export * from './three/index.js';

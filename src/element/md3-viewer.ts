@@ -1,0 +1,908 @@
+/**
+ * `<md3-viewer>`: a Quake 3 model, cel-shaded or sketched with outlines, as one HTML element.
+ *
+ * ```html
+ * <script type="module" src="md3-viewer.js"></script>
+ * <md3-viewer src="models/players/sergei/" mode="sketch" outline-width="3"></md3-viewer>
+ * ```
+ *
+ * Each element has its own scene ({@link Stage}, the viewer page's) and canvas; one WebGL
+ * context draws them all ({@link SharedRenderer}). Every attribute is also a property and
+ * applies live. Events: `progress` (detail.progress 0..1), `load` (after the first frame is on
+ * screen), `error` (detail.code and detail.message).
+ */
+import { Color, Spherical, Vector3, type WebGLRenderer } from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import type { AppParams } from '../app/params.js';
+import { loadFromURL, RemoteError } from '../app/remote.js';
+import { Stage } from '../app/stage.js';
+import type { AnimationName } from '../formats/animation.js';
+import { ImageError } from '../formats/image.js';
+import { MD3Error } from '../formats/md3/errors.js';
+import { PK3Error } from '../formats/pk3-error.js';
+import { Q3TextError } from '../formats/text-error.js';
+import { VFSError } from '../formats/vfs.js';
+import type { ContentDiagnostic } from '../three/content.js';
+import { PlayerError } from '../three/player.js';
+import { renderToBlob, type SnapshotOptions } from '../three/snapshot.js';
+import {
+  OBSERVED_ATTRIBUTES,
+  type ObservedAttribute,
+  parseBackground,
+  parseCameraOrbit,
+  parseLoading,
+  parseSpeed,
+  SETTING_ATTRIBUTES,
+  settingsFromAttributes,
+} from './attributes.js';
+import { type SharedRenderer, type SharedView, sharedRenderer } from './shared-renderer.js';
+
+/** Stable codes of the `error` event. */
+export type MD3ViewerErrorCode =
+  /** The file could not be fetched: a network error or an error status; or `src` is no URL. */
+  | 'LOAD_FAILED'
+  /** A file was fetched but does not parse (MD3, pk3, skin, animation.cfg, image). */
+  | 'PARSE_ERROR'
+  /** The content holds no such player, skin or model. */
+  | 'NOT_FOUND'
+  /** The shared WebGL context was lost; the element draws again when it is restored. */
+  | 'CONTEXT_LOST'
+  /** The browser gives no WebGL2 context. */
+  | 'NO_WEBGL';
+
+export interface MD3ViewerErrorDetail {
+  code: MD3ViewerErrorCode;
+  /** The library's message, naming the file and what is wrong. */
+  message: string;
+  /** The `src` being loaded ('' for context errors). */
+  src: string;
+  /** What was thrown. */
+  error: unknown;
+}
+
+export interface MD3ViewerProgressDetail {
+  /** Fraction of the bytes read, 0..1 (1 once everything is read, before `load`). */
+  progress: number;
+  src: string;
+}
+
+export interface MD3ViewerLoadDetail {
+  src: string;
+  /** What is shown, e.g. `sergei (default)`. */
+  label: string;
+  surfaces: number;
+  triangles: number;
+  /** What the loader noticed (missing textures and the like); the model still shows. */
+  diagnostics: readonly ContentDiagnostic[];
+}
+
+/** The element's own events, for `addEventListener` types. */
+export interface MD3ViewerEventMap {
+  progress: CustomEvent<MD3ViewerProgressDetail>;
+  load: CustomEvent<MD3ViewerLoadDetail>;
+  error: CustomEvent<MD3ViewerErrorDetail>;
+}
+
+/** The error code for what loading threw. */
+export function errorCode(error: unknown): MD3ViewerErrorCode {
+  if (error instanceof RemoteError) return error.code === 'NOT_FOUND' ? 'NOT_FOUND' : 'LOAD_FAILED';
+  if (error instanceof PlayerError) return error.code === 'BAD_LOD' ? 'PARSE_ERROR' : 'NOT_FOUND';
+  if (error instanceof VFSError) return error.code === 'NOT_FOUND' ? 'NOT_FOUND' : 'LOAD_FAILED';
+  if (
+    error instanceof MD3Error ||
+    error instanceof PK3Error ||
+    error instanceof Q3TextError ||
+    error instanceof ImageError ||
+    error instanceof RangeError
+  ) {
+    return 'PARSE_ERROR';
+  }
+  return 'LOAD_FAILED';
+}
+
+const STYLE = `
+:host { display: inline-block; position: relative; width: 300px; height: 150px;
+  overflow: hidden; contain: layout paint; vertical-align: middle; outline-offset: 2px; }
+:host([hidden]) { display: none; }
+canvas { display: block; width: 100%; height: 100%; touch-action: var(--md3-viewer-touch-action, auto); }
+:host([camera-controls]) canvas { touch-action: none; cursor: grab; }
+[part~="progress"] { position: absolute; left: 0; right: 0; bottom: 0;
+  height: var(--md3-viewer-progress-height, 3px);
+  background: var(--md3-viewer-progress-track, rgb(0 0 0 / 0.2)); pointer-events: none; }
+[part~="progress-bar"] { height: 100%; width: calc(var(--md3-progress, 0) * 100%);
+  background: var(--md3-viewer-progress-color, #4c8dff); }
+[part~="error"] { position: absolute; left: 0; right: 0; bottom: 0; margin: 0;
+  padding: var(--md3-viewer-error-padding, 0.4em 0.6em);
+  font: var(--md3-viewer-error-font, 12px/1.3 system-ui, sans-serif);
+  color: var(--md3-viewer-error-color, #fff);
+  background: var(--md3-viewer-error-background, rgb(150 24 24 / 0.88));
+  overflow-wrap: anywhere; max-height: 100%; overflow: auto; }
+[hidden] { display: none !important; }
+`;
+
+const BaseElement = (globalThis.HTMLElement ?? class {}) as typeof HTMLElement;
+
+const BOOLEAN_PROPERTIES = {
+  paused: 'paused',
+  autoRotate: 'auto-rotate',
+  cameraControls: 'camera-controls',
+} as const;
+const NUMBER_PROPERTIES = {
+  tones: 'tones',
+  buckets: 'buckets',
+  shadingFactor: 'shading-factor',
+  outlineWidth: 'outline-width',
+  animationSpeed: 'animation-speed',
+  strokeScale: 'stroke-scale',
+  blend: 'blend',
+  crease: 'crease',
+} as const;
+const STRING_PROPERTIES = {
+  src: 'src',
+  skin: 'skin',
+  mode: 'mode',
+  thresholds: 'thresholds',
+  outline: 'outline',
+  outlineColor: 'outline-color',
+  light: 'light',
+  lightSpace: 'light-space',
+  legsAnimation: 'legs-animation',
+  torsoAnimation: 'torso-animation',
+  cameraOrbit: 'camera-orbit',
+  background: 'background',
+  alt: 'alt',
+  loading: 'loading',
+  sketchMethod: 'sketch-method',
+  mapping: 'mapping',
+  shade: 'shade',
+  color: 'color',
+  normals: 'normals',
+  lod: 'lod',
+} as const;
+
+/** Degrees a key press turns the camera; zoom factor of one press. */
+const KEY_TURN = (10 * Math.PI) / 180;
+const KEY_ZOOM = 1.15;
+
+export class MD3ViewerElement extends BaseElement implements SharedView {
+  static get observedAttributes(): readonly string[] {
+    return OBSERVED_ATTRIBUTES;
+  }
+
+  /** The one WebGL renderer every element on the page draws with (made on first use). */
+  static get renderer(): WebGLRenderer {
+    return sharedRenderer().renderer;
+  }
+
+  // Every attribute is a property too (defined below, on the prototype): strings as written,
+  // numbers parsed (null when absent), booleans by presence; null removes the attribute.
+  /** `.md3`, player folder URL ending in `/`, `.pk3`, or `pk3-url#path/in/archive`. */
+  declare src: string | null;
+  /** Player skin variant (`default`). */
+  declare skin: string | null;
+  /** `cel` (default), `sketch`, `plain` (textures unshaded) or `normals` (debug). */
+  declare mode: string | null;
+  /** Cel tones, 2..8 (2). */
+  declare tones: number | null;
+  /** Ascending boundaries, e.g. `0.3 0.6` (cel: tones - 1 in [0, 1]; sketch: buckets - 1 in [-1, 1]). */
+  declare thresholds: string | null;
+  /** Each darker cel tone is the colour times this, in [0, 1] (0.5). */
+  declare shadingFactor: number | null;
+  /** Sketch stroke textures, 2..8 (4). */
+  declare buckets: number | null;
+  /** Sketch: `cpu` (exact triangle subdivision, default) or `gpu` (per pixel). */
+  declare sketchMethod: string | null;
+  /** Sketch stroke coordinates: `screen` (default), `uv` or `object`. */
+  declare mapping: string | null;
+  /** Sketch stroke size, (0, 16] (1). */
+  declare strokeScale: number | null;
+  /** Sketch blend band between tones, [0, 1] (0). */
+  declare blend: number | null;
+  /** Cel: dot(N, L) per `vertex` (default) or per `fragment`. */
+  declare shade: string | null;
+  /** `flat` (the average colour, default) or `texture`. */
+  declare color: string | null;
+  /** `file` (default) or `computed`. */
+  declare normals: string | null;
+  /** `backface` (default), `silhouette` or `none`. */
+  declare outline: string | null;
+  /** Outline width in CSS pixels, (0, 64] (3). */
+  declare outlineWidth: number | null;
+  /** Outline colour, hex (`#000000`). */
+  declare outlineColor: string | null;
+  /** Silhouette outline's crease angle in degrees (60). */
+  declare crease: number | null;
+  /** Towards the light, `x y z` (`0.4 0.8 0.6`). */
+  declare light: string | null;
+  /** `world` (default) or `view` (the light follows the camera). */
+  declare lightSpace: string | null;
+  /** Player LOD: `0` (default), `1`, `2` or `auto`. */
+  declare lod: string | null;
+  /** The legs' animation, e.g. `LEGS_RUN` (LEGS_IDLE). */
+  declare legsAnimation: string | null;
+  /** The torso's animation, e.g. `TORSO_ATTACK` (TORSO_STAND). */
+  declare torsoAnimation: string | null;
+  /** Animation speed, [0, 16] (1). */
+  declare animationSpeed: number | null;
+  declare paused: boolean;
+  declare autoRotate: boolean;
+  declare cameraControls: boolean;
+  /** `azimuth polar radius`, e.g. `30deg 75deg 120%` (auto). */
+  declare cameraOrbit: string | null;
+  /** Hex colour or `transparent` (default). */
+  declare background: string | null;
+  /** The accessible label (role img). */
+  declare alt: string | null;
+  /** `eager` (default) or `lazy`. */
+  declare loading: string | null;
+
+  /** The element's scene, camera and what it shows (for three.js users: add lights, helpers). */
+  readonly stage: Stage;
+  readonly canvas: HTMLCanvasElement;
+  readonly #progress: HTMLElement;
+  readonly #error: HTMLElement;
+  readonly #controls: OrbitControls;
+  #shared: SharedRenderer | undefined;
+  #connected = false;
+  #dirty = true;
+  #last = 0;
+  #size = { width: 0, height: 0 };
+  #framesDrawn = 0;
+  /** Bumped by each load: a slower earlier load does not land over a later one. */
+  #loadToken = 0;
+  #abort: AbortController | undefined;
+  #loadedSrc: string | undefined;
+  #loadingSrc: string | undefined;
+  #pendingLoad: MD3ViewerLoadDetail | undefined;
+  #rebuildQueued = false;
+  /** The load or rebuild under way (settled, never rejected). */
+  #work: Promise<unknown> = Promise.resolve();
+  #drawWaiters: (() => void)[] = [];
+  #errorDetail: MD3ViewerErrorDetail | undefined;
+  #motionHeld = false;
+  #motionQuery: MediaQueryList | undefined;
+  #resize: ResizeObserver | undefined;
+  #near: IntersectionObserver | undefined;
+  #nearViewport = false;
+  #background: number | undefined;
+
+  constructor() {
+    super();
+    const shadow = this.attachShadow({ mode: 'open' });
+    const style = document.createElement('style');
+    style.textContent = STYLE;
+    this.canvas = document.createElement('canvas');
+    this.canvas.setAttribute('part', 'canvas');
+    this.canvas.width = 300;
+    this.canvas.height = 150;
+    this.#progress = document.createElement('div');
+    this.#progress.setAttribute('part', 'progress');
+    this.#progress.hidden = true;
+    const bar = document.createElement('div');
+    bar.setAttribute('part', 'progress-bar');
+    this.#progress.append(bar);
+    this.#error = document.createElement('p');
+    this.#error.setAttribute('part', 'error');
+    this.#error.setAttribute('role', 'alert');
+    this.#error.hidden = true;
+    shadow.append(style, this.canvas, this.#progress, this.#error);
+    this.stage = new Stage(this.#settings());
+    this.#controls = new OrbitControls(this.stage.camera);
+    this.#controls.enableDamping = true;
+    this.#controls.addEventListener('change', () => this.#invalidate());
+    this.stage.controls = this.#controls;
+    this.addEventListener('keydown', this.#onKey);
+  }
+
+  // ---- lifecycle ---------------------------------------------------------------------------
+
+  connectedCallback(): void {
+    if (this.#connected) return;
+    this.#connected = true;
+    if (!this.hasAttribute('role')) this.setAttribute('role', 'img');
+    this.#applyAlt();
+    this.#applyCameraControls();
+    this.#motionQuery = window.matchMedia?.('(prefers-reduced-motion: reduce)');
+    this.#motionHeld = this.#motionQuery?.matches ?? false;
+    this.#motionQuery?.addEventListener('change', this.#onMotion);
+    this.#applyMotion();
+    this.#resize = new ResizeObserver((entries) => {
+      for (const e of entries) {
+        this.#size = { width: e.contentRect.width, height: e.contentRect.height };
+      }
+      this.#invalidate();
+    });
+    this.#resize.observe(this);
+    this.#near = new IntersectionObserver(
+      (entries) => {
+        this.#nearViewport = entries.some((e) => e.isIntersecting);
+        if (this.#nearViewport) this.#maybeLoad();
+      },
+      { rootMargin: '200px' },
+    );
+    this.#near.observe(this);
+    try {
+      this.#shared = sharedRenderer();
+      this.#shared.add(this, this);
+    } catch (error) {
+      this.#fail('NO_WEBGL', '', `md3-viewer: no WebGL2 (${messageOf(error)})`, error);
+      return;
+    }
+    this.#maybeLoad();
+  }
+
+  disconnectedCallback(): void {
+    // Moving the element (removed and inserted in one task) keeps everything.
+    queueMicrotask(() => {
+      if (!this.isConnected) this.#teardown();
+    });
+  }
+
+  /** Frees the GPU resources and stops loading; the element loads again if reconnected. */
+  #teardown(): void {
+    if (!this.#connected) return;
+    this.#connected = false;
+    this.#abort?.abort();
+    this.#abort = undefined;
+    this.#loadToken++;
+    this.#loadedSrc = undefined;
+    this.#loadingSrc = undefined;
+    this.#pendingLoad = undefined;
+    this.#shared?.remove(this, this);
+    this.#shared = undefined;
+    const waiters = this.#drawWaiters;
+    this.#drawWaiters = [];
+    for (const w of waiters) w();
+    this.#resize?.disconnect();
+    this.#near?.disconnect();
+    this.#motionQuery?.removeEventListener('change', this.#onMotion);
+    if (this.#controls.domElement !== null) {
+      this.#controls.disconnect();
+      this.#controls.domElement = null;
+    }
+    this.stage.dispose();
+  }
+
+  attributeChangedCallback(name: string, old: string | null, value: string | null): void {
+    if (old === value) return;
+    const attribute = name as ObservedAttribute;
+    switch (attribute) {
+      case 'src':
+      case 'loading':
+        this.#maybeLoad();
+        return;
+      case 'skin':
+        this.#changeSkin();
+        return;
+      case 'light': {
+        this.stage.params = this.#settings();
+        this.stage.setLight(this.stage.params.light);
+        break;
+      }
+      case 'legs-animation':
+      case 'torso-animation':
+        this.stage.params = this.#settings();
+        this.#playSettings();
+        break;
+      case 'animation-speed':
+        this.stage.speed = parseSpeed(value);
+        break;
+      case 'paused':
+        this.#applyMotion();
+        break;
+      case 'auto-rotate':
+        this.#applyMotion();
+        break;
+      case 'camera-controls':
+        this.#applyCameraControls();
+        break;
+      case 'camera-orbit':
+        if (this.stage.shown) {
+          this.stage.frame();
+          this.#applyOrbit();
+        }
+        break;
+      case 'background':
+        this.#background = parseBackground(value);
+        break;
+      case 'alt':
+        this.#applyAlt();
+        break;
+      default:
+        if (attribute in SETTING_ATTRIBUTES) this.#queueRebuild();
+        return;
+    }
+    this.#invalidate();
+  }
+
+  // ---- properties --------------------------------------------------------------------------
+
+  /** Frames drawn so far (each one a copy to the canvas): off-screen elements draw none. */
+  get framesDrawn(): number {
+    return this.#framesDrawn;
+  }
+
+  /**
+   * Settles when the loads and rebuilds asked for so far are done and their result is drawn
+   * (an off-screen element draws once for it). Failures are `error` events, not rejections.
+   */
+  get updateComplete(): Promise<void> {
+    return this.#work.then(
+      () =>
+        new Promise<void>((resolve) => {
+          if (!this.stage.shown || !this.#shared || this.#shared.contextLost) {
+            resolve();
+            return;
+          }
+          this.#drawWaiters.push(resolve);
+          this.#invalidate();
+        }),
+    );
+  }
+
+  /** Whether a model is shown. */
+  get loaded(): boolean {
+    return this.stage.shown !== undefined;
+  }
+
+  /** The last error, until the next successful load (or context restore). */
+  get error(): MD3ViewerErrorDetail | undefined {
+    return this.#errorDetail;
+  }
+
+  /** The player's animations (animation.cfg names), empty for a model. */
+  get animations(): string[] {
+    const cfg = this.stage.shown?.player?.animationConfig;
+    return cfg ? cfg.animations.map((a) => a.name) : [];
+  }
+
+  // ---- methods -----------------------------------------------------------------------------
+
+  /**
+   * A picture of the view (PNG unless `type` says), drawn again at `width` x `height` (default:
+   * the canvas's size in device pixels).
+   */
+  async toBlob(options: SnapshotOptions = {}): Promise<Blob> {
+    const shared = this.#shared;
+    if (!shared || shared.contextLost) throw new Error('md3-viewer: no WebGL context to draw with');
+    if (!this.stage.shown) throw new Error('md3-viewer: nothing loaded to take a picture of');
+    const background = this.#backgroundColor();
+    this.stage.scene.background = background;
+    return renderToBlob(shared.renderer, this.stage.scene, this.stage.camera, {
+      ...options,
+      width: options.width ?? this.canvas.width,
+      height: options.height ?? this.canvas.height,
+      transparent: options.transparent ?? background === null,
+    });
+  }
+
+  /**
+   * Plays an animation (`LEGS_RUN`, `TORSO_ATTACK`, `BOTH_DEATH1`), or resumes if none is given;
+   * also lifts a pause that `prefers-reduced-motion` made.
+   * @throws RangeError for a name the player has no animation for
+   */
+  play(name?: string): void {
+    if (name !== undefined) {
+      const player = this.stage.shown?.player;
+      if (player) player.play(name as AnimationName, this.stage.time);
+      if (name.startsWith('LEGS_') || name.startsWith('BOTH_'))
+        this.setAttribute('legs-animation', name);
+      if (name.startsWith('TORSO_') || name.startsWith('BOTH_')) {
+        this.setAttribute('torso-animation', name);
+      }
+    }
+    this.#motionHeld = false;
+    this.removeAttribute('paused');
+    this.#applyMotion();
+    this.#invalidate();
+  }
+
+  /** Stops the animation (and auto-rotation) where it is: sets `paused`. */
+  pause(): void {
+    this.setAttribute('paused', '');
+  }
+
+  override addEventListener<K extends keyof MD3ViewerEventMap>(
+    type: K,
+    listener: (this: MD3ViewerElement, ev: MD3ViewerEventMap[K]) => unknown,
+    options?: boolean | AddEventListenerOptions,
+  ): void;
+  override addEventListener<K extends keyof HTMLElementEventMap>(
+    type: K,
+    listener: (this: HTMLElement, ev: HTMLElementEventMap[K]) => unknown,
+    options?: boolean | AddEventListenerOptions,
+  ): void;
+  override addEventListener(
+    type: string,
+    listener: EventListenerOrEventListenerObject,
+    options?: boolean | AddEventListenerOptions,
+  ): void;
+  override addEventListener(
+    type: string,
+    listener: EventListenerOrEventListenerObject,
+    options?: boolean | AddEventListenerOptions,
+  ): void {
+    super.addEventListener(type, listener, options);
+  }
+
+  // ---- SharedView --------------------------------------------------------------------------
+
+  cssSize(): { width: number; height: number } {
+    if (this.#size.width === 0 && this.#size.height === 0 && this.isConnected) {
+      this.#size = { width: this.clientWidth, height: this.clientHeight };
+    }
+    return this.#size;
+  }
+
+  prepare(now: number, visible: boolean): boolean {
+    const dt = this.#last === 0 ? 0 : Math.min(100, now - this.#last);
+    this.#last = now;
+    if (!this.stage.shown) return false;
+    if (!visible && this.#pendingLoad === undefined && this.#drawWaiters.length === 0) {
+      return false;
+    }
+    const { width, height } = this.cssSize();
+    const aspect = width / Math.max(1, height);
+    if (Math.abs(this.stage.camera.aspect - aspect) > 1e-6) {
+      this.stage.camera.aspect = aspect;
+      this.stage.camera.updateProjectionMatrix();
+      this.#dirty = true;
+    }
+    const animating = this.stage.playing && this.stage.speed > 0 && this.#hasAnimation();
+    this.stage.update(now);
+    const moved = this.#controls.update(dt / 1000);
+    return this.#dirty || animating || moved;
+  }
+
+  draw(renderer: WebGLRenderer): void {
+    this.stage.scene.background = this.#backgroundColor();
+    renderer.setClearColor(0x000000, 0);
+    this.stage.updateHelpers();
+    renderer.render(this.stage.scene, this.stage.camera);
+  }
+
+  drawn(): void {
+    this.#framesDrawn++;
+    this.#dirty = false;
+    const waiters = this.#drawWaiters;
+    this.#drawWaiters = [];
+    for (const w of waiters) w();
+    const pending = this.#pendingLoad;
+    if (pending) {
+      this.#pendingLoad = undefined;
+      this.#progress.hidden = true;
+      this.dispatchEvent(new CustomEvent('load', { detail: pending }));
+    }
+  }
+
+  contextLost(): void {
+    this.#fail('CONTEXT_LOST', '', 'md3-viewer: the WebGL context was lost', undefined);
+  }
+
+  contextRestored(): void {
+    if (this.#errorDetail?.code === 'CONTEXT_LOST') {
+      this.#errorDetail = undefined;
+      this.#error.hidden = true;
+    }
+    this.#dirty = true;
+  }
+
+  // ---- loading -----------------------------------------------------------------------------
+
+  #settings(): AppParams {
+    return settingsFromAttributes((name) => this.getAttribute(name));
+  }
+
+  #backgroundColor(): Color | null {
+    return this.#background === undefined ? null : new Color(this.#background);
+  }
+
+  /** Starts loading `src` if it changed (and, with loading="lazy", once near the viewport). */
+  #maybeLoad(): void {
+    if (!this.#connected || !this.#shared) return;
+    const src = this.getAttribute('src')?.trim() ?? '';
+    if (src === '' || src === this.#loadedSrc || src === this.#loadingSrc) return;
+    if (parseLoading(this.getAttribute('loading')) === 'lazy' && !this.#nearViewport) return;
+    this.#work = this.#load(src);
+  }
+
+  async #load(src: string): Promise<void> {
+    const token = ++this.#loadToken;
+    this.#abort?.abort();
+    const abort = new AbortController();
+    this.#abort = abort;
+    this.#loadingSrc = src;
+    this.#setProgress(0, src);
+    try {
+      const settings = this.#settings();
+      const { source } = await loadFromURL(src, {
+        skin: settings.skin,
+        signal: abort.signal,
+        onProgress: (fraction) => {
+          if (token === this.#loadToken) this.#setProgress(fraction, src);
+        },
+      });
+      if (token !== this.#loadToken) {
+        void source.content.dispose();
+        return;
+      }
+      this.stage.params = this.#settings();
+      this.#fitAspect();
+      await this.stage.show(source);
+      if (token !== this.#loadToken) return;
+      this.#applyOrbit();
+      this.#loadedSrc = src;
+      this.#loadingSrc = undefined;
+      this.#clearError();
+      const info = this.stage.info();
+      this.#pendingLoad = {
+        src,
+        label: this.stage.shown?.label ?? src,
+        surfaces: info.surfaces,
+        triangles: info.triangles,
+        diagnostics: this.stage.shown?.diagnostics ?? [],
+      };
+      if (!this.hasAttribute('alt')) this.#applyAlt();
+      this.#invalidate();
+    } catch (error) {
+      if (token !== this.#loadToken || abort.signal.aborted) return;
+      this.#loadingSrc = undefined;
+      // The previous model (if any) stays; asking for the same src again retries.
+      this.#loadedSrc = undefined;
+      this.#progress.hidden = true;
+      this.#fail(errorCode(error), src, messageOf(error), error);
+    }
+  }
+
+  #changeSkin(): void {
+    const source = this.stage.source;
+    const skin = this.#settings().skin;
+    if (source?.kind === 'content' && source.player !== undefined) {
+      const folder = `models/players/${source.player}/`;
+      if (source.content.vfs.has(`${folder}lower_${skin}.skin`)) {
+        this.#queueRebuild();
+        return;
+      }
+      // A folder read file by file has only the skin it was read for: read it again.
+      this.#loadedSrc = undefined;
+      this.#maybeLoad();
+    }
+  }
+
+  /** One rebuild for all the attributes changed in this task (after any load under way). */
+  #queueRebuild(): void {
+    if (this.#rebuildQueued) return;
+    this.#rebuildQueued = true;
+    this.#work = this.#work.then(async () => {
+      this.#rebuildQueued = false;
+      this.stage.params = this.#settings();
+      if (!this.stage.shown) return;
+      try {
+        await this.stage.rebuild();
+        this.#playSettings();
+        this.#invalidate();
+      } catch (error) {
+        this.#fail(errorCode(error), this.#loadedSrc ?? '', messageOf(error), error);
+      }
+    });
+  }
+
+  /** legs-animation and torso-animation on the shown player. */
+  #playSettings(): void {
+    const player = this.stage.shown?.player;
+    if (!player) return;
+    for (const name of [this.stage.params.legs, this.stage.params.torso]) {
+      if (name === undefined) continue;
+      try {
+        player.play(name as AnimationName, this.stage.time);
+      } catch {
+        console.warn(`md3-toon: ${name} ignored: ${player.name} has no such animation`);
+      }
+    }
+  }
+
+  #setProgress(fraction: number, src: string): void {
+    this.#progress.hidden = false;
+    this.#progress.style.setProperty('--md3-progress', String(fraction));
+    this.dispatchEvent(new CustomEvent('progress', { detail: { progress: fraction, src } }));
+  }
+
+  #fail(code: MD3ViewerErrorCode, src: string, message: string, error: unknown): void {
+    const detail: MD3ViewerErrorDetail = { code, message, src, error };
+    this.#errorDetail = detail;
+    this.#error.textContent = message;
+    this.#error.hidden = false;
+    this.dispatchEvent(new CustomEvent('error', { detail }));
+  }
+
+  #clearError(): void {
+    this.#errorDetail = undefined;
+    this.#error.hidden = true;
+    this.#error.textContent = '';
+  }
+
+  // ---- view --------------------------------------------------------------------------------
+
+  #invalidate(): void {
+    this.#dirty = true;
+    this.#shared?.invalidate();
+  }
+
+  #fitAspect(): void {
+    const { width, height } = this.cssSize();
+    this.stage.camera.aspect = width > 0 && height > 0 ? width / height : 2;
+    this.stage.camera.updateProjectionMatrix();
+  }
+
+  #hasAnimation(): boolean {
+    const shown = this.stage.shown;
+    if (!shown) return false;
+    if (shown.player) return shown.player.animationConfig !== undefined;
+    return shown.objects.some((o) => o.numFrames > 1);
+  }
+
+  /** camera-orbit over the framing that {@link Stage.frame} chose. */
+  #applyOrbit(): void {
+    const orbit = parseCameraOrbit(this.getAttribute('camera-orbit'));
+    if (orbit.azimuth === undefined && orbit.polar === undefined && orbit.radius === undefined) {
+      return;
+    }
+    const camera = this.stage.camera;
+    const target = this.stage.target;
+    const s = new Spherical().setFromVector3(new Vector3().subVectors(camera.position, target));
+    if (orbit.azimuth !== undefined) s.theta = orbit.azimuth;
+    if (orbit.polar !== undefined) s.phi = Math.min(Math.PI - 1e-3, Math.max(1e-3, orbit.polar));
+    if (orbit.radius) {
+      s.radius =
+        orbit.radius.unit === 'percent'
+          ? (this.stage.framedDistance * orbit.radius.value) / 100
+          : orbit.radius.value;
+      camera.near = Math.min(camera.near, s.radius / 100);
+      camera.far = Math.max(camera.far, s.radius * 10);
+      camera.updateProjectionMatrix();
+    }
+    camera.position.setFromSpherical(s).add(target);
+    camera.lookAt(target);
+    this.#controls.update();
+  }
+
+  #applyAlt(): void {
+    const alt = this.getAttribute('alt');
+    const label = alt ?? (this.stage.shown ? `3D model: ${this.stage.shown.label}` : '3D model');
+    this.setAttribute('aria-label', label);
+  }
+
+  #applyCameraControls(): void {
+    const on = this.hasAttribute('camera-controls');
+    if (on && this.#controls.domElement === null) {
+      this.#controls.connect(this.canvas);
+      if (!this.hasAttribute('tabindex')) this.setAttribute('tabindex', '0');
+    } else if (!on && this.#controls.domElement !== null) {
+      this.#controls.disconnect();
+      this.#controls.domElement = null;
+    }
+  }
+
+  /** paused, auto-rotate and prefers-reduced-motion. */
+  #applyMotion(): void {
+    const held = this.#motionHeld;
+    this.stage.playing = !this.hasAttribute('paused') && !held;
+    this.#controls.autoRotate = this.hasAttribute('auto-rotate') && !held;
+  }
+
+  readonly #onMotion = (e: MediaQueryListEvent): void => {
+    this.#motionHeld = e.matches;
+    this.#applyMotion();
+    this.#invalidate();
+  };
+
+  /** Keyboard orbit when focused: arrows turn, +/- zoom, Home frames the model again. */
+  readonly #onKey = (e: KeyboardEvent): void => {
+    if (!this.hasAttribute('camera-controls') || !this.stage.shown) return;
+    const camera = this.stage.camera;
+    const target = this.#controls.target;
+    const offset = new Vector3().subVectors(camera.position, target);
+    const s = new Spherical().setFromVector3(offset);
+    switch (e.key) {
+      case 'ArrowLeft':
+        s.theta -= KEY_TURN;
+        break;
+      case 'ArrowRight':
+        s.theta += KEY_TURN;
+        break;
+      case 'ArrowUp':
+        s.phi = Math.max(0.05, s.phi - KEY_TURN);
+        break;
+      case 'ArrowDown':
+        s.phi = Math.min(Math.PI - 0.05, s.phi + KEY_TURN);
+        break;
+      case '+':
+      case '=':
+      case 'PageUp':
+        s.radius /= KEY_ZOOM;
+        break;
+      case '-':
+      case 'PageDown':
+        s.radius *= KEY_ZOOM;
+        break;
+      case 'Home':
+        this.stage.frame();
+        this.#applyOrbit();
+        this.#invalidate();
+        e.preventDefault();
+        return;
+      default:
+        return;
+    }
+    e.preventDefault();
+    camera.position.setFromSpherical(s).add(target);
+    camera.lookAt(target);
+    this.#controls.update();
+    this.#invalidate();
+  };
+}
+
+function messageOf(error: unknown): string {
+  return error instanceof Error ? error.message : String(error);
+}
+
+// Every attribute as a property: strings as they are, numbers parsed (null when absent),
+// booleans by presence. Setting null (or false) removes the attribute.
+for (const [property, attribute] of Object.entries(BOOLEAN_PROPERTIES)) {
+  Object.defineProperty(MD3ViewerElement.prototype, property, {
+    get(this: HTMLElement) {
+      return this.hasAttribute(attribute);
+    },
+    set(this: HTMLElement, value: unknown) {
+      this.toggleAttribute(attribute, Boolean(value));
+    },
+    configurable: true,
+    enumerable: true,
+  });
+}
+for (const [property, attribute] of Object.entries(NUMBER_PROPERTIES)) {
+  Object.defineProperty(MD3ViewerElement.prototype, property, {
+    get(this: HTMLElement) {
+      const text = this.getAttribute(attribute);
+      return text === null ? null : Number(text);
+    },
+    set(this: HTMLElement, value: unknown) {
+      if (value === null || value === undefined) this.removeAttribute(attribute);
+      else this.setAttribute(attribute, String(value));
+    },
+    configurable: true,
+    enumerable: true,
+  });
+}
+for (const [property, attribute] of Object.entries(STRING_PROPERTIES)) {
+  Object.defineProperty(MD3ViewerElement.prototype, property, {
+    get(this: HTMLElement) {
+      return this.getAttribute(attribute);
+    },
+    set(this: HTMLElement, value: unknown) {
+      if (value === null || value === undefined) this.removeAttribute(attribute);
+      else this.setAttribute(attribute, String(value));
+    },
+    configurable: true,
+    enumerable: true,
+  });
+}
+
+/**
+ * Defines `<md3-viewer>` (or `name`); does nothing if that name is defined already, so that two
+ * copies of the module on one page do not throw.
+ */
+export function defineMD3Viewer(name = 'md3-viewer'): void {
+  if (typeof customElements === 'undefined' || customElements.get(name)) return;
+  // A subclass per extra name: one constructor can be defined under one name only.
+  customElements.define(
+    name,
+    name === 'md3-viewer' ? MD3ViewerElement : class extends MD3ViewerElement {},
+  );
+}
+
+declare global {
+  interface HTMLElementTagNameMap {
+    'md3-viewer': MD3ViewerElement;
+  }
+}

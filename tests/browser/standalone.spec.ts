@@ -1,0 +1,95 @@
+/**
+ * The built module, dist/md3-viewer.js (`npm run build`), on a static page from a plain file
+ * server: no bundler, no import map, no other script. Loaded twice (two copies of the module),
+ * which must not throw.
+ */
+import { existsSync, readFileSync } from 'node:fs';
+import { createServer, type Server } from 'node:http';
+import type { AddressInfo } from 'node:net';
+import { extname, join, normalize } from 'node:path';
+import { expect, test } from '@playwright/test';
+import { count, decode, isBlue, isDark, isRed } from './pixels.js';
+
+const MODULE = 'dist/md3-viewer.js';
+
+const PAGE = `<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>static</title><link rel="icon" href="data:,">
+<script type="module" src="/md3-viewer.js"></script>
+<script type="module" src="/md3-viewer.js?second-copy"></script>
+</head><body style="margin:0">
+<md3-viewer id="a" src="/models/players/toonbot/" background="#ffffff" style="width:200px;height:240px"></md3-viewer>
+<md3-viewer id="b" src="/models/players/toonbot/" mode="sketch" background="#ffffff" style="width:200px;height:240px"></md3-viewer>
+</body></html>`;
+
+const TYPES: Record<string, string> = {
+  '.js': 'text/javascript',
+  '.md3': 'application/octet-stream',
+  '.tga': 'image/x-tga',
+  '.skin': 'text/plain',
+  '.cfg': 'text/plain',
+};
+
+let server: Server;
+let origin: string;
+
+test.beforeAll(async () => {
+  expect(existsSync(MODULE), `${MODULE} is built by npm run build`).toBe(true);
+  server = createServer((request, response) => {
+    const path = decodeURIComponent(new URL(request.url ?? '/', 'http://x').pathname);
+    let file: string | undefined;
+    if (path === '/' || path === '/index.html') {
+      response.writeHead(200, { 'content-type': 'text/html' }).end(PAGE);
+      return;
+    }
+    if (path === '/md3-viewer.js') file = MODULE;
+    else if (path.startsWith('/models/')) file = join('public', normalize(path));
+    if (!file || !existsSync(file) || file.endsWith('/')) {
+      response.writeHead(404, { 'content-type': 'text/plain' }).end('not found');
+      return;
+    }
+    const body = readFileSync(file);
+    response
+      .writeHead(200, {
+        'content-type': TYPES[extname(file)] ?? 'application/octet-stream',
+        'content-length': body.length,
+      })
+      .end(body);
+  });
+  await new Promise<void>((resolve) => server.listen(0, '127.0.0.1', resolve));
+  origin = `http://127.0.0.1:${(server.address() as AddressInfo).port}`;
+});
+
+test.afterAll(async () => {
+  await new Promise((resolve) => server.close(resolve));
+});
+
+test('the built module renders on a static page without a bundler, defined once from two copies', async ({
+  page,
+}) => {
+  const errors: string[] = [];
+  const scripts: string[] = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  page.on('request', (r) => {
+    if (r.resourceType() === 'script')
+      scripts.push(new URL(r.url()).pathname + new URL(r.url()).search);
+  });
+  await page.setViewportSize({ width: 420, height: 260 });
+  await page.goto(`${origin}/`);
+  await page.waitForFunction(
+    () =>
+      [...document.querySelectorAll('md3-viewer')].every(
+        (e) => (e as unknown as { loaded: boolean; framesDrawn: number }).framesDrawn > 1,
+      ),
+    undefined,
+    { timeout: 60_000 },
+  );
+  expect(errors).toEqual([]);
+  expect(scripts.sort()).toEqual(['/md3-viewer.js', '/md3-viewer.js?second-copy']);
+  const cel = decode(await page.locator('#a').screenshot());
+  expect(count(cel, isRed)).toBeGreaterThan(100);
+  expect(count(cel, isBlue)).toBeGreaterThan(100);
+  expect(count(cel, isDark)).toBeGreaterThan(100);
+  const sketch = decode(await page.locator('#b').screenshot());
+  expect(count(sketch, isRed)).toBe(0);
+  expect(count(sketch, isDark)).toBeGreaterThan(100);
+});
