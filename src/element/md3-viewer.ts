@@ -579,6 +579,10 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     this.#fail('CONTEXT_LOST', '', 'md3-viewer: the WebGL context was lost', undefined);
   }
 
+  invalidate(): void {
+    this.#invalidate();
+  }
+
   contextRestored(): void {
     if (this.#errorDetail?.code === 'CONTEXT_LOST') {
       this.#errorDetail = undefined;

@@ -26,6 +26,8 @@ export interface SharedView {
   contextLost(): void;
   /** The context is back: draw again. */
   contextRestored(): void;
+  /** Something outside the view changed its picture (the device pixel ratio): draw again. */
+  invalidate(): void;
 }
 
 export class SharedRenderer {
@@ -124,6 +126,7 @@ export class SharedRenderer {
     if (ratio !== this.#ratio) {
       this.#ratio = ratio;
       this.renderer.setPixelRatio(ratio);
+      for (const v of this.#views) v.invalidate();
     }
     const gl = this.renderer.domElement;
     let again = false;

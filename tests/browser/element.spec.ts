@@ -341,6 +341,15 @@ test.describe('md3-viewer', () => {
     const during = await memory();
     expect(during.geometries).toBeGreaterThan(before.geometries);
     expect(during.textures).toBeGreaterThan(before.textures);
+    // Moved in the DOM (removed and inserted in one task): kept, not loaded again.
+    await page.evaluate(() => {
+      window.events = [];
+      const a = document.querySelector('#a')!;
+      document.querySelector('#grid')!.append(a);
+    });
+    await settled(page, 'a');
+    expect(await memory()).toEqual(during);
+    expect(await page.evaluate(() => window.events.map((e) => e.type))).toEqual([]);
     await page.evaluate(() => {
       for (const id of ['a', 'b', 'c']) document.querySelector(`#${id}`)!.remove();
     });
@@ -493,5 +502,22 @@ test.describe('md3-viewer', () => {
     const pic = await shot(page, 'v0');
     expect(count(pic, isDark)).toBeGreaterThan(100);
     expect(count(pic, (c) => !near(c, [255, 255, 255]) && !isDark(c))).toBeGreaterThan(1000);
+  });
+
+  test('draws at the device pixel ratio', async ({ browser }) => {
+    const context = await browser.newContext({
+      deviceScaleFactor: 2,
+      viewport: { width: 320, height: 320 },
+    });
+    const page = await context.newPage();
+    await page.goto(PAGE);
+    await addViewers(page, [{ src: TOONBOT, style: 'width: 150px; height: 100px' }]);
+    await waitForEvent(page, 'v0:load');
+    const size = await page.evaluate(() => {
+      const c = document.querySelector<HTMLElementTagNameMap['md3-viewer']>('#v0')!.canvas;
+      return [c.width, c.height, c.clientWidth, c.clientHeight];
+    });
+    expect(size).toEqual([300, 200, 150, 100]);
+    await context.close();
   });
 });
