@@ -1,12 +1,15 @@
 /**
  * Runs every benchmark and prints one JSON document to stdout: MD3 parsing, sketch subdivision,
- * rendering (cel against three.js's way, sketch CPU against GPU), and loading a player from a
- * pk3 (lazy against inflating everything first).
+ * rendering (cel against three.js's way, sketch CPU against GPU), loading a player from a pk3
+ * (lazy against inflating everything first), and `<md3-viewer>` elements on one shared context
+ * against a three.js renderer per view.
  *
  *   npm run bench                     # print
  *   npm run bench -- --save           # and write bench/results/<date>.json (git-ignored)
+ *   npm run bench -- --only render,element   # just these (parse, subdivide, render, content, element)
  *   npm run bench -- --passes 30 --warmup 5
  *   npm run bench -- --render-frames 30 --render-warmup 5
+ *   npm run bench -- --element-frames 30 --element-warmup 5
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { arch, cpus, loadavg, platform } from 'node:os';
@@ -28,12 +31,32 @@ const { values } = parseArgs({
     warmup: { type: 'string' },
     'render-frames': { type: 'string' },
     'render-warmup': { type: 'string' },
+    'element-frames': { type: 'string' },
+    'element-warmup': { type: 'string' },
+    only: { type: 'string' },
   },
 });
 const passes = count(values.passes, 'passes');
 const warmupPasses = count(values.warmup, 'warmup');
 const renderFrames = count(values['render-frames'], 'render-frames');
 const renderWarmup = count(values['render-warmup'], 'render-warmup');
+const elementFrames = count(values['element-frames'], 'element-frames');
+const elementWarmup = count(values['element-warmup'], 'element-warmup');
+
+const BENCHMARKS = ['parse', 'subdivide', 'render', 'content', 'element'] as const;
+type BenchmarkName = (typeof BENCHMARKS)[number];
+/** The benchmarks to run: `--only a,b`, or all. */
+const only = new Set<BenchmarkName>(
+  values.only === undefined
+    ? BENCHMARKS
+    : values.only.split(',').map((name) => {
+        const trimmed = name.trim();
+        if (!(BENCHMARKS as readonly string[]).includes(trimmed)) {
+          throw new Error(`bench: --only takes names from ${BENCHMARKS.join(', ')}, not ${name}`);
+        }
+        return trimmed as BenchmarkName;
+      }),
+);
 
 const date = new Date().toISOString();
 const cpu = cpus();
@@ -47,22 +70,45 @@ const machine = {
   loadAfter: 0,
 };
 
-const parse = runParseBenchmark({
-  ...(passes === undefined ? {} : { passes }),
-  ...(warmupPasses === undefined ? {} : { warmupPasses }),
-});
+/** What ran (a benchmark left out by --only is absent). */
+const results: {
+  parse?: ReturnType<typeof runParseBenchmark>;
+  subdivide?: Awaited<ReturnType<typeof import('./subdivide.js').runSubdivideBench>>;
+  render?: Awaited<ReturnType<typeof import('./render.js').runRenderBenchmark>>;
+  content?: Awaited<ReturnType<typeof import('./content.js').runContentBenchmark>>;
+  element?: Awaited<ReturnType<typeof import('./element.js').runElementBenchmark>>;
+} = {};
+if (only.has('parse')) {
+  results.parse = runParseBenchmark({
+    ...(passes === undefined ? {} : { passes }),
+    ...(warmupPasses === undefined ? {} : { warmupPasses }),
+  });
+}
 // Loaded only after the parse benchmark: with Vite and Playwright imported first, parseMD3
 // measured 377-464 MB/s instead of 887-889 on this 2-core machine.
 // The subdivision benchmark is CPU-only: run it too before the browser benchmarks.
-const { runSubdivideBench } = await import('./subdivide.js');
-const subdivide = await runSubdivideBench();
-const { runRenderBenchmark } = await import('./render.js');
-const render = await runRenderBenchmark({
-  ...(renderFrames === undefined ? {} : { frames: renderFrames }),
-  ...(renderWarmup === undefined ? {} : { warmupFrames: renderWarmup }),
-});
-const { runContentBenchmark } = await import('./content.js');
-const content = await runContentBenchmark();
+if (only.has('subdivide')) {
+  const { runSubdivideBench } = await import('./subdivide.js');
+  results.subdivide = await runSubdivideBench();
+}
+if (only.has('render')) {
+  const { runRenderBenchmark } = await import('./render.js');
+  results.render = await runRenderBenchmark({
+    ...(renderFrames === undefined ? {} : { frames: renderFrames }),
+    ...(renderWarmup === undefined ? {} : { warmupFrames: renderWarmup }),
+  });
+}
+if (only.has('content')) {
+  const { runContentBenchmark } = await import('./content.js');
+  results.content = await runContentBenchmark();
+}
+if (only.has('element')) {
+  const { runElementBenchmark } = await import('./element.js');
+  results.element = await runElementBenchmark({
+    ...(elementFrames === undefined ? {} : { frames: elementFrames }),
+    ...(elementWarmup === undefined ? {} : { warmupFrames: elementWarmup }),
+  });
+}
 machine.loadAfter = Math.round(loadavg()[0] * 100) / 100;
 
 /**
@@ -81,7 +127,7 @@ const doc = {
   node: process.version,
   machine,
   allocator,
-  results: { parse, subdivide, render, content },
+  results,
 };
 const text = `${JSON.stringify(doc, null, 2)}\n`;
 process.stdout.write(text);

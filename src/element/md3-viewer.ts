@@ -535,7 +535,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   }
 
   prepare(now: number, visible: boolean): boolean {
-    const dt = this.#last === 0 ? 0 : Math.min(100, now - this.#last);
+    const dt = this.#last === 0 ? 0 : Math.min(100, Math.max(0, now - this.#last));
     this.#last = now;
     if (!this.stage.shown) return false;
     if (!visible && this.#pendingLoad === undefined && this.#drawWaiters.length === 0) {

@@ -101,7 +101,7 @@ export class SharedRenderer {
     return this.#visible.get(view) ?? false;
   }
 
-  /** Asks for a frame (the loop stops by itself when nothing changes). */
+  /** Asks for a frame (the loop runs while some view changes, and stops when none does). */
   #schedule(): void {
     if (this.#raf === 0 && this.#views.size > 0) {
       this.#raf = requestAnimationFrame((now) => {
@@ -134,10 +134,12 @@ export class SharedRenderer {
       const visible = this.isVisible(view);
       const { width, height } = view.cssSize();
       if (width <= 0 || height <= 0) continue;
+      // A hidden view is drawn only when it must be (its first frame, a snapshot awaited).
       const changed = view.prepare(now, visible);
-      // Visible views animate; a hidden one is drawn only when it must be (its first frame).
-      if (visible) again = true;
       if (!changed) continue;
+      // Something moves or changed: look again next frame (a view that stops changing, or is
+      // off screen, lets the loop stop; invalidate() and visibility changes start it again).
+      again = true;
       const w = Math.max(1, Math.round(width * ratio));
       const h = Math.max(1, Math.round(height * ratio));
       if (gl.width < w || gl.height < h) {

@@ -224,7 +224,7 @@ test.describe('md3-viewer', () => {
     await page.evaluate(() =>
       document.querySelector<HTMLElementTagNameMap['md3-viewer']>('#v0')!.pause(),
     );
-    await drawn(page, 'v0', 1);
+    await settled(page, 'v0');
     const cel = await shot(page, 'v0');
     expectToonbot(cel);
 

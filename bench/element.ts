@@ -1,0 +1,233 @@
+/**
+ * Element benchmark: frame time of 1, 8 and 24 visible `<md3-viewer>` elements (one shared WebGL
+ * context draws them all), against the same views as independent three.js renderers (a
+ * WebGLRenderer and context per canvas), in the same run, in headless Chromium on SwiftShader;
+ * and the size of the standalone module, dist/md3-viewer.js, raw and gzipped.
+ *
+ * bench/element.html is built with Vite into a temporary folder and served by Vite's preview
+ * server, with the bundled sample player (public/models/players/toonbot/) that every view shows.
+ * The shared and the independent views each run in a fresh page of the same browser, shared
+ * first; Chromium keeps about 16 WebGL contexts and loses the oldest past that, which the
+ * independent way counts (`contextsLost`).
+ */
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { gzipSync } from 'node:zlib';
+import { chromium } from 'playwright-core';
+import { CHROMIUM_ARGS, CHROMIUM_PATH } from '../src/cli/chromium.js';
+import { serveBenchPage } from './bench-page.js';
+import type {
+  ElementBenchPage,
+  ElementPageOptions,
+  FrameStats,
+  IndependentStats,
+  WebGLInfo,
+} from './element-types.js';
+
+export interface ElementBenchOptions {
+  /** View counts, ascending (default 1, 8, 24). */
+  counts?: number[];
+  /** Untimed frames before each count's timed ones (default 5). */
+  warmupFrames?: number;
+  /** Timed frames per count and way (default 30). */
+  frames?: number;
+}
+
+export const ELEMENT_BENCH_DEFAULTS = Object.freeze({
+  src: '/models/players/toonbot/',
+  counts: Object.freeze([1, 8, 24]),
+  warmupFrames: 5,
+  frames: 30,
+});
+
+/** The standalone module, from the project root. */
+const MODULE = 'dist/md3-viewer.js';
+
+/** Chromium's console warning when a page makes one WebGL context more than it keeps. */
+const TOO_MANY_CONTEXTS = 'Too many active WebGL contexts';
+
+export interface ElementBenchResult {
+  src: string;
+  browser: string;
+  webgl: WebGLInfo;
+  crossOriginIsolated: boolean;
+  viewport: { width: number; height: number };
+  /** Each view's size in CSS pixels. */
+  canvas: { width: number; height: number; deviceScaleFactor: number };
+  warmupFrames: number;
+  frames: number;
+  /** `<md3-viewer>` elements, one shared context: ms per frame (renderFrame + a 1-pixel read). */
+  shared: Record<string, FrameStats>;
+  /** A WebGLRenderer per canvas: ms per frame (every live view rendered + read). */
+  independent: Record<string, IndependentStats>;
+  /** Chromium's "Too many active WebGL contexts" warnings in the independent page. */
+  contextWarnings: number;
+  /** Adding each count's views until every one had loaded, ms. */
+  loadMs: { shared: Record<string, number>; independent: Record<string, number> };
+  /**
+   * Per count: median frame time, independent over shared; and the same per view drawn (the
+   * independent way draws only its live contexts, 16 of 24).
+   */
+  ratios: {
+    independentOverShared: Record<string, number>;
+    perDrawnView: Record<string, number>;
+  };
+  /** dist/md3-viewer.js as `npm run build` makes it. */
+  module: { path: string; bytes: number; gzipBytes: number };
+  totalSeconds: number;
+}
+
+const r3 = (v: number) => Math.round(v * 1000) / 1000;
+
+/**
+ * The standalone module's bytes, raw and gzipped (level 9), built from the sources now into a
+ * temporary folder (so that they are this checkout's, whatever dist/ holds).
+ */
+function moduleBytes(root: string): ElementBenchResult['module'] {
+  const outDir = mkdtempSync(join(tmpdir(), 'md3-toon-module-'));
+  try {
+    execFileSync(
+      'npx',
+      [
+        'vite',
+        'build',
+        '-c',
+        'vite.lib.config.ts',
+        '--mode',
+        'element',
+        '--logLevel',
+        'warn',
+        '--outDir',
+        outDir,
+      ],
+      { cwd: root, stdio: ['ignore', 'ignore', 'inherit'] },
+    );
+    const bytes = readFileSync(join(outDir, 'md3-viewer.js'));
+    return {
+      path: MODULE,
+      bytes: bytes.byteLength,
+      gzipBytes: gzipSync(bytes, { level: 9 }).byteLength,
+    };
+  } finally {
+    rmSync(outDir, { recursive: true, force: true });
+  }
+}
+
+function checkOptions(counts: readonly number[], warmupFrames: number, frames: number): void {
+  if (!Number.isInteger(frames) || frames < 1) {
+    throw new RangeError(`bench: frames must be a whole number ≥ 1, not ${frames}`);
+  }
+  if (!Number.isInteger(warmupFrames) || warmupFrames < 0) {
+    throw new RangeError(`bench: warmupFrames must be a whole number ≥ 0, not ${warmupFrames}`);
+  }
+  if (
+    counts.length === 0 ||
+    counts.some((n, i) => !Number.isInteger(n) || n < 1 || n <= (counts[i - 1] ?? 0))
+  ) {
+    throw new RangeError(`bench: counts must be ascending whole numbers ≥ 1, not ${counts}`);
+  }
+}
+
+export async function runElementBenchmark(
+  options: ElementBenchOptions = {},
+): Promise<ElementBenchResult> {
+  const started = performance.now();
+  const { src, counts, warmupFrames, frames } = { ...ELEMENT_BENCH_DEFAULTS, ...options };
+  checkOptions(counts, warmupFrames, frames);
+  const root = fileURLToPath(new URL('..', import.meta.url));
+  const module = moduleBytes(root);
+  const served = await serveBenchPage('bench/element.html', {});
+  try {
+    const browser = await chromium.launch({
+      executablePath: CHROMIUM_PATH,
+      args: [...CHROMIUM_ARGS],
+    });
+    // What the pages said, once each with a count (SwiftShader repeats its driver messages).
+    const said = new Map<string, number>();
+    const say = (text: string) => said.set(text, (said.get(text) ?? 0) + 1);
+    try {
+      const viewport = { width: 1280, height: 720 };
+      const canvas = { width: 160, height: 120, deviceScaleFactor: 1 };
+      const page = await browser.newPage({
+        viewport,
+        deviceScaleFactor: canvas.deviceScaleFactor,
+      });
+      let contextWarnings = 0;
+      let counting = false;
+      page.on('pageerror', (e) => say(String(e)));
+      page.on('console', (m) => {
+        if (m.text().includes(TOO_MANY_CONTEXTS)) {
+          if (counting) contextWarnings++;
+        } else if (m.type() === 'error' || m.type() === 'warning') say(m.text());
+      });
+      const pageOptions: ElementPageOptions = {
+        src,
+        width: canvas.width,
+        height: canvas.height,
+        counts: [...counts],
+        warmupFrames,
+        frames,
+        loadTimeoutMs: 60_000,
+      };
+      const open = async () => {
+        await page.goto(`${served.base}/bench/element.html`);
+        await page.waitForFunction(() => 'md3Bench' in window);
+      };
+      await open();
+      const shared = await page.evaluate(
+        (o) => (window as unknown as { md3Bench: ElementBenchPage }).md3Bench.runShared(o),
+        pageOptions,
+      );
+      await page.evaluate(() =>
+        (window as unknown as { md3Bench: ElementBenchPage }).md3Bench.release(),
+      );
+      await open();
+      counting = true;
+      const independent = await page.evaluate(
+        (o) => (window as unknown as { md3Bench: ElementBenchPage }).md3Bench.runIndependent(o),
+        pageOptions,
+      );
+      counting = false;
+      await page.evaluate(() =>
+        (window as unknown as { md3Bench: ElementBenchPage }).md3Bench.release(),
+      );
+      for (const e of shared.errors) say(`md3-viewer error event: ${e}`);
+      const ratio = (f: (s: FrameStats) => number) =>
+        Object.fromEntries(
+          counts.map((n) => [String(n), r3(f(independent.counts[n]) / f(shared.counts[n]))]),
+        );
+      const ratios = {
+        independentOverShared: ratio((s) => s.medianMs),
+        perDrawnView: ratio((s) => s.medianMs / s.drawnPerFrame),
+      };
+      return {
+        src,
+        browser: `chromium ${browser.version()}`,
+        webgl: shared.webgl,
+        crossOriginIsolated: shared.crossOriginIsolated && independent.crossOriginIsolated,
+        viewport,
+        canvas,
+        warmupFrames,
+        frames,
+        shared: shared.counts,
+        independent: independent.counts,
+        contextWarnings,
+        loadMs: { shared: shared.loadMs, independent: independent.loadMs },
+        ratios,
+        module,
+        totalSeconds: Math.round((performance.now() - started) / 100) / 10,
+      };
+    } finally {
+      if (said.size > 0) {
+        const lines = [...said].map(([text, n]) => (n > 1 ? `${text} (x${n})` : text));
+        process.stderr.write(`bench: element pages said:\n${lines.join('\n')}\n`);
+      }
+      await browser.close();
+    }
+  } finally {
+    await served.close();
+  }
+}
