@@ -605,9 +605,28 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   #maybeLoad(): void {
     if (!this.#connected || !this.#shared) return;
     const src = this.getAttribute('src')?.trim() ?? '';
-    if (src === '' || src === this.#loadedSrc || src === this.#loadingSrc) return;
+    if (src === '') {
+      if (this.#loadedSrc !== undefined || this.#loadingSrc !== undefined) this.#clear();
+      return;
+    }
+    if (src === this.#loadedSrc || src === this.#loadingSrc) return;
     if (parseLoading(this.getAttribute('loading')) === 'lazy' && !this.#nearViewport) return;
     this.#work = this.#load(src);
+  }
+
+  /** No src: nothing shown, nothing loading, the GPU resources freed. */
+  #clear(): void {
+    this.#abort?.abort();
+    this.#abort = undefined;
+    this.#loadToken++;
+    this.#loadedSrc = undefined;
+    this.#loadingSrc = undefined;
+    this.#pendingLoad = undefined;
+    this.#progress.hidden = true;
+    this.#clearError();
+    this.stage.dispose();
+    this.canvas.getContext('2d')?.clearRect(0, 0, this.canvas.width, this.canvas.height);
+    this.#applyAlt();
   }
 
   async #load(src: string): Promise<void> {
@@ -663,7 +682,10 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     const skin = this.#settings().skin;
     if (source?.kind === 'content' && source.player !== undefined) {
       const folder = `models/players/${source.player}/`;
-      if (source.content.vfs.has(`${folder}lower_${skin}.skin`)) {
+      const byName = /\/(?:[?#].*)?$/.test(this.#loadedSrc ?? '');
+      if (!byName || source.content.vfs.has(`${folder}lower_${skin}.skin`)) {
+        // An archive (or a listed folder) has every skin it has: rebuild (a missing one is a
+        // NOT_FOUND error, and the skin shown stays).
         this.#queueRebuild();
         return;
       }

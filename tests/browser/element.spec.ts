@@ -267,6 +267,23 @@ test.describe('md3-viewer', () => {
       ),
     ).toBe(3);
 
+    // Another skin: read again for a folder src; the torso turns green.
+    await page.evaluate(() => {
+      const el = document.querySelector<HTMLElementTagNameMap['md3-viewer']>('#v0')!;
+      el.background = '#ffffff';
+      el.tones = null;
+      el.skin = 'green';
+    });
+    await page.waitForFunction(
+      () =>
+        document.querySelector<HTMLElementTagNameMap['md3-viewer']>('#v0')!.stage.shown?.label ===
+        'toonbot (green)',
+    );
+    await settled(page, 'v0');
+    const greenSkin = await shot(page, 'v0');
+    expect(count(greenSkin, ([r, g, b]) => g > r + 40 && g > b + 40)).toBeGreaterThan(300);
+    expect(count(greenSkin, isRed)).toBeLessThan(count(cel, isRed) / 4);
+
     // A bad value warns with the attribute's name and keeps the default.
     const warnings: string[] = [];
     page.on('console', (m) => {
@@ -274,6 +291,19 @@ test.describe('md3-viewer', () => {
     });
     await page.evaluate(() => document.querySelector('#v0')!.setAttribute('outline-width', 'wide'));
     await expect.poll(() => warnings.join('\n')).toContain('outline-width="wide" ignored');
+
+    // No src: nothing shown.
+    await page.evaluate(() => document.querySelector('#v0')!.removeAttribute('src'));
+    const state = await page.evaluate(() => {
+      const el = document.querySelector<HTMLElementTagNameMap['md3-viewer']>('#v0')!;
+      const data = el.canvas
+        .getContext('2d')!
+        .getImageData(0, 0, el.canvas.width, el.canvas.height).data;
+      let painted = 0;
+      for (let p = 3; p < data.length; p += 4) if (data[p] > 0) painted++;
+      return { loaded: el.loaded, painted };
+    });
+    expect(state).toEqual({ loaded: false, painted: 0 });
   });
 
   test('context loss shows the error state, and the element draws again on restore', async ({
