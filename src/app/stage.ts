@@ -177,12 +177,7 @@ export class Stage {
   }
 
   #swap(next: Shown): void {
-    if (this.shown) {
-      this.scene.remove(this.shown.root);
-      for (const o of this.shown.objects) o.dispose();
-      this.shown.player?.dispose();
-      this.shown.weapon?.dispose();
-    }
+    this.#removeShown();
     this.shown = next;
     this.scene.add(next.root);
     this.update(0);
@@ -223,12 +218,7 @@ export class Stage {
 
   /** Shows or hides the debug views for what is shown. */
   applyDebug(): void {
-    for (const h of this.#helpers) {
-      h.removeFromParent();
-      (h as AxesHelper).dispose?.();
-    }
-    this.#helpers = [];
-    this.#bounds = undefined;
+    this.#removeHelpers();
     const root = this.shown?.root;
     if (!root) return;
     root.traverse((o) => {
@@ -432,6 +422,26 @@ export class Stage {
     return { surfaces, vertices, triangles, frames };
   }
 
+  #removeHelpers(): void {
+    for (const h of this.#helpers) {
+      h.removeFromParent();
+      (h as AxesHelper).dispose?.();
+    }
+    this.#helpers = [];
+    this.#bounds = undefined;
+  }
+
+  /** Takes what is shown out of the scene and frees it. */
+  #removeShown(): void {
+    if (this.shown) {
+      this.scene.remove(this.shown.root);
+      for (const o of this.shown.objects) o.dispose();
+      this.shown.player?.dispose();
+      this.shown.weapon?.dispose();
+      this.shown = undefined;
+    }
+  }
+
   /** Keeps the bounding-box helper on what is shown (call before drawing). */
   updateHelpers(): void {
     this.#bounds?.update();
@@ -442,19 +452,8 @@ export class Stage {
    * sample's textures and the stroke texture. The stage can show something again afterwards.
    */
   dispose(): void {
-    for (const h of this.#helpers) {
-      h.removeFromParent();
-      (h as AxesHelper).dispose?.();
-    }
-    this.#helpers = [];
-    this.#bounds = undefined;
-    if (this.shown) {
-      this.scene.remove(this.shown.root);
-      for (const o of this.shown.objects) o.dispose();
-      this.shown.player?.dispose();
-      this.shown.weapon?.dispose();
-      this.shown = undefined;
-    }
+    this.#removeHelpers();
+    this.#removeShown();
     if (this.source?.kind === 'content') void this.source.content.dispose();
     this.source = undefined;
     for (const looks of this.#sampleLooks.values()) {

@@ -342,12 +342,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   #teardown(): void {
     if (!this.#connected) return;
     this.#connected = false;
-    this.#abort?.abort();
-    this.#abort = undefined;
-    this.#loadToken++;
-    this.#loadedSrc = undefined;
-    this.#loadingSrc = undefined;
-    this.#pendingLoad = undefined;
+    this.#stopLoading();
     this.#shared?.remove(this, this);
     this.#shared = undefined;
     const waiters = this.#drawWaiters;
@@ -614,14 +609,19 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     this.#work = this.#load(src);
   }
 
-  /** No src: nothing shown, nothing loading, the GPU resources freed. */
-  #clear(): void {
+  /** Forgets the load under way and what was loaded (a later one starts afresh). */
+  #stopLoading(): void {
     this.#abort?.abort();
     this.#abort = undefined;
     this.#loadToken++;
     this.#loadedSrc = undefined;
     this.#loadingSrc = undefined;
     this.#pendingLoad = undefined;
+  }
+
+  /** No src: nothing shown, nothing loading, the GPU resources freed. */
+  #clear(): void {
+    this.#stopLoading();
     this.#progress.hidden = true;
     this.#clearError();
     this.stage.dispose();
