@@ -211,6 +211,21 @@ function messageOf(error: unknown): string {
 }
 
 /**
+ * `src` resolved against `base` (default: the document's URL), and the part after `#`, decoded.
+ * @throws RemoteError `BAD_URL` for a string that is no URL
+ */
+export function splitSource(src: string, base?: string): { url: URL; inside: string } {
+  const hash = src.indexOf('#');
+  const path = hash >= 0 ? src.slice(0, hash) : src;
+  const inside = hash >= 0 ? decodeURIComponent(src.slice(hash + 1)) : '';
+  try {
+    return { url: new URL(path, base ?? globalThis.location?.href), inside };
+  } catch {
+    throw new RemoteError('BAD_URL', src, 'not a URL');
+  }
+}
+
+/**
  * Reads what `src` names and mounts it, ready to show:
  * - `x.md3`: that model with the textures its shaders name;
  * - `x.pk3`: its first player (else its first model); `x.pk3#models/players/sergei/` that
@@ -245,7 +260,7 @@ export async function loadFromURL(
   if (/\.pk3$/i.test(pathname)) {
     const vfs = new VirtualFS();
     vfs.addPK3(await get(url.href), pathname.slice(pathname.lastIndexOf('/') + 1));
-    result = { source: pick(vfs, src, inside) };
+    result = { source: pickInArchive(new ContentCache(vfs), src, inside) };
   } else if (/\.md3$/i.test(pathname)) {
     result = await md3FromURL(url, pathname, get);
   } else if (pathname.endsWith('/')) {
@@ -257,9 +272,17 @@ export async function loadFromURL(
   return result;
 }
 
-/** The player or model `inside` names in an archive, or its first player, or its first model. */
-function pick(vfs: VirtualFS, src: string, inside: string): RemoteContent['source'] {
-  const content = new ContentCache(vfs);
+/**
+ * The player or model `inside` (the part of `src` after `#`) names in an archive's content, or
+ * its first player, or its first model: a source for {@link Stage.show} labelled `src`.
+ * @throws RemoteError `NOT_FOUND`
+ */
+export function pickInArchive(
+  content: ContentCache,
+  src: string,
+  inside: string,
+): RemoteContent['source'] {
+  const vfs = content.vfs;
   const label = src;
   const wanted = normalizeQ3Path(inside.trim());
   if (wanted.endsWith('.md3')) {

@@ -37,7 +37,18 @@ import type { PlayerFiles } from './sample.js';
 export type Source =
   | { kind: 'sample'; files: PlayerFiles }
   | { kind: 'model'; model: MD3Model; label: string }
-  | { kind: 'content'; content: ContentCache; label: string; player?: string; model?: string };
+  | {
+      kind: 'content';
+      content: ContentCache;
+      label: string;
+      player?: string;
+      model?: string;
+      /**
+       * Called instead of `content.dispose()` when the stage is done with the content (content
+       * shared with other stages: the owner frees it when the last one lets go).
+       */
+      release?: () => void;
+    };
 
 /** What is on screen, built from a source and the settings. */
 interface Shown {
@@ -48,6 +59,12 @@ interface Shown {
   sample?: { lower: MD3Object; upper: MD3Object };
   diagnostics: ContentDiagnostic[];
   label: string;
+}
+
+/** A content source's textures freed, or handed back to whoever shares it. */
+function releaseContent(source: Extract<Source, { kind: 'content' }>): void {
+  if (source.release) source.release();
+  else void source.content.dispose();
 }
 
 /** A neutral colour for a bare model's surfaces (no skin, so no textures to look for). */
@@ -150,11 +167,12 @@ export class Stage {
     this.source = source;
     this.#swap(next);
     // Content opened before (its textures) goes with what showed it.
-    if (
-      previous?.kind === 'content' &&
-      (source.kind !== 'content' || source.content !== previous.content)
-    ) {
-      void previous.content.dispose();
+    // (Shared content is handed back once per source shown: its owner counts them.)
+    if (previous?.kind === 'content' && previous !== source) {
+      if (previous.release) previous.release();
+      else if (source.kind !== 'content' || source.content !== previous.content) {
+        void previous.content.dispose();
+      }
     }
     if (frame) {
       // Framed on the first frame of the animation, whatever the time or `frame=`, so that the
@@ -454,7 +472,7 @@ export class Stage {
   dispose(): void {
     this.#removeHelpers();
     this.#removeShown();
-    if (this.source?.kind === 'content') void this.source.content.dispose();
+    if (this.source?.kind === 'content') releaseContent(this.source);
     this.source = undefined;
     for (const looks of this.#sampleLooks.values()) {
       for (const look of looks.values()) look.map?.dispose();

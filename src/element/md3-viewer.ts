@@ -14,7 +14,7 @@
 import { Color, Spherical, Vector3, type WebGLRenderer } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { AppParams } from '../app/params.js';
-import { loadFromURL, RemoteError } from '../app/remote.js';
+import { RemoteError } from '../app/remote.js';
 import { Stage } from '../app/stage.js';
 import type { AnimationName } from '../formats/animation.js';
 import { ImageError } from '../formats/image.js';
@@ -35,6 +35,7 @@ import {
   SETTING_ATTRIBUTES,
   settingsFromAttributes,
 } from './attributes.js';
+import { contentPool, type Lease } from './content-pool.js';
 import { type SharedRenderer, type SharedView, sharedRenderer } from './shared-renderer.js';
 
 /** Stable codes of the `error` event. */
@@ -250,7 +251,8 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   #framesDrawn = 0;
   /** Bumped by each load: a slower earlier load does not land over a later one. */
   #loadToken = 0;
-  #abort: AbortController | undefined;
+  /** Content asked for and not yet shown: handed back if the element goes first. */
+  readonly #leases = new Set<Lease>();
   #loadedSrc: string | undefined;
   #loadingSrc: string | undefined;
   #pendingLoad: MD3ViewerLoadDetail | undefined;
@@ -611,8 +613,8 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
 
   /** Forgets the load under way and what was loaded (a later one starts afresh). */
   #stopLoading(): void {
-    this.#abort?.abort();
-    this.#abort = undefined;
+    for (const lease of this.#leases) lease.release();
+    this.#leases.clear();
     this.#loadToken++;
     this.#loadedSrc = undefined;
     this.#loadingSrc = undefined;
@@ -631,28 +633,30 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
 
   async #load(src: string): Promise<void> {
     const token = ++this.#loadToken;
-    this.#abort?.abort();
-    const abort = new AbortController();
-    this.#abort = abort;
     this.#loadingSrc = src;
     this.#setProgress(0, src);
+    let lease: Lease | undefined;
+    let owned = false;
     try {
-      const settings = this.#settings();
-      const { source } = await loadFromURL(src, {
-        skin: settings.skin,
-        signal: abort.signal,
+      lease = contentPool.acquire(src, {
+        skin: this.#settings().skin,
         onProgress: (fraction) => {
           if (token === this.#loadToken) this.#setProgress(fraction, src);
         },
       });
-      if (token !== this.#loadToken) {
-        void source.content.dispose();
-        return;
-      }
+      this.#leases.add(lease);
+      const { source } = await lease.content;
+      if (token !== this.#loadToken) return;
       this.stage.params = this.#settings();
       this.#fitAspect();
-      await this.stage.show(source);
-      if (token !== this.#loadToken) return;
+      // From here the stage holds the content, and hands it back when it shows something else.
+      await this.stage.show({ ...source, release: lease.release });
+      owned = true;
+      this.#leases.delete(lease);
+      if (token !== this.#loadToken) {
+        if (!this.#connected) this.stage.dispose();
+        return;
+      }
       this.#applyOrbit();
       this.#loadedSrc = src;
       this.#loadingSrc = undefined;
@@ -668,12 +672,17 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
       if (!this.hasAttribute('alt')) this.#applyAlt();
       this.#invalidate();
     } catch (error) {
-      if (token !== this.#loadToken || abort.signal.aborted) return;
+      if (token !== this.#loadToken) return;
       this.#loadingSrc = undefined;
       // The previous model (if any) stays; asking for the same src again retries.
       this.#loadedSrc = undefined;
       this.#progress.hidden = true;
       this.#fail(errorCode(error), src, messageOf(error), error);
+    } finally {
+      if (lease && !owned) {
+        lease.release();
+        this.#leases.delete(lease);
+      }
     }
   }
 

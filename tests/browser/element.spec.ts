@@ -104,6 +104,8 @@ test.describe('md3-viewer', () => {
     test.setTimeout(150_000);
     const messages: string[] = [];
     page.on('console', (m) => messages.push(m.text()));
+    const requests: string[] = [];
+    page.on('request', (r) => requests.push(new URL(r.url()).pathname));
     await page.setViewportSize({ width: 960, height: 480 });
     await page.goto(PAGE);
     await page.addStyleTag({ content: 'md3-viewer { width: 120px; height: 160px; }' });
@@ -128,6 +130,8 @@ test.describe('md3-viewer', () => {
       }
     }
     expect(await page.evaluate(() => window.webglContexts)).toBe(1);
+    // One download for the 24 (they share the content and its textures).
+    expect(requests.filter((p) => p === `${TOONBOT}lower.md3`)).toHaveLength(1);
     expect(messages.filter((m) => /too many active webgl contexts/i.test(m))).toEqual([]);
     expect(messages.filter((m) => /context lost/i.test(m))).toEqual([]);
   });
