@@ -7,6 +7,9 @@
  * allocates nothing per update.
  */
 
+import { cutEdgesClean, cutTrianglesClean } from './subdivide-clean.js';
+import { cutEdges, cutTriangles } from './subdivide-cut.js';
+
 /** The most buckets (stroke textures) one subdivision can output. */
 export const MAX_BUCKETS = 8;
 
@@ -41,10 +44,24 @@ export interface SubdivisionScratch {
   cutEdges: Uint32Array;
   /** How many of `cutEdges` the current update cut. */
   cutCount: number;
-  /** Per edge and threshold `k` (at `edge * (maxBuckets - 1) + k - 1`), its cut's vertex. */
+  /**
+   * When two thresholds are equal or a shade is on one: per edge and threshold `k` (at
+   * `edge * (maxBuckets - 1) + k - 1`), its cut's vertex. Else, the cut edges by span (the
+   * difference of their endpoints' buckets): those of span `g` from `(g - 1) * numEdges` on, up
+   * to `spanEnds[g]`.
+   */
   edgeCuts: Uint32Array;
   /** The current thresholds, as doubles. */
   thresholds: Float64Array;
+  /** Per bucket, the threshold it starts at (-Infinity for bucket 0), to find shades on one. */
+  lowerThresholds: Float64Array;
+  /**
+   * Unless two thresholds are equal or a shade is on one: per cut edge, its cut at threshold `k`
+   * is vertex `edgeStart[edge] + k` (other edges' entries are left as they were).
+   */
+  edgeStart: Int32Array;
+  /** Per span, the end of its list in `edgeCuts` (see there). */
+  spanEnds: Uint32Array;
   /** Per bucket, the next index slot to write. */
   cursors: Uint32Array;
 }
@@ -249,6 +266,9 @@ export function createSubdivisionBuffers(
       cutCount: 0,
       edgeCuts: new Uint32Array(numEdges * Math.max(1, maxBuckets - 1)),
       thresholds: new Float64Array(MAX_BUCKETS),
+      lowerThresholds: new Float64Array(MAX_BUCKETS),
+      edgeStart: new Int32Array(numEdges),
+      spanEnds: new Uint32Array(MAX_BUCKETS),
       cursors: new Uint32Array(maxBuckets),
     },
   };
@@ -295,15 +315,19 @@ export function subdivide(
   const { numVerts } = topology;
   const scratch = out.scratch;
   const th = scratch.thresholds;
+  const lower = scratch.lowerThresholds;
+  let distinct = true;
   for (let k = 0; k < MAX_BUCKETS; k++) {
     th[k] = k < thresholds.length ? thresholds[k] : Number.POSITIVE_INFINITY;
+    lower[k] = k === 0 ? Number.NEGATIVE_INFINITY : th[k - 1];
+    if (k > 0 && k < thresholds.length && th[k - 1] === th[k]) distinct = false;
   }
   // Buckets first, so that a bad shade throws before `out` changes; from float32 values, so
   // that they agree with the cuts made from the stored shades.
   const bad =
     shades instanceof Float32Array
-      ? findBuckets(shades, th, scratch.vertexBuckets, numVerts)
-      : findBucketsOf(shades, th, scratch.vertexBuckets, numVerts);
+      ? findBuckets(shades, th, lower, scratch.vertexBuckets, numVerts)
+      : findBucketsOf(shades, th, lower, scratch.vertexBuckets, numVerts);
   if (bad >= 0) throw new Error(`subdivide: vertex ${bad} has shade ${shades[bad]}, not finite`);
 
   if (positions !== out.positions) copy(positions, out.positions, numVerts * 3);
@@ -316,8 +340,14 @@ export function subdivide(
   const cursors = scratch.cursors;
   for (let k = 0; k < out.maxBuckets; k++) cursors[k] = k * out.bucketCapacity;
 
-  out.vertexCount = cutEdges(topology, out);
-  cutTriangles(topology, out);
+  // The usual update: every cut a new vertex (no threshold equal to another or to a shade).
+  if (distinct && bad === OFF_THRESHOLDS) {
+    out.vertexCount = cutEdgesClean(topology, out);
+    cutTrianglesClean(topology, out);
+  } else {
+    out.vertexCount = cutEdges(topology, out);
+    cutTriangles(topology, out);
+  }
   for (let k = 0; k < out.maxBuckets; k++) {
     out.bucketCounts[k] = cursors[k] - k * out.bucketCapacity;
   }
@@ -369,20 +399,55 @@ function copy(from: Float32Array, to: Float32Array, count: number): void {
   else for (let i = 0; i < count; i++) to[i] = from[i];
 }
 
+/** What {@link findBuckets} returns when every shade is finite and none is on a threshold. */
+const OFF_THRESHOLDS = -1;
+/** What {@link findBuckets} returns when every shade is finite and some are on a threshold. */
+const ON_THRESHOLD = -2;
+
 /**
  * Writes the bucket of each of the first `count` shades; returns the first vertex whose shade
- * is not finite, or -1. `thresholds` is padded to {@link MAX_BUCKETS} (8) entries with
- * +Infinity (so its last entry always is) and binary-searched in three steps without branches: `+(a <= b)` compiles to a
- * flag, where a loop or `? 1 : 0` branches, and mispredictions took 8-10 ns a vertex, 4.5 ns
- * without (random shades, this 2-core machine).
+ * is not finite, else {@link ON_THRESHOLD} if a shade equals a threshold (its bucket's lower
+ * one, in `lower`), else {@link OFF_THRESHOLDS}. `thresholds` is padded to {@link MAX_BUCKETS}
+ * (8) entries with +Infinity (so its last entry always is) and binary-searched in three steps
+ * without branches: `+(a <= b)` compiles to a flag, where a loop or `? 1 : 0` branches, and
+ * mispredictions took 8-10 ns a vertex, 4.5 ns without (random shades, this 2-core machine).
+ * Four vertices a step, as a loop checks its arrays again each step.
  */
 function findBuckets(
   shades: Float32Array,
   thresholds: Float64Array,
+  lower: Float64Array,
   buckets: Uint8Array,
   count: number,
 ): number {
-  for (let v = 0; v < count; v++) {
+  let on = 0;
+  let v = 0;
+  for (; v + 4 <= count; v += 4) {
+    const s0 = shades[v];
+    const s1 = shades[v + 1];
+    const s2 = shades[v + 2];
+    const s3 = shades[v + 3];
+    // False for NaN and for both infinities (the loop below finds which).
+    if (!(s0 - s0 + (s1 - s1) + (s2 - s2) + (s3 - s3) === 0)) break;
+    let k0 = +(thresholds[3] <= s0) << 2;
+    let k1 = +(thresholds[3] <= s1) << 2;
+    let k2 = +(thresholds[3] <= s2) << 2;
+    let k3 = +(thresholds[3] <= s3) << 2;
+    k0 += +(thresholds[k0 + 1] <= s0) << 1;
+    k1 += +(thresholds[k1 + 1] <= s1) << 1;
+    k2 += +(thresholds[k2 + 1] <= s2) << 1;
+    k3 += +(thresholds[k3 + 1] <= s3) << 1;
+    k0 += +(thresholds[k0] <= s0);
+    k1 += +(thresholds[k1] <= s1);
+    k2 += +(thresholds[k2] <= s2);
+    k3 += +(thresholds[k3] <= s3);
+    buckets[v] = k0;
+    buckets[v + 1] = k1;
+    buckets[v + 2] = k2;
+    buckets[v + 3] = k3;
+    on |= +(lower[k0] === s0) | +(lower[k1] === s1) | +(lower[k2] === s2) | +(lower[k3] === s3);
+  }
+  for (; v < count; v++) {
     const s = shades[v];
     // False for NaN and for both infinities.
     if (!(s - s === 0)) return v;
@@ -390,17 +455,20 @@ function findBuckets(
     k += +(thresholds[k + 1] <= s) << 1;
     k += +(thresholds[k] <= s);
     buckets[v] = k;
+    on |= +(lower[k] === s);
   }
-  return -1;
+  return on === 0 ? OFF_THRESHOLDS : ON_THRESHOLD;
 }
 
 /** {@link findBuckets} for shades in any array, rounded to float32 as they will be stored. */
 function findBucketsOf(
   shades: ArrayLike<number>,
   thresholds: Float64Array,
+  lower: Float64Array,
   buckets: Uint8Array,
   count: number,
 ): number {
+  let on = 0;
   for (let v = 0; v < count; v++) {
     const s = Math.fround(shades[v]);
     if (!(s - s === 0)) return v;
@@ -408,204 +476,7 @@ function findBucketsOf(
     k += +(thresholds[k + 1] <= s) << 1;
     k += +(thresholds[k] <= s);
     buckets[v] = k;
+    on |= +(lower[k] === s);
   }
-  return -1;
-}
-
-/**
- * Makes every cut: lists the edges whose endpoints are in different buckets, then cuts each at
- * every threshold between them, in edge order, numbering the new vertices from `numVerts` on.
- * Returns the output vertex count.
- *
- * Listing all edges first, without a branch, measured 8-13% faster on the OpenArena players than
- * cutting each edge when its first triangle needs it (with a per-edge stamp), whose checks went
- * either way at random: nothing needs clearing between updates either way.
- */
-function cutEdges(topology: SubdivisionTopology, out: SubdivisionBuffers): number {
-  const { numVerts, numEdges, edgeFrom, edgeTo } = topology;
-  const { positions, uvs, shades, scratch } = out;
-  const { vertexBuckets, cutEdges: list, edgeCuts, thresholds } = scratch;
-  const stride = out.maxBuckets - 1;
-  let count = 0;
-  for (let e = 0; e < numEdges; e++) {
-    list[count] = e;
-    count += +(vertexBuckets[edgeFrom[e]] !== vertexBuckets[edgeTo[e]]);
-  }
-
-  let vertexCount = numVerts;
-  for (let q = 0; q < count; q++) {
-    const e = list[q];
-    const from = edgeFrom[e];
-    const to = edgeTo[e];
-    const kFrom = vertexBuckets[from];
-    const kTo = vertexBuckets[to];
-    const sFrom = shades[from];
-    const sTo = shades[to];
-    const ds = sTo - sFrom;
-    const up = kFrom < kTo ? to : from;
-    const sUp = kFrom < kTo ? sTo : sFrom;
-    const pf = from * 3;
-    const pt = to * 3;
-    const xf = positions[pf];
-    const yf = positions[pf + 1];
-    const zf = positions[pf + 2];
-    const xt = positions[pt];
-    const yt = positions[pt + 1];
-    const zt = positions[pt + 2];
-    const uf = uvs[from * 2];
-    const vf = uvs[from * 2 + 1];
-    const ut = uvs[to * 2];
-    const vt = uvs[to * 2 + 1];
-    const base = e * stride - 1;
-    let previous = up;
-    let tPrevious = Number.NaN;
-    for (let k = Math.min(kFrom, kTo) + 1, hi = Math.max(kFrom, kTo); k <= hi; k++) {
-      const t = thresholds[k - 1];
-      let v = previous;
-      if (t === sUp) {
-        v = up;
-      } else if (t !== tPrevious) {
-        v = vertexCount++;
-        const l = (t - sFrom) / ds;
-        const m = 1 - l;
-        positions[v * 3] = xf * m + xt * l;
-        positions[v * 3 + 1] = yf * m + yt * l;
-        positions[v * 3 + 2] = zf * m + zt * l;
-        uvs[v * 2] = uf * m + ut * l;
-        uvs[v * 2 + 1] = vf * m + vt * l;
-        shades[v] = t;
-      }
-      edgeCuts[base + k] = v;
-      previous = v;
-      tPrevious = t;
-    }
-  }
-  scratch.cutCount = count;
-  return vertexCount;
-}
-
-/** Sorts each triangle, or its pieces, into the bucket regions of `out`. */
-function cutTriangles(topology: SubdivisionTopology, out: SubdivisionBuffers): void {
-  const { numTriangles, indices, triEdges } = topology;
-  const { sources, scratch } = out;
-  const outIndices = out.indices;
-  const { vertexBuckets, edgeCuts, cursors } = scratch;
-  const stride = out.maxBuckets - 1;
-
-  for (let t = 0, i = 0; t < numTriangles; t++, i += 3) {
-    const i0 = indices[i];
-    const i1 = indices[i + 1];
-    const i2 = indices[i + 2];
-    const b0 = vertexBuckets[i0];
-    const b1 = vertexBuckets[i1];
-    const b2 = vertexBuckets[i2];
-    if (b0 === b1 && b1 === b2) {
-      const c = cursors[b0];
-      outIndices[c] = i0;
-      outIndices[c + 1] = i1;
-      outIndices[c + 2] = i2;
-      cursors[b0] = c + 3;
-      if (sources !== null) sources[c / 3] = t;
-      continue;
-    }
-
-    const e0 = triEdges[i];
-    const e1 = triEdges[i + 1];
-    const e2 = triEdges[i + 2];
-    // Rotated (keeping the winding) so that corner a is in the lowest bucket.
-    let a = i0;
-    let b = i1;
-    let c = i2;
-    let ka = b0;
-    let kb = b1;
-    let kc = b2;
-    let ab = e0;
-    let bc = e1;
-    let ca = e2;
-    if (b1 < b0 && b1 <= b2) {
-      a = i1;
-      b = i2;
-      c = i0;
-      ka = b1;
-      kb = b2;
-      kc = b0;
-      ab = e1;
-      bc = e2;
-      ca = e0;
-    } else if (b2 < b0 && b2 < b1) {
-      a = i2;
-      b = i0;
-      c = i1;
-      ka = b2;
-      kb = b0;
-      kc = b1;
-      ab = e2;
-      bc = e0;
-      ca = e1;
-    }
-    // The boundary rises from a to the top corner and falls back: through b then c when
-    // kb <= kc, else through b, then down through c. The other corner, x, is in one piece.
-    // Edge ab's cut at threshold j is edgeCuts[ab + j] from here on, and so on.
-    ab = ab * stride - 1;
-    bc = bc * stride - 1;
-    ca = ca * stride - 1;
-    const rising = kb <= kc;
-    const top = rising ? c : b;
-    const x = rising ? b : c;
-    const kx = rising ? kb : kc;
-    const hi = rising ? kc : kb;
-    // Piece k is the convex polygon [al, x?, au, du, x?, dl], fanned from al: al/au its lower and
-    // upper cuts on the rising side, du/dl on the falling side (a alone at the bottom, the top
-    // corner alone at the top), x on its side if x is in bucket k.
-    let al = a;
-    let dl = a;
-    for (let k = ka; k <= hi; k++) {
-      const start = cursors[k];
-      let at = start;
-      if (k < hi) {
-        // The cut at threshold k + 1 is on edge ab up to bucket kb, then on bc; falling side
-        // likewise on ca up to kc, then on bc.
-        const au = edgeCuts[(k < kb ? ab : bc) + k + 1];
-        const du = edgeCuts[(k < kc ? ca : bc) + k + 1];
-        if (k === kx) {
-          if (rising) {
-            at = emit(outIndices, at, al, x, au);
-            at = emit(outIndices, at, al, au, du);
-          } else {
-            at = emit(outIndices, at, al, au, du);
-            at = emit(outIndices, at, al, du, x);
-          }
-          if (k !== ka) at = emit(outIndices, at, al, rising ? du : x, dl);
-        } else {
-          at = emit(outIndices, at, al, au, du);
-          if (k !== ka) at = emit(outIndices, at, al, du, dl);
-        }
-        al = au;
-        dl = du;
-      } else if (k === kx) {
-        // x shares the top bucket (so the boundary was rising, kb = kc).
-        at = emit(outIndices, at, al, x, top);
-        at = emit(outIndices, at, al, top, dl);
-      } else {
-        at = emit(outIndices, at, al, top, dl);
-      }
-      cursors[k] = at;
-      if (sources !== null) {
-        for (let j = start; j < at; j += 3) sources[j / 3] = t;
-      }
-    }
-  }
-}
-
-/**
- * Writes triangle (p, q, r) at `at`; returns the next slot. Skips it if two of its corners are
- * one vertex: a cut that is a corner (a threshold equal to its shade) or another cut (equal
- * thresholds) repeats a vertex of its piece, and the fan of the piece without the repeat is the
- * fan with the triangles that have it left out.
- */
-function emit(indices: Uint32Array, at: number, p: number, q: number, r: number): number {
-  indices[at] = p;
-  indices[at + 1] = q;
-  indices[at + 2] = r;
-  return p === q || q === r || r === p ? at : at + 3;
+  return on === 0 ? OFF_THRESHOLDS : ON_THRESHOLD;
 }
