@@ -15,6 +15,7 @@ import { folderMount } from '../formats/mount.js';
 import { imageCandidates, normalizeQ3Path } from '../formats/shader-path.js';
 import { parseSkin } from '../formats/skin.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
+import { decodeLatin1 } from '../formats/zip.js';
 import { ContentCache } from '../three/content.js';
 import { parseInFile } from '../three/player.js';
 import type { Source } from './stage.js';
@@ -337,14 +338,13 @@ async function fetchImages(
         // The name as written (servers are case-sensitive), with the candidate's extension.
         const stem = written.replace(/\.[^./]*$/, '');
         const file = `${stem}${candidate.slice(candidate.lastIndexOf('.'))}`;
-        const base = file.slice(file.lastIndexOf('/') + 1);
-        const urls = root ? [new URL(file, root).href] : [new URL(base, folder).href];
-        for (const u of urls) {
-          try {
-            return { path: normalizeQ3Path(file), bytes: await get(u) };
-          } catch (error) {
-            if (!(error instanceof RemoteError && error.missing)) throw error;
-          }
+        const u = root
+          ? new URL(file, root).href
+          : new URL(file.slice(file.lastIndexOf('/') + 1), folder).href;
+        try {
+          return { path: normalizeQ3Path(file), bytes: await get(u) };
+        } catch (error) {
+          if (!(error instanceof RemoteError && error.missing)) throw error;
         }
       }
       return undefined;
@@ -411,8 +411,8 @@ async function playerFiles(
   const shaderNames: string[] = [];
   for (const f of present) {
     if (f.path.endsWith('.skin')) {
-      const text = new TextDecoder('latin1').decode(f.bytes);
-      for (const shader of parseSkin(text, f.path).surfaces.values()) shaderNames.push(shader);
+      for (const shader of parseSkin(decodeLatin1(f.bytes), f.path).surfaces.values())
+        shaderNames.push(shader);
     } else if (f.path.endsWith('.md3')) {
       for (const s of parseInFile(f.path, f.bytes).surfaces) {
         for (const sh of s.shaders) shaderNames.push(sh.name);

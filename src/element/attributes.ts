@@ -2,7 +2,13 @@
  * `<md3-viewer>`'s attributes, read with the page's own parser (src/app/params.ts): the same
  * names mean the same values and the same checks on the page and on the element. Pure: no DOM.
  */
-import { type AppParams, type ParamName, parseParams, type Warn } from '../app/params.js';
+import {
+  type AppParams,
+  type ParamName,
+  parseHexColor,
+  parseParams,
+  type Warn,
+} from '../app/params.js';
 
 /** Attributes that are drawing settings: each is one of the page's parameters. */
 export const SETTING_ATTRIBUTES = {
@@ -89,15 +95,13 @@ export function parseBackground(
   if (text === null || text.trim() === '' || text.trim().toLowerCase() === 'transparent') {
     return undefined;
   }
-  const m = /^(?:#|0x)?([0-9a-f]{3}|[0-9a-f]{6})$/i.exec(text.trim());
-  if (!m) {
+  const color = parseHexColor(text);
+  if (color === undefined) {
     warn(
       `md3-toon: background=${JSON.stringify(text)} ignored: expected a hex colour or transparent`,
     );
-    return undefined;
   }
-  const hex = m[1].length === 3 ? [...m[1]].map((c) => c + c).join('') : m[1];
-  return Number.parseInt(hex, 16);
+  return color;
 }
 
 /** `animation-speed`: a number in [0, 16] (1: as authored). */

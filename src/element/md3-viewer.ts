@@ -93,8 +93,7 @@ export function errorCode(error: unknown): MD3ViewerErrorCode {
     error instanceof MD3Error ||
     error instanceof PK3Error ||
     error instanceof Q3TextError ||
-    error instanceof ImageError ||
-    error instanceof RangeError
+    error instanceof ImageError
   ) {
     return 'PARSE_ERROR';
   }
@@ -266,7 +265,6 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   #resize: ResizeObserver | undefined;
   #near: IntersectionObserver | undefined;
   #nearViewport = false;
-  #background: number | undefined;
 
   constructor() {
     super();
@@ -400,7 +398,10 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
         }
         break;
       case 'background':
-        this.#background = parseBackground(value);
+        {
+          const color = parseBackground(value);
+          this.stage.scene.background = color === undefined ? null : new Color(color);
+        }
         break;
       case 'alt':
         this.#applyAlt();
@@ -463,8 +464,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     const shared = this.#shared;
     if (!shared || shared.contextLost) throw new Error('md3-viewer: no WebGL context to draw with');
     if (!this.stage.shown) throw new Error('md3-viewer: nothing loaded to take a picture of');
-    const background = this.#backgroundColor();
-    this.stage.scene.background = background;
+    const background = this.stage.scene.background;
     return renderToBlob(shared.renderer, this.stage.scene, this.stage.camera, {
       ...options,
       width: options.width ?? this.canvas.width,
@@ -552,7 +552,6 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   }
 
   draw(renderer: WebGLRenderer): void {
-    this.stage.scene.background = this.#backgroundColor();
     renderer.setClearColor(0x000000, 0);
     this.stage.updateHelpers();
     renderer.render(this.stage.scene, this.stage.camera);
@@ -592,10 +591,6 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
 
   #settings(): AppParams {
     return settingsFromAttributes((name) => this.getAttribute(name));
-  }
-
-  #backgroundColor(): Color | null {
-    return this.#background === undefined ? null : new Color(this.#background);
   }
 
   /** Starts loading `src` if it changed (and, with loading="lazy", once near the viewport). */
