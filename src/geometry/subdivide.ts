@@ -9,6 +9,15 @@
 
 import { cutEdgesClean, cutTrianglesClean } from './subdivide-clean.js';
 import { cutEdges, cutTriangles } from './subdivide-cut.js';
+import {
+  allocateArrays,
+  createSubdivisionMemory,
+  type SubdivisionArraySizes,
+  type SubdivisionMemory,
+  subdivisionWasmAvailable,
+} from './subdivide-wasm.js';
+
+export { subdivisionWasmAvailable };
 
 /** The most buckets (stroke textures) one subdivision can output. */
 export const MAX_BUCKETS = 8;
@@ -42,7 +51,10 @@ export interface SubdivisionScratch {
   vertexBuckets: Uint8Array;
   /** The edges cut in the current update (the first `cutCount`), in edge order. */
   cutEdges: Uint32Array;
-  /** How many of `cutEdges` the current update cut. */
+  /**
+   * How many of `cutEdges` the current update cut (with the kernel: how many cuts it listed
+   * in `edgeCuts`).
+   */
   cutCount: number;
   /**
    * When two thresholds are equal or a shade is on one: per edge and threshold `k` (at
@@ -64,11 +76,22 @@ export interface SubdivisionScratch {
   spanEnds: Uint32Array;
   /** Per bucket, the next index slot to write. */
   cursors: Uint32Array;
+  /**
+   * With the WebAssembly kernel: the memory all these arrays and the output's are views of.
+   * Its usual update lists the cuts in `edgeCuts`, one entry each (`edge << 3 | threshold`).
+   */
+  memory: SubdivisionMemory | null;
 }
 
 /** Output of {@link subdivide}, allocated once for the worst case by {@link createSubdivisionBuffers}. */
 export interface SubdivisionBuffers {
   readonly maxBuckets: number;
+  /**
+   * What cuts the usual update (see {@link SubdivisionBufferOptions.engine}): `'wasm'`, the
+   * WebAssembly kernel, whose memory the arrays below are views of (never grown, so they stay
+   * valid), or `'js'`. Both make the same output, bit for bit.
+   */
+  readonly engine: SubdivisionEngine;
   /** Output vertices there is room for: `numVerts + numEdges * (maxBuckets - 1)`. */
   readonly vertexCapacity: number;
   /** Three per output vertex; entries `0 .. numVerts - 1` are the input vertices. */
@@ -94,14 +117,28 @@ export interface SubdivisionBuffers {
   readonly scratch: SubdivisionScratch;
 }
 
+/** What makes the cuts: see {@link SubdivisionBufferOptions.engine}. */
+export type SubdivisionEngine = 'wasm' | 'js';
+
 /** Options of {@link createSubdivisionBuffers}. */
 export interface SubdivisionBufferOptions {
-  /** Also record each output triangle's input triangle in `sources`. */
+  /**
+   * Also record each output triangle's input triangle in `sources` (for debugging and tests:
+   * updates then take the JavaScript passes, which write them).
+   */
   sources?: boolean;
+  /**
+   * `'auto'`: the WebAssembly kernel where it runs (WebAssembly with SIMD, and compiling
+   * allowed), else JavaScript. `'wasm'` throws where the kernel cannot run; `'js'` never uses
+   * it. The kernel does the usual update, with no two thresholds equal and no shade on one;
+   * the others take the JavaScript passes either way.
+   */
+  engine?: 'auto' | SubdivisionEngine;
 }
 
 export const SUBDIVISION_BUFFER_DEFAULTS: Required<SubdivisionBufferOptions> = Object.freeze({
   sources: false,
+  engine: 'auto',
 });
 
 /**
@@ -245,31 +282,60 @@ export function createSubdivisionBuffers(
       `subdivide: maxBuckets must be a whole number from 1 to ${MAX_BUCKETS}, not ${maxBuckets}`,
     );
   }
-  const { sources } = { ...SUBDIVISION_BUFFER_DEFAULTS, ...options };
+  const { sources, engine } = { ...SUBDIVISION_BUFFER_DEFAULTS, ...options };
+  if (engine !== 'auto' && engine !== 'wasm' && engine !== 'js') {
+    throw new Error(`subdivide: engine must be 'auto', 'wasm' or 'js', not ${String(engine)}`);
+  }
   const { numVerts, numTriangles, numEdges } = topology;
   const vertexCapacity = numVerts + numEdges * (maxBuckets - 1);
   const bucketCapacity = INDICES_PER_TRIANGLE * numTriangles;
+  const sizes: SubdivisionArraySizes = {
+    positions: vertexCapacity * 3,
+    uvs: vertexCapacity * 2,
+    shades: vertexCapacity,
+    indices: maxBuckets * bucketCapacity,
+    vertexBuckets: numVerts,
+    cutEdges: numEdges,
+    // One entry per cut, and 8 more: the kernel writes 8 from the last edge's place.
+    edgeCuts: numEdges * Math.max(1, maxBuckets - 1) + 8,
+    thresholds: MAX_BUCKETS,
+    lowerThresholds: MAX_BUCKETS,
+    edgeStart: numEdges,
+    spanEnds: MAX_BUCKETS,
+    cursors: maxBuckets,
+    bucketCounts: maxBuckets,
+  };
+  const memory = engine === 'js' ? null : createSubdivisionMemory(topology, sizes);
+  if (engine === 'wasm' && memory === null) {
+    throw new Error(
+      'subdivide: the WebAssembly kernel cannot run here (no WebAssembly with SIMD, compiling ' +
+        "refused, or too little memory); use engine 'auto' or 'js'",
+    );
+  }
+  const arrays = memory?.arrays ?? allocateArrays(sizes);
   return {
     maxBuckets,
+    engine: memory === null ? 'js' : 'wasm',
     vertexCapacity,
-    positions: new Float32Array(vertexCapacity * 3),
-    uvs: new Float32Array(vertexCapacity * 2),
-    shades: new Float32Array(vertexCapacity),
+    positions: arrays.positions,
+    uvs: arrays.uvs,
+    shades: arrays.shades,
     vertexCount: 0,
     bucketCapacity,
-    indices: new Uint32Array(maxBuckets * bucketCapacity),
-    bucketCounts: new Uint32Array(maxBuckets),
+    indices: arrays.indices,
+    bucketCounts: arrays.bucketCounts,
     sources: sources ? new Uint32Array((maxBuckets * bucketCapacity) / 3) : null,
     scratch: {
-      vertexBuckets: new Uint8Array(numVerts),
-      cutEdges: new Uint32Array(numEdges),
+      vertexBuckets: arrays.vertexBuckets,
+      cutEdges: arrays.cutEdges,
       cutCount: 0,
-      edgeCuts: new Uint32Array(numEdges * Math.max(1, maxBuckets - 1)),
-      thresholds: new Float64Array(MAX_BUCKETS),
-      lowerThresholds: new Float64Array(MAX_BUCKETS),
-      edgeStart: new Int32Array(numEdges),
-      spanEnds: new Uint32Array(MAX_BUCKETS),
-      cursors: new Uint32Array(maxBuckets),
+      edgeCuts: arrays.edgeCuts,
+      thresholds: arrays.thresholds,
+      lowerThresholds: arrays.lowerThresholds,
+      edgeStart: arrays.edgeStart,
+      spanEnds: arrays.spanEnds,
+      cursors: arrays.cursors,
+      memory,
     },
   };
 }
@@ -324,24 +390,38 @@ export function subdivide(
   }
   // Buckets first, so that a bad shade throws before `out` changes; from float32 values, so
   // that they agree with the cuts made from the stored shades.
-  const bad =
-    shades instanceof Float32Array
-      ? findBuckets(shades, th, lower, scratch.vertexBuckets, numVerts)
-      : findBucketsOf(shades, th, lower, scratch.vertexBuckets, numVerts);
+  const memory = scratch.memory;
+  let bad: number;
+  if (memory !== null && shades instanceof Float32Array) {
+    bad = memory.findBuckets(shades);
+  } else {
+    bad =
+      shades instanceof Float32Array
+        ? findBuckets(shades, th, lower, scratch.vertexBuckets, numVerts)
+        : findBucketsOf(shades, th, lower, scratch.vertexBuckets, numVerts);
+  }
   if (bad >= 0) throw new Error(`subdivide: vertex ${bad} has shade ${shades[bad]}, not finite`);
 
   if (positions !== out.positions) copy(positions, out.positions, numVerts * 3);
   if (uvs !== out.uvs) copy(uvs, out.uvs, numVerts * 2);
-  if (shades !== out.shades) {
-    if (shades instanceof Float32Array) copy(shades, out.shades, numVerts);
-    else for (let v = 0; v < numVerts; v++) out.shades[v] = shades[v];
+
+  // The usual update, in which every cut is a new vertex (no threshold equal to another or to
+  // a shade), by the kernel, which copies the shades and counts the buckets itself.
+  const clean = distinct && bad === OFF_THRESHOLDS;
+  if (clean && memory !== null && out.sources === null) {
+    if (!(shades instanceof Float32Array)) {
+      copyShades(shades, out.shades, numVerts);
+      memory.useOwnShades();
+    }
+    out.vertexCount = memory.cut(topology);
+    scratch.cutCount = out.vertexCount - numVerts;
+    return;
   }
 
+  if (shades !== out.shades) copyShades(shades, out.shades, numVerts);
   const cursors = scratch.cursors;
   for (let k = 0; k < out.maxBuckets; k++) cursors[k] = k * out.bucketCapacity;
-
-  // The usual update: every cut a new vertex (no threshold equal to another or to a shade).
-  if (distinct && bad === OFF_THRESHOLDS) {
+  if (clean) {
     out.vertexCount = cutEdgesClean(topology, out);
     cutTrianglesClean(topology, out);
   } else {
@@ -351,6 +431,11 @@ export function subdivide(
   for (let k = 0; k < out.maxBuckets; k++) {
     out.bucketCounts[k] = cursors[k] - k * out.bucketCapacity;
   }
+}
+
+function copyShades(from: ArrayLike<number>, to: Float32Array, count: number): void {
+  if (from instanceof Float32Array) copy(from, to, count);
+  else for (let v = 0; v < count; v++) to[v] = from[v];
 }
 
 function checkArguments(

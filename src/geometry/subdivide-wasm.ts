@@ -1,0 +1,366 @@
+/**
+ * The WebAssembly kernel of `subdivide` (src/wasm/subdivide.ts): its memory, laid out once per
+ * set of buffers for the worst case and never grown, so that the output arrays of
+ * `createSubdivisionBuffers` can be views of it that stay valid; and the call of its passes.
+ * Where WebAssembly (with SIMD) is missing or refused, {@link createSubdivisionMemory} returns
+ * null and subdivide runs its JavaScript passes, which make the same output.
+ *
+ * @module
+ */
+
+import { SUBDIVIDE_WASM_BASE64 } from './subdivide-wasm.generated.js';
+
+/** The kernel's exports (see src/wasm/subdivide.ts): each takes the parameter block's offset. */
+interface KernelExports {
+  findBuckets(block: number): number;
+  cut(block: number): number;
+}
+
+/** The parameter block's slots, in the kernel's order (its `Param`). */
+const PARAMS = [
+  'numVerts',
+  'numEdges',
+  'numTriangles',
+  'maxBuckets',
+  'bucketCapacity',
+  'edgeFrom',
+  'edgeTo',
+  'topologyIndices',
+  'triEdges',
+  'vertexBuckets',
+  'edgeCuts',
+  'edgeStart',
+  'thresholds',
+  'lowerThresholds',
+  'positions',
+  'uvs',
+  'shades',
+  'shadeSource',
+  'indices',
+  'cursors',
+  'bucketCounts',
+  'bounds',
+] as const;
+
+const SHADE_SOURCE = PARAMS.indexOf('shadeSource');
+
+/** The typed arrays of a set of buffers, by name, with their element types. */
+export interface SubdivisionArrays {
+  positions: Float32Array;
+  uvs: Float32Array;
+  shades: Float32Array;
+  indices: Uint32Array;
+  vertexBuckets: Uint8Array;
+  cutEdges: Uint32Array;
+  edgeCuts: Uint32Array;
+  thresholds: Float64Array;
+  lowerThresholds: Float64Array;
+  edgeStart: Int32Array;
+  spanEnds: Uint32Array;
+  cursors: Uint32Array;
+  bucketCounts: Uint32Array;
+}
+
+/** Lengths of {@link SubdivisionArrays}, in elements. */
+export type SubdivisionArraySizes = { [K in keyof SubdivisionArrays]: number };
+
+/** The topology as the kernel reads it: what it copies into its memory. */
+interface KernelTopology {
+  numVerts: number;
+  numTriangles: number;
+  numEdges: number;
+  indices: Uint32Array;
+  triEdges: Uint32Array;
+  edgeFrom: Uint32Array;
+  edgeTo: Uint32Array;
+}
+
+type TypedArrayClass =
+  | Float32ArrayConstructor
+  | Float64ArrayConstructor
+  | Uint32ArrayConstructor
+  | Int32ArrayConstructor
+  | Uint8ArrayConstructor;
+
+const ARRAY_TYPES: { [K in keyof SubdivisionArrays]: TypedArrayClass } = {
+  positions: Float32Array,
+  uvs: Float32Array,
+  shades: Float32Array,
+  indices: Uint32Array,
+  vertexBuckets: Uint8Array,
+  cutEdges: Uint32Array,
+  edgeCuts: Uint32Array,
+  thresholds: Float64Array,
+  lowerThresholds: Float64Array,
+  edgeStart: Int32Array,
+  spanEnds: Uint32Array,
+  cursors: Uint32Array,
+  bucketCounts: Uint32Array,
+};
+
+/** The arrays of a set of buffers in ordinary memory, for the JavaScript passes. */
+export function allocateArrays(sizes: SubdivisionArraySizes): SubdivisionArrays {
+  const make = <K extends keyof SubdivisionArrays>(key: K) =>
+    new ARRAY_TYPES[key](sizes[key]) as SubdivisionArrays[K];
+  return {
+    positions: make('positions'),
+    uvs: make('uvs'),
+    shades: make('shades'),
+    indices: make('indices'),
+    vertexBuckets: make('vertexBuckets'),
+    cutEdges: make('cutEdges'),
+    edgeCuts: make('edgeCuts'),
+    thresholds: make('thresholds'),
+    lowerThresholds: make('lowerThresholds'),
+    edgeStart: make('edgeStart'),
+    spanEnds: make('spanEnds'),
+    cursors: make('cursors'),
+    bucketCounts: make('bucketCounts'),
+  };
+}
+
+/** Thresholds the kernel compares with (the 8th, +Infinity, it needs not). */
+const MAX_THRESHOLDS = 7;
+/** Float32 bounds: 8 least-not-below, then 8 equal-or-NaN. */
+const BOUNDS = 16;
+
+const FLOAT = new Float32Array(1);
+const BITS = new Int32Array(FLOAT.buffer);
+
+/** The least float32 above float32 `f` (finite). */
+function nextFloat32(f: number): number {
+  if (f === 0) return 2 ** -149;
+  FLOAT[0] = f;
+  BITS[0] += f > 0 ? 1 : -1;
+  return FLOAT[0];
+}
+
+/** WebAssembly pages are 64 KiB; 32-bit memory has at most 65,536 of them. */
+const PAGE = 65536;
+const MAX_PAGES = 65536;
+
+let compiled: WebAssembly.Module | null | undefined;
+
+/**
+ * The compiled kernel, or null where it cannot run: no WebAssembly, no SIMD (the module does
+ * not validate), or compiling refused (a Content-Security-Policy without 'wasm-unsafe-eval').
+ * Compiled once, synchronously (the module is about a kilobyte, well under what browsers allow
+ * on the main thread).
+ */
+function kernelModule(): WebAssembly.Module | null {
+  if (compiled !== undefined) return compiled;
+  compiled = null;
+  if (typeof WebAssembly === 'undefined') return null;
+  try {
+    const text = atob(SUBDIVIDE_WASM_BASE64);
+    const bytes = new Uint8Array(text.length);
+    for (let i = 0; i < text.length; i++) bytes[i] = text.charCodeAt(i);
+    if (WebAssembly.validate(bytes)) compiled = new WebAssembly.Module(bytes);
+  } catch {
+    compiled = null;
+  }
+  return compiled;
+}
+
+/** Whether subdivide can use its WebAssembly kernel here. */
+export function subdivisionWasmAvailable(): boolean {
+  return kernelModule() !== null;
+}
+
+/** Byte offsets of the kernel's own arrays in its memory. */
+interface KernelLayout {
+  block: number;
+  indices: number;
+  triEdges: number;
+  edgeFrom: number;
+  edgeTo: number;
+  /** Float32 shades passed in (not in place), to be checked before anything of the output changes. */
+  shadeInput: number;
+  /** Float32 bounds of the thresholds, for the kernel's findBuckets (see there). */
+  bounds: number;
+  arrays: { [K in keyof SubdivisionArrays]: number };
+}
+
+/**
+ * A set of buffers in a WebAssembly memory of their own, with the kernel that cuts them: the
+ * arrays of {@link SubdivisionArrays} as views of it, and copies of the topology's arrays.
+ */
+export class SubdivisionMemory {
+  readonly arrays: SubdivisionArrays;
+  readonly #kernel: KernelExports;
+  readonly #layout: KernelLayout;
+  readonly #memory: WebAssembly.Memory;
+  readonly #block: Int32Array;
+  readonly #shadeInput: Float32Array;
+  readonly #bounds: Float32Array;
+  /** The topology whose arrays are in the memory. */
+  #topology: KernelTopology;
+
+  constructor(
+    kernel: KernelExports,
+    memory: WebAssembly.Memory,
+    layout: KernelLayout,
+    sizes: SubdivisionArraySizes,
+    topology: KernelTopology,
+  ) {
+    this.#kernel = kernel;
+    this.#memory = memory;
+    this.#layout = layout;
+    const buffer = memory.buffer;
+    const view = <K extends keyof SubdivisionArrays>(key: K) =>
+      new ARRAY_TYPES[key](buffer, layout.arrays[key], sizes[key]) as SubdivisionArrays[K];
+    this.arrays = {
+      positions: view('positions'),
+      uvs: view('uvs'),
+      shades: view('shades'),
+      indices: view('indices'),
+      vertexBuckets: view('vertexBuckets'),
+      cutEdges: view('cutEdges'),
+      edgeCuts: view('edgeCuts'),
+      thresholds: view('thresholds'),
+      lowerThresholds: view('lowerThresholds'),
+      edgeStart: view('edgeStart'),
+      spanEnds: view('spanEnds'),
+      cursors: view('cursors'),
+      bucketCounts: view('bucketCounts'),
+    };
+    this.#shadeInput = new Float32Array(buffer, layout.shadeInput, topology.numVerts);
+    this.#block = new Int32Array(buffer, layout.block, PARAMS.length);
+    this.#bounds = new Float32Array(buffer, layout.bounds, BOUNDS);
+    const values: { [K in (typeof PARAMS)[number]]: number } = {
+      numVerts: topology.numVerts,
+      numEdges: topology.numEdges,
+      numTriangles: topology.numTriangles,
+      maxBuckets: sizes.cursors,
+      bucketCapacity: sizes.indices / sizes.cursors,
+      edgeFrom: layout.edgeFrom,
+      edgeTo: layout.edgeTo,
+      topologyIndices: layout.indices,
+      triEdges: layout.triEdges,
+      shadeSource: layout.arrays.shades,
+      bounds: layout.bounds,
+      ...layout.arrays,
+    };
+    PARAMS.forEach((name, i) => {
+      this.#block[i] = values[name];
+    });
+    this.#topology = topology;
+    this.#copyTopology(topology);
+  }
+
+  /** Bytes of WebAssembly memory these buffers hold. */
+  get byteLength(): number {
+    return this.#memory.buffer.byteLength;
+  }
+
+  /**
+   * subdivide.ts's findBuckets in the kernel, on the first `numVerts` of `shades` (copied in
+   * unless they are the output's own): writes each vertex's bucket and returns the first vertex
+   * whose shade is not finite, else -2 if a shade is on a threshold, else -1, by the
+   * `thresholds` (8, padded with +Infinity) already in place. A later {@link cut} takes the
+   * shades from where this read them.
+   */
+  findBuckets(shades: Float32Array): number {
+    const thresholds = this.arrays.thresholds;
+    const bounds = this.#bounds;
+    for (let k = 0; k < MAX_THRESHOLDS; k++) {
+      const t = thresholds[k];
+      const f = Math.fround(t);
+      bounds[k] = f < t ? nextFloat32(f) : f;
+      bounds[k + 8] = f === t ? f : Number.NaN;
+    }
+    const own = shades === this.arrays.shades;
+    if (!own) this.#shadeInput.set(shades.subarray(0, this.#shadeInput.length));
+    this.#block[SHADE_SOURCE] = own ? this.#layout.arrays.shades : this.#layout.shadeInput;
+    return this.#kernel.findBuckets(this.#layout.block);
+  }
+
+  /** Makes a later {@link cut} take the shades already in the output (written by the caller). */
+  useOwnShades(): void {
+    this.#block[SHADE_SOURCE] = this.#layout.arrays.shades;
+  }
+
+  /**
+   * Makes the cuts and pieces of an update with distinct thresholds and no shade on one, as
+   * cutEdgesClean and cutTrianglesClean (subdivide-clean.ts) do, once the buckets, thresholds
+   * and the inputs but the shades are in place, and writes `bucketCounts`; returns the output
+   * vertex count. `topology` must have the sizes the memory was laid out for; its arrays are
+   * copied in if it is not the one they are.
+   */
+  cut(topology: KernelTopology): number {
+    if (topology !== this.#topology) {
+      this.#copyTopology(topology);
+      this.#topology = topology;
+    }
+    return this.#kernel.cut(this.#layout.block);
+  }
+
+  #copyTopology(topology: KernelTopology): void {
+    const buffer = this.#memory.buffer;
+    const at = this.#layout;
+    const n = topology.numTriangles * 3;
+    new Uint32Array(buffer, at.indices, n).set(topology.indices.subarray(0, n));
+    new Uint32Array(buffer, at.triEdges, n).set(topology.triEdges.subarray(0, n));
+    new Uint32Array(buffer, at.edgeFrom, topology.numEdges).set(topology.edgeFrom);
+    new Uint32Array(buffer, at.edgeTo, topology.numEdges).set(topology.edgeTo);
+  }
+}
+
+/**
+ * Lays out a memory for `sizes` and `topology` and starts the kernel in it; null where the
+ * kernel cannot run (see {@link kernelModule}) or the memory would pass 4 GiB or cannot be had.
+ * The kernel writes eight cut entries from the last edge's place on, so `sizes.edgeCuts` must
+ * have room for every cut and 8 more.
+ */
+export function createSubdivisionMemory(
+  topology: KernelTopology,
+  sizes: SubdivisionArraySizes,
+): SubdivisionMemory | null {
+  const module = kernelModule();
+  if (module === null) return null;
+  let bytes = 0;
+  const place = (length: number, size: number) => {
+    const offset = bytes;
+    // 16-byte aligned, for the kernel's 128-bit loads and stores.
+    bytes += Math.ceil((length * size) / 16) * 16;
+    return offset;
+  };
+  const layout: KernelLayout = {
+    block: place(PARAMS.length, 4),
+    indices: place(topology.numTriangles * 3, 4),
+    triEdges: place(topology.numTriangles * 3, 4),
+    edgeFrom: place(topology.numEdges, 4),
+    edgeTo: place(topology.numEdges, 4),
+    shadeInput: place(topology.numVerts, 4),
+    bounds: place(BOUNDS, 4),
+    arrays: {
+      positions: 0,
+      uvs: 0,
+      shades: 0,
+      indices: 0,
+      vertexBuckets: 0,
+      cutEdges: 0,
+      edgeCuts: 0,
+      thresholds: 0,
+      lowerThresholds: 0,
+      edgeStart: 0,
+      spanEnds: 0,
+      cursors: 0,
+      bucketCounts: 0,
+    },
+  };
+  for (const key of Object.keys(ARRAY_TYPES) as (keyof SubdivisionArrays)[]) {
+    layout.arrays[key] = place(sizes[key], ARRAY_TYPES[key].BYTES_PER_ELEMENT);
+  }
+  const pages = Math.max(1, Math.ceil(bytes / PAGE));
+  if (pages > MAX_PAGES) return null;
+  try {
+    const memory = new WebAssembly.Memory({ initial: pages, maximum: pages });
+    const instance = new WebAssembly.Instance(module, { env: { memory } });
+    const kernel = instance.exports as unknown as KernelExports;
+    return new SubdivisionMemory(kernel, memory, layout, sizes, topology);
+  } catch {
+    // Out of memory for it (or instantiation refused): the JavaScript passes need none of it.
+    return null;
+  }
+}
