@@ -2,9 +2,10 @@
  * Subdivision benchmark: {@link subdivide} (the sketch mode's per-update cut into shading
  * buckets) on (a) every surface of every MD3 in the OpenArena player pack, frame 0, and (b) a
  * synthetic bumpy UV sphere of 100,000 triangles, at 4 and 8 buckets, with the light moving
- * every repetition; against a naive polygon clipper that allocates arrays per triangle, measured
- * in the same run, and with the bytes each update allocates measured (run node with
- * --expose-gc, as npm run bench does).
+ * every repetition; with the default engine (the WebAssembly kernel where it runs) and with the
+ * JavaScript engine, whose outputs are checked to be the same, and against a naive polygon
+ * clipper that allocates arrays per triangle, all in the same run; and with the bytes each update
+ * allocates measured (run node with --expose-gc, as npm run bench does).
  *
  *   node --expose-gc --import tsx -e "import('./bench/subdivide.ts')
  *     .then((m) => m.runSubdivideBench()).then((r) => console.log(JSON.stringify(r, null, 1)))"
@@ -20,6 +21,7 @@ import {
   createSubdivisionBuffers,
   defaultThresholds,
   type SubdivisionBuffers,
+  type SubdivisionEngine,
   type SubdivisionTopology,
   subdivide,
 } from '../src/geometry/subdivide.js';
@@ -94,10 +96,16 @@ export interface SubdivideCase {
   /** Means over the timed repetitions. */
   outputTriangles: number;
   outputVertices: number;
+  /** What cut the usual updates of `subdivide` (the default engine here). */
+  engine: SubdivisionEngine;
   subdivide: SubdivideThroughput;
+  /** subdivide with the JavaScript engine (the fallback where WebAssembly is missing). */
+  javascript: SubdivideThroughput;
   naive: SubdivideThroughput;
   /** subdivide's median rate over the naive clipper's. */
   ratio: number;
+  /** subdivide's median rate over the JavaScript engine's. */
+  engineRatio: number;
   allocations: { subdivide: SubdivideAllocations; naive: SubdivideAllocations };
   /** Both made the same triangles per bucket, with the same area, for the first light. */
   verified: { triangles: number; naiveTriangles: number; maxBucketAreaError: number };
@@ -123,6 +131,8 @@ export interface SubdivideBenchResult {
 /** One surface's inputs and its buffers. */
 interface Surface {
   topology: SubdivisionTopology;
+  /** Buffers of the JavaScript engine, to time it in the same run. */
+  js: SubdivisionBuffers;
   positions: Float32Array;
   uvs: Float32Array;
   normals: Float32Array;
@@ -131,7 +141,7 @@ interface Surface {
 }
 
 /** A mesh's surfaces, without buffers yet. */
-type MeshInput = Omit<Surface, 'shades' | 'out'>;
+type MeshInput = Omit<Surface, 'shades' | 'out' | 'js'>;
 
 /** Every surface of every MD3 of the pack, frame 0, shaded with its welded normals. */
 function loadPlayers(): MeshInput[] {
@@ -227,10 +237,10 @@ function shade(surface: Surface, r: number): void {
   }
 }
 
-function updateAll(surfaces: Surface[], thresholds: number[]): void {
+function updateAll(surfaces: Surface[], thresholds: number[], engine: 'out' | 'js'): void {
   for (let i = 0; i < surfaces.length; i++) {
     const s = surfaces[i];
-    subdivide(s.topology, s.positions, s.uvs, s.shades, thresholds, s.out);
+    subdivide(s.topology, s.positions, s.uvs, s.shades, thresholds, s[engine]);
   }
 }
 
@@ -303,6 +313,22 @@ function naiveSubdivide(surface: Surface, thresholds: number[]): NaiveBucket[] {
   return out;
 }
 
+/** Whether two engines' outputs are the same, bit for bit. */
+function sameOutput(a: SubdivisionBuffers, b: SubdivisionBuffers): boolean {
+  const same = (x: ArrayLike<number>, y: ArrayLike<number>, from: number, to: number) => {
+    for (let i = from; i < to; i++) if (!Object.is(x[i], y[i])) return false;
+    return true;
+  };
+  const n = a.vertexCount;
+  if (n !== b.vertexCount || !same(a.bucketCounts, b.bucketCounts, 0, a.maxBuckets)) return false;
+  if (!same(a.positions, b.positions, 0, n * 3) || !same(a.uvs, b.uvs, 0, n * 2)) return false;
+  for (let k = 0; k < a.maxBuckets; k++) {
+    const start = k * a.bucketCapacity;
+    if (!same(a.indices, b.indices, start, start + a.bucketCounts[k])) return false;
+  }
+  return same(a.shades, b.shades, 0, n);
+}
+
 function triangleArea(p: ArrayLike<number>, a: number, b: number, c: number): number {
   const u = [0, 1, 2].map((k) => p[b + k] - p[a + k]);
   const w = [0, 1, 2].map((k) => p[c + k] - p[a + k]);
@@ -324,7 +350,9 @@ function verify(surfaces: Surface[], thresholds: number[]): SubdivideCase['verif
   for (const s of surfaces) {
     shade(s, 0);
     subdivide(s.topology, s.positions, s.uvs, s.shades, thresholds, s.out);
+    subdivide(s.topology, s.positions, s.uvs, s.shades, thresholds, s.js);
     const { out } = s;
+    if (!sameOutput(out, s.js)) throw new Error('bench: the two engines made different output');
     for (let k = 0; k < buckets; k++) {
       const start = k * out.bucketCapacity;
       for (let j = start; j < start + out.bucketCounts[k]; j += 3) {
@@ -431,15 +459,16 @@ function runCase(
     ...s,
     shades: new Float32Array(s.topology.numVerts),
     out: createSubdivisionBuffers(s.topology, buckets),
+    js: createSubdivisionBuffers(s.topology, buckets, { engine: 'js' }),
   }));
   const thresholds = defaultThresholds(buckets);
   const inputTriangles = surfaces.reduce((n, s) => n + s.topology.numTriangles, 0);
   const verified = verify(surfaces, thresholds);
 
-  const timeOurs = (r: number) => {
+  const timeOurs = (r: number, engine: 'out' | 'js' = 'out') => {
     for (const s of surfaces) shade(s, r);
     const start = performance.now();
-    updateAll(surfaces, thresholds);
+    updateAll(surfaces, thresholds, engine);
     return performance.now() - start;
   };
   const timeNaive = (r: number) => {
@@ -464,6 +493,10 @@ function runCase(
       for (let k = 0; k < buckets; k++) outputTriangles += s.out.bucketCounts[k] / 3;
     }
   }
+  // The JavaScript engine the same way, after (it uses buffers of its own).
+  for (let r = 1; r <= settings.warmup; r++) timeOurs(r, 'js');
+  const javascript: number[] = [];
+  for (let r = 1; r <= settings.repetitions; r++) javascript.push(timeOurs(r, 'js'));
   timeNaive(0);
   const naive: number[] = [];
   for (let r = 1; r <= settings.naiveRepetitions; r++) naive.push(timeNaive(r));
@@ -471,7 +504,7 @@ function runCase(
   const allocations = {
     subdivide: measureAllocations(settings.allocationUpdates, (u) => {
       for (let i = 0; i < surfaces.length; i++) shade(surfaces[i], u);
-      updateAll(surfaces, thresholds);
+      updateAll(surfaces, thresholds, 'out');
     }),
     naive: measureAllocations(1, (u) => {
       for (const s of surfaces) {
@@ -481,6 +514,7 @@ function runCase(
     }),
   };
   const a = throughput(ours, inputTriangles);
+  const j = throughput(javascript, inputTriangles);
   const b = throughput(naive, inputTriangles);
   return {
     mesh,
@@ -490,9 +524,12 @@ function runCase(
     inputVertices: surfaces.reduce((n, s) => n + s.topology.numVerts, 0),
     outputTriangles: Math.round(outputTriangles / settings.repetitions),
     outputVertices: Math.round(outputVertices / settings.repetitions),
+    engine: surfaces[0].out.engine,
     subdivide: a,
+    javascript: j,
     naive: b,
     ratio: round(a.medianMTrisPerSec / b.medianMTrisPerSec, 1),
+    engineRatio: round(a.medianMTrisPerSec / j.medianMTrisPerSec, 2),
     allocations,
     verified,
     pass: {

@@ -270,7 +270,12 @@ export class SubdivisionMemory {
       bounds[k + 8] = f === t ? f : Number.NaN;
     }
     const own = shades === this.arrays.shades;
-    if (!own) this.#shadeInput.set(shades.subarray(0, this.#shadeInput.length));
+    if (!own) {
+      const input = this.#shadeInput;
+      // A memcpy when that is all of it; else element by element (subarray would allocate).
+      if (shades.length === input.length) input.set(shades);
+      else for (let v = 0; v < input.length; v++) input[v] = shades[v];
+    }
     this.#block[SHADE_SOURCE] = own ? this.#layout.arrays.shades : this.#layout.shadeInput;
     return this.#kernel.findBuckets(this.#layout.block);
   }

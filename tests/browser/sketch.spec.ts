@@ -108,6 +108,18 @@ async function trianglesDrawn(page: Page): Promise<number> {
   });
 }
 
+/** The engines that cut the CPU-subdivided surfaces shown (see SubdivisionBuffers.engine). */
+async function cutEngines(page: Page): Promise<string[]> {
+  return page.evaluate(() => {
+    const engines = new Set<string>();
+    window.md3toon!.viewer.scene.traverse((o) => {
+      const engine = (o as { buffers?: { engine?: string } }).buffers?.engine;
+      if (engine !== undefined) engines.add(engine);
+    });
+    return [...engines];
+  });
+}
+
 test('CPU subdivision and per-pixel buckets: the same picture but for boundary pixels', async ({
   page,
 }) => {
@@ -120,6 +132,9 @@ test('CPU subdivision and per-pixel buckets: the same picture but for boundary p
     await load(page, `${query}&sketch=cpu`);
     const cpu = await canvas(page);
     const cpuTriangles = await trianglesDrawn(page);
+    // Cut by the WebAssembly kernel, as Chromium runs it (the JavaScript engine is the same
+    // output, checked in tests/geometry/subdivide-wasm.test.ts).
+    expect(await cutEngines(page), `${mapping}: engine`).toEqual(['wasm']);
     await load(page, `${query}&sketch=gpu`);
     const gpu = await canvas(page);
     const gpuTriangles = await trianglesDrawn(page);
