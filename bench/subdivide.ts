@@ -409,8 +409,22 @@ function allocated(updates: number, update: (r: number) => void): { bytes: numbe
 
 const ALLOCATION_TRIES = 3;
 
-/** Bytes per update, net of the measurement's own (see {@link SubdivideAllocations}). */
-function measureAllocations(updates: number, update: (r: number) => void): SubdivideAllocations {
+/** Untimed passes over a measurement's updates before it, to warm every path they take. */
+const ALLOCATION_WARM_PASSES = 3;
+
+/**
+ * Bytes per update, net of the measurement's own (see {@link SubdivideAllocations}), once every
+ * update of the measurement has run {@link ALLOCATION_WARM_PASSES} times: a rare path (on the
+ * sphere at 8 buckets, one light of the 200 puts a shade exactly on a threshold) otherwise runs
+ * its first times in V8's interpreter, which boxes numbers (3 MB for that one update), and that
+ * is V8 compiling, not what an update allocates.
+ */
+function measureAllocations(
+  updates: number,
+  update: (r: number) => void,
+  warmPasses = ALLOCATION_WARM_PASSES,
+): SubdivideAllocations {
+  for (let pass = 0; pass < warmPasses; pass++) for (let r = 0; r < updates; r++) update(r);
   const tries: number[] = [];
   let best = { perUpdate: Number.POSITIVE_INFINITY, gcRan: false };
   for (let i = 0; i < ALLOCATION_TRIES; i++) {
@@ -493,6 +507,13 @@ function runCase(
       for (let k = 0; k < buckets; k++) outputTriangles += s.out.bucketCounts[k] / 3;
     }
   }
+  // Its allocations next, before the JavaScript engine runs: once that has run too, V8 made
+  // new code for the functions both go through during the measurement (a few hundred bytes an
+  // update, then less each try), which is not what an update allocates.
+  const ourAllocations = measureAllocations(settings.allocationUpdates, (u) => {
+    for (let i = 0; i < surfaces.length; i++) shade(surfaces[i], u);
+    updateAll(surfaces, thresholds, 'out');
+  });
   // The JavaScript engine the same way, after (it uses buffers of its own).
   for (let r = 1; r <= settings.warmup; r++) timeOurs(r, 'js');
   const javascript: number[] = [];
@@ -502,16 +523,17 @@ function runCase(
   for (let r = 1; r <= settings.naiveRepetitions; r++) naive.push(timeNaive(r));
 
   const allocations = {
-    subdivide: measureAllocations(settings.allocationUpdates, (u) => {
-      for (let i = 0; i < surfaces.length; i++) shade(surfaces[i], u);
-      updateAll(surfaces, thresholds, 'out');
-    }),
-    naive: measureAllocations(1, (u) => {
-      for (const s of surfaces) {
-        shade(s, u);
-        sink += naiveSubdivide(s, thresholds).length;
-      }
-    }),
+    subdivide: ourAllocations,
+    naive: measureAllocations(
+      1,
+      (u) => {
+        for (const s of surfaces) {
+          shade(s, u);
+          sink += naiveSubdivide(s, thresholds).length;
+        }
+      },
+      0,
+    ),
   };
   const a = throughput(ours, inputTriangles);
   const j = throughput(javascript, inputTriangles);
