@@ -8,6 +8,7 @@ import {
   subdivide,
 } from '../../src/geometry/subdivide.js';
 import { FUZZ_SEED } from '../utils/fuzz.js';
+import { fine, type ShadedMesh, soup as shadedSoup } from '../utils/subdivision-meshes.js';
 
 /**
  * subdivide cuts an update in which no two thresholds are equal and no shade is on one its own
@@ -17,13 +18,7 @@ import { FUZZ_SEED } from '../utils/fuzz.js';
  * come out the same but for that vertex (so every cut vertex one number higher).
  */
 
-interface Mesh {
-  numVerts: number;
-  indices: Uint32Array;
-  positions: Float32Array;
-  uvs: Float32Array;
-  shades: Float32Array;
-}
+type Mesh = ShadedMesh;
 
 const FAST_CHECK = { seed: FUZZ_SEED | 0, numRuns: 300 };
 
@@ -76,37 +71,13 @@ function expectSame(clean: SubdivisionBuffers, general: SubdivisionBuffers, numV
   }
 }
 
-/** Dense values, exact in float32. */
-const fine = fc.integer({ min: -130_000, max: 130_000 }).map((i) => Math.fround(i / 100_000));
 /** 1 to 7 distinct thresholds, ascending. */
 const distinctThresholds = fc
   .uniqueArray(fine, { minLength: 1, maxLength: MAX_BUCKETS - 1 })
   .map((ts) => [...ts].sort((a, b) => a - b));
 
 /** Triangles over a few shared vertices, possibly non-manifold, some with a repeated corner. */
-const soup = fc.integer({ min: 3, max: 10 }).chain((numVerts) =>
-  fc
-    .record({
-      tris: fc.array(fc.tuple(fc.nat(numVerts - 1), fc.nat(numVerts - 1), fc.nat(numVerts - 1)), {
-        minLength: 1,
-        maxLength: 14,
-      }),
-      positions: fc.array(
-        fc.integer({ min: -10_000, max: 10_000 }).map((i) => i / 1000),
-        { minLength: numVerts * 3, maxLength: numVerts * 3 },
-      ),
-      shades: fc.array(fine, { minLength: numVerts, maxLength: numVerts }),
-    })
-    .map(
-      ({ tris, positions, shades }): Mesh => ({
-        numVerts,
-        indices: new Uint32Array(tris.flat()),
-        positions: new Float32Array(positions),
-        uvs: new Float32Array(positions.slice(0, numVerts * 2)),
-        shades: new Float32Array(shades),
-      }),
-    ),
-);
+const soup = shadedSoup({ shade: fine, maxVerts: 10, maxTriangles: 14, repeatedCorners: true });
 
 describe(`subdivide: both ways of cutting agree (FUZZ_SEED=${FUZZ_SEED})`, () => {
   it('cuts an update with distinct thresholds, none on a shade, as the general way does', () => {

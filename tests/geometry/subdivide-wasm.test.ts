@@ -15,6 +15,7 @@ import {
 import { weldSurface } from '../../src/geometry/weld.js';
 import { FUZZ_SEED } from '../utils/fuzz.js';
 import { readOpenArenaPk3 } from '../utils/openarena.js';
+import { fine, soup as shadedSoup } from '../utils/subdivision-meshes.js';
 
 /**
  * subdivide's WebAssembly kernel (src/wasm/subdivide.ts) against its JavaScript passes: the
@@ -71,39 +72,14 @@ function expectEnginesAgree(mesh: Mesh, thresholds: number[], maxBuckets = MAX_B
   );
 }
 
-/** Values exact in float32, dense enough to put shades on thresholds now and then. */
-const fine = fc.integer({ min: -130_000, max: 130_000 }).map((i) => Math.fround(i / 100_000));
 /** Any double in [-1.3, 1.3], most of them not float32 values. */
 const anyDouble = fc.double({ min: -1.3, max: 1.3, noNaN: true });
 
 const ascending = (values: number[]) => [...values].sort((a, b) => a - b);
 
 /** Triangles over a few shared vertices, possibly non-manifold, some with a repeated corner. */
-function soup(shade: fc.Arbitrary<number>): fc.Arbitrary<Mesh> {
-  return fc.integer({ min: 3, max: 12 }).chain((numVerts) =>
-    fc
-      .record({
-        tris: fc.array(fc.tuple(fc.nat(numVerts - 1), fc.nat(numVerts - 1), fc.nat(numVerts - 1)), {
-          minLength: 1,
-          maxLength: 20,
-        }),
-        positions: fc.array(
-          fc.integer({ min: -10_000, max: 10_000 }).map((i) => i / 1000),
-          { minLength: numVerts * 3, maxLength: numVerts * 3 },
-        ),
-        shades: fc.array(shade, { minLength: numVerts, maxLength: numVerts }),
-      })
-      .map(
-        ({ tris, positions, shades }): Mesh => ({
-          numVerts,
-          indices: new Uint32Array(tris.flat()),
-          positions: new Float32Array(positions),
-          uvs: new Float32Array(positions.slice(0, numVerts * 2).map((x) => x * 0.7 + 0.1)),
-          shades: new Float32Array(shades),
-        }),
-      ),
-  );
-}
+const soup = (shade: fc.Arbitrary<number>) =>
+  shadedSoup({ shade, maxVerts: 12, maxTriangles: 20, repeatedCorners: true });
 
 describe(`subdivide: the WebAssembly kernel and the JavaScript agree (FUZZ_SEED=${FUZZ_SEED})`, () => {
   it('runs here, so that these tests compare two engines', () => {

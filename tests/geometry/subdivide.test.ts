@@ -12,16 +12,9 @@ import {
 } from '../../src/geometry/subdivide.js';
 import { caught } from '../utils/errors.js';
 import { FUZZ_SEED } from '../utils/fuzz.js';
+import { fine, type ShadedMesh, soup as shadedSoup } from '../utils/subdivision-meshes.js';
 
-interface Mesh {
-  numVerts: number;
-  indices: Uint32Array;
-  positions: Float32Array;
-  uvs: Float32Array;
-  shades: Float32Array;
-  /** Welded ids, for meshes split at a seam. */
-  key?: Uint32Array;
-}
+type Mesh = ShadedMesh;
 
 const FAST_CHECK = { seed: FUZZ_SEED | 0, numRuns: 300 };
 
@@ -171,8 +164,6 @@ function expectDisk(out: SubdivisionBuffers, weld: boolean) {
 
 /** Values that are exact in float32 and often equal a threshold from the same set. */
 const coarse = fc.integer({ min: -10, max: 10 }).map((i) => i / 8);
-/** Dense, but (like real shading) never so close to a threshold that a cut lands on a corner. */
-const fine = fc.integer({ min: -130_000, max: 130_000 }).map((i) => Math.fround(i / 100_000));
 const shade = fc.oneof(coarse, fine);
 const thresholdList = (values: fc.Arbitrary<number>) =>
   fc
@@ -181,34 +172,7 @@ const thresholdList = (values: fc.Arbitrary<number>) =>
 const thresholds = fc.oneof(thresholdList(coarse), thresholdList(fine), thresholdList(shade));
 
 /** Triangles over a few shared vertices, possibly non-manifold. */
-const soup = fc.integer({ min: 3, max: 10 }).chain((numVerts) =>
-  fc
-    .record({
-      tris: fc.array(
-        fc
-          .tuple(fc.nat(numVerts - 1), fc.nat(numVerts - 1), fc.nat(numVerts - 1))
-          .filter(([a, b, c]) => a !== b && b !== c && c !== a),
-        { minLength: 1, maxLength: 12 },
-      ),
-      positions: fc.array(
-        fc.integer({ min: -10_000, max: 10_000 }).map((i) => i / 1000),
-        {
-          minLength: numVerts * 3,
-          maxLength: numVerts * 3,
-        },
-      ),
-      shades: fc.array(shade, { minLength: numVerts, maxLength: numVerts }),
-    })
-    .map(
-      ({ tris, positions, shades }): Mesh => ({
-        numVerts,
-        indices: new Uint32Array(tris.flat()),
-        positions: new Float32Array(positions),
-        uvs: new Float32Array(positions.slice(0, numVerts * 2)),
-        shades: new Float32Array(shades),
-      }),
-    ),
-);
+const soup = shadedSoup({ shade, maxVerts: 10, maxTriangles: 12, repeatedCorners: false });
 
 /** A (nx x ny)-cell height field with random diagonals: a disk. */
 function grid(nx: number, ny: number, heights: number[], shades: number[], flips: boolean[]): Mesh {
