@@ -8,6 +8,7 @@
  * @module
  */
 
+import type { SubdivisionBuffers, SubdivisionScratch, SubdivisionTopology } from './subdivide.js';
 import { SUBDIVIDE_WASM_BASE64 } from './subdivide-wasm.generated.js';
 
 /** The kernel's exports (see src/wasm/subdivide.ts): each takes the parameter block's offset. */
@@ -44,36 +45,25 @@ const PARAMS = [
 
 const SHADE_SOURCE = PARAMS.indexOf('shadeSource');
 
-/** The typed arrays of a set of buffers, by name, with their element types. */
-export interface SubdivisionArrays {
-  positions: Float32Array;
-  uvs: Float32Array;
-  shades: Float32Array;
-  indices: Uint32Array;
-  vertexBuckets: Uint8Array;
-  cutEdges: Uint32Array;
-  edgeCuts: Uint32Array;
-  thresholds: Float64Array;
-  lowerThresholds: Float64Array;
-  edgeStart: Int32Array;
-  spanEnds: Uint32Array;
-  cursors: Uint32Array;
-  bucketCounts: Uint32Array;
-}
+/** The typed arrays of a set of buffers (the output's and the scratch's), by name. */
+export type SubdivisionArrays = Pick<
+  SubdivisionBuffers,
+  'positions' | 'uvs' | 'shades' | 'indices' | 'bucketCounts'
+> &
+  Pick<
+    SubdivisionScratch,
+    | 'vertexBuckets'
+    | 'cutEdges'
+    | 'edgeCuts'
+    | 'thresholds'
+    | 'lowerThresholds'
+    | 'edgeStart'
+    | 'spanEnds'
+    | 'cursors'
+  >;
 
 /** Lengths of {@link SubdivisionArrays}, in elements. */
 export type SubdivisionArraySizes = { [K in keyof SubdivisionArrays]: number };
-
-/** The topology as the kernel reads it: what it copies into its memory. */
-interface KernelTopology {
-  numVerts: number;
-  numTriangles: number;
-  numEdges: number;
-  indices: Uint32Array;
-  triEdges: Uint32Array;
-  edgeFrom: Uint32Array;
-  edgeTo: Uint32Array;
-}
 
 type TypedArrayClass =
   | Float32ArrayConstructor
@@ -194,14 +184,14 @@ export class SubdivisionMemory {
   readonly #shadeInput: Float32Array;
   readonly #bounds: Float32Array;
   /** The topology whose arrays are in the memory. */
-  #topology: KernelTopology;
+  #topology: SubdivisionTopology;
 
   constructor(
     kernel: KernelExports,
     memory: WebAssembly.Memory,
     layout: KernelLayout,
     sizes: SubdivisionArraySizes,
-    topology: KernelTopology,
+    topology: SubdivisionTopology,
   ) {
     this.#kernel = kernel;
     this.#memory = memory;
@@ -292,7 +282,7 @@ export class SubdivisionMemory {
    * vertex count. `topology` must have the sizes the memory was laid out for; its arrays are
    * copied in if it is not the one they are.
    */
-  cut(topology: KernelTopology): number {
+  cut(topology: SubdivisionTopology): number {
     if (topology !== this.#topology) {
       this.#copyTopology(topology);
       this.#topology = topology;
@@ -300,7 +290,7 @@ export class SubdivisionMemory {
     return this.#kernel.cut(this.#layout.block);
   }
 
-  #copyTopology(topology: KernelTopology): void {
+  #copyTopology(topology: SubdivisionTopology): void {
     const buffer = this.#memory.buffer;
     const at = this.#layout;
     const n = topology.numTriangles * 3;
@@ -318,7 +308,7 @@ export class SubdivisionMemory {
  * have room for every cut and 8 more.
  */
 export function createSubdivisionMemory(
-  topology: KernelTopology,
+  topology: SubdivisionTopology,
   sizes: SubdivisionArraySizes,
 ): SubdivisionMemory | null {
   const module = kernelModule();
