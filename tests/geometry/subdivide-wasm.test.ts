@@ -1,5 +1,5 @@
 import fc from 'fast-check';
-import { describe, expect, it } from 'vitest';
+import { afterEach, describe, expect, it, vi } from 'vitest';
 import { parseMD3 } from '../../src/formats/md3/read.js';
 import { PK3Archive } from '../../src/formats/pk3.js';
 import {
@@ -268,5 +268,29 @@ describe('subdivide: the WebAssembly kernel in use', () => {
     expectSame(out, cut(other, mesh, [0.3, 0.7], 'js'));
     subdivide(topology, mesh.positions, mesh.uvs, mesh.shades, [0.3, 0.7], out);
     expectSame(out, cut(topology, mesh, [0.3, 0.7], 'js'));
+  });
+});
+
+describe('subdivide without WebAssembly', () => {
+  afterEach(() => {
+    vi.unstubAllGlobals();
+    vi.resetModules();
+  });
+
+  it('falls back to the JavaScript engine, and refuses engine "wasm" with a clear error', async () => {
+    vi.resetModules();
+    vi.stubGlobal('WebAssembly', undefined);
+    const fresh = await import('../../src/geometry/subdivide.js');
+    expect(fresh.subdivisionWasmAvailable()).toBe(false);
+    const topology = fresh.buildSubdivisionTopology(new Uint32Array([0, 1, 2]), 3);
+    const out = fresh.createSubdivisionBuffers(topology, 4);
+    expect(out.engine).toBe('js');
+    const positions = new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]);
+    const uvs = new Float32Array(6);
+    fresh.subdivide(topology, positions, uvs, new Float32Array([0.1, 0.6, 0.9]), [0.5], out);
+    expect(out.vertexCount).toBe(5);
+    expect(() => fresh.createSubdivisionBuffers(topology, 4, { engine: 'wasm' })).toThrow(
+      /the WebAssembly kernel cannot run here/,
+    );
   });
 });
