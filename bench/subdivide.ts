@@ -34,8 +34,10 @@ export interface SubdivideBenchOptions {
 }
 
 interface SubdivideBenchSettings {
-  /** Untimed updates before timing. */
+  /** Untimed updates before timing, at least. */
   warmup: number;
+  /** And untimed for at least this long (ms), per engine and case. */
+  warmupMs: number;
   /** Timed updates of subdivide, each with its own light. */
   repetitions: number;
   /** Timed updates of the naive clipper (with the lights of subdivide's first ones). */
@@ -44,9 +46,15 @@ interface SubdivideBenchSettings {
   allocationUpdates: number;
 }
 
-/** 20 warm-up updates: with 5, the first case (the players at 4 buckets) measured 12-19 M/s. */
+/**
+ * 20 warm-up updates and a second: with 5 updates, the first case (the players at 4 buckets)
+ * measured 12-19 M/s; with 20 and no time, the WebAssembly kernel of one run on a busy machine
+ * was still V8's first compile (Liftoff) through the first case, at 19.6 M/s instead of 31-33,
+ * and went over to the optimised one (TurboFan) 5 updates into the second.
+ */
 export const SUBDIVIDE_BENCH_DEFAULTS: Readonly<SubdivideBenchSettings> = Object.freeze({
   warmup: 20,
+  warmupMs: 1000,
   repetitions: 21,
   naiveRepetitions: 15,
   allocationUpdates: 200,
@@ -54,6 +62,7 @@ export const SUBDIVIDE_BENCH_DEFAULTS: Readonly<SubdivideBenchSettings> = Object
 
 const QUICK: Readonly<SubdivideBenchSettings> = Object.freeze({
   warmup: 10,
+  warmupMs: 0,
   repetitions: 15,
   naiveRepetitions: 5,
   allocationUpdates: 50,
@@ -115,6 +124,7 @@ export interface SubdivideCase {
 export interface SubdivideBenchResult {
   source: string;
   warmup: number;
+  warmupMs: number;
   repetitions: number;
   naiveRepetitions: number;
   /**
@@ -463,6 +473,14 @@ function throughput(ms: readonly number[], triangles: number): SubdivideThroughp
   };
 }
 
+/** Untimed updates: `settings.warmup` of them, and more until `settings.warmupMs` have passed. */
+function warm(settings: Readonly<SubdivideBenchSettings>, update: (r: number) => void): void {
+  const start = performance.now();
+  for (let r = 1; r <= settings.warmup || performance.now() - start < settings.warmupMs; r++) {
+    update(r);
+  }
+}
+
 function runCase(
   mesh: SubdivideCase['mesh'],
   inputs: MeshInput[],
@@ -496,7 +514,7 @@ function runCase(
   // no garbage, and a collection only evicts its buffers from the caches), then the naive
   // clipper's: between them, its hundreds of megabytes of garbage would leave subdivide's buffers
   // out of the caches too (which cost it a third on the players when they were interleaved).
-  for (let r = 1; r <= settings.warmup; r++) timeOurs(r);
+  warm(settings, (r) => timeOurs(r));
   const ours: number[] = [];
   let outputTriangles = 0;
   let outputVertices = 0;
@@ -515,7 +533,7 @@ function runCase(
     updateAll(surfaces, thresholds, 'out');
   });
   // The JavaScript engine the same way, after (it uses buffers of its own).
-  for (let r = 1; r <= settings.warmup; r++) timeOurs(r, 'js');
+  warm(settings, (r) => timeOurs(r, 'js'));
   const javascript: number[] = [];
   for (let r = 1; r <= settings.repetitions; r++) javascript.push(timeOurs(r, 'js'));
   timeNaive(0);
@@ -583,6 +601,7 @@ export async function runSubdivideBench(
   return {
     source: OPENARENA_PK3,
     warmup: settings.warmup,
+    warmupMs: settings.warmupMs,
     repetitions: settings.repetitions,
     naiveRepetitions: settings.naiveRepetitions,
     gcExposed: collect !== undefined,
