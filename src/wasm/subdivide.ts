@@ -7,8 +7,9 @@
  * The caller (src/geometry/subdivide-wasm.ts) lays the memory out and writes, once, a block of
  * int32 parameters (see `Param`) that the exports read: sizes, and the byte offsets of the
  * arrays (int32 and float32 arrays of the topology and output, a byte per vertex for its bucket,
- * float64 thresholds padded with +Infinity to 8). One call per pass, not one per function: calls
- * into a different instance per surface each went through V8's generic wrapper, 0.3 us a call.
+ * float64 thresholds padded with +Infinity to 8). Two calls an update (findBuckets, then cut),
+ * not one per pass with its arguments: calls into a different instance per surface each went
+ * through V8's generic wrapper, 0.3 us a call.
  *
  * Why it is built the way it is (measured on the OpenArena players at 8 buckets, 2-core VM):
  * the JavaScript passes ported as they are ran only 1.2 times quicker, as their time goes to
@@ -57,7 +58,8 @@ function param(block: usize, p: Param): i32 {
  * Four shades a step, compared in float32 with `bounds`, which the caller writes from the
  * thresholds t: first, per t, the least float32 not below it, which a float32 shade is at least
  * exactly when it is at least t; then t itself where it is a float32, else NaN, which a shade
- * equals exactly when it equals t. (The float64 search of the last shades took 4.9 ns a vertex.)
+ * equals exactly when it equals t. (A float64 binary search, a shade a step, took 4.9 ns a
+ * vertex; this, 1.5.)
  */
 export function findBuckets(block: usize): i32 {
   const count = param(block, Param.numVerts);
