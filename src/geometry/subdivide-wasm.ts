@@ -32,7 +32,6 @@ const PARAMS = [
   'edgeCuts',
   'edgeStart',
   'thresholds',
-  'lowerThresholds',
   'positions',
   'uvs',
   'shades',
@@ -88,25 +87,18 @@ const ARRAY_TYPES: { [K in keyof SubdivisionArrays]: TypedArrayClass } = {
   bucketCounts: Uint32Array,
 };
 
+const ARRAY_KEYS = Object.keys(ARRAY_TYPES) as (keyof SubdivisionArrays)[];
+
+/** The arrays, each made by `make` from its name. */
+function makeArrays(
+  make: <K extends keyof SubdivisionArrays>(key: K) => SubdivisionArrays[K],
+): SubdivisionArrays {
+  return Object.fromEntries(ARRAY_KEYS.map((key) => [key, make(key)])) as SubdivisionArrays;
+}
+
 /** The arrays of a set of buffers in ordinary memory, for the JavaScript passes. */
 export function allocateArrays(sizes: SubdivisionArraySizes): SubdivisionArrays {
-  const make = <K extends keyof SubdivisionArrays>(key: K) =>
-    new ARRAY_TYPES[key](sizes[key]) as SubdivisionArrays[K];
-  return {
-    positions: make('positions'),
-    uvs: make('uvs'),
-    shades: make('shades'),
-    indices: make('indices'),
-    vertexBuckets: make('vertexBuckets'),
-    cutEdges: make('cutEdges'),
-    edgeCuts: make('edgeCuts'),
-    thresholds: make('thresholds'),
-    lowerThresholds: make('lowerThresholds'),
-    edgeStart: make('edgeStart'),
-    spanEnds: make('spanEnds'),
-    cursors: make('cursors'),
-    bucketCounts: make('bucketCounts'),
-  };
+  return makeArrays((key) => new ARRAY_TYPES[key](sizes[key]) as SubdivisionArrays[typeof key]);
 }
 
 /** Thresholds the kernel compares with (the 8th, +Infinity, it needs not). */
@@ -197,23 +189,14 @@ export class SubdivisionMemory {
     this.#memory = memory;
     this.#layout = layout;
     const buffer = memory.buffer;
-    const view = <K extends keyof SubdivisionArrays>(key: K) =>
-      new ARRAY_TYPES[key](buffer, layout.arrays[key], sizes[key]) as SubdivisionArrays[K];
-    this.arrays = {
-      positions: view('positions'),
-      uvs: view('uvs'),
-      shades: view('shades'),
-      indices: view('indices'),
-      vertexBuckets: view('vertexBuckets'),
-      cutEdges: view('cutEdges'),
-      edgeCuts: view('edgeCuts'),
-      thresholds: view('thresholds'),
-      lowerThresholds: view('lowerThresholds'),
-      edgeStart: view('edgeStart'),
-      spanEnds: view('spanEnds'),
-      cursors: view('cursors'),
-      bucketCounts: view('bucketCounts'),
-    };
+    this.arrays = makeArrays(
+      (key) =>
+        new ARRAY_TYPES[key](
+          buffer,
+          layout.arrays[key],
+          sizes[key],
+        ) as SubdivisionArrays[typeof key],
+    );
     this.#shadeInput = new Float32Array(buffer, layout.shadeInput, topology.numVerts);
     this.#block = new Int32Array(buffer, layout.block, PARAMS.length);
     this.#bounds = new Float32Array(buffer, layout.bounds, BOUNDS);
@@ -236,11 +219,6 @@ export class SubdivisionMemory {
     });
     this.#topology = topology;
     this.#copyTopology(topology);
-  }
-
-  /** Bytes of WebAssembly memory these buffers hold. */
-  get byteLength(): number {
-    return this.#memory.buffer.byteLength;
   }
 
   /**
@@ -328,25 +306,10 @@ export function createSubdivisionMemory(
     edgeTo: place(topology.numEdges, 4),
     shadeInput: place(topology.numVerts, 4),
     bounds: place(BOUNDS, 4),
-    arrays: {
-      positions: 0,
-      uvs: 0,
-      shades: 0,
-      indices: 0,
-      vertexBuckets: 0,
-      cutEdges: 0,
-      edgeCuts: 0,
-      thresholds: 0,
-      lowerThresholds: 0,
-      edgeStart: 0,
-      spanEnds: 0,
-      cursors: 0,
-      bucketCounts: 0,
-    },
+    arrays: Object.fromEntries(
+      ARRAY_KEYS.map((key) => [key, place(sizes[key], ARRAY_TYPES[key].BYTES_PER_ELEMENT)]),
+    ) as KernelLayout['arrays'],
   };
-  for (const key of Object.keys(ARRAY_TYPES) as (keyof SubdivisionArrays)[]) {
-    layout.arrays[key] = place(sizes[key], ARRAY_TYPES[key].BYTES_PER_ELEMENT);
-  }
   const pages = Math.max(1, Math.ceil(bytes / PAGE));
   if (pages > MAX_PAGES) return null;
   try {

@@ -35,7 +35,6 @@ enum Param {
   flat,
   edgeStart,
   thresholds,
-  lowerThresholds,
   positions,
   uvs,
   shades,
