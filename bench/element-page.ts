@@ -11,11 +11,11 @@
  * cannot draw in between.
  */
 import { WebGLRenderer } from 'three';
-import { loadFromURL } from '../src/app/remote.js';
-import { Stage } from '../src/app/stage.js';
 import { settingsFromAttributes } from '../src/element/attributes.js';
 import { MD3ViewerElement } from '../src/element/define.js';
 import { existingSharedRenderer, sharedRenderer } from '../src/element/shared-renderer.js';
+import { loadFromURL } from '../src/view/remote.js';
+import { Stage } from '../src/view/stage.js';
 import type {
   ElementBenchPage,
   ElementPageOptions,

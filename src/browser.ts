@@ -9,8 +9,6 @@
  * defineMD3Viewer();
  */
 
-export { fetchBytes, loadFromURL, RemoteError, type RemoteErrorCode } from './app/remote.js';
-export { type Source, Stage } from './app/stage.js';
 export {
   defineMD3Viewer,
   errorCode,
@@ -24,3 +22,5 @@ export {
 export { SharedRenderer, sharedRenderer } from './element/shared-renderer.js';
 export * from './index.js';
 export * from './three/index.js';
+export { fetchBytes, loadFromURL, RemoteError, type RemoteErrorCode } from './view/remote.js';
+export { type Source, Stage } from './view/stage.js';

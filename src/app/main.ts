@@ -11,10 +11,10 @@ import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { ContentCache } from '../three/content.js';
 import { createSketchTexture } from '../three/sketch-texture.js';
 import { decodeImage } from '../three/textures.js';
+import { fetchBytes, loadFromURL } from '../view/remote.js';
+import { type AppParams, parseParams, serializeParams } from '../view/settings.js';
 import { filesFromDrop, filesFromList, onReadProgress } from './drop.js';
 import { createPanel, fromAngles, toAngles } from './panel.js';
-import { type AppParams, parseParams, serializeParams } from './params.js';
-import { fetchBytes, loadFromURL } from './remote.js';
 import { fetchPlayer } from './sample.js';
 import { type Source, Viewer } from './viewer.js';
 

@@ -4,7 +4,7 @@
  */
 import GUI from 'lil-gui';
 import { ANIMATION_NAMES } from '../formats/animation.js';
-import type { Vec3 } from './params.js';
+import type { Vec3 } from '../view/settings.js';
 import type { Viewer } from './viewer.js';
 
 export interface PanelActions {

@@ -5,10 +5,10 @@
 import { type Box3, Color, WebGLRenderer } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { renderToBlob } from '../three/snapshot.js';
-import type { AppParams } from './params.js';
-import { Stage } from './stage.js';
+import type { AppParams } from '../view/settings.js';
+import { Stage } from '../view/stage.js';
 
-export type { Source } from './stage.js';
+export type { Source } from '../view/stage.js';
 
 export class Viewer extends Stage {
   readonly renderer: WebGLRenderer;

@@ -11,9 +11,9 @@ import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
 import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
-import { parseParams } from '../app/params.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import { normalizePK3Path, PK3Archive } from '../formats/pk3.js';
+import { parseParams } from '../view/settings.js';
 import { CHROMIUM_ARGS, CHROMIUM_PATH } from './chromium.js';
 import {
   type CLIIO,

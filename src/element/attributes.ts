@@ -1,5 +1,5 @@
 /**
- * `<md3-viewer>`'s attributes, read with the page's own parser (src/app/params.ts): the same
+ * `<md3-viewer>`'s attributes, read with the page's own parser (src/view/settings.ts): the same
  * names mean the same values and the same checks on the page and on the element. Pure: no DOM.
  */
 import {
@@ -8,7 +8,7 @@ import {
   parseHexColor,
   parseParams,
   type Warn,
-} from '../app/params.js';
+} from '../view/settings.js';
 
 /** Attributes that are drawing settings: each is one of the page's parameters. */
 export const SETTING_ATTRIBUTES = {

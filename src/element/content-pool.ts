@@ -3,7 +3,7 @@
  * file (the same pk3 with any `#path`, or the same folder or .md3 with the same skin) fetch and
  * parse it once and share its textures; it is freed when the last of them lets go.
  */
-import { loadFromURL, pickInArchive, type RemoteContent, splitSource } from '../app/remote.js';
+import { loadFromURL, pickInArchive, type RemoteContent, splitSource } from '../view/remote.js';
 
 interface Entry {
   /** The content loaded for the key (for an archive: its own first pick). */

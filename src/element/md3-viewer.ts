@@ -13,9 +13,6 @@
  */
 import { Color, Spherical, Vector3, type WebGLRenderer } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import type { AppParams } from '../app/params.js';
-import { RemoteError } from '../app/remote.js';
-import { Stage } from '../app/stage.js';
 import type { AnimationName } from '../formats/animation.js';
 import { ImageError } from '../formats/image.js';
 import { MD3Error } from '../formats/md3/errors.js';
@@ -25,6 +22,9 @@ import { VFSError } from '../formats/vfs.js';
 import type { ContentDiagnostic } from '../three/content.js';
 import { PlayerError } from '../three/player.js';
 import { renderToBlob, type SnapshotOptions } from '../three/snapshot.js';
+import { RemoteError } from '../view/remote.js';
+import type { AppParams } from '../view/settings.js';
+import { Stage } from '../view/stage.js';
 import {
   OBSERVED_ATTRIBUTES,
   type ObservedAttribute,

@@ -1,6 +1,6 @@
 /**
  * Screenshot tests of the cel shading and outlines, one page load per configuration (URL
- * parameters, see src/app/params.ts), several configurations per test to keep the run short.
+ * parameters, see src/view/settings.ts), several configurations per test to keep the run short.
  * Every picture is frozen with `frame=`, compared with its committed baseline
  * (tests/browser/__screenshots__/), and also checked for its content, so that a baseline
  * regenerated from a broken picture does not pass unnoticed.

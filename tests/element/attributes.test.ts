@@ -1,5 +1,4 @@
 import { describe, expect, it } from 'vitest';
-import { APP_DEFAULTS } from '../../src/app/params.js';
 import {
   OBSERVED_ATTRIBUTES,
   parseBackground,
@@ -8,6 +7,7 @@ import {
   parseSpeed,
   settingsFromAttributes,
 } from '../../src/element/attributes.js';
+import { APP_DEFAULTS } from '../../src/view/settings.js';
 
 const attrs = (map: Record<string, string>) => (name: string) => map[name] ?? null;
 const DEG = Math.PI / 180;

@@ -5,9 +5,9 @@
 import { readdirSync, readFileSync } from 'node:fs';
 import { zipSync } from 'fflate';
 import { describe, expect, it } from 'vitest';
-import { loadFromURL, RemoteError } from '../../src/app/remote.js';
 import { MD3Error } from '../../src/formats/md3/errors.js';
 import { PK3Error } from '../../src/formats/pk3-error.js';
+import { loadFromURL, RemoteError } from '../../src/view/remote.js';
 
 const TOONBOT_DIR = 'public/models/players/toonbot/';
 const TOONBOT: Record<string, Uint8Array> = Object.fromEntries(

@@ -1,5 +1,10 @@
 import { describe, expect, it } from 'vitest';
-import { APP_DEFAULTS, parseHexColor, parseParams, serializeParams } from '../../src/app/params.js';
+import {
+  APP_DEFAULTS,
+  parseHexColor,
+  parseParams,
+  serializeParams,
+} from '../../src/view/settings.js';
 
 function parse(query: string) {
   const warnings: string[] = [];

@@ -20,6 +20,7 @@ import {
 } from 'three';
 import type { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { TGALoader } from 'three/examples/jsm/loaders/TGALoader.js';
+import type { PlayerFiles } from '../app/sample.js';
 import type { AnimationName } from '../formats/animation.js';
 import { frameForTime } from '../formats/animation-time.js';
 import { type Catalogue, catalogue } from '../formats/catalogue.js';
@@ -30,8 +31,7 @@ import { MD3Object, type MD3ObjectOptions, type SurfaceLook } from '../three/md3
 import { loadModel, loadPlayer, type MD3Player } from '../three/player.js';
 import { createDefaultSketchTexture } from '../three/sketch-texture.js';
 import { averageColor } from '../toon/ramp.js';
-import type { AppParams } from './params.js';
-import type { PlayerFiles } from './sample.js';
+import type { AppParams } from './settings.js';
 
 /** What the viewer shows, before it is built into three.js objects. */
 export type Source =
