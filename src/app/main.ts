@@ -1,10 +1,10 @@
 /**
- * The viewer page: starts on the bundled sample; drop files, folders or a .pk3 anywhere (or use
+ * The viewer page: starts on the bundled sample (an ordinary player folder); drop files, folders or a .pk3 anywhere (or use
  * Open files…) to see them; the panel tunes every setting live; the settings live in the URL
  * hash (a link reproduces the view) and in localStorage (a visit resumes the last one).
  */
 import { Box3, type DataArrayTexture, Vector3 } from 'three';
-import { catalogue } from '../formats/catalogue.js';
+import { defaultPick } from '../formats/catalogue.js';
 import { positionsToYUp } from '../formats/md3/coords.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
@@ -12,27 +12,30 @@ import { ContentCache } from '../three/content.js';
 import { createSketchTexture } from '../three/sketch-texture.js';
 import { decodeImage } from '../three/textures.js';
 import { fetchBytes, loadFromURL } from '../view/remote.js';
-import { type AppParams, parseParams, serializeParams } from '../view/settings.js';
+import { parseSettings, type Settings, serializeSettings } from '../view/settings.js';
 import { filesFromDrop, filesFromList, onReadProgress } from './drop.js';
 import { createPanel, fromAngles, toAngles } from './panel.js';
-import { fetchPlayer } from './sample.js';
 import { type Source, Viewer } from './viewer.js';
 
-const SAMPLE = `${import.meta.env.BASE_URL}models/players/toonbot`;
+/** What the page shows when the URL names nothing: a player folder, walking and waving. */
+const SAMPLE = {
+  url: `${import.meta.env.BASE_URL}models/players/toonbot/`,
+  settings: { legsAnimation: 'LEGS_WALK', torsoAnimation: 'TORSO_GESTURE' },
+} as const satisfies { url: string; settings: Partial<Settings> };
 const STORAGE_KEY = 'md3-toon settings';
 
 /**
  * The settings: the URL query, then the hash (a shared link), else the last visit's. Invalid
  * values warn and keep their defaults.
  */
-function initialParams(): AppParams {
+function initialParams(): Settings {
   const query = new URLSearchParams(window.location.search);
   const hash = new URLSearchParams(window.location.hash.slice(1));
   const stored = hash.size === 0 && query.size === 0 ? localStorage.getItem(STORAGE_KEY) : null;
   const merged = new URLSearchParams(stored ?? '');
   for (const [k, v] of query) merged.set(k, v);
   for (const [k, v] of hash) merged.set(k, v);
-  return parseParams(merged);
+  return parseSettings(merged);
 }
 
 const params = initialParams();
@@ -55,7 +58,7 @@ const save = { scale: 1, transparent: false };
 
 /** Puts the settings in the hash and localStorage (not the one-shot ones of md3-toon render). */
 function remember(): void {
-  const text = serializeParams(params);
+  const text = serializeSettings(params);
   history.replaceState(
     null,
     '',
@@ -272,17 +275,12 @@ async function open(files: VFSFile[], label: string): Promise<void> {
     return;
   }
   const content = new ContentCache(vfs);
-  const cat = catalogue(vfs);
-  const player = cat.players[0]?.name;
-  const model = player ? undefined : cat.models[0]?.path;
-  if (!player && !model) {
+  const pick = defaultPick(content.catalogue());
+  if (!pick) {
     setStatus(`${label}: no MD3 models in it`, 'error');
     return;
   }
-  const ok = await show(
-    { kind: 'content', content, label, ...(player ? { player } : {}), ...(model ? { model } : {}) },
-    label,
-  );
+  const ok = await show({ kind: 'content', content, label, ...pick }, label);
   if (ok) showCatalogue(content, label);
 }
 
@@ -377,7 +375,7 @@ canvas.addEventListener('pointerup', () => {
   remember();
 });
 
-const MODE_KEYS: Record<string, AppParams['mode']> = {
+const MODE_KEYS: Record<string, Settings['mode']> = {
   '1': 'cel',
   '2': 'sketch',
   '3': 'plain',
@@ -413,8 +411,11 @@ async function strokeTexture(files: VFSFile[]): Promise<DataArrayTexture> {
   return createSketchTexture(images, 256);
 }
 
-/** `model=`: a .md3, a .pk3 or a folder listing on this site. */
-async function startFromURL(url: string): Promise<void> {
+/**
+ * `model=`: a .md3, a .pk3 or a folder listing on this site; or the sample's folder, with the
+ * settings it asks for.
+ */
+async function startFromURL(url: string, settings?: Partial<Settings>): Promise<void> {
   if (/\.md3$/i.test(url)) {
     const model = parseMD3(await fetchBytes(url));
     // A bare model from a URL holds a frame (0 unless frame= says), framed on its bounds.
@@ -427,16 +428,22 @@ async function startFromURL(url: string): Promise<void> {
   // A .pk3 or a player folder (listed as JSON, or read file by file).
   const { source } = await loadFromURL(url, {
     skin: params.skin,
-    listing: 'first',
+    // The sample is served as plain files: no request for a listing it cannot answer.
+    listing: settings ? 'fallback' : 'first',
     onProgress: (fraction) => {
       progress.hidden = fraction >= 1;
       progress.value = fraction;
     },
   });
   const content = source.content;
-  const player = params.player ?? source.player ?? catalogue(content.vfs).players[0]?.name;
+  const player = params.player ?? source.player;
   if (player === undefined) throw new Error(`${url}: no player models in it`);
-  await viewer.show({ kind: 'content', content, label: url, player });
+  await viewer.show({
+    ...source,
+    label: url,
+    player,
+    ...(settings ? { settings } : {}),
+  });
   showCatalogue(content, url);
 }
 
@@ -445,21 +452,18 @@ async function start(): Promise<void> {
     status.hidden = true;
     info.hidden = true;
   }
-  setStatus('Loading the sample model…', 'loading');
+  setStatus(params.model ? `Loading ${params.model}…` : 'Loading the sample model…', 'loading');
   try {
     if (params.mode === 'sketch' && params.strokes) {
       viewer.setStrokes(await loadStrokes(params.strokes), params.buckets);
     }
     if (params.model !== undefined) await startFromURL(params.model);
-    else await viewer.show({ kind: 'sample', files: await fetchPlayer(SAMPLE) });
-    // The sample is framed on its first frame, whatever the time or `frame=`.
+    else await startFromURL(SAMPLE.url, SAMPLE.settings);
     const shown = viewer.shown;
     setStatus(
       shown?.player
         ? `${shown.label}: 3 parts, ${viewer.info().surfaces} surfaces, ${shown.diagnostics.length} diagnostics`
-        : viewer.source?.kind === 'sample'
-          ? `toonbot: 3 parts, ${viewer.info().surfaces} surfaces`
-          : `${shown?.objects[0]?.model.name || params.model}: ${viewer.info().surfaces} surfaces, ${viewer.info().frames} frames`,
+        : `${shown?.objects[0]?.model.name || params.model}: ${viewer.info().surfaces} surfaces, ${viewer.info().frames} frames`,
       'ready',
     );
     panel?.refresh(shown?.player ? shown.player.info.skins.map((s) => s.name) : undefined);
@@ -508,7 +512,7 @@ declare global {
       render: () => void;
       pause: typeof pause;
       /** The settings (after validation), live. */
-      params: AppParams;
+      params: Settings;
       snapshot: Viewer['snapshot'];
     };
   }

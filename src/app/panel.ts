@@ -1,10 +1,10 @@
 /**
- * The viewer's settings panel (lil-gui): every control edits the page's settings (AppParams) or
+ * The viewer's settings panel (lil-gui): every control edits the page's settings (src/view/settings.ts) or
  * the viewer's playback state, and says whether the model must be rebuilt or only redrawn.
  */
 import GUI from 'lil-gui';
 import { ANIMATION_NAMES } from '../formats/animation.js';
-import type { Vec3 } from '../view/settings.js';
+import { SETTINGS, type Vec3 } from '../view/settings.js';
 import type { Viewer } from './viewer.js';
 
 export interface PanelActions {
@@ -47,7 +47,7 @@ export function createPanel(
   const redraw = () => actions.changed(false);
 
   gui.add(actions, 'open').name('Open files…');
-  gui.add(p, 'mode', ['cel', 'sketch', 'plain', 'normals']).name('Mode').onChange(rebuild);
+  gui.add(p, 'mode', SETTINGS.mode.choices).name('Mode').onChange(rebuild);
 
   const cel = gui.addFolder('Cel');
   cel
@@ -71,10 +71,10 @@ export function createPanel(
     rebuild();
   };
   cel.add(thresholds, 'text').name('Thresholds').onFinishChange(setThresholds);
-  cel.add(p, 'shading', 0, 1, 0.01).name('Shading factor').onChange(rebuild);
-  cel.add(p, 'shade', ['vertex', 'fragment']).name('dot(N, L) per').onChange(rebuild);
-  cel.add(p, 'color', ['flat', 'texture']).name('Colour').onChange(rebuild);
-  cel.add(p, 'normals', ['file', 'computed']).name('Normals').onChange(rebuild);
+  cel.add(p, 'shadingFactor', 0, 1, 0.01).name('Shading factor').onChange(rebuild);
+  cel.add(p, 'shade', SETTINGS.shade.choices).name('dot(N, L) per').onChange(rebuild);
+  cel.add(p, 'color', SETTINGS.color.choices).name('Colour').onChange(rebuild);
+  cel.add(p, 'normals', SETTINGS.normals.choices).name('Normals').onChange(rebuild);
 
   const sketch = gui.addFolder('Sketch');
   sketch
@@ -85,15 +85,15 @@ export function createPanel(
       p.strokes = undefined;
       rebuild();
     });
-  sketch.add(p, 'sketch', ['cpu', 'gpu']).name('Method').onChange(rebuild);
-  sketch.add(p, 'mapping', ['screen', 'uv', 'object']).name('Mapping').onChange(rebuild);
+  sketch.add(p, 'sketchMethod', SETTINGS.sketchMethod.choices).name('Method').onChange(rebuild);
+  sketch.add(p, 'mapping', SETTINGS.mapping.choices).name('Mapping').onChange(rebuild);
   sketch.add(p, 'strokeScale', 0.25, 8, 0.05).name('Stroke scale').onChange(rebuild);
   sketch.add(p, 'blend', 0, 0.5, 0.01).name('Blend band').onChange(rebuild);
-  sketch.add(p, 'debug', ['none', 'buckets']).name('Show buckets').onChange(rebuild);
+  sketch.add(p, 'debug', SETTINGS.debug.choices).name('Show buckets').onChange(rebuild);
 
   const outline = gui.addFolder('Outline');
-  outline.add(p, 'outline', ['backface', 'silhouette', 'none']).name('Outline').onChange(rebuild);
-  outline.add(p, 'width', 0.5, 16, 0.5).name('Width (px)').onChange(rebuild);
+  outline.add(p, 'outline', SETTINGS.outline.choices).name('Outline').onChange(rebuild);
+  outline.add(p, 'outlineWidth', 0.5, 16, 0.5).name('Width (px)').onChange(rebuild);
   const lineColor = { value: hex(p.outlineColor) };
   outline
     .addColor(lineColor, 'value')
@@ -112,11 +112,14 @@ export function createPanel(
   };
   light.add(angles, 'azimuth', -180, 180, 1).name('Azimuth').onChange(setLight);
   light.add(angles, 'elevation', -90, 90, 1).name('Elevation').onChange(setLight);
-  light.add(p, 'lightSpace', ['world', 'view']).name('Follows camera as').onChange(rebuild);
+  light
+    .add(p, 'lightSpace', SETTINGS.lightSpace.choices)
+    .name('Follows camera as')
+    .onChange(rebuild);
 
   const animation = gui.addFolder('Animation');
   const names = ['(default)', ...ANIMATION_NAMES];
-  const anims = { legs: p.legs ?? '(default)', torso: p.torso ?? '(default)' };
+  const anims = { legs: p.legsAnimation ?? '(default)', torso: p.torsoAnimation ?? '(default)' };
   animation
     .add(
       anims,
@@ -125,7 +128,7 @@ export function createPanel(
     )
     .name('Legs')
     .onChange((v: string) => {
-      p.legs = v === '(default)' ? undefined : v;
+      p.legsAnimation = v === '(default)' ? undefined : v;
       rebuild();
     });
   animation
@@ -136,7 +139,7 @@ export function createPanel(
     )
     .name('Torso')
     .onChange((v: string) => {
-      p.torso = v === '(default)' ? undefined : v;
+      p.torsoAnimation = v === '(default)' ? undefined : v;
       rebuild();
     });
   animation.add(viewer, 'playing').name('Play').listen().onChange(redraw);

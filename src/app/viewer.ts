@@ -5,7 +5,7 @@
 import { type Box3, Color, WebGLRenderer } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { renderToBlob } from '../three/snapshot.js';
-import type { AppParams } from '../view/settings.js';
+import type { Settings } from '../view/settings.js';
 import { Stage } from '../view/stage.js';
 
 export type { Source } from '../view/stage.js';
@@ -17,7 +17,7 @@ export class Viewer extends Stage {
   /** ms per frame, smoothed. */
   frameMs = 0;
 
-  constructor(canvas: HTMLCanvasElement, params: AppParams) {
+  constructor(canvas: HTMLCanvasElement, params: Settings) {
     super(params);
     this.renderer = new WebGLRenderer({ canvas, antialias: params.antialias });
     this.renderer.setPixelRatio(window.devicePixelRatio);

@@ -13,7 +13,14 @@ import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
 import { parseMD3 } from '../formats/md3/read.js';
 import { normalizePK3Path, PK3Archive } from '../formats/pk3.js';
-import { parseParams } from '../view/settings.js';
+import {
+  readSettings,
+  SETTINGS,
+  type SettingKey,
+  settingsFor,
+  settingsHelp,
+  wrap,
+} from '../view/settings.js';
 import { CHROMIUM_ARGS, CHROMIUM_PATH } from './chromium.js';
 import {
   type CLIIO,
@@ -28,62 +35,57 @@ import {
 } from './common.js';
 import { readPlayerInput } from './content-input.js';
 
+/** The drawing settings the CLI takes, each a flag of the setting's name (and older names). */
+const CLI_SETTINGS = settingsFor('cli');
+
+/** Every settings flag and the setting it sets. */
+const SETTING_FLAGS = new Map<string, SettingKey>(
+  CLI_SETTINGS.flatMap((k) => [SETTINGS[k].name, ...SETTINGS[k].flagAliases].map((f) => [f, k])),
+);
+
 export const RENDER_USAGE = `Usage: md3-toon render <model> --out file.png [options]
   <model>: file.md3, archive.pk3:path.md3, or a player: archive.pk3:models/players/NAME
   or a models/players/NAME folder (legs, torso and head assembled on their tags)
   --width N --height N          image size in pixels (default 512 x 512)
-  --mode cel|sketch             cel shading (default) or pencil sketch
-  --tones N                     cel: 2..8 tones (default 2)
-  --thresholds a,b,...          cel: tones-1 ascending values of clamp(dot(N, L), 0, 1);
-                                sketch: buckets-1 ascending values of dot(N, L) in [-1, 1]
-  --shading-factor F            cel: each darker tone is the colour times F, linear light (0.5)
-  --buckets N                   sketch: 2..8 stroke textures (default 4)
-  --sketch cpu|gpu              sketch: exact subdivision on the CPU (default) or per pixel
-  --mapping uv|screen|object    sketch: stroke texture coordinates (default screen)
-  --stroke-scale F              sketch: stroke size, (0, 16] (default 1)
-  --blend W                     sketch: blend band between tones, [0, 1] (default 0: hard)
-  --light x,y,z                 towards the light, world axes (Y up)
-  --outline backface|silhouette|none   (default backface)
-  --outline-width N             in pixels (default 3)
-  --outline-color RRGGBB        (default 000000)
-  --frame N                     frame, fractions blend towards the next (default 0)
-  --normals file|computed       (default file)
-  --color flat|texture          cel: the texture's average colour (default) or texture x tone
-  --skin NAME                   player: skin variant (default default)
-  --legs ANIM --torso ANIM      player: animations (default LEGS_IDLE, TORSO_STAND)
-  --time MS                     player: animation time in ms (default 0)
-  --lod 0|1|2|auto              player: level of detail (default 0)
-  --background RRGGBB           (default 20242c)
+Drawing settings (the page's URL parameters and <md3-viewer>'s attributes of the same names):
+${settingsHelp()}${wrap(`Older names still accepted: ${CLI_SETTINGS.flatMap((k) => SETTINGS[k].flagAliases.map((a) => `--${a} (--${SETTINGS[k].name})`)).join(', ')}.`, '', 0, 100).join('\n')}
 Chromium: /usr/bin/chromium, or CHROMIUM_PATH.
 `;
 
-/** Query parameters of the page, from the command's options (the page validates them too). */
-const PARAMS: Record<string, string> = {
-  mode: 'mode',
-  tones: 'tones',
-  buckets: 'buckets',
-  sketch: 'sketch',
-  mapping: 'mapping',
-  'stroke-scale': 'strokeScale',
-  blend: 'blend',
-  thresholds: 'thresholds',
-  'shading-factor': 'shading',
-  light: 'light',
-  outline: 'outline',
-  'outline-width': 'width',
-  'outline-color': 'outlineColor',
-  frame: 'frame',
-  normals: 'normals',
-  color: 'color',
-  skin: 'skin',
-  legs: 'legs',
-  torso: 'torso',
-  time: 'time',
-  lod: 'lod',
-  background: 'background',
-};
+const STRING_OPTIONS = ['out', 'width', 'height', ...SETTING_FLAGS.keys()] as const;
 
-const STRING_OPTIONS = ['out', 'width', 'height', ...Object.keys(PARAMS)] as const;
+/**
+ * The page's query for the settings flags given: each under the setting's name. The values are
+ * checked as the page reads them; an invalid one is a usage error naming the flag as given.
+ * @throws UsageError
+ */
+export function settingsQuery(
+  values: Record<string, string | boolean | undefined>,
+): URLSearchParams {
+  const given = new Map<SettingKey, string>();
+  for (const [flag, key] of SETTING_FLAGS) {
+    if (typeof values[flag] === 'string') given.set(key, flag);
+  }
+  const query = new URLSearchParams();
+  readSettings(
+    (name) => {
+      const value = values[name];
+      return typeof value === 'string' ? value : undefined;
+    },
+    {
+      face: 'cli',
+      warn: (message, invalid) => {
+        throw new UsageError(
+          invalid
+            ? `render: --${invalid.given} ${JSON.stringify(invalid.text)}: expected ${invalid.expected}`
+            : `render: ${message}`,
+        );
+      },
+    },
+  );
+  for (const [key, flag] of given) query.set(SETTINGS[key].name, values[flag] as string);
+  return query;
+}
 
 /** Where the built page is: dist-app/ beside dist/ (`npm run build`). */
 const APP_DIR = fileURLToPath(new URL('../../dist-app/', import.meta.url));
@@ -163,6 +165,7 @@ async function readInput(
 ): Promise<{ input: Input; query: Record<string, string> }> {
   const target = splitTarget(arg, isFileSync);
   const skin = typeof values.skin === 'string' ? values.skin.toLowerCase() : 'default';
+  const animations = { legsAnimation: 'legs-animation', torsoAnimation: 'torso-animation' };
   const asPlayer =
     target.kind === 'member'
       ? !/\.md3$/i.test(target.member)
@@ -171,9 +174,10 @@ async function readInput(
           () => false,
         );
   if (!asPlayer) {
-    for (const option of ['skin', 'legs', 'torso', 'time', 'lod']) {
-      if (values[option] !== undefined) {
-        throw new UsageError(`render: --${option} is for players; ${arg} is one .md3`);
+    for (const [flag, key] of SETTING_FLAGS) {
+      const forPlayers = ['skin', 'legsAnimation', 'torsoAnimation', 'time', 'lod'];
+      if (values[flag] !== undefined && forPlayers.includes(key)) {
+        throw new UsageError(`render: --${flag} is for players; ${arg} is one .md3`);
       }
     }
     const bytes = await readModel(arg);
@@ -187,10 +191,11 @@ async function readInput(
     target.kind === 'member' ? target : { folder: target.path },
     skin,
   );
-  for (const option of ['legs', 'torso'] as const) {
-    const name = values[option];
+  for (const [flag, key] of SETTING_FLAGS) {
+    if (!(key in animations)) continue;
+    const name = values[flag];
     if (typeof name === 'string' && player.animation && !(name in player.animation.byName)) {
-      throw new Error(`--${option} ${name}: player ${player.player.name} has no such animation`);
+      throw new Error(`--${flag} ${name}: player ${player.player.name} has no such animation`);
     }
   }
   const input: Input = new Map();
@@ -250,22 +255,17 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   }
   if (positionals.length !== 1) throw new UsageError('render: give exactly one model');
   if (!values.out) throw new UsageError('render: --out file.png is required');
-  const query = new URLSearchParams({ model: '/__input/model.md3', render: '1' });
-  const names = new Map<string, string>();
-  for (const [option, param] of Object.entries(PARAMS)) {
-    const value = values[option as keyof typeof values];
-    if (typeof value === 'string') {
-      query.set(param, value);
-      names.set(param, option);
-    }
-  }
   // The page would take its default for a bad value, with a warning: here it is an error.
-  parseParams(query, (warning) => {
-    const [, name, rest] = /^md3-toon: (\w+)=(.*)$/.exec(warning) ?? [];
-    throw new UsageError(
-      `render: --${names.get(name) ?? name} ${(rest ?? warning).replace(' ignored: ', ': ')}`,
-    );
+  // --strokes names image files here: the page reads them where the CLI serves them.
+  const strokeFiles = typeof values.strokes === 'string' ? values.strokes.split(',') : [];
+  const strokePaths = strokeFiles.map(
+    (file, i) => `/__input/strokes/${i}${extname(file.trim()).toLowerCase()}`,
+  );
+  const query = settingsQuery({
+    ...values,
+    ...(strokeFiles.length > 0 ? { strokes: strokePaths.join(',') } : {}),
   });
+  query.set('render', '1');
   const width = size(values.width, 'width', 512);
   const height = size(values.height, 'height', 512);
   const input = positionals[0];
@@ -292,6 +292,11 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     );
   }
 
+  for (const [i, file] of strokeFiles.entries()) {
+    const path = file.trim();
+    if (!isFileSync(path)) return fail(`--strokes: no image file ${path}`);
+    served.input.set(strokePaths[i], async () => new Uint8Array(await readFile(path)));
+  }
   for (const [key, value] of Object.entries(served.query)) query.set(key, value);
   // A picture of a moment: players stand at time 0 unless --time says otherwise.
   if (served.query.player && !query.has('time')) query.set('time', '0');

@@ -1,87 +1,97 @@
 /**
- * `<md3-viewer>`'s attributes, read with the page's own parser (src/view/settings.ts): the same
- * names mean the same values and the same checks on the page and on the element. Pure: no DOM.
+ * `<md3-viewer>`'s attributes: the drawing settings of src/view/settings.ts (the same names,
+ * values and checks as the page's URL and the CLI's flags), and the element's own. Pure: no DOM.
  */
 import {
-  type AppParams,
-  type ParamName,
+  type PropertyKind,
   parseHexColor,
-  parseParams,
+  readSettings,
+  SETTINGS,
+  type SettingKey,
+  type Settings,
+  settingsFor,
   type Warn,
 } from '../view/settings.js';
 
-/** Attributes that are drawing settings: each is one of the page's parameters. */
-export const SETTING_ATTRIBUTES = {
-  mode: 'mode',
-  tones: 'tones',
-  thresholds: 'thresholds',
-  'shading-factor': 'shading',
-  buckets: 'buckets',
-  'sketch-method': 'sketch',
-  mapping: 'mapping',
-  'stroke-scale': 'strokeScale',
-  blend: 'blend',
-  shade: 'shade',
-  color: 'color',
-  normals: 'normals',
-  outline: 'outline',
-  'outline-width': 'width',
-  'outline-color': 'outlineColor',
-  crease: 'crease',
-  light: 'light',
-  'light-space': 'lightSpace',
-  skin: 'skin',
-  lod: 'lod',
-  'legs-animation': 'legs',
-  'torso-animation': 'torso',
-} as const satisfies Record<string, ParamName>;
+/** The element's drawing settings, in table order. */
+export const ELEMENT_SETTINGS: readonly SettingKey[] = settingsFor('element');
 
-export type SettingAttribute = keyof typeof SETTING_ATTRIBUTES;
-
-/** Every attribute the element observes. */
-export const OBSERVED_ATTRIBUTES = [
-  'src',
-  ...(Object.keys(SETTING_ATTRIBUTES) as SettingAttribute[]),
-  'animation-speed',
-  'paused',
-  'auto-rotate',
-  'camera-controls',
-  'camera-orbit',
-  'background',
-  'alt',
-  'loading',
-] as const;
-
-export type ObservedAttribute = (typeof OBSERVED_ATTRIBUTES)[number];
-
-const PARAM_TO_ATTRIBUTE = new Map<string, string>(
-  Object.entries(SETTING_ATTRIBUTES).map(([attribute, param]) => [param, attribute]),
+/** Each drawing setting's key by its attribute name. */
+export const SETTING_BY_ATTRIBUTE: ReadonlyMap<string, SettingKey> = new Map(
+  ELEMENT_SETTINGS.map((key) => [SETTINGS[key].name, key]),
 );
 
-/** Lists may be written with spaces (`light="1 2 3"`) or commas, as on the page. */
-function list(text: string): string {
-  return text
-    .trim()
-    .split(/[\s,]+/)
-    .join(',');
-}
+/**
+ * The element's own attributes, which are not drawing settings, and their properties' types.
+ * The doc comment of each is the one TypeScript shows for the property.
+ */
+export const VIEW_ATTRIBUTES = {
+  /** `.md3`, player folder URL ending in `/`, `.pk3`, or `pk3-url#path/in/archive`. */
+  src: { name: 'src', property: 'string' },
+  /** Animation speed, [0, 16] (1). */
+  animationSpeed: { name: 'animation-speed', property: 'number' },
+  /** Animation and auto-rotation stopped. */
+  paused: { name: 'paused', property: 'boolean' },
+  /** The camera turns around the model. */
+  autoRotate: { name: 'auto-rotate', property: 'boolean' },
+  /** Drag to orbit, wheel to zoom, keys when focused. */
+  cameraControls: { name: 'camera-controls', property: 'boolean' },
+  /** `azimuth polar radius`, e.g. `30deg 75deg 120%` (auto). */
+  cameraOrbit: { name: 'camera-orbit', property: 'string' },
+  /** Hex colour or `transparent` (default). */
+  background: { name: 'background', property: 'string' },
+  /** The accessible label (role img). */
+  alt: { name: 'alt', property: 'string' },
+  /** `eager` (default) or `lazy`. */
+  loading: { name: 'loading', property: 'string' },
+} as const satisfies Record<string, { name: string; property: PropertyKind }>;
+
+type PropertyType<P> = P extends 'number'
+  ? number | null
+  : P extends 'boolean'
+    ? boolean
+    : string | null;
+
+/** The element's properties for its own attributes. */
+export type ViewProperties = {
+  -readonly [K in keyof typeof VIEW_ATTRIBUTES]: PropertyType<
+    (typeof VIEW_ATTRIBUTES)[K]['property']
+  >;
+};
+
+/** Every attribute the element observes. */
+export const OBSERVED_ATTRIBUTES: readonly string[] = [
+  ...Object.values(VIEW_ATTRIBUTES).map((a) => a.name),
+  ...ELEMENT_SETTINGS.map((key) => SETTINGS[key].name),
+];
+
+/** Every property that reflects an attribute: its attribute and its type. */
+export const REFLECTED_PROPERTIES: readonly {
+  property: string;
+  attribute: string;
+  kind: PropertyKind;
+}[] = [
+  ...Object.entries(VIEW_ATTRIBUTES).map(([property, a]) => ({
+    property,
+    attribute: a.name,
+    kind: a.property as PropertyKind,
+  })),
+  ...ELEMENT_SETTINGS.map((key) => ({
+    property: key,
+    attribute: SETTINGS[key].name,
+    kind: SETTINGS[key].property as PropertyKind,
+  })),
+];
 
 /**
  * The drawing settings for the element's attributes (`get(name)` gives an attribute's value or
  * null). A value that does not parse keeps its default, with a warning naming the attribute.
- * Differs from the page's defaults in one way: the background is transparent unless given.
  */
 export function settingsFromAttributes(
   get: (name: string) => string | null,
   warn: Warn = (m) => console.warn(m),
-): AppParams {
-  const search = new URLSearchParams();
-  for (const [attribute, param] of Object.entries(SETTING_ATTRIBUTES)) {
-    const value = get(attribute);
-    if (value === null) continue;
-    search.set(param, attribute === 'light' || attribute === 'thresholds' ? list(value) : value);
-  }
-  return parseParams(search, warn, (name) => PARAM_TO_ATTRIBUTE.get(name) ?? name);
+): Settings {
+  return readSettings(get, { face: 'element', warn });
 }
 
 /**

@@ -23,17 +23,18 @@ import type { ContentDiagnostic } from '../three/content.js';
 import { PlayerError } from '../three/player.js';
 import { renderToBlob, type SnapshotOptions } from '../three/snapshot.js';
 import { RemoteError } from '../view/remote.js';
-import type { AppParams } from '../view/settings.js';
+import { type Apply, SETTINGS, type SettingProperties, type Settings } from '../view/settings.js';
 import { Stage } from '../view/stage.js';
 import {
   OBSERVED_ATTRIBUTES,
-  type ObservedAttribute,
   parseBackground,
   parseCameraOrbit,
   parseLoading,
   parseSpeed,
-  SETTING_ATTRIBUTES,
+  REFLECTED_PROPERTIES,
+  SETTING_BY_ATTRIBUTE,
   settingsFromAttributes,
+  type ViewProperties,
 } from './attributes.js';
 import { contentPool, type Lease } from './content-pool.js';
 import { type SharedRenderer, type SharedView, sharedRenderer } from './shared-renderer.js';
@@ -122,48 +123,20 @@ canvas { display: block; width: 100%; height: 100%; touch-action: var(--md3-view
 
 const BaseElement = (globalThis.HTMLElement ?? class {}) as typeof HTMLElement;
 
-const BOOLEAN_PROPERTIES = {
-  paused: 'paused',
-  autoRotate: 'auto-rotate',
-  cameraControls: 'camera-controls',
-} as const;
-const NUMBER_PROPERTIES = {
-  tones: 'tones',
-  buckets: 'buckets',
-  shadingFactor: 'shading-factor',
-  outlineWidth: 'outline-width',
-  animationSpeed: 'animation-speed',
-  strokeScale: 'stroke-scale',
-  blend: 'blend',
-  crease: 'crease',
-} as const;
-const STRING_PROPERTIES = {
-  src: 'src',
-  skin: 'skin',
-  mode: 'mode',
-  thresholds: 'thresholds',
-  outline: 'outline',
-  outlineColor: 'outline-color',
-  light: 'light',
-  lightSpace: 'light-space',
-  legsAnimation: 'legs-animation',
-  torsoAnimation: 'torso-animation',
-  cameraOrbit: 'camera-orbit',
-  background: 'background',
-  alt: 'alt',
-  loading: 'loading',
-  sketchMethod: 'sketch-method',
-  mapping: 'mapping',
-  shade: 'shade',
-  color: 'color',
-  normals: 'normals',
-  lod: 'lod',
-} as const;
-
 /** Degrees a key press turns the camera; zoom factor of one press. */
 const KEY_TURN = (10 * Math.PI) / 180;
 const KEY_ZOOM = 1.15;
 
+/**
+ * Every attribute is a property too (defined below, on the prototype): strings as written,
+ * numbers parsed (null when absent), booleans by presence; null removes the attribute. The
+ * drawing settings' properties, names and docs come from the settings table
+ * (src/view/settings.ts), the element's own from {@link VIEW_ATTRIBUTES}.
+ */
+// biome-ignore lint/suspicious/noUnsafeDeclarationMerging: the properties are defined on the prototype from the tables, below.
+export interface MD3ViewerElement extends SettingProperties, ViewProperties {}
+
+// biome-ignore lint/suspicious/noUnsafeDeclarationMerging: see the interface above.
 export class MD3ViewerElement extends BaseElement implements SharedView {
   static get observedAttributes(): readonly string[] {
     return OBSERVED_ATTRIBUTES;
@@ -173,68 +146,6 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   static get renderer(): WebGLRenderer {
     return sharedRenderer().renderer;
   }
-
-  // Every attribute is a property too (defined below, on the prototype): strings as written,
-  // numbers parsed (null when absent), booleans by presence; null removes the attribute.
-  /** `.md3`, player folder URL ending in `/`, `.pk3`, or `pk3-url#path/in/archive`. */
-  declare src: string | null;
-  /** Player skin variant (`default`). */
-  declare skin: string | null;
-  /** `cel` (default), `sketch`, `plain` (textures unshaded) or `normals` (debug). */
-  declare mode: string | null;
-  /** Cel tones, 2..8 (2). */
-  declare tones: number | null;
-  /** Ascending boundaries, e.g. `0.3 0.6` (cel: tones - 1 in [0, 1]; sketch: buckets - 1 in [-1, 1]). */
-  declare thresholds: string | null;
-  /** Each darker cel tone is the colour times this, in [0, 1] (0.5). */
-  declare shadingFactor: number | null;
-  /** Sketch stroke textures, 2..8 (4). */
-  declare buckets: number | null;
-  /** Sketch: `cpu` (exact triangle subdivision, default) or `gpu` (per pixel). */
-  declare sketchMethod: string | null;
-  /** Sketch stroke coordinates: `screen` (default), `uv` or `object`. */
-  declare mapping: string | null;
-  /** Sketch stroke size, (0, 16] (1). */
-  declare strokeScale: number | null;
-  /** Sketch blend band between tones, [0, 1] (0). */
-  declare blend: number | null;
-  /** Cel: dot(N, L) per `vertex` (default) or per `fragment`. */
-  declare shade: string | null;
-  /** `flat` (the average colour, default) or `texture`. */
-  declare color: string | null;
-  /** `file` (default) or `computed`. */
-  declare normals: string | null;
-  /** `backface` (default), `silhouette` or `none`. */
-  declare outline: string | null;
-  /** Outline width in CSS pixels, (0, 64] (3). */
-  declare outlineWidth: number | null;
-  /** Outline colour, hex (`#000000`). */
-  declare outlineColor: string | null;
-  /** Silhouette outline's crease angle in degrees (60). */
-  declare crease: number | null;
-  /** Towards the light, `x y z` (`0.4 0.8 0.6`). */
-  declare light: string | null;
-  /** `world` (default) or `view` (the light follows the camera). */
-  declare lightSpace: string | null;
-  /** Player LOD: `0` (default), `1`, `2` or `auto`. */
-  declare lod: string | null;
-  /** The legs' animation, e.g. `LEGS_RUN` (LEGS_IDLE). */
-  declare legsAnimation: string | null;
-  /** The torso's animation, e.g. `TORSO_ATTACK` (TORSO_STAND). */
-  declare torsoAnimation: string | null;
-  /** Animation speed, [0, 16] (1). */
-  declare animationSpeed: number | null;
-  declare paused: boolean;
-  declare autoRotate: boolean;
-  declare cameraControls: boolean;
-  /** `azimuth polar radius`, e.g. `30deg 75deg 120%` (auto). */
-  declare cameraOrbit: string | null;
-  /** Hex colour or `transparent` (default). */
-  declare background: string | null;
-  /** The accessible label (role img). */
-  declare alt: string | null;
-  /** `eager` (default) or `lazy`. */
-  declare loading: string | null;
 
   /** The element's scene, camera and what it shows (for three.js users: add lights, helpers). */
   readonly stage: Stage;
@@ -360,25 +271,11 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
 
   attributeChangedCallback(name: string, old: string | null, value: string | null): void {
     if (old === value) return;
-    const attribute = name as ObservedAttribute;
-    switch (attribute) {
+    switch (name) {
       case 'src':
       case 'loading':
         this.#maybeLoad();
         return;
-      case 'skin':
-        this.#changeSkin();
-        return;
-      case 'light': {
-        this.stage.params = this.#settings();
-        this.stage.setLight(this.stage.params.light);
-        break;
-      }
-      case 'legs-animation':
-      case 'torso-animation':
-        this.stage.params = this.#settings();
-        this.#playSettings();
-        break;
       case 'animation-speed':
         this.stage.speed = parseSpeed(value);
         break;
@@ -406,8 +303,35 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
       case 'alt':
         this.#applyAlt();
         break;
-      default:
-        if (attribute in SETTING_ATTRIBUTES) this.#queueRebuild();
+      default: {
+        const key = SETTING_BY_ATTRIBUTE.get(name);
+        if (key === undefined) return;
+        this.#applySetting(SETTINGS[key].apply);
+        return;
+      }
+    }
+    this.#invalidate();
+  }
+
+  /** A drawing setting changed: applied as its table entry says. */
+  #applySetting(apply: Apply): void {
+    switch (apply) {
+      case 'skin':
+        this.#changeSkin();
+        return;
+      case 'light':
+        this.stage.params = this.#settings();
+        this.stage.setLight(this.stage.params.light);
+        break;
+      case 'animation':
+        this.stage.params = this.#settings();
+        this.#playSettings();
+        break;
+      case 'view':
+        break;
+      case 'rebuild':
+      case 'load':
+        this.#queueRebuild();
         return;
     }
     this.#invalidate();
@@ -589,7 +513,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
 
   // ---- loading -----------------------------------------------------------------------------
 
-  #settings(): AppParams {
+  #settings(): Settings {
     return settingsFromAttributes((name) => this.getAttribute(name));
   }
 
@@ -721,7 +645,8 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   #playSettings(): void {
     const player = this.stage.shown?.player;
     if (!player) return;
-    for (const name of [this.stage.params.legs, this.stage.params.torso]) {
+    const settings = this.stage.settings();
+    for (const name of [settings.legsAnimation, settings.torsoAnimation]) {
       if (name === undefined) continue;
       try {
         player.play(name as AnimationName, this.stage.time);
@@ -878,39 +803,16 @@ function messageOf(error: unknown): string {
 
 // Every attribute as a property: strings as they are, numbers parsed (null when absent),
 // booleans by presence. Setting null (or false) removes the attribute.
-for (const [property, attribute] of Object.entries(BOOLEAN_PROPERTIES)) {
+for (const { property, attribute, kind } of REFLECTED_PROPERTIES) {
   Object.defineProperty(MD3ViewerElement.prototype, property, {
     get(this: HTMLElement) {
-      return this.hasAttribute(attribute);
-    },
-    set(this: HTMLElement, value: unknown) {
-      this.toggleAttribute(attribute, Boolean(value));
-    },
-    configurable: true,
-    enumerable: true,
-  });
-}
-for (const [property, attribute] of Object.entries(NUMBER_PROPERTIES)) {
-  Object.defineProperty(MD3ViewerElement.prototype, property, {
-    get(this: HTMLElement) {
+      if (kind === 'boolean') return this.hasAttribute(attribute);
       const text = this.getAttribute(attribute);
-      return text === null ? null : Number(text);
+      return text === null || kind === 'string' ? text : Number(text);
     },
     set(this: HTMLElement, value: unknown) {
-      if (value === null || value === undefined) this.removeAttribute(attribute);
-      else this.setAttribute(attribute, String(value));
-    },
-    configurable: true,
-    enumerable: true,
-  });
-}
-for (const [property, attribute] of Object.entries(STRING_PROPERTIES)) {
-  Object.defineProperty(MD3ViewerElement.prototype, property, {
-    get(this: HTMLElement) {
-      return this.getAttribute(attribute);
-    },
-    set(this: HTMLElement, value: unknown) {
-      if (value === null || value === undefined) this.removeAttribute(attribute);
+      if (kind === 'boolean') this.toggleAttribute(attribute, Boolean(value));
+      else if (value === null || value === undefined) this.removeAttribute(attribute);
       else this.setAttribute(attribute, String(value));
     },
     configurable: true,

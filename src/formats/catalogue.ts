@@ -282,3 +282,17 @@ function otherModels(paths: readonly string[], playerFiles: ReadonlySet<string>)
     .sort()
     .map((path) => ({ path, lods: (lodsOf.get(path) ?? []).sort() }));
 }
+
+/** What to show of some content: a player by name, or a model by path. */
+export type Pick = { readonly player: string } | { readonly model: string };
+
+/**
+ * What to show first of some content, the same for the page, the element and the CLI: its
+ * first player by name, else its first model by path; undefined when it holds no MD3 at all.
+ */
+export function defaultPick(cat: Catalogue): Pick | undefined {
+  const player = cat.players[0]?.name;
+  if (player !== undefined) return { player };
+  const model = cat.models[0]?.path;
+  return model === undefined ? undefined : { model };
+}

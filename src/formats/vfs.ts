@@ -135,8 +135,14 @@ export class VirtualFS implements FileLookup {
   readonly #batches: Batch[] = [];
   readonly #problems: VFSProblem[] = [];
   #index: Map<string, Resolved> | undefined;
+  #generation = 0;
   #inflated = 0;
   #bytesInflated = 0;
+
+  /** Counts the mounts: it changes whenever what the VFS holds may have changed. */
+  get generation(): number {
+    return this.#generation;
+  }
 
   /**
    * Mounts one archive over everything added so far. Reads only its central directory.
@@ -148,6 +154,7 @@ export class VirtualFS implements FileLookup {
     const archive = openPK3(bytes, options);
     this.#batches.push({ mounts: [archiveMount(archive, label)] });
     this.#index = undefined;
+    this.#generation++;
   }
 
   /**
@@ -166,12 +173,14 @@ export class VirtualFS implements FileLookup {
     const batch: Batch = { mounts: [] };
     this.#batches.push(batch);
     this.#index = undefined;
+    this.#generation++;
     const problems: VFSProblem[] = [];
     const pending: Promise<void>[] = [];
     const mountArchive = (slot: number, file: VFSFile, bytes: Uint8Array): void => {
       try {
         batch.mounts[slot] = archiveMount(openPK3(bytes, options), file.path);
         this.#index = undefined;
+        this.#generation++;
       } catch (error) {
         if (!(error instanceof PK3Error)) throw error;
         problems.push({ source: file.path, error });

@@ -4,7 +4,7 @@
  * image extension fallbacks, over a VirtualFS.
  */
 import type { Texture } from 'three';
-import { resolveSurfaceShader } from '../formats/catalogue.js';
+import { type Catalogue, catalogue, resolveSurfaceShader } from '../formats/catalogue.js';
 import type { MD3Surface } from '../formats/md3/types.js';
 import {
   buildShaderLibrary,
@@ -58,10 +58,23 @@ export class ContentCache {
   readonly #decoder: ImageDecoder;
   readonly #images = new Map<string, Promise<LoadedImage>>();
   #shaders: Promise<ShaderLibrary> | undefined;
+  #catalogue: { generation: number; catalogue: Catalogue } | undefined;
 
   constructor(vfs: VirtualFS, options: ContentOptions = {}) {
     this.vfs = vfs;
     this.#decoder = options.decoder ?? browserImageDecoder;
+  }
+
+  /**
+   * What the content holds (players, skins, models), built once for what is mounted now (again
+   * only after the VFS mounts more).
+   */
+  catalogue(): Catalogue {
+    const generation = this.vfs.generation;
+    if (!this.#catalogue || this.#catalogue.generation !== generation) {
+      this.#catalogue = { generation, catalogue: catalogue(this.vfs) };
+    }
+    return this.#catalogue.catalogue;
   }
 
   /**

@@ -12,6 +12,7 @@ import {
   parseAnimationCfg,
 } from '../formats/animation-cfg.js';
 import {
+  type Catalogue,
   catalogue,
   PLAYER_PARTS,
   type PlayerModel,
@@ -264,10 +265,13 @@ function mount(target: Object3D, model: MD3Object, tag: string): void {
   target.matrixWorldNeedsUpdate = true;
 }
 
-/** Finds a player by name (`sarge`) or folder (`models/players/sarge/`, any case, any slash). */
-export function findPlayer(vfs: VirtualFS, which: string): PlayerModel {
+/**
+ * Finds a player by name (`sarge`) or folder (`models/players/sarge/`, any case, any slash), in
+ * a VFS or in a catalogue made already.
+ */
+export function findPlayer(source: VirtualFS | Catalogue, which: string): PlayerModel {
   const name = which.replace(/\\/g, '/').replace(/\/+$/, '').split('/').pop()!.toLowerCase();
-  const { players } = catalogue(vfs);
+  const { players } = 'players' in source ? source : catalogue(source);
   const player = players.find((p) => p.name === name);
   if (!player) {
     throw new PlayerError(
@@ -298,7 +302,7 @@ export async function loadPlayer(
   options: PlayerOptions = {},
 ): Promise<MD3Player> {
   const vfs = content.vfs;
-  const info = typeof which === 'string' ? findPlayer(vfs, which) : which;
+  const info = typeof which === 'string' ? findPlayer(content.catalogue(), which) : which;
   const skinName = (options.skin ?? PLAYER_DEFAULTS.skin).toLowerCase();
   const variant = info.skins.find((s) => s.name === skinName);
   if (!variant) {

@@ -1,153 +1,116 @@
 /**
- * The page's settings from its URL query, e.g. `?tones=3&outline=silhouette&width=6&frame=2.5`.
- * Pure (no DOM, no three.js): every value is validated, and one that is missing takes its
- * default; one that is invalid takes its default too, with a warning, so a bad URL never breaks
- * the page.
+ * Every drawing setting, declared once. Each entry of {@link SETTINGS} gives the setting's name
+ * (the same on every face: the URL parameter `?outline-width=6`, the `<md3-viewer>` attribute
+ * `outline-width="6"`, the CLI flag `--outline-width 6`; the property and the {@link Settings}
+ * field are its camelCase, `outlineWidth`), older names still read, its parser and range, its
+ * default, its line of documentation, how a change applies, and which faces offer it. The
+ * settings type, the defaults, the URL parser and serialiser, the element's attributes and
+ * properties, the CLI's flags and `--help`, and the README's table are all derived from it.
+ *
+ * Pure (no DOM, no three.js). A value that is missing takes its default; one that is invalid
+ * takes its default too, with a warning, so a bad URL or attribute never breaks the view.
  */
 
 export type Vec3 = [number, number, number];
 
-export interface AppParams {
-  /**
-   * `cel`: the ramp; `sketch`: pencil strokes; `plain`: the textures unshaded; `normals`: the
-   * normals as colours (a debug view).
-   */
-  mode: 'cel' | 'sketch' | 'plain' | 'normals';
-  /** Cel: dot(N, L) per `vertex` (the report's way) or per `fragment`. */
-  shade: 'vertex' | 'fragment';
-  /** Number of cel tones, 2..8. */
-  tones: number;
-  /**
-   * Cel: `tones - 1` strictly ascending values in [0, 1]; sketch: `buckets - 1` in [-1, 1].
-   * Undefined: evenly spaced.
-   */
-  thresholds: number[] | undefined;
-  /** Number of sketch textures, 2..8. */
-  buckets: number;
-  /** Sketch: `cpu` cuts triangles at bucket boundaries, `gpu` picks per pixel. */
-  sketch: 'cpu' | 'gpu';
-  /** Sketch texture coordinates. */
-  mapping: 'uv' | 'screen' | 'object';
-  /** Sketch stroke size, (0, 16]. */
-  strokeScale: number;
-  /** Sketch: blend band between neighbouring tones, in units of dot(N, L), [0, 1]. */
-  blend: number;
-  /** Sketch: your own stroke images, one per bucket (darkest first), paths on this site. */
-  strokes: string[] | undefined;
-  /** Sketch: `buckets` draws each bucket in a flat colour (its boundaries alone). */
-  debug: 'none' | 'buckets';
-  /** Each darker tone is the previous times this, in linear light, in [0, 1]. */
-  shading: number;
-  /** Towards the light (not normalised; not all zero). */
-  light: Vec3;
-  lightSpace: 'world' | 'view';
-  outline: 'backface' | 'silhouette' | 'none';
-  /** Outline width in CSS pixels, (0, 64]. */
-  width: number;
-  /** Outline colour, 0xrrggbb. */
-  outlineColor: number;
-  /** Silhouette mode's crease angle in degrees, [0, 180]. */
-  crease: number;
-  normals: 'file' | 'computed';
-  color: 'flat' | 'texture';
-  /** A fixed frame (e.g. 2.5) for the lower and upper parts; undefined: animated. */
-  frame: number | undefined;
-  /** Background colour, 0xrrggbb. */
-  background: number;
-  /**
-   * What to show instead of the sample, a path on this site: one `.md3` (drawn in a neutral
-   * colour: a bare model names no textures the page could find), a `.pk3`, or a folder ending
-   * in `/` whose URL answers with a JSON list of its files (a player folder).
-   */
-  model: string | undefined;
-  /** With a .pk3 or folder `model`: the player to show (default: the first by name). */
-  player: string | undefined;
-  /** Player skin variant (default `default`). */
-  skin: string;
-  /** Player animations for the legs and the torso (defaults LEGS_IDLE, TORSO_STAND). */
-  legs: string | undefined;
-  torso: string | undefined;
-  /** A fixed animation time in ms for players (default: animated). */
-  time: number | undefined;
-  /** Player LOD: 0, 1, 2 or auto. */
-  lod: number | 'auto';
-  /** Picture only, no status line (md3-toon render). */
-  render: boolean;
-  /** Multisampled edges (`antialias=0`: one sample a pixel, e.g. to compare renderings). */
-  antialias: boolean;
+/** Where a setting can be given: the page's URL, the element's attributes, the CLI's flags. */
+export type Face = 'url' | 'element' | 'cli';
+
+/** Which faces offer a setting. */
+export type Faces = 'all' | 'url+cli' | 'url';
+
+const FACES: Record<Faces, readonly Face[]> = {
+  all: ['url', 'element', 'cli'],
+  'url+cli': ['url', 'cli'],
+  url: ['url'],
+};
+
+/**
+ * How a change to a setting reaches what is shown: `rebuild` the model's objects, move the
+ * `light` (uniforms only), `animation` (play it on the player), `skin` (rebuild, or read the
+ * folder again for a skin it has not read), `view` (redraw only), or `load` (what to load).
+ */
+export type Apply = 'rebuild' | 'light' | 'animation' | 'skin' | 'view' | 'load';
+
+/** The element property's type: numbers parsed from the attribute, strings as written. */
+export type PropertyKind = 'number' | 'string' | 'boolean';
+
+/** What a parser may look at besides the text: the settings that come before it in the table. */
+export interface ParseContext {
+  readonly mode: string;
+  readonly tones: number;
+  readonly buckets: number;
 }
 
-export const APP_DEFAULTS: Readonly<AppParams> = Object.freeze({
-  mode: 'cel' as const,
-  shade: 'vertex' as const,
-  tones: 2,
-  thresholds: undefined,
-  buckets: 4,
-  sketch: 'cpu' as const,
-  mapping: 'screen' as const,
-  strokeScale: 1,
-  blend: 0,
-  strokes: undefined,
-  debug: 'none' as const,
-  shading: 0.5,
-  light: [0.4, 0.8, 0.6] as Vec3,
-  lightSpace: 'world' as const,
-  outline: 'backface' as const,
-  width: 3,
-  outlineColor: 0x000000,
-  crease: 60,
-  normals: 'file' as const,
-  color: 'flat' as const,
-  frame: undefined,
-  background: 0x20242c,
-  model: undefined,
-  player: undefined,
-  skin: 'default',
-  legs: undefined,
-  torso: undefined,
-  time: undefined,
-  lod: 0,
-  render: false,
-  antialias: true,
-});
+/** One setting's declaration. */
+export interface Setting<T, F extends Faces = Faces, P extends PropertyKind = PropertyKind> {
+  /** The URL parameter, attribute and CLI flag (kebab-case). */
+  readonly name: string;
+  /** Older URL parameter names, still read (`width` for `outline-width`). */
+  readonly urlAliases: readonly string[];
+  /** Older CLI flag names, still accepted (`--legs` for `--legs-animation`). */
+  readonly flagAliases: readonly string[];
+  readonly default: T;
+  /** The value for a written one; undefined when it is not valid. */
+  parse(text: string, context: ParseContext): T | undefined;
+  /** What a valid value looks like (for warnings and `--help`). */
+  expected(context: ParseContext): string;
+  /** The value written the way {@link parse} reads it. */
+  format(value: T): string;
+  /** The values a choice takes (empty for other settings), for menus. */
+  readonly choices: readonly string[];
+  /** The placeholder in `--help`, e.g. `N` or `cel|sketch`. */
+  readonly metavar: string;
+  /** One line for `--help`, the element's docs and the README. */
+  readonly doc: string;
+  readonly apply: Apply;
+  readonly faces: F;
+  readonly property: P;
+  /** Kept in the page's hash and storage (false for one-shot settings such as `render`). */
+  readonly remembered: boolean;
+}
 
-export const PARAM_NAMES = [
-  'mode',
-  'shade',
-  'tones',
-  'thresholds',
-  'buckets',
-  'sketch',
-  'mapping',
-  'strokeScale',
-  'blend',
-  'strokes',
-  'debug',
-  'shading',
-  'light',
-  'lightSpace',
-  'outline',
-  'width',
-  'outlineColor',
-  'crease',
-  'normals',
-  'color',
-  'frame',
-  'background',
-  'model',
-  'player',
-  'skin',
-  'legs',
-  'torso',
-  'time',
-  'lod',
-  'render',
-  'antialias',
-] as const;
+interface Meta<F extends Faces> {
+  name: string;
+  doc: string;
+  apply?: Apply;
+  faces?: F;
+  urlAliases?: readonly string[];
+  flagAliases?: readonly string[];
+  metavar?: string;
+  remembered?: boolean;
+}
 
-export type ParamName = (typeof PARAM_NAMES)[number];
-
-export const MAX_OUTLINE_WIDTH = 64;
+function setting<T, F extends Faces, P extends PropertyKind>(
+  meta: Meta<F>,
+  spec: {
+    default: T;
+    parse(text: string, context: ParseContext): T | undefined;
+    expected: string | ((context: ParseContext) => string);
+    format?: (value: T) => string;
+    metavar: string;
+    property: P;
+    choices?: readonly string[];
+  },
+): Setting<T, F, P> {
+  const expected = spec.expected;
+  return {
+    name: meta.name,
+    urlAliases: meta.urlAliases ?? [],
+    flagAliases: meta.flagAliases ?? [],
+    default: spec.default,
+    parse: spec.parse,
+    expected: typeof expected === 'string' ? () => expected : expected,
+    format: spec.format ?? ((v) => (Array.isArray(v) ? v.join(',') : String(v))),
+    choices: spec.choices ?? [],
+    metavar: meta.metavar ?? spec.metavar,
+    doc: meta.doc,
+    apply: meta.apply ?? 'rebuild',
+    faces: meta.faces ?? ('all' as F),
+    property: spec.property,
+    remembered: meta.remembered ?? true,
+  };
+}
 
 /** A finite decimal number (no hex, no empty string, no `Infinity`). */
 function parseNumber(text: string): number | undefined {
@@ -157,8 +120,9 @@ function parseNumber(text: string): number | undefined {
   return Number.isFinite(n) ? n : undefined;
 }
 
+/** Numbers separated by commas or spaces (`1,2,3`, `1 2 3`). */
 function parseList(text: string): number[] | undefined {
-  const parts = text.split(',');
+  const parts = text.trim().split(/[\s,]+/);
   const values = parts.map(parseNumber);
   return values.every((v) => v !== undefined) ? (values as number[]) : undefined;
 }
@@ -171,193 +135,637 @@ export function parseHexColor(text: string): number | undefined {
   return Number.parseInt(hex, 16);
 }
 
-function oneOf<T extends string>(choices: readonly T[]) {
-  return (text: string): T | undefined =>
-    (choices as readonly string[]).includes(text.trim()) ? (text.trim() as T) : undefined;
+const hex6 = (n: number) => n.toString(16).padStart(6, '0');
+
+function words(choices: readonly string[]): string {
+  return choices.length <= 2
+    ? choices.join(' or ')
+    : `${choices.slice(0, -1).join(', ')} or ${choices[choices.length - 1]}`;
 }
 
-function inRange(min: number, max: number, integer = false) {
-  return (text: string): number | undefined => {
+function choice<const V extends readonly string[], F extends Faces = 'all'>(
+  choices: V,
+  fallback: V[number],
+  meta: Meta<F>,
+): Setting<V[number], F, 'string'> {
+  return setting(meta, {
+    default: fallback,
+    parse: (text) =>
+      (choices as readonly string[]).includes(text.trim()) ? (text.trim() as V[number]) : undefined,
+    expected: words(choices),
+    metavar: choices.join('|'),
+    property: 'string',
+    choices,
+  });
+}
+
+interface Range {
+  min: number;
+  max: number;
+  /** `min` itself excluded. */
+  aboveMin?: boolean;
+  integer?: boolean;
+}
+
+function inRange(range: Range): (text: string) => number | undefined {
+  return (text) => {
     const n = parseNumber(text);
-    if (n === undefined || n < min || n > max || (integer && !Number.isInteger(n)))
+    if (n === undefined || n > range.max || (range.integer && !Number.isInteger(n))) {
       return undefined;
-    return n;
+    }
+    return n > range.min || (n === range.min && !range.aboveMin) ? n : undefined;
   };
 }
 
-export type Warn = (message: string) => void;
+function rangeText(range: Range, unit = ''): string {
+  if (range.integer) return `an integer in ${range.min}..${range.max}`;
+  return `a number in ${range.aboveMin ? '(' : '['}${range.min}, ${range.max}]${unit}`;
+}
+
+function numberIn<F extends Faces = 'all'>(
+  range: Range,
+  fallback: number,
+  meta: Meta<F> & { expected?: string },
+): Setting<number, F, 'number'> {
+  return setting(meta, {
+    default: fallback,
+    parse: inRange(range),
+    expected: meta.expected ?? rangeText(range),
+    metavar: 'N',
+    property: 'number',
+  });
+}
+
+/** A number that is undefined unless given (a fixed frame or time). */
+function optionalNumber<F extends Faces>(
+  range: Range,
+  meta: Meta<F> & { expected: string },
+): Setting<number | undefined, F, 'number'> {
+  return setting(meta, {
+    default: undefined as number | undefined,
+    parse: inRange(range),
+    expected: meta.expected,
+    format: (v) => String(v),
+    metavar: 'N',
+    property: 'number',
+  });
+}
+
+function color<F extends Faces = 'all'>(
+  fallback: number,
+  meta: Meta<F>,
+): Setting<number, F, 'string'> {
+  return setting(meta, {
+    default: fallback,
+    parse: parseHexColor,
+    expected: `a hex colour such as ${hex6(fallback === 0 ? 0 : fallback)} or %23ff0`,
+    format: hex6,
+    metavar: 'RRGGBB',
+    property: 'string',
+  });
+}
+
+/** A name as a Quake 3 folder or skin has it: letters, digits, `.`, `_`, `-`; lower-cased. */
+function name<F extends Faces = 'all'>(
+  fallback: string | undefined,
+  what: string,
+  meta: Meta<F>,
+): Setting<string | undefined, F, 'string'> {
+  return setting(meta, {
+    default: fallback,
+    parse: (t) => (/^[\w.-]{1,64}$/.test(t.trim()) ? t.trim().toLowerCase() : undefined),
+    expected: what,
+    format: (v) => v ?? '',
+    metavar: 'NAME',
+    property: 'string',
+  });
+}
+
+function animation<F extends Faces = 'all'>(
+  example: string,
+  meta: Meta<F>,
+): Setting<string | undefined, F, 'string'> {
+  return setting(meta, {
+    default: undefined as string | undefined,
+    parse: (t) => (/^(BOTH|LEGS|TORSO)_[A-Z0-9]+$/.test(t.trim()) ? t.trim() : undefined),
+    expected: `an animation name such as ${example}`,
+    format: (v) => v ?? '',
+    metavar: 'ANIM',
+    property: 'string',
+  });
+}
+
+function flag<F extends Faces>(fallback: boolean, meta: Meta<F>): Setting<boolean, F, 'boolean'> {
+  return setting(meta, {
+    default: fallback,
+    parse: (t) => (t.trim() === '1' ? true : t.trim() === '0' ? false : undefined),
+    expected: '0 or 1',
+    format: (v) => (v ? '1' : '0'),
+    metavar: '0|1',
+    property: 'boolean',
+  });
+}
+
+export const MAX_OUTLINE_WIDTH = 64;
+
+/** A path on this site: starts with one `/`, no backslash. */
+const SITE_PATH = /^\/(?!\/)[^\\]*$/;
 
 /**
- * Parses a query string (`?a=1&b=2`, with or without `?`) or URLSearchParams. Unknown names are
- * ignored with a warning; so is a value that does not parse or is out of range.
+ * The settings, in the order they are read (a parser may look at the ones before it). The doc
+ * comment of each entry is the one TypeScript shows for {@link Settings} and the element's
+ * property of the same name.
  */
-export function parseParams(
-  query: string | URLSearchParams,
-  warn: Warn = (m) => console.warn(m),
-  label: (name: ParamName) => string = (name) => name,
-): AppParams {
-  const search = typeof query === 'string' ? new URLSearchParams(query) : query;
-  const params: AppParams = { ...APP_DEFAULTS, light: [...APP_DEFAULTS.light] };
-  const names = new Set<string>(PARAM_NAMES);
-  for (const name of new Set(search.keys())) {
-    if (!names.has(name)) warn(`md3-toon: unknown parameter "${name}" ignored`);
-  }
-
-  /** The last value given for `name`, parsed; undefined (with a warning) if it does not parse. */
-  function read<T>(
-    name: ParamName,
-    parse: (text: string) => T | undefined,
-    expected: string,
-  ): T | undefined {
-    const all = search.getAll(name);
-    if (all.length === 0) return undefined;
-    const text = all[all.length - 1];
-    const value = parse(text);
-    if (value === undefined) {
-      warn(`md3-toon: ${label(name)}=${JSON.stringify(text)} ignored: expected ${expected}`);
-    }
-    return value;
-  }
-
-  params.mode =
-    read(
-      'mode',
-      oneOf(['cel', 'sketch', 'plain', 'normals'] as const),
-      'cel, sketch, plain or normals',
-    ) ?? params.mode;
-  params.shade =
-    read('shade', oneOf(['vertex', 'fragment'] as const), 'vertex or fragment') ?? params.shade;
-  params.tones = read('tones', inRange(2, 8, true), 'an integer in 2..8') ?? params.tones;
-  params.buckets = read('buckets', inRange(2, 8, true), 'an integer in 2..8') ?? params.buckets;
-  const sketch = params.mode === 'sketch';
-  const count = (sketch ? params.buckets : params.tones) - 1;
-  const low = sketch ? -1 : 0;
-  const thresholds = read(
-    'thresholds',
-    (t) => {
-      const list = parseList(t);
-      if (!list || list.length !== count) return undefined;
-      for (let i = 0; i < list.length; i++) {
-        if (list[i] < low || list[i] > 1 || (i > 0 && list[i] <= list[i - 1])) return undefined;
-      }
-      return list;
+export const SETTINGS = {
+  /**
+   * `cel`: the ramp; `sketch`: pencil strokes; `plain`: the textures unshaded; `normals`: the
+   * normals as colours (a debug view).
+   */
+  mode: choice(['cel', 'sketch', 'plain', 'normals'] as const, 'cel', {
+    name: 'mode',
+    doc: 'cel shading, pencil sketch, the textures unshaded, or the normals as colours',
+  }),
+  /** Cel: dot(N, L) per `vertex` (the report's way) or per `fragment`. */
+  shade: choice(['vertex', 'fragment'] as const, 'vertex', {
+    name: 'shade',
+    doc: 'cel: dot(N, L) per vertex (the report) or per fragment',
+  }),
+  /** Number of cel tones, 2..8. */
+  tones: numberIn({ min: 2, max: 8, integer: true }, 2, {
+    name: 'tones',
+    doc: 'cel: number of tones',
+  }),
+  /** Number of sketch textures, 2..8. */
+  buckets: numberIn({ min: 2, max: 8, integer: true }, 4, {
+    name: 'buckets',
+    doc: 'sketch: number of stroke textures',
+  }),
+  /**
+   * Cel: `tones - 1` strictly ascending values in [0, 1]; sketch: `buckets - 1` in [-1, 1].
+   * Undefined: evenly spaced.
+   */
+  thresholds: setting(
+    {
+      name: 'thresholds',
+      doc: 'cel: tones-1 ascending values of clamp(dot(N, L), 0, 1); sketch: buckets-1 of dot(N, L) in [-1, 1] (default: even)',
+      metavar: 'a,b,...',
     },
-    `${count} strictly ascending numbers in [${low}, 1] (one fewer than ${sketch ? 'buckets' : 'tones'})`,
-  );
-  if (thresholds) params.thresholds = thresholds;
-  params.sketch = read('sketch', oneOf(['cpu', 'gpu'] as const), 'cpu or gpu') ?? params.sketch;
-  params.mapping =
-    read('mapping', oneOf(['uv', 'screen', 'object'] as const), 'uv, screen or object') ??
-    params.mapping;
-  params.strokeScale =
-    read(
-      'strokeScale',
-      (t) => {
-        const n = parseNumber(t);
-        return n !== undefined && n > 0 && n <= 16 ? n : undefined;
+    {
+      default: undefined as number[] | undefined,
+      parse: (t, c) => {
+        const sketch = c.mode === 'sketch';
+        const count = (sketch ? c.buckets : c.tones) - 1;
+        const low = sketch ? -1 : 0;
+        const list = parseList(t);
+        if (!list || list.length !== count) return undefined;
+        for (let i = 0; i < list.length; i++) {
+          if (list[i] < low || list[i] > 1 || (i > 0 && list[i] <= list[i - 1])) return undefined;
+        }
+        return list;
       },
-      'a number in (0, 16]',
-    ) ?? params.strokeScale;
-  params.blend = read('blend', inRange(0, 1), 'a number in [0, 1]') ?? params.blend;
-  params.strokes =
-    read(
-      'strokes',
-      (t) => {
+      expected: (c) => {
+        const sketch = c.mode === 'sketch';
+        const count = (sketch ? c.buckets : c.tones) - 1;
+        return `${count} strictly ascending numbers in [${sketch ? -1 : 0}, 1] (one fewer than ${sketch ? 'buckets' : 'tones'})`;
+      },
+      format: (v) => (v ?? []).join(','),
+      metavar: 'a,b,...',
+      property: 'string',
+    },
+  ),
+  /** Each darker tone is the previous times this, in linear light, in [0, 1]. */
+  shadingFactor: numberIn({ min: 0, max: 1 }, 0.5, {
+    name: 'shading-factor',
+    urlAliases: ['shading'],
+    doc: 'cel: each darker tone is the colour times this, in linear light',
+  }),
+  /** Sketch: `cpu` cuts triangles at bucket boundaries, `gpu` picks per pixel. */
+  sketchMethod: choice(['cpu', 'gpu'] as const, 'cpu', {
+    name: 'sketch-method',
+    urlAliases: ['sketch'],
+    flagAliases: ['sketch'],
+    doc: 'sketch: exact triangle subdivision on the CPU, or per pixel on the GPU',
+  }),
+  /** Sketch texture coordinates. */
+  mapping: choice(['screen', 'uv', 'object'] as const, 'screen', {
+    name: 'mapping',
+    doc: 'sketch: stroke texture coordinates',
+  }),
+  /** Sketch stroke size, (0, 16]. */
+  strokeScale: numberIn({ min: 0, max: 16, aboveMin: true }, 1, {
+    name: 'stroke-scale',
+    urlAliases: ['strokeScale'],
+    doc: 'sketch: stroke size',
+  }),
+  /** Sketch: blend band between neighbouring tones, in units of dot(N, L), [0, 1]. */
+  blend: numberIn({ min: 0, max: 1 }, 0, {
+    name: 'blend',
+    doc: 'sketch: blend band between tones, in units of dot(N, L) (0: hard)',
+  }),
+  /**
+   * Sketch: your own stroke images, one per bucket (darkest first). On the page, paths on its
+   * site; in the CLI, image files.
+   */
+  strokes: setting(
+    {
+      name: 'strokes',
+      faces: 'url+cli',
+      doc: 'sketch: your own stroke images (.png, .jpg, .tga), darkest first, one per bucket',
+      metavar: 'a.png,b.png,...',
+    },
+    {
+      default: undefined as string[] | undefined,
+      parse: (t, c) => {
         const list = t.split(',').map((p) => p.trim());
-        const ok = list.every((p) => /^\/(?!\/)[^\\]*\.(png|jpe?g|tga)$/i.test(p));
-        return ok && list.length === params.buckets ? list : undefined;
+        const ok = list.every((p) => SITE_PATH.test(p) && /\.(png|jpe?g|tga)$/i.test(p));
+        return ok && list.length === c.buckets ? list : undefined;
       },
-      `${params.buckets} image paths on this site (.png, .jpg or .tga), darkest first, one per bucket`,
-    ) ?? params.strokes;
-  params.debug =
-    read('debug', oneOf(['none', 'buckets'] as const), 'none or buckets') ?? params.debug;
-  params.shading = read('shading', inRange(0, 1), 'a number in [0, 1]') ?? params.shading;
-  params.light =
-    read(
-      'light',
-      (t) => {
+      expected: (c) =>
+        `${c.buckets} image paths on this site (.png, .jpg or .tga), darkest first, one per bucket`,
+      format: (v) => (v ?? []).join(','),
+      metavar: 'a.png,b.png,...',
+      property: 'string',
+    },
+  ),
+  /** Sketch: `buckets` draws each bucket in a flat colour (its boundaries alone). */
+  debug: choice(['none', 'buckets'] as const, 'none', {
+    name: 'debug',
+    doc: 'sketch: buckets draws each bucket in a flat colour',
+  }),
+  /** Towards the light (not normalised; not all zero). */
+  light: setting(
+    { name: 'light', apply: 'light', doc: 'towards the light, world axes (Y up), not all zero' },
+    {
+      default: [0.4, 0.8, 0.6] as Vec3,
+      parse: (t) => {
         const v = parseList(t);
         return v && v.length === 3 && v.some((c) => c !== 0) ? (v as Vec3) : undefined;
       },
-      'x,y,z, not all zero',
-    ) ?? params.light;
-  params.lightSpace =
-    read('lightSpace', oneOf(['world', 'view'] as const), 'world or view') ?? params.lightSpace;
-  params.outline =
-    read(
-      'outline',
-      oneOf(['backface', 'silhouette', 'none'] as const),
-      'backface, silhouette or none',
-    ) ?? params.outline;
-  params.width =
-    read(
-      'width',
-      (t) => {
-        const n = parseNumber(t);
-        return n !== undefined && n > 0 && n <= MAX_OUTLINE_WIDTH ? n : undefined;
-      },
-      `a number in (0, ${MAX_OUTLINE_WIDTH}] (CSS pixels)`,
-    ) ?? params.width;
-  params.outlineColor =
-    read('outlineColor', parseHexColor, 'a hex colour such as 000000 or %23ff0') ??
-    params.outlineColor;
-  params.crease = read('crease', inRange(0, 180), 'degrees in [0, 180]') ?? params.crease;
-  params.normals =
-    read('normals', oneOf(['file', 'computed'] as const), 'file or computed') ?? params.normals;
-  params.color =
-    read('color', oneOf(['flat', 'texture'] as const), 'flat or texture') ?? params.color;
-  params.frame =
-    read('frame', inRange(0, Number.MAX_SAFE_INTEGER), 'a frame number >= 0, such as 2.5') ??
-    params.frame;
-  params.background =
-    read('background', parseHexColor, 'a hex colour such as 20242c') ?? params.background;
-  // Same-site paths only: the page never fetches from another origin because of its URL.
-  params.model =
-    read(
-      'model',
-      (t) => (/^\/(?!\/)[^\\]*(\.md3|\.pk3|\/)$/i.test(t) ? t : undefined),
-      'a path on this site ending in .md3, .pk3 or /',
-    ) ?? params.model;
-  const name = (t: string) =>
-    /^[\w.-]{1,64}$/.test(t.trim()) ? t.trim().toLowerCase() : undefined;
-  params.player = read('player', name, 'a player folder name') ?? params.player;
-  params.skin = read('skin', name, 'a skin variant name') ?? params.skin;
-  const animation = (t: string) =>
-    /^(BOTH|LEGS|TORSO)_[A-Z0-9]+$/.test(t.trim()) ? t.trim() : undefined;
-  params.legs = read('legs', animation, 'an animation name such as LEGS_RUN') ?? params.legs;
-  params.torso = read('torso', animation, 'an animation name such as TORSO_ATTACK') ?? params.torso;
-  params.time =
-    read('time', inRange(0, Number.MAX_SAFE_INTEGER), 'milliseconds >= 0') ?? params.time;
-  params.lod =
-    read(
-      'lod',
-      (t) => (t.trim() === 'auto' ? 'auto' : inRange(0, 2, true)(t)),
-      '0, 1, 2 or auto',
-    ) ?? params.lod;
-  params.render = read('render', oneOf(['0', '1'] as const), '0 or 1') === '1';
-  params.antialias = read('antialias', oneOf(['0', '1'] as const), '0 or 1') !== '0';
-  return params;
+      expected: 'x,y,z, not all zero',
+      metavar: 'x,y,z',
+      property: 'string',
+    },
+  ),
+  /** `world`: the light stays put; `view`: it follows the camera. */
+  lightSpace: choice(['world', 'view'] as const, 'world', {
+    name: 'light-space',
+    urlAliases: ['lightSpace'],
+    doc: 'the light stays in the world, or follows the camera (view)',
+  }),
+  /** Which edges are inked. */
+  outline: choice(['backface', 'silhouette', 'none'] as const, 'backface', {
+    name: 'outline',
+    doc: "outline: the report's back faces, silhouette and crease edges, or none",
+  }),
+  /** Outline width in CSS pixels, (0, 64]. */
+  outlineWidth: numberIn({ min: 0, max: MAX_OUTLINE_WIDTH, aboveMin: true }, 3, {
+    name: 'outline-width',
+    urlAliases: ['width'],
+    expected: `a number in (0, ${MAX_OUTLINE_WIDTH}] (CSS pixels)`,
+    doc: 'outline width',
+  }),
+  /** Outline colour, 0xrrggbb. */
+  outlineColor: color(0x000000, {
+    name: 'outline-color',
+    urlAliases: ['outlineColor'],
+    doc: 'outline colour',
+  }),
+  /** Silhouette mode's crease angle in degrees, [0, 180]. */
+  crease: numberIn({ min: 0, max: 180 }, 60, {
+    name: 'crease',
+    expected: 'degrees in [0, 180]',
+    doc: 'silhouette outline: an edge whose faces turn more than this is inked',
+  }),
+  /** The file's normals or normals computed from the triangles. */
+  normals: choice(['file', 'computed'] as const, 'file', {
+    name: 'normals',
+    doc: "the file's normals, or computed from the triangles",
+  }),
+  /** Cel: `flat` (the texture's average colour, the report's way) or `texture` times the tone. */
+  color: choice(['flat', 'texture'] as const, 'flat', {
+    name: 'color',
+    doc: "cel: the texture's average colour (the report), or the texture times the tone",
+  }),
+  /** A fixed frame (e.g. 2.5) for a model; undefined: animated. */
+  frame: optionalNumber(
+    { min: 0, max: Number.MAX_SAFE_INTEGER },
+    {
+      name: 'frame',
+      faces: 'url+cli',
+      expected: 'a frame number >= 0, such as 2.5',
+      doc: 'a model: the frame shown, fractions blend towards the next (default: animated; CLI 0)',
+    },
+  ),
+  /** Background colour, 0xrrggbb. */
+  background: color(0x20242c, {
+    name: 'background',
+    faces: 'url+cli',
+    apply: 'view',
+    doc: 'background colour',
+  }),
+  /**
+   * What to show instead of the sample, a path on this site: one `.md3`, a `.pk3`, or a folder
+   * ending in `/` (a player folder).
+   */
+  model: setting(
+    {
+      name: 'model',
+      faces: 'url',
+      apply: 'load',
+      doc: 'what to show, a path on this site: a .md3, a .pk3 or a player folder ending in /',
+    },
+    {
+      default: undefined as string | undefined,
+      parse: (t) => (SITE_PATH.test(t) && /(\.md3|\.pk3|\/)$/i.test(t) ? t : undefined),
+      expected: 'a path on this site ending in .md3, .pk3 or /',
+      format: (v) => v ?? '',
+      metavar: 'PATH',
+      property: 'string',
+    },
+  ),
+  /** With a .pk3 or folder `model`: the player to show (default: the first by name). */
+  player: name(undefined, 'a player folder name', {
+    name: 'player',
+    faces: 'url',
+    apply: 'load',
+    doc: 'with a .pk3 model: the player to show (default: the first)',
+  }),
+  /** Player skin variant. */
+  skin: name('default', 'a skin variant name', {
+    name: 'skin',
+    apply: 'skin',
+    doc: 'player: skin variant',
+  }) as Setting<string, 'all', 'string'>,
+  /** The legs' animation (default: the player's LEGS_IDLE). */
+  legsAnimation: animation('LEGS_RUN', {
+    name: 'legs-animation',
+    urlAliases: ['legs'],
+    flagAliases: ['legs'],
+    apply: 'animation',
+    doc: "player: the legs' animation (default LEGS_IDLE)",
+  }),
+  /** The torso's animation (default: the player's TORSO_STAND). */
+  torsoAnimation: animation('TORSO_ATTACK', {
+    name: 'torso-animation',
+    urlAliases: ['torso'],
+    flagAliases: ['torso'],
+    apply: 'animation',
+    doc: "player: the torso's animation (default TORSO_STAND)",
+  }),
+  /** A fixed animation time in ms for players (default: animated). */
+  time: optionalNumber(
+    { min: 0, max: Number.MAX_SAFE_INTEGER },
+    {
+      name: 'time',
+      faces: 'url+cli',
+      metavar: 'MS',
+      expected: 'milliseconds >= 0',
+      doc: 'player: a fixed animation time in ms (default: animated; CLI 0)',
+    },
+  ),
+  /** Player level of detail: 0, 1, 2 or auto. */
+  lod: setting(
+    { name: 'lod', doc: 'player: level of detail' },
+    {
+      default: 0 as number | 'auto',
+      parse: (t) => (t.trim() === 'auto' ? 'auto' : inRange({ min: 0, max: 2, integer: true })(t)),
+      expected: '0, 1, 2 or auto',
+      metavar: '0|1|2|auto',
+      property: 'string',
+    },
+  ),
+  /** Multisampled edges (`0`: one sample a pixel, e.g. to compare renderings). */
+  antialias: flag(true, {
+    name: 'antialias',
+    faces: 'url+cli',
+    apply: 'load',
+    doc: 'multisampled edges (0: one sample a pixel)',
+  }),
+  /** The picture alone, no status line (what `md3-toon render` asks the page for). */
+  render: flag(false, {
+    name: 'render',
+    faces: 'url',
+    apply: 'load',
+    remembered: false,
+    doc: 'the picture alone, no panel or status line',
+  }),
+} as const;
+
+export type SettingKey = keyof typeof SETTINGS;
+
+type ValueOf<S> = S extends Setting<infer T, Faces, PropertyKind> ? T : never;
+
+/** Every setting's value, keyed by its camelCase name. */
+export type Settings = { -readonly [K in SettingKey]: ValueOf<(typeof SETTINGS)[K]> };
+
+/** The keys in table order. */
+export const SETTING_KEYS = Object.keys(SETTINGS) as SettingKey[];
+
+/** Each setting's declaration, whatever its value type (for code that loops over the table). */
+export function settingOf(key: SettingKey): Setting<unknown> {
+  return SETTINGS[key] as unknown as Setting<unknown>;
+}
+
+/** The keys a face offers, in table order. */
+export function settingsFor(face: Face): SettingKey[] {
+  return SETTING_KEYS.filter((k) => FACES[SETTINGS[k].faces].includes(face));
+}
+
+export const SETTING_DEFAULTS: Readonly<Settings> = Object.freeze(
+  Object.fromEntries(SETTING_KEYS.map((k) => [k, SETTINGS[k].default])) as Settings,
+);
+
+/** A fresh copy of the defaults (nothing shared with {@link SETTING_DEFAULTS}). */
+export function defaultSettings(overrides: Partial<Settings> = {}): Settings {
+  return structuredClone({ ...SETTING_DEFAULTS, ...overrides }) as Settings;
+}
+
+/** The keys whose elements are settings of the element (`<md3-viewer>` attributes). */
+type ElementKey = {
+  [K in SettingKey]: (typeof SETTINGS)[K]['faces'] extends 'all' ? K : never;
+}[SettingKey];
+
+type PropertyType<P> = P extends 'number'
+  ? number | null
+  : P extends 'boolean'
+    ? boolean
+    : string | null;
+
+/**
+ * The element's properties for its settings: each reflects the attribute of the setting's name
+ * (numbers parsed, null when absent; strings as written).
+ */
+export type SettingProperties = {
+  -readonly [K in ElementKey]: PropertyType<(typeof SETTINGS)[K]['property']>;
+};
+
+/** A value that did not parse: the setting, the name it was given under, and the text. */
+export interface InvalidSetting {
+  key: SettingKey;
+  /** The name as given (a legacy alias, or the setting's name). */
+  given: string;
+  text: string;
+  /** What a valid value looks like. */
+  expected: string;
+}
+
+export type Warn = (message: string, invalid?: InvalidSetting) => void;
+
+export interface ReadOptions {
+  /** Which face's settings to read (default `url`). */
+  face?: Face;
+  /** Told of every unknown name and invalid value (default: console.warn). */
+  warn?: Warn;
+  /** Defaults other than the table's (the element's transparent background, the sample's). */
+  defaults?: Partial<Settings>;
 }
 
 /**
- * The settings that differ from the defaults as a query string (no `?`), the inverse of
- * parseParams: `parseParams(serializeParams(p))` gives `p` back. The page keeps it in its URL hash
- * and in localStorage, so that a link reproduces the view and a visit resumes the last one.
+ * Reads settings by name with `get` (the last value given; legacy aliases where the name itself
+ * is absent). Missing and invalid values take their defaults; an invalid one warns.
  */
-export function serializeParams(params: AppParams): string {
+export function readSettings(
+  get: (name: string) => string | null | undefined,
+  options: ReadOptions = {},
+): Settings {
+  const warn = options.warn ?? ((m) => console.warn(m));
+  const face = options.face ?? 'url';
+  const settings = defaultSettings(options.defaults);
+  const out = settings as Record<SettingKey, unknown>;
+  for (const key of settingsFor(face)) {
+    const s = settingOf(key);
+    const names = face === 'cli' ? [s.name, ...s.flagAliases] : [s.name, ...s.urlAliases];
+    let given: string | undefined;
+    let text: string | undefined;
+    for (const n of names) {
+      const v = get(n);
+      if (v !== null && v !== undefined) {
+        given = n;
+        text = v;
+        break;
+      }
+    }
+    if (text === undefined || given === undefined) continue;
+    const value = s.parse(text, settings);
+    if (value === undefined) {
+      const expected = s.expected(settings);
+      warn(`md3-toon: ${given}=${JSON.stringify(text)} ignored: expected ${expected}`, {
+        key,
+        given,
+        text,
+        expected,
+      });
+    } else {
+      out[key] = value;
+    }
+  }
+  return settings;
+}
+
+/** Every name the URL reads (settings and their aliases). */
+export const URL_NAMES: ReadonlySet<string> = new Set(
+  settingsFor('url').flatMap((k) => [SETTINGS[k].name, ...SETTINGS[k].urlAliases]),
+);
+
+/**
+ * The page's settings from a query string (`?a=1&b=2`, with or without `?`) or URLSearchParams.
+ * Unknown names are ignored with a warning; so is a value that does not parse or is out of range.
+ */
+export function parseSettings(
+  query: string | URLSearchParams,
+  options: Omit<ReadOptions, 'face'> = {},
+): Settings {
+  const search = typeof query === 'string' ? new URLSearchParams(query) : query;
+  const warn = options.warn ?? ((m) => console.warn(m));
+  for (const n of new Set(search.keys())) {
+    if (!URL_NAMES.has(n)) warn(`md3-toon: unknown parameter "${n}" ignored`);
+  }
+  return readSettings(
+    (n) => {
+      const all = search.getAll(n);
+      return all.length > 0 ? all[all.length - 1] : undefined;
+    },
+    { ...options, face: 'url', warn },
+  );
+}
+
+/**
+ * The settings that differ from `defaults` as a query string (no `?`), under their names: the
+ * inverse of {@link parseSettings}. The page keeps it in its URL hash and in localStorage, so
+ * that a link reproduces the view and a visit resumes the last one.
+ */
+export function serializeSettings(
+  settings: Readonly<Settings>,
+  defaults: Readonly<Settings> = SETTING_DEFAULTS,
+): string {
   const out = new URLSearchParams();
-  const hex = (n: number) => n.toString(16).padStart(6, '0');
-  for (const name of PARAM_NAMES) {
-    if (name === 'render') continue;
-    const value = params[name];
-    const fallback = APP_DEFAULTS[name];
-    if (JSON.stringify(value) === JSON.stringify(fallback) || value === undefined) continue;
-    let text: string;
-    if (name === 'outlineColor' || name === 'background') text = hex(value as number);
-    else if (typeof value === 'boolean') text = value ? '1' : '0';
-    else if (Array.isArray(value)) text = value.join(',');
-    else text = String(value);
-    out.set(name, text);
+  for (const key of settingsFor('url')) {
+    const s = settingOf(key);
+    const value = settings[key];
+    if (!s.remembered || value === undefined) continue;
+    if (JSON.stringify(value) === JSON.stringify(defaults[key])) continue;
+    out.set(s.name, s.format(value));
   }
   return out.toString();
+}
+
+/** The keys whose change, from `before` to `after`, asks for `apply`. */
+export function changedSettings(
+  before: Readonly<Settings>,
+  after: Readonly<Settings>,
+): SettingKey[] {
+  return SETTING_KEYS.filter((k) => JSON.stringify(before[k]) !== JSON.stringify(after[k]));
+}
+
+/** Words wrapped to `width` columns, every line after the first indented by `indent`. */
+export function wrap(text: string, first: string, indent: number, width: number): string[] {
+  const lines: string[] = [];
+  let line = first;
+  for (const word of text.split(' ')) {
+    if (line.length + 1 + word.length > width && line.trim() !== '' && line.length > indent) {
+      lines.push(line);
+      line = ' '.repeat(indent) + word;
+    } else {
+      line = line.length === indent ? line + word : `${line} ${word}`;
+    }
+  }
+  lines.push(line);
+  return lines;
+}
+
+/**
+ * `--help` lines for the CLI's settings: the flag and its placeholder, then the doc, the range
+ * of a number and the default, wrapped to `width` columns.
+ */
+export function settingsHelp(indent = '  ', column = 32, width = 100): string {
+  const lines: string[] = [];
+  for (const key of settingsFor('cli')) {
+    const s = settingOf(key);
+    const left = `${indent}--${s.name} ${s.metavar}`;
+    const shown = s.default === undefined ? '' : s.format(s.default);
+    const range =
+      s.property === 'number' && s.default !== undefined ? `, ${s.expected(SETTING_DEFAULTS)}` : '';
+    const fallback = shown === '' || /\(default/.test(s.doc) ? '' : ` (default ${shown})`;
+    const text = `${s.doc}${range}${fallback}`;
+    if (left.length + 1 < column) lines.push(...wrap(text, left.padEnd(column - 1), column, width));
+    else lines.push(left, ...wrap(text, ' '.repeat(column), column, width));
+  }
+  return `${lines.join('\n')}\n`;
+}
+
+/** The README's table of settings (Markdown), generated from the table. */
+export function settingsTable(): string {
+  const rows = SETTING_KEYS.map((key) => {
+    const s = settingOf(key);
+    const faces = FACES[SETTINGS[key].faces];
+    const shown = s.default === undefined ? '' : `\`${s.format(s.default)}\``;
+    const aliases = [...new Set([...s.urlAliases, ...s.flagAliases])];
+    return `| \`${s.name}\` | \`${key}\` | ${s.expected(SETTING_DEFAULTS)} | ${shown} | ${faces.join(', ')} | ${aliases.map((a) => `\`${a}\``).join(', ')} | ${s.doc} |`;
+  });
+  return [
+    '| name | property | values | default | faces | older names | what it does |',
+    '|---|---|---|---|---|---|---|',
+    ...rows,
+    '',
+  ].join('\n');
 }

@@ -1,6 +1,6 @@
 /**
- * A scene and its camera for one view, without a renderer: what is shown (the bundled sample,
- * one .md3, or a player or model from Quake 3 content), rebuilt from the settings whenever they
+ * A scene and its camera for one view, without a renderer: what is shown (one .md3, or a player
+ * or model from Quake 3 content, such as the bundled sample's player folder), rebuilt from the settings whenever they
  * change, animated each frame. Loading something new replaces what was shown only once it has
  * loaded: a file that fails leaves the previous model on screen. The page's Viewer draws one
  * with its own renderer; every `<md3-viewer>` element has one, drawn by the shared renderer.
@@ -10,32 +10,24 @@ import {
   Box3,
   BoxHelper,
   type DataArrayTexture,
-  type DataTexture,
   Mesh,
   type Object3D,
   PerspectiveCamera,
   Scene,
-  SRGBColorSpace,
   Vector3,
 } from 'three';
 import type { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { TGALoader } from 'three/examples/jsm/loaders/TGALoader.js';
-import type { PlayerFiles } from '../app/sample.js';
 import type { AnimationName } from '../formats/animation.js';
-import { frameForTime } from '../formats/animation-time.js';
-import { type Catalogue, catalogue } from '../formats/catalogue.js';
-import type { MD3Model, MD3Surface } from '../formats/md3/types.js';
-import { type Skin, skinShaderFor } from '../formats/skin.js';
+import { type Catalogue, defaultPick } from '../formats/catalogue.js';
+import type { MD3Model } from '../formats/md3/types.js';
 import type { ContentCache, ContentDiagnostic } from '../three/content.js';
-import { MD3Object, type MD3ObjectOptions, type SurfaceLook } from '../three/md3-object.js';
+import { MD3Object, type MD3ObjectOptions } from '../three/md3-object.js';
 import { loadModel, loadPlayer, type MD3Player } from '../three/player.js';
 import { createDefaultSketchTexture } from '../three/sketch-texture.js';
-import { averageColor } from '../toon/ramp.js';
-import type { AppParams } from './settings.js';
+import { SETTING_DEFAULTS, type Settings } from './settings.js';
 
 /** What the viewer shows, before it is built into three.js objects. */
 export type Source =
-  | { kind: 'sample'; files: PlayerFiles }
   | { kind: 'model'; model: MD3Model; label: string }
   | {
       kind: 'content';
@@ -48,6 +40,11 @@ export type Source =
        * shared with other stages: the owner frees it when the last one lets go).
        */
       release?: () => void;
+      /**
+       * Settings this content asks for where the user left the default (the bundled sample
+       * walks and waves): see {@link Stage.settings}.
+       */
+      settings?: Partial<Settings>;
     };
 
 /** What is on screen, built from a source and the settings. */
@@ -56,7 +53,6 @@ interface Shown {
   objects: MD3Object[];
   player?: MD3Player;
   weapon?: MD3Object;
-  sample?: { lower: MD3Object; upper: MD3Object };
   diagnostics: ContentDiagnostic[];
   label: string;
 }
@@ -79,7 +75,8 @@ export class Stage {
   readonly target = new Vector3();
   /** The camera's distance from {@link target} chosen by the last {@link frame}. */
   framedDistance = 100;
-  params: AppParams;
+  /** The settings as given (the page's URL, the element's attributes). */
+  params: Settings;
   source: Source | undefined;
   shown: Shown | undefined;
   /** Animation time in ms, advanced by `speed` while playing. */
@@ -95,16 +92,30 @@ export class Stage {
   #strokes: DataArrayTexture | undefined;
   #strokesBuckets = 0;
   #last = performance.now();
-  #sampleLooks = new Map<string, Map<string, SurfaceLook>>();
-  readonly #textures = new TGALoader();
 
-  constructor(params: AppParams) {
+  constructor(params: Settings) {
     this.params = params;
     this.camera.position.set(60, 20, 90);
   }
 
+  /**
+   * The settings what is shown is drawn with: {@link params}, where the source's own settings
+   * fill in those left at their defaults.
+   */
+  settings(source: Source | undefined = this.source): Settings {
+    const own = source?.kind === 'content' ? source.settings : undefined;
+    if (!own) return this.params;
+    const out = { ...this.params };
+    for (const [key, value] of Object.entries(own) as [keyof Settings, unknown][]) {
+      if (JSON.stringify(this.params[key]) === JSON.stringify(SETTING_DEFAULTS[key])) {
+        (out as Record<keyof Settings, unknown>)[key] = value;
+      }
+    }
+    return out;
+  }
+
   /** MD3Object's options for the settings. */
-  objectOptions(p: AppParams = this.params): Omit<MD3ObjectOptions, 'look'> {
+  objectOptions(p: Settings = this.settings()): Omit<MD3ObjectOptions, 'look'> {
     const sketch = p.mode === 'sketch';
     if (sketch && (!this.#strokes || this.#strokesBuckets < p.buckets)) {
       this.#strokes?.dispose();
@@ -117,7 +128,7 @@ export class Stage {
       ramp: {
         tones: p.tones,
         ...(p.thresholds && !sketch ? { thresholds: p.thresholds } : {}),
-        shadingFactor: p.mode === 'plain' ? 1 : p.shading,
+        shadingFactor: p.mode === 'plain' ? 1 : p.shadingFactor,
       },
       ...(p.mode === 'normals' ? { debugNormals: true } : {}),
       ...(sketch
@@ -125,7 +136,7 @@ export class Stage {
             sketch: {
               buckets: p.buckets,
               ...(p.thresholds ? { thresholds: p.thresholds } : {}),
-              method: p.sketch,
+              method: p.sketchMethod,
               mapping: p.mapping,
               scale: p.strokeScale,
               blend: p.blend,
@@ -140,7 +151,12 @@ export class Stage {
         lightSpace: p.lightSpace,
         perFragment: p.shade === 'fragment' || p.mode === 'normals',
       },
-      outline: { mode: p.outline, width: p.width, color: p.outlineColor, creaseAngle: p.crease },
+      outline: {
+        mode: p.outline,
+        width: p.outlineWidth,
+        color: p.outlineColor,
+        creaseAngle: p.crease,
+      },
       normals: p.normals,
     };
   }
@@ -154,7 +170,7 @@ export class Stage {
 
   /** What the current content holds (players, skins, models), for the catalogue. */
   catalogue(): Catalogue | undefined {
-    return this.source?.kind === 'content' ? catalogue(this.source.content.vfs) : undefined;
+    return this.source?.kind === 'content' ? this.source.content.catalogue() : undefined;
   }
 
   /**
@@ -266,50 +282,30 @@ export class Stage {
   }
 
   async #build(source: Source): Promise<Shown> {
-    const options = this.objectOptions();
+    const p = this.settings(source);
+    const options = this.objectOptions(p);
     if (source.kind === 'model') {
       const object = new MD3Object(source.model, { ...options, fallbackColor: BARE_COLOR });
       return { root: object, objects: [object], diagnostics: [], label: source.label };
     }
-    if (source.kind === 'sample') {
-      const f = source.files;
-      const part = async (name: string, model: MD3Model, skin: Skin) => {
-        let looks = this.#sampleLooks.get(name);
-        if (!looks) {
-          looks = await this.#skinLooks(skin, model.surfaces);
-          this.#sampleLooks.set(name, looks);
-        }
-        const l = looks;
-        return new MD3Object(model, { ...options, look: (s) => l.get(s.name) });
-      };
-      const [lower, upper, head] = await Promise.all([
-        part('lower', f.lower, f.skins.lower),
-        part('upper', f.upper, f.skins.upper),
-        part('head', f.head, f.skins.head),
-      ]);
-      upper.tags.get('tag_head')?.add(head);
-      lower.tags.get('tag_torso')?.add(upper);
-      return {
-        root: lower,
-        objects: [lower, upper, head],
-        sample: { lower, upper },
-        diagnostics: [],
-        label: 'toonbot',
-      };
+    const pick =
+      source.model !== undefined
+        ? { model: source.model }
+        : source.player !== undefined
+          ? { player: source.player }
+          : defaultPick(source.content.catalogue());
+    if (pick === undefined) throw new Error(`${source.label}: no MD3 models in it`);
+    if ('model' in pick) {
+      const { object, diagnostics } = await loadModel(source.content, pick.model, options);
+      return { root: object, objects: [object], diagnostics, label: pick.model };
     }
-    const p = this.params;
-    if (source.model) {
-      const { object, diagnostics } = await loadModel(source.content, source.model, options);
-      return { root: object, objects: [object], diagnostics, label: source.model };
-    }
-    const which = source.player ?? catalogue(source.content.vfs).players[0]?.name;
-    if (which === undefined) throw new Error(`${source.label}: no player models in it`);
+    const which = pick.player;
     const player = await loadPlayer(source.content, which, {
       ...options,
       skin: p.skin,
       lod: p.lod,
     });
-    for (const name of [p.legs, p.torso]) {
+    for (const name of [p.legsAnimation, p.torsoAnimation]) {
       if (name === undefined) continue;
       try {
         player.play(name as AnimationName, 0);
@@ -324,30 +320,6 @@ export class Stage {
       diagnostics: [...player.diagnostics],
       label: `${player.name} (${player.skin})`,
     };
-  }
-
-  /** Loads every texture a skin names; a texture that fails to load is left out (fallback colour). */
-  async #skinLooks(skin: Skin, surfaces: readonly MD3Surface[]): Promise<Map<string, SurfaceLook>> {
-    const looks = new Map<string, SurfaceLook>();
-    await Promise.all(
-      surfaces.map(async (surface) => {
-        const path = skinShaderFor(skin, surface.name) || surface.shaders[0]?.name;
-        if (!path) return;
-        try {
-          const texture: DataTexture = await this.#textures.loadAsync(
-            `${import.meta.env.BASE_URL}${path.replace(/\\/g, '/')}`,
-          );
-          texture.colorSpace = SRGBColorSpace;
-          const { data, width, height } = texture.image;
-          // Implicit Quake 3 shaders are opaque: the engine ignores TGA alpha.
-          const color = averageColor(data as Uint8Array, width, height, { ignoreAlpha: true });
-          looks.set(surface.name, { color, map: texture });
-        } catch {
-          // Missing texture: MD3Object draws the surface in its fallback colour.
-        }
-      }),
-    );
-    return looks;
   }
 
   /** With interpolation off: the frame shown whole, not blended towards the next. */
@@ -370,21 +342,6 @@ export class Stage {
         const { lower, upper, head } = shown.player.parts;
         for (const part of [lower, upper, head]) for (const m of part.models) snap(m);
       }
-    } else if (shown.sample && this.source?.kind === 'sample') {
-      const { lower, upper } = shown.sample;
-      if (p.frame !== undefined) {
-        lower.frame = p.frame;
-        upper.frame = p.frame;
-      } else {
-        const cfg = this.source.files.animation;
-        const legs = frameForTime(cfg.byName.LEGS_WALK, this.time);
-        // The gesture holds its last frame: replay it every two seconds.
-        const torso = frameForTime(cfg.byName.TORSO_GESTURE, this.time % 2000);
-        lower.setFrame(legs.frame, legs.nextFrame, legs.t);
-        upper.setFrame(torso.frame, torso.nextFrame, torso.t);
-      }
-      snap(lower);
-      snap(upper);
     } else if (shown.objects[0]) {
       const o = shown.objects[0];
       if (p.frame !== undefined) o.frame = Math.min(p.frame, o.numFrames - 1);
@@ -466,18 +423,14 @@ export class Stage {
   }
 
   /**
-   * Frees everything this stage made on the GPU: what is shown, its content's textures, the
-   * sample's textures and the stroke texture. The stage can show something again afterwards.
+   * Frees everything this stage made on the GPU: what is shown, its content's textures and the
+   * stroke texture. The stage can show something again afterwards.
    */
   dispose(): void {
     this.#removeHelpers();
     this.#removeShown();
     if (this.source?.kind === 'content') releaseContent(this.source);
     this.source = undefined;
-    for (const looks of this.#sampleLooks.values()) {
-      for (const look of looks.values()) look.map?.dispose();
-    }
-    this.#sampleLooks.clear();
     this.#strokes?.dispose();
     this.#strokes = undefined;
     this.#strokesBuckets = 0;

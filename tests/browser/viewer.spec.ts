@@ -118,7 +118,7 @@ test('panel settings change the picture as they should, and live in a link', asy
   // A wider outline through the settings, as the panel sets them: more dark pixels.
   await page.evaluate(async () => {
     const md3 = window.md3toon!;
-    md3.params.width = 8;
+    md3.params.outlineWidth = 8;
     await md3.viewer.rebuild();
   });
   await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => done(null))));

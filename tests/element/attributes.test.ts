@@ -7,7 +7,7 @@ import {
   parseSpeed,
   settingsFromAttributes,
 } from '../../src/element/attributes.js';
-import { APP_DEFAULTS } from '../../src/view/settings.js';
+import { SETTING_DEFAULTS as APP_DEFAULTS } from '../../src/view/settings.js';
 
 const attrs = (map: Record<string, string>) => (name: string) => map[name] ?? null;
 const DEG = Math.PI / 180;
@@ -49,15 +49,15 @@ describe('settingsFromAttributes', () => {
       mode: 'sketch',
       buckets: 5,
       thresholds: [-0.5, 0, 0.25, 0.5],
-      shading: 0.3,
-      width: 2.5,
+      shadingFactor: 0.3,
+      outlineWidth: 2.5,
       outlineColor: 0xff8000,
       outline: 'silhouette',
       light: [1, 2, 3],
-      legs: 'LEGS_RUN',
-      torso: 'TORSO_ATTACK',
+      legsAnimation: 'LEGS_RUN',
+      torsoAnimation: 'TORSO_ATTACK',
       skin: 'blue',
-      sketch: 'gpu',
+      sketchMethod: 'gpu',
       mapping: 'uv',
       strokeScale: 2,
     });
@@ -69,15 +69,15 @@ describe('settingsFromAttributes', () => {
       attrs({ 'outline-width': 'wide', tones: '9', thresholds: '0.5 0.2', 'shading-factor': '-1' }),
       (m) => warnings.push(m),
     );
-    expect(s.width).toBe(APP_DEFAULTS.width);
+    expect(s.outlineWidth).toBe(APP_DEFAULTS.outlineWidth);
     expect(s.tones).toBe(APP_DEFAULTS.tones);
     expect(s.thresholds).toBeUndefined();
-    expect(s.shading).toBe(APP_DEFAULTS.shading);
+    expect(s.shadingFactor).toBe(APP_DEFAULTS.shadingFactor);
     expect(warnings).toHaveLength(4);
     expect(warnings[0]).toContain('tones="9" ignored');
     expect(warnings.some((w) => w.includes('outline-width="wide" ignored'))).toBe(true);
     expect(warnings.some((w) => w.includes('shading-factor="-1" ignored'))).toBe(true);
-    expect(warnings.some((w) => w.includes('thresholds="0.5,0.2" ignored'))).toBe(true);
+    expect(warnings.some((w) => w.includes('thresholds="0.5 0.2" ignored'))).toBe(true);
   });
 
   it('observes every attribute the element documents', () => {

@@ -1,18 +1,32 @@
 import { describe, expect, it } from 'vitest';
 import {
-  APP_DEFAULTS,
   parseHexColor,
-  parseParams,
-  serializeParams,
+  parseSettings,
+  SETTING_DEFAULTS,
+  SETTING_KEYS,
+  SETTINGS,
+  type SettingKey,
+  serializeSettings,
 } from '../../src/view/settings.js';
+
+const APP_DEFAULTS = SETTING_DEFAULTS;
 
 function parse(query: string) {
   const warnings: string[] = [];
-  const params = parseParams(query, (m) => warnings.push(m));
+  const params = parseSettings(query, { warn: (m) => warnings.push(m) });
   return { params, warnings };
 }
 
-describe('parseParams', () => {
+/** The setting a URL name (or an older alias) stands for. */
+function keyOf(name: string): SettingKey {
+  const key = SETTING_KEYS.find(
+    (k) => SETTINGS[k].name === name || SETTINGS[k].urlAliases.includes(name),
+  );
+  if (!key) throw new Error(`no setting ${name}`);
+  return key;
+}
+
+describe('parseSettings', () => {
   it('gives the defaults for an empty query, without warnings', () => {
     for (const q of ['', '?']) {
       const { params, warnings } = parse(q);
@@ -37,11 +51,11 @@ describe('parseParams', () => {
     expect(params).toEqual({
       tones: 3,
       thresholds: [0.2, 0.6],
-      shading: 0.3,
+      shadingFactor: 0.3,
       light: [1, -2, 0.5],
       lightSpace: 'view',
       outline: 'silhouette',
-      width: 6,
+      outlineWidth: 6,
       outlineColor: 0xff8000,
       crease: 45,
       normals: 'computed',
@@ -53,7 +67,7 @@ describe('parseParams', () => {
       mode: 'cel',
       shade: 'vertex',
       buckets: 4,
-      sketch: 'cpu',
+      sketchMethod: 'cpu',
       mapping: 'screen',
       strokeScale: 1,
       blend: 0,
@@ -61,8 +75,8 @@ describe('parseParams', () => {
       strokes: undefined,
       player: undefined,
       skin: 'default',
-      legs: undefined,
-      torso: undefined,
+      legsAnimation: undefined,
+      torsoAnimation: undefined,
       time: undefined,
       lod: 0,
       antialias: true,
@@ -81,7 +95,7 @@ describe('parseParams', () => {
       buckets: 5,
       // Sketch thresholds are values of dot(N, L): negative ones are allowed.
       thresholds: [-0.5, 0, 0.4, 0.8],
-      sketch: 'gpu',
+      sketchMethod: 'gpu',
       mapping: 'object',
       strokeScale: 2,
       blend: 0.1,
@@ -90,8 +104,8 @@ describe('parseParams', () => {
       model: '/pak2.pk3',
       player: 'sergei',
       skin: 'blue',
-      legs: 'LEGS_RUN',
-      torso: 'TORSO_ATTACK',
+      legsAnimation: 'LEGS_RUN',
+      torsoAnimation: 'TORSO_ATTACK',
       time: 1500,
       lod: 'auto',
     });
@@ -115,7 +129,7 @@ describe('parseParams', () => {
   });
 
   it('accepts URLSearchParams, and takes the last of repeated values', () => {
-    expect(parseParams(new URLSearchParams('tones=4&tones=5'), () => {}).tones).toBe(5);
+    expect(parseSettings(new URLSearchParams('tones=4&tones=5'), { warn: () => {} }).tones).toBe(5);
   });
 
   it.each([
@@ -155,14 +169,14 @@ describe('parseParams', () => {
     const { params, warnings } = parse(query);
     expect(warnings).toHaveLength(1);
     expect(warnings[0]).toContain(`${name}=`);
-    const key = name as keyof typeof APP_DEFAULTS;
+    const key = keyOf(name);
     expect(params[key]).toEqual(APP_DEFAULTS[key]);
   });
 
   it('warns about unknown parameters and keeps the valid ones', () => {
     const { params, warnings } = parse('bogus=1&tones=4&width=nope');
     expect(params.tones).toBe(4);
-    expect(params.width).toBe(APP_DEFAULTS.width);
+    expect(params.outlineWidth).toBe(APP_DEFAULTS.outlineWidth);
     expect(warnings).toHaveLength(2);
     expect(warnings[0]).toContain('"bogus"');
   });
@@ -196,18 +210,29 @@ describe('parseHexColor', () => {
   });
 });
 
-describe('serializeParams', () => {
+describe('serializeSettings', () => {
   it('writes only what differs from the defaults, and parses back to the same settings', () => {
-    expect(serializeParams(parse('').params)).toBe('');
+    expect(serializeSettings(parse('').params)).toBe('');
     const query =
       'mode=sketch&buckets=5&thresholds=-0.5,0,0.4,0.8&sketch=gpu&mapping=object&strokeScale=2' +
       '&blend=0.1&light=1,-2,0.5&outlineColor=ff8000&background=ffffff&antialias=0&lod=auto' +
       '&model=/pak2.pk3&player=sergei&skin=blue&legs=LEGS_RUN&time=1500&frame=2.5';
     const { params } = parse(query);
-    const text = serializeParams(params);
+    const text = serializeSettings(params);
     const again = parse(text);
     expect(again.warnings).toEqual([]);
     expect(again.params).toEqual(params);
     expect(text).not.toMatch(/tones=|render=/);
+  });
+
+  it('writes each setting under its name, and reads the older names of old links', () => {
+    const old = parse('width=6&shading=0.3&sketch=gpu&strokeScale=2&lightSpace=view&legs=LEGS_RUN');
+    expect(old.warnings).toEqual([]);
+    expect(serializeSettings(old.params)).toBe(
+      'shading-factor=0.3&sketch-method=gpu&stroke-scale=2&light-space=view&outline-width=6' +
+        '&legs-animation=LEGS_RUN',
+    );
+    // The name wins over an older alias given beside it.
+    expect(parse('outline-width=2&width=6').params.outlineWidth).toBe(2);
   });
 });
