@@ -133,10 +133,9 @@ const KEY_ZOOM = 1.15;
  * drawing settings' properties, names and docs come from the settings table
  * (src/view/settings.ts), the element's own from {@link VIEW_ATTRIBUTES}.
  */
-// biome-ignore lint/suspicious/noUnsafeDeclarationMerging: the properties are defined on the prototype from the tables, below.
 export interface MD3ViewerElement extends SettingProperties, ViewProperties {}
 
-// biome-ignore lint/suspicious/noUnsafeDeclarationMerging: see the interface above.
+// biome-ignore lint/suspicious/noUnsafeDeclarationMerging: the properties are defined on the prototype from the tables, below.
 export class MD3ViewerElement extends BaseElement implements SharedView {
   static get observedAttributes(): readonly string[] {
     return OBSERVED_ATTRIBUTES;

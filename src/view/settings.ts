@@ -63,6 +63,8 @@ export interface Setting<T, F extends Faces = Faces, P extends PropertyKind = Pr
   readonly metavar: string;
   /** One line for `--help`, the element's docs and the README. */
   readonly doc: string;
+  /** What the README's table says the values are. */
+  readonly values: string;
   readonly apply: Apply;
   readonly faces: F;
   readonly property: P;
@@ -79,6 +81,8 @@ interface Meta<F extends Faces> {
   flagAliases?: readonly string[];
   metavar?: string;
   remembered?: boolean;
+  /** What the values are, for the README (default: what the parser expects). */
+  values?: string;
 }
 
 function setting<T, F extends Faces, P extends PropertyKind>(
@@ -105,6 +109,7 @@ function setting<T, F extends Faces, P extends PropertyKind>(
     choices: spec.choices ?? [],
     metavar: meta.metavar ?? spec.metavar,
     doc: meta.doc,
+    values: meta.values ?? (typeof expected === 'string' ? expected : ''),
     apply: meta.apply ?? 'rebuild',
     faces: meta.faces ?? ('all' as F),
     property: spec.property,
@@ -309,6 +314,7 @@ export const SETTINGS = {
       name: 'thresholds',
       doc: 'cel: tones-1 ascending values of clamp(dot(N, L), 0, 1); sketch: buckets-1 of dot(N, L) in [-1, 1] (default: even)',
       metavar: 'a,b,...',
+      values: 'cel: tones - 1 ascending numbers in [0, 1]; sketch: buckets - 1 in [-1, 1]',
     },
     {
       default: undefined as number[] | undefined,
@@ -372,6 +378,7 @@ export const SETTINGS = {
       faces: 'url+cli',
       doc: 'sketch: your own stroke images (.png, .jpg, .tga), darkest first, one per bucket',
       metavar: 'a.png,b.png,...',
+      values: 'buckets image paths: on the page, on its site; in the CLI, files',
     },
     {
       default: undefined as string[] | undefined,
@@ -760,7 +767,8 @@ export function settingsTable(): string {
     const faces = FACES[SETTINGS[key].faces];
     const shown = s.default === undefined ? '' : `\`${s.format(s.default)}\``;
     const aliases = [...new Set([...s.urlAliases, ...s.flagAliases])];
-    return `| \`${s.name}\` | \`${key}\` | ${s.expected(SETTING_DEFAULTS)} | ${shown} | ${faces.join(', ')} | ${aliases.map((a) => `\`${a}\``).join(', ')} | ${s.doc} |`;
+    const values = s.choices.length > 0 ? s.choices.map((c) => `\`${c}\``).join(', ') : s.values;
+    return `| \`${s.name}\` | \`${key}\` | ${values} | ${shown} | ${faces.join(', ')} | ${aliases.map((a) => `\`${a}\``).join(', ')} | ${s.doc} |`;
   });
   return [
     '| name | property | values | default | faces | older names | what it does |',

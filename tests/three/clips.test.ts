@@ -82,8 +82,11 @@ describe('createAnimationClips', () => {
     }
   });
 
-  it('holds the last frame of loopFrames 0 animations (TORSO_GESTURE, 6 fps)', () => {
-    const gesture = clip(createAnimationClips(cfg, 'upper', upper.numFrames), 'TORSO_GESTURE');
+  it('holds the last frame of loopFrames 0 animations (TORSO_GESTURE as "1 4 0 6")', () => {
+    // The sample's wave loops (the page shows it waving); Quake 3's gestures play once.
+    const once = parseAnimationCfg(CFG_TEXT.replace(/^1\t4\t4\t6/m, '1\t4\t0\t6'));
+    expect(once.byName.TORSO_GESTURE.loopFrames).toBe(0);
+    const gesture = clip(createAnimationClips(once, 'upper', upper.numFrames), 'TORSO_GESTURE');
     expect(gesture.duration).toBeCloseTo(4 / 6, 6);
     expect(track(gesture).values).toEqual([1, 2, 3, 4]);
     expect(clipInfo(gesture)?.loop).toBe('once');
