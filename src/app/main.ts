@@ -319,7 +319,10 @@ async function savePNG(): Promise<void> {
   const blob = await viewer.snapshot(c.width * save.scale, c.height * save.scale, save.transparent);
   const link = document.createElement('a');
   link.href = URL.createObjectURL(blob);
-  link.download = `${(viewer.shown?.label ?? 'md3-toon').replace(/[^\w.-]+/g, '_')}.png`;
+  const name = (viewer.shown?.label ?? 'md3-toon')
+    .replace(/[^\w.-]+/g, '_')
+    .replace(/^_+|_+$/g, '');
+  link.download = `${name || 'md3-toon'}.png`;
   link.click();
   setTimeout(() => URL.revokeObjectURL(link.href), 1000);
 }

@@ -216,6 +216,21 @@ export class MD3Player extends Object3D {
     };
     pose(this.parts.lower, this.#legs);
     pose(this.parts.upper, this.#torso);
+    this.#mountTags();
+  }
+
+  /**
+   * Holds the legs and the torso at one frame of their own files (a fraction blends towards the
+   * next frame), whatever the animations; the tags follow. {@link update} animates again.
+   */
+  setFrame(frame: number): void {
+    for (const part of [this.parts.lower, this.parts.upper]) {
+      for (const model of part.models) model.frame = Math.min(frame, model.numFrames - 1);
+    }
+    this.#mountTags();
+  }
+
+  #mountTags(): void {
     const lower = this.parts.lower.models[0];
     const upper = this.parts.upper.models[0];
     mount(this.torsoMount, lower, 'tag_torso');

@@ -460,7 +460,7 @@ export const SETTINGS = {
       name: 'frame',
       faces: 'url+cli',
       expected: 'a frame number >= 0, such as 2.5',
-      doc: 'a model: the frame shown, fractions blend towards the next (default: animated; CLI 0)',
+      doc: "a fixed frame of a model, or of a player's legs and torso; fractions blend towards the next (default: animated; CLI 0 for a model)",
     },
   ),
   /** Background colour, 0xrrggbb. */

@@ -337,7 +337,8 @@ export class Stage {
     const p = this.params;
     const snap = this.#snap;
     if (shown.player) {
-      shown.player.update(p.time ?? this.time);
+      if (p.frame !== undefined) shown.player.setFrame(p.frame);
+      else shown.player.update(p.time ?? this.time);
       if (!this.interpolate) {
         const { lower, upper, head } = shown.player.parts;
         for (const part of [lower, upper, head]) for (const m of part.models) snap(m);

@@ -34,7 +34,9 @@ test('the page renders the sample model with WebGL2', async ({ page }) => {
   page.on('pageerror', (e) => errors.push(e.message));
   await page.goto('/');
   await expect(page.locator('body')).toHaveAttribute('data-status', 'ready', { timeout: 30_000 });
-  await expect(page.locator('#status')).toHaveText(/toonbot: 3 parts, 6 surfaces/);
+  await expect(page.locator('#status')).toHaveText(
+    /toonbot \(default\): 3 parts, 6 surfaces, 0 diagnostics/,
+  );
   // The panel and information overlays are not this test's subject: hide them.
   await page.addStyleTag({ content: '[data-ui], .lil-gui { visibility: hidden; }' });
   // Freeze the animation at its start, so that the picture does not depend on timing.

@@ -135,7 +135,7 @@ test('panel settings change the picture as they should, and live in a link', asy
   await mode.selectOption('sketch');
   await expect.poll(() => page.evaluate(() => window.location.hash)).toMatch(/mode=sketch/);
   const hash = await page.evaluate(() => window.location.hash);
-  expect(hash).toMatch(/width=8/);
+  expect(hash).toMatch(/outline-width=8/);
   await page.addStyleTag({ content: '.lil-gui { visibility: hidden !important; }' });
   await page.waitForTimeout(500);
   await page.evaluate(() => window.md3toon?.render());
@@ -334,7 +334,7 @@ test('Save PNG downloads the view at the chosen size', async ({ page }) => {
   ]);
   const image = PNG.sync.read(readFileSync((await download.path())!));
   expect([image.width, image.height]).toEqual([640, 640]);
-  expect(download.suggestedFilename()).toBe('toonbot.png');
+  expect(download.suggestedFilename()).toBe('toonbot_default.png');
 });
 
 test('dropped images become the stroke textures', async ({ page }) => {
