@@ -12,6 +12,11 @@
  */
 export * from './formats/animation-cfg.js';
 export * from './formats/catalogue.js';
+export {
+  MD3ToonError,
+  type MD3ToonErrorCategory,
+  type MD3ToonErrorOptions,
+} from './formats/error.js';
 export * from './formats/image.js';
 export * from './formats/md3/index.js';
 export * from './formats/mount.js';

@@ -4,6 +4,12 @@
  * tga.ts; JPEG and PNG pixels are left to the browser, so only their headers are read here.
  */
 import { crc32 } from './crc32.js';
+import {
+  MD3ToonError,
+  type MD3ToonErrorCategory,
+  type MD3ToonErrorOptions,
+  offsetSuffix,
+} from './error.js';
 
 /** The image formats this project reads: TGA decoded here, JPEG and PNG by the browser. */
 export type ImageKind = 'tga' | 'jpg' | 'png';
@@ -39,6 +45,12 @@ export type ImageErrorCode =
   /** A TGA run-length packet that runs past the image's last pixel. */
   | 'RLE_OVERRUN';
 
+/** What an {@link ImageError} is made with. */
+export interface ImageErrorOptions extends MD3ToonErrorOptions {
+  /** What to call the image in the message: "tga", "png", "jpg" (default "image"). */
+  readonly label?: string;
+}
+
 /**
  * The one error the image readers throw, whatever the input. `file` is the path the caller gave
  * (undefined when none); `offset` is the byte offset of the structure at fault (-1 where none
@@ -50,27 +62,35 @@ export type ImageErrorCode =
  * // e.message: 'tga "models/players/sarge/band.tga": 512 pixels of 24 bits from offset 0x12
  * //             need 1536 bytes, the file has 1000 after the header (offset 0x12)'
  */
-export class ImageError extends Error {
-  override readonly name = 'ImageError';
-  readonly code: ImageErrorCode;
-  readonly file: string | undefined;
-  readonly offset: number;
-  readonly detail: string;
+export class ImageError extends MD3ToonError<ImageErrorCode> {
+  /** Each code's category. */
+  static readonly categories: Readonly<Record<ImageErrorCode, MD3ToonErrorCategory>> =
+    Object.freeze({
+      TRUNCATED: 'parse',
+      UNKNOWN_FORMAT: 'unsupported',
+      BAD_SIGNATURE: 'parse',
+      BAD_HEADER: 'parse',
+      NO_FRAME: 'parse',
+      UNSUPPORTED_TYPE: 'unsupported',
+      COLOR_MAP: 'unsupported',
+      UNSUPPORTED_PIXEL_SIZE: 'unsupported',
+      BAD_SIZE: 'parse',
+      TOO_LARGE: 'limit',
+      RLE_OVERRUN: 'parse',
+    });
 
-  constructor(
-    code: ImageErrorCode,
-    detail: string,
-    where: { file?: string | undefined; offset?: number; label?: string },
-  ) {
-    const offset = where.offset ?? -1;
-    const label = where.label ?? 'image';
-    const file = where.file === undefined ? '' : ` "${where.file}"`;
-    const at = offset >= 0 ? ` (offset 0x${offset.toString(16)})` : '';
-    super(`${label}${file}: ${detail}${at}`);
-    this.code = code;
-    this.file = where.file;
-    this.offset = offset;
-    this.detail = detail;
+  override readonly name = 'ImageError';
+
+  /** `message` is what is wrong, kept as `detail`; the label and file go before it. */
+  constructor(code: ImageErrorCode, message: string, options: ImageErrorOptions = {}) {
+    const file = options.file === undefined ? '' : ` "${options.file}"`;
+    super(
+      code,
+      ImageError.categories[code],
+      `${options.label ?? 'image'}${file}: ${message}${offsetSuffix(options.offset ?? -1)}`,
+      message,
+      options,
+    );
   }
 }
 

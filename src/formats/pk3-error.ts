@@ -1,4 +1,5 @@
 /** The typed error of the PK3 reader and its stable codes. */
+import { MD3ToonError, type MD3ToonErrorCategory, type MD3ToonErrorOptions } from './error.js';
 
 /** Stable codes of {@link PK3Error}: match on these, not on messages. */
 export type PK3ErrorCode =
@@ -35,23 +36,51 @@ export type PK3ErrorCode =
 
 /**
  * The one error the PK3 reader throws, whatever the input. `offset` is the byte offset in the
- * archive of the structure at fault (-1 where none applies); `entry` is the entry's stored name
- * when one is concerned.
+ * archive of the structure at fault (-1 where none applies); `file` (also `entry`) is the entry's
+ * stored name when one is concerned, undefined for a fault of the archive as a whole.
  *
  * @example
  * try { archive.read('models/players/sarge/lower.md3') }
  * catch (e) { if (e instanceof PK3Error && e.code === 'CRC_MISMATCH') … }
+ * // e.message: 'pk3: entry "models/players/sarge/lower.md3": CRC-32 is 0x…, central directory
+ * //             says 0x… (local header at offset 0x…)'
  */
-export class PK3Error extends Error {
-  override readonly name = 'PK3Error';
-  readonly code: PK3ErrorCode;
-  readonly offset: number;
-  readonly entry: string | undefined;
+export class PK3Error extends MD3ToonError<PK3ErrorCode> {
+  /** Each code's category. */
+  static readonly categories: Readonly<Record<PK3ErrorCode, MD3ToonErrorCategory>> = Object.freeze({
+    NOT_ZIP: 'parse',
+    TRUNCATED: 'parse',
+    BAD_CENTRAL_DIRECTORY: 'parse',
+    BAD_LOCAL_HEADER: 'parse',
+    UNSUPPORTED_METHOD: 'unsupported',
+    ENCRYPTED: 'unsupported',
+    ZIP64: 'unsupported',
+    NOT_FOUND: 'not-found',
+    IS_DIRECTORY: 'not-found',
+    SIZE_MISMATCH: 'parse',
+    CRC_MISMATCH: 'parse',
+    INFLATE_FAILED: 'parse',
+    ENTRY_TOO_LARGE: 'limit',
+    TOTAL_LIMIT: 'limit',
+    TOO_MANY_ENTRIES: 'limit',
+  });
 
-  constructor(code: PK3ErrorCode, message: string, offset: number, entry?: string) {
-    super(`pk3: ${entry === undefined ? '' : `entry "${entry}": `}${message}`);
-    this.code = code;
-    this.offset = offset;
-    this.entry = entry;
+  override readonly name = 'PK3Error';
+
+  /** `options.file`: the entry's stored name, when one is concerned. */
+  constructor(code: PK3ErrorCode, message: string, options: MD3ToonErrorOptions = {}) {
+    const { file } = options;
+    super(
+      code,
+      PK3Error.categories[code],
+      `pk3: ${file === undefined ? '' : `entry "${file}": `}${message}`,
+      message,
+      options,
+    );
+  }
+
+  /** The entry's stored name when one is concerned: the same as `file`. */
+  get entry(): string | undefined {
+    return this.file;
   }
 }

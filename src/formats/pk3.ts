@@ -7,6 +7,7 @@
  */
 import { inflateSync } from 'fflate';
 import { crc32 } from './crc32.js';
+import { messageOf } from './error.js';
 import { PK3Error, type PK3ErrorCode } from './pk3-error.js';
 import {
   type CentralHeader,
@@ -197,11 +198,13 @@ export class PK3Archive {
   #resolve(pathOrEntry: string | PK3Entry): PK3Entry {
     if (typeof pathOrEntry !== 'string') {
       if (this.#meta.has(pathOrEntry)) return pathOrEntry;
-      throw new PK3Error('NOT_FOUND', 'is not an entry of this archive', -1, pathOrEntry.name);
+      throw new PK3Error('NOT_FOUND', 'is not an entry of this archive', {
+        file: pathOrEntry.name,
+      });
     }
     const entry = this.get(pathOrEntry);
     if (entry === undefined) {
-      throw new PK3Error('NOT_FOUND', 'not found in the archive', -1, pathOrEntry);
+      throw new PK3Error('NOT_FOUND', 'not found in the archive', { file: pathOrEntry });
     }
     return entry;
   }
@@ -210,7 +213,7 @@ export class PK3Archive {
     const { flags } = this.#meta.get(entry)!;
     const at = entry.localHeaderOffset;
     const fail = (code: PK3ErrorCode, message: string, offset = at): PK3Error =>
-      new PK3Error(code, message, offset, entry.name);
+      new PK3Error(code, message, { file: entry.name, offset });
     const where = `(local header at offset ${hex(at)})`;
 
     if (entry.isDirectory) throw fail('IS_DIRECTORY', 'is a directory, not a file');
@@ -260,8 +263,7 @@ export class PK3Archive {
       try {
         inflated = inflateSync(data, { out: new Uint8Array(entry.size + 1) });
       } catch (e) {
-        const reason = e instanceof Error ? e.message : String(e);
-        throw fail('INFLATE_FAILED', `deflate stream is corrupt: ${reason} ${where}`, start);
+        throw fail('INFLATE_FAILED', `deflate stream is corrupt: ${messageOf(e)} ${where}`, start);
       }
       if (inflated.length !== entry.size) {
         const got = inflated.length > entry.size ? 'more than' : `${inflated.length}, not`;

@@ -1,3 +1,5 @@
+import { MD3ToonError, type MD3ToonErrorCategory, type MD3ToonErrorOptions } from './error.js';
+
 /** Stable codes of {@link Q3TextError}: match on these, not on messages. */
 export type Q3TextErrorCode =
   /** A NUL anywhere (the engine would end the file there), or a non-ASCII character outside comments and quotes. */
@@ -40,8 +42,8 @@ export interface TextWarning {
   readonly message: string;
 }
 
-/** Where a {@link Q3TextError} happened. */
-export interface TextLocation {
+/** Where a {@link Q3TextError} happened: its constructor's options. */
+export interface TextLocation extends MD3ToonErrorOptions {
   /** The file's path as the caller named it; undefined when the caller gave none. */
   readonly file: string | undefined;
   /** 1-based line. */
@@ -60,19 +62,41 @@ export interface TextLocation {
  * // e.message: "models/players/sarge/animation.cfg line 31: LEGS_TURN: expected 4 numbers
  * //             (first num loop fps), got 2"
  */
-export class Q3TextError extends Error {
-  override readonly name = 'Q3TextError';
-  readonly code: Q3TextErrorCode;
-  readonly file: string | undefined;
-  readonly line: number;
-  /** The message without its "file line N: " prefix. */
-  readonly detail: string;
+export class Q3TextError extends MD3ToonError<Q3TextErrorCode> {
+  /** Each code's category: all `parse` (the engine's own limits included). */
+  static readonly categories: Readonly<Record<Q3TextErrorCode, MD3ToonErrorCategory>> =
+    Object.freeze({
+      INVALID_CHARACTER: 'parse',
+      UNTERMINATED_QUOTE: 'parse',
+      UNTERMINATED_COMMENT: 'parse',
+      EMPTY_TOKEN: 'parse',
+      NAME_TOO_LONG: 'parse',
+      TOO_MANY_SURFACES: 'parse',
+      NO_SURFACES: 'parse',
+      FILE_TOO_LONG: 'parse',
+      MISSING_VALUE: 'parse',
+      BAD_VALUE: 'parse',
+      BAD_NUMBER: 'parse',
+      BAD_ROW_START: 'parse',
+      TRUNCATED_ROW: 'parse',
+      EXTRA_TOKENS: 'parse',
+      MISSING_ROWS: 'parse',
+      OUT_OF_RANGE: 'parse',
+    });
 
-  constructor(code: Q3TextErrorCode, detail: string, where: TextLocation) {
-    super(`${where.file ?? where.label} line ${where.line}: ${detail}`);
-    this.code = code;
-    this.file = where.file;
-    this.line = where.line;
-    this.detail = detail;
+  override readonly name = 'Q3TextError';
+  /** 1-based line. */
+  readonly line: number;
+
+  /** `message` is what is wrong, kept as `detail`; the file (or label) and line go before it. */
+  constructor(code: Q3TextErrorCode, message: string, options: TextLocation) {
+    super(
+      code,
+      Q3TextError.categories[code],
+      `${options.file ?? options.label} line ${options.line}: ${message}`,
+      message,
+      options,
+    );
+    this.line = options.line;
   }
 }

@@ -4,6 +4,12 @@
  * (FS_AddGameDirectory in code/qcommon/files.c).
  */
 
+import {
+  MD3ToonError,
+  type MD3ToonErrorCategory,
+  type MD3ToonErrorOptions,
+  messageOf,
+} from './error.js';
 import { SUPPORTED_IMAGE_EXTENSIONS } from './image.js';
 import {
   normalizePK3Path,
@@ -35,6 +41,11 @@ export type VFSErrorCode =
   /** A loose file's `read` threw, rejected or gave something other than a Uint8Array. */
   | 'READ_FAILED';
 
+/** What a {@link VFSError} is made with: always the path asked for. */
+export interface VFSErrorOptions extends MD3ToonErrorOptions {
+  readonly file: string;
+}
+
 /**
  * The error {@link VirtualFS} throws for a path it cannot produce. Faults inside an archive
  * (a bad CRC, a corrupt deflate stream) stay {@link PK3Error}s.
@@ -43,16 +54,26 @@ export type VFSErrorCode =
  * try { await vfs.read('models/players/sarge/lower.md3') }
  * catch (e) { if (e instanceof VFSError && e.code === 'NOT_FOUND') … }
  */
-export class VFSError extends Error {
-  override readonly name = 'VFSError';
-  readonly code: VFSErrorCode;
-  /** The path as the caller asked for it. */
-  readonly path: string;
+export class VFSError extends MD3ToonError<VFSErrorCode> {
+  /** Each code's category. */
+  static readonly categories: Readonly<Record<VFSErrorCode, MD3ToonErrorCategory>> = Object.freeze({
+    NOT_FOUND: 'not-found',
+    NO_CONTENT: 'input',
+    READ_FAILED: 'io',
+  });
 
-  constructor(code: VFSErrorCode, message: string, path: string, options?: { cause?: unknown }) {
-    super(`vfs: "${path}": ${message}`, options);
-    this.code = code;
-    this.path = path;
+  override readonly name = 'VFSError';
+  /** The path as the caller asked for it. */
+  declare readonly file: string;
+
+  /** `options.file` is the path as the caller asked for it. */
+  constructor(code: VFSErrorCode, message: string, options: VFSErrorOptions) {
+    super(code, VFSError.categories[code], `vfs: "${options.file}": ${message}`, message, options);
+  }
+
+  /** The path as the caller asked for it: the same as `file`. */
+  get path(): string {
+    return this.file;
   }
 }
 
@@ -61,7 +82,7 @@ export interface VFSProblem {
   /** The archive's path as given. */
   readonly source: string;
   /** A {@link PK3Error}, or a {@link VFSError} when its bytes could not be read. */
-  readonly error: Error;
+  readonly error: PK3Error | VFSError;
 }
 
 /** What one {@link VirtualFS.addFiles} call mounted. */
@@ -233,7 +254,8 @@ export class VirtualFS implements FileLookup {
    */
   async read(path: string): Promise<Uint8Array> {
     const found = this.#lookup().get(normalizeQ3Path(path));
-    if (found === undefined) throw new VFSError('NOT_FOUND', 'not found in any source', path);
+    if (found === undefined)
+      throw new VFSError('NOT_FOUND', 'not found in any source', { file: path });
     const { item } = found;
     if (item.kind === 'file') return readLoose(item.file, path);
     const data = item.archive.read(item.entry);
@@ -356,17 +378,23 @@ function archiveMount(archive: PK3Archive, label: string): Mount {
 async function readLoose(file: VFSFile, path: string): Promise<Uint8Array> {
   if (file.bytes !== undefined) return file.bytes;
   if (file.read === undefined) {
-    throw new VFSError('NO_CONTENT', `loose file "${file.path}" has neither bytes nor read`, path);
+    throw new VFSError('NO_CONTENT', `loose file "${file.path}" has neither bytes nor read`, {
+      file: path,
+    });
   }
   let data: unknown;
   try {
     data = await file.read();
   } catch (cause) {
-    const reason = cause instanceof Error ? cause.message : String(cause);
-    throw new VFSError('READ_FAILED', `reading "${file.path}" failed: ${reason}`, path, { cause });
+    throw new VFSError('READ_FAILED', `reading "${file.path}" failed: ${messageOf(cause)}`, {
+      file: path,
+      cause,
+    });
   }
   if (!(data instanceof Uint8Array)) {
-    throw new VFSError('READ_FAILED', `reading "${file.path}" gave no Uint8Array`, path);
+    throw new VFSError('READ_FAILED', `reading "${file.path}" gave no Uint8Array`, {
+      file: path,
+    });
   }
   return data;
 }

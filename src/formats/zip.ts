@@ -108,13 +108,9 @@ export function findEocd(bytes: Uint8Array, view: DataView): number {
   }
   if (fitting >= 0) return fitting;
   if (bytes.length >= 4 && view.getUint32(0, true) === LOCAL_SIGNATURE) {
-    throw new PK3Error(
-      'TRUNCATED',
-      'starts like a zip but has no end-of-central-directory record',
-      -1,
-    );
+    throw new PK3Error('TRUNCATED', 'starts like a zip but has no end-of-central-directory record');
   }
-  throw new PK3Error('NOT_ZIP', 'not a zip archive: no end-of-central-directory record', -1);
+  throw new PK3Error('NOT_ZIP', 'not a zip archive: no end-of-central-directory record');
 }
 
 export function readEocd(view: DataView, eocd: number, maxEntries: number): CentralDirectory {
@@ -128,30 +124,32 @@ export function readEocd(view: DataView, eocd: number, maxEntries: number): Cent
     eocd >= ZIP64_LOCATOR_SIZE &&
     view.getUint32(eocd - ZIP64_LOCATOR_SIZE, true) === ZIP64_LOCATOR_SIGNATURE;
   if (hasLocator || size === ZIP64_MARKER_32 || offset === ZIP64_MARKER_32) {
-    throw new PK3Error('ZIP64', `zip64 not supported${at}`, eocd);
+    throw new PK3Error('ZIP64', `zip64 not supported${at}`, { offset: eocd });
   }
   if (u16(EOCD.disk) !== 0 || u16(EOCD.centralDisk) !== 0 || u16(EOCD.entriesOnDisk) !== count) {
-    throw new PK3Error('BAD_CENTRAL_DIRECTORY', `multi-disk archives are not supported${at}`, eocd);
+    throw new PK3Error('BAD_CENTRAL_DIRECTORY', `multi-disk archives are not supported${at}`, {
+      offset: eocd,
+    });
   }
   if (count > maxEntries) {
     throw new PK3Error(
       'TOO_MANY_ENTRIES',
       `${count} entries, over the maxEntries limit of ${maxEntries}${at}`,
-      eocd,
+      { offset: eocd },
     );
   }
   if (offset + size > eocd) {
     throw new PK3Error(
       'BAD_CENTRAL_DIRECTORY',
       `central directory (${size} bytes at offset ${hex(offset)}) runs past the end record${at}`,
-      eocd,
+      { offset: eocd },
     );
   }
   if (count * CENTRAL_HEADER_SIZE > size) {
     throw new PK3Error(
       'BAD_CENTRAL_DIRECTORY',
       `${count} entries cannot fit in a central directory of ${size} bytes${at}`,
-      eocd,
+      { offset: eocd },
     );
   }
   return { offset, size, count };
@@ -173,7 +171,9 @@ export function readCentralDirectory(
   let pos = dir.offset;
   for (let i = 0; i < dir.count; i++) {
     const bad = (message: string, code: PK3ErrorCode = 'BAD_CENTRAL_DIRECTORY'): PK3Error =>
-      new PK3Error(code, `central directory entry #${i} at offset ${hex(pos)}: ${message}`, pos);
+      new PK3Error(code, `central directory entry #${i} at offset ${hex(pos)}: ${message}`, {
+        offset: pos,
+      });
     if (pos + CENTRAL_HEADER_SIZE > end) throw bad('runs past the end of the central directory');
     if (view.getUint32(pos, true) !== CENTRAL_SIGNATURE) throw bad('no header signature');
     const u16 = (field: number): number => view.getUint16(pos + field, true);
@@ -223,7 +223,7 @@ export function readCentralDirectory(
     throw new PK3Error(
       'BAD_CENTRAL_DIRECTORY',
       `${dir.count} entries end at offset ${hex(pos)}, but the central directory ends at ${hex(end)}`,
-      pos,
+      { offset: pos },
     );
   }
   return headers;

@@ -1,3 +1,10 @@
+import {
+  MD3ToonError,
+  type MD3ToonErrorCategory,
+  type MD3ToonErrorOptions,
+  offsetSuffix,
+} from '../error.js';
+
 /** Stable codes of {@link MD3Error}: match on these, not on messages. */
 export type MD3ErrorCode =
   /** The input is not an ArrayBuffer or a typed array. */
@@ -29,19 +36,42 @@ export type MD3ErrorCode =
 
 /**
  * The one error the MD3 reader and writer throw. `offset` is the byte offset in the file of the
- * field at fault (-1 for the writer); the message names the surface, frame or field.
+ * field at fault (-1 for the writer); `file` is the name given to {@link parseMD3}, which the
+ * message starts with; the message then names the surface, frame or field.
  *
  * @example
- * try { parseMD3(bytes) } catch (e) { if (e instanceof MD3Error && e.code === 'TRUNCATED') … }
+ * try { parseMD3(bytes, { file: 'lower.md3' }) }
+ * catch (e) { if (e instanceof MD3Error && e.code === 'TRUNCATED') console.log(e.offset) }
+ * // e.message: 'lower.md3: header: ofsEnd is 9000, the file has 300 bytes (offset 0x68)'
  */
-export class MD3Error extends Error {
-  override readonly name = 'MD3Error';
-  readonly code: MD3ErrorCode;
-  readonly offset: number;
+export class MD3Error extends MD3ToonError<MD3ErrorCode> {
+  /** Each code's category: every one `parse`, except the caller's mistakes, `input`. */
+  static readonly categories: Readonly<Record<MD3ErrorCode, MD3ToonErrorCategory>> = Object.freeze({
+    BAD_INPUT: 'input',
+    TRUNCATED: 'parse',
+    BAD_IDENT: 'parse',
+    BAD_VERSION: 'parse',
+    BAD_COUNT: 'parse',
+    BAD_OFFSET: 'parse',
+    NO_FRAMES: 'parse',
+    UNTERMINATED_STRING: 'parse',
+    BAD_SURFACE_IDENT: 'parse',
+    SURFACE_FRAME_COUNT: 'parse',
+    BAD_SURFACE_CHAIN: 'parse',
+    BAD_TRIANGLE_INDEX: 'parse',
+    INVALID_MODEL: 'input',
+  });
 
-  constructor(code: MD3ErrorCode, message: string, offset: number) {
-    super(offset >= 0 ? `${message} (offset 0x${offset.toString(16)})` : message);
-    this.code = code;
-    this.offset = offset;
+  override readonly name = 'MD3Error';
+
+  constructor(code: MD3ErrorCode, message: string, options: MD3ToonErrorOptions = {}) {
+    const file = options.file === undefined ? '' : `${options.file}: `;
+    super(
+      code,
+      MD3Error.categories[code],
+      `${file}${message}${offsetSuffix(options.offset ?? -1)}`,
+      message,
+      options,
+    );
   }
 }

@@ -17,7 +17,7 @@ import {
   SURFACE,
   TAG,
 } from './constants.js';
-import { MD3Error } from './errors.js';
+import { MD3Error, type MD3ErrorCode } from './errors.js';
 import { normalTables } from './normals.js';
 import type { MD3Frame, MD3Model, MD3Shader, MD3Surface, MD3Tags, Vec3 } from './types.js';
 
@@ -32,13 +32,21 @@ function hex(n: number): string {
 class Reader {
   readonly bytes: Uint8Array;
   readonly view: DataView;
+  /** The file's name for error messages, as the caller gave it. */
+  readonly file: string | undefined;
   /** Reads must end at or before this offset: the header's ofsEnd once it is known. */
   limit: number;
 
-  constructor(bytes: Uint8Array) {
+  constructor(bytes: Uint8Array, file: string | undefined) {
     this.bytes = bytes;
+    this.file = file;
     this.view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
     this.limit = bytes.byteLength;
+  }
+
+  /** The error for a fault at `offset`, naming the file. */
+  fail(code: MD3ErrorCode, message: string, offset: number): MD3Error {
+    return new MD3Error(code, message, { file: this.file, offset });
   }
 
   i32(offset: number): number {
@@ -61,7 +69,7 @@ class Reader {
     if (offset < 0 || length < 0 || offset + length > this.limit) {
       const end = this.limit === this.bytes.byteLength ? 'the file' : 'ofsEnd';
       const code = offset < 0 || offset > this.limit ? 'BAD_OFFSET' : 'TRUNCATED';
-      throw new MD3Error(
+      throw this.fail(
         code,
         `${what}: needs bytes ${hex(offset)}..${hex(offset + length)}, but ${end} ends at ${hex(this.limit)}`,
         code === 'BAD_OFFSET' ? field : offset,
@@ -76,11 +84,7 @@ class Reader {
     const stop = offset + size;
     while (end < stop && bytes[end] !== 0) end++;
     if (end === stop) {
-      throw new MD3Error(
-        'UNTERMINATED_STRING',
-        `${what}: no NUL in its ${size}-byte field`,
-        offset,
-      );
+      throw this.fail('UNTERMINATED_STRING', `${what}: no NUL in its ${size}-byte field`, offset);
     }
     let s = '';
     for (let i = offset; i < end; i++) s += String.fromCharCode(bytes[i]);
@@ -135,20 +139,29 @@ class Reader {
   }
 }
 
-function toBytes(input: ArrayBuffer | ArrayBufferView): Uint8Array {
+function toBytes(input: ArrayBuffer | ArrayBufferView, file: string | undefined): Uint8Array {
   if (input instanceof Uint8Array) return input;
   if (ArrayBuffer.isView(input)) {
     return new Uint8Array(input.buffer, input.byteOffset, input.byteLength);
   }
   if (input instanceof ArrayBuffer) return new Uint8Array(input);
-  throw new MD3Error('BAD_INPUT', 'md3: expected an ArrayBuffer or Uint8Array', -1);
+  throw new MD3Error('BAD_INPUT', 'md3: expected an ArrayBuffer or Uint8Array', { file });
 }
 
 /** Throws unless 0 <= count and count * size bytes fit in what is left of the file. */
 function checkCount(r: Reader, count: number, size: number, at: number, what: string): void {
   if (count < 0 || count * size > r.limit) {
-    throw new MD3Error('BAD_COUNT', `${what} is ${count}, more than ${r.limit} bytes can hold`, at);
+    throw r.fail('BAD_COUNT', `${what} is ${count}, more than ${r.limit} bytes can hold`, at);
   }
+}
+
+/** Options of {@link parseMD3}. */
+export interface MD3ParseOptions {
+  /**
+   * The file's name (a path, an archive entry, a URL), put on an {@link MD3Error} as `file` and
+   * at the start of its message. Default: none, and the message starts with the field at fault.
+   */
+  file?: string;
 }
 
 /**
@@ -159,16 +172,20 @@ function checkCount(r: Reader, count: number, size: number, at: number, what: st
  * @example
  * const model = parseMD3(await (await fetch('lower.md3')).arrayBuffer());
  * model.surfaces[0].positions; // Float32Array, frame-major, file units
+ * parseMD3(bytes, { file: 'models/players/sarge/lower.md3' }); // errors name the file
  */
-export function parseMD3(input: ArrayBuffer | ArrayBufferView): MD3Model {
-  const r = new Reader(toBytes(input));
+export function parseMD3(
+  input: ArrayBuffer | ArrayBufferView,
+  options: MD3ParseOptions = {},
+): MD3Model {
+  const r = new Reader(toBytes(input, options.file), options.file);
   const size = r.bytes.byteLength;
   r.require(0, MD3_HEADER_SIZE, 'header');
 
   const ident = r.i32(HEADER.ident);
   if (ident !== MD3_IDENT) {
     const seen = Array.from(r.bytes.subarray(0, 4), (b) => b.toString(16).padStart(2, '0'));
-    throw new MD3Error(
+    throw r.fail(
       'BAD_IDENT',
       `header: ident is ${seen.join(' ')}, expected "IDP3" (49 44 50 33)`,
       HEADER.ident,
@@ -176,7 +193,7 @@ export function parseMD3(input: ArrayBuffer | ArrayBufferView): MD3Model {
   }
   const version = r.i32(HEADER.version);
   if (version !== MD3_VERSION) {
-    throw new MD3Error(
+    throw r.fail(
       'BAD_VERSION',
       `header: version is ${version}, expected ${MD3_VERSION}`,
       HEADER.version,
@@ -193,7 +210,7 @@ export function parseMD3(input: ArrayBuffer | ArrayBufferView): MD3Model {
 
   // R_LoadMD3 copies ofsEnd bytes: whatever lies beyond is not part of the model.
   if (ofsEnd < MD3_HEADER_SIZE || ofsEnd > size) {
-    throw new MD3Error(
+    throw r.fail(
       ofsEnd > size ? 'TRUNCATED' : 'BAD_OFFSET',
       `header: ofsEnd is ${ofsEnd}, the file has ${size} bytes`,
       HEADER.ofsEnd,
@@ -202,7 +219,7 @@ export function parseMD3(input: ArrayBuffer | ArrayBufferView): MD3Model {
   r.limit = ofsEnd;
 
   if (numFrames === 0) {
-    throw new MD3Error(
+    throw r.fail(
       'NO_FRAMES',
       'header: numFrames is 0; the engine refuses a model with no frames',
       HEADER.numFrames,
@@ -305,7 +322,7 @@ function readSurface(r: Reader, at: number, index: number, numFrames: number): S
   const label0 = `surface ${index}`;
   r.require(at, MD3_SURFACE_HEADER_SIZE, `${label0}: header`);
   if (r.i32(at + SURFACE.ident) !== MD3_IDENT) {
-    throw new MD3Error('BAD_SURFACE_IDENT', `${label0}: ident is not "IDP3"`, at + SURFACE.ident);
+    throw r.fail('BAD_SURFACE_IDENT', `${label0}: ident is not "IDP3"`, at + SURFACE.ident);
   }
   const name = r.string(at + SURFACE.name, MAX_QPATH, `${label0}: name`);
   const label = `${label0} "${name}"`;
@@ -320,14 +337,14 @@ function readSurface(r: Reader, at: number, index: number, numFrames: number): S
   const ofsEnd = r.i32(at + SURFACE.ofsEnd);
 
   if (surfaceFrames !== numFrames) {
-    throw new MD3Error(
+    throw r.fail(
       'SURFACE_FRAME_COUNT',
       `${label}: numFrames is ${surfaceFrames}, the header says ${numFrames}`,
       at + SURFACE.numFrames,
     );
   }
   if (ofsEnd < MD3_SURFACE_HEADER_SIZE || at + ofsEnd > r.limit) {
-    throw new MD3Error(
+    throw r.fail(
       'BAD_SURFACE_CHAIN',
       `${label}: ofsEnd is ${ofsEnd}, so the surface would end at ${hex(at + ofsEnd)}, outside ${hex(MD3_SURFACE_HEADER_SIZE + at)}..${hex(r.limit)}`,
       at + SURFACE.ofsEnd,
@@ -354,7 +371,7 @@ function readSurface(r: Reader, at: number, index: number, numFrames: number): S
   const block = (ofs: number, length: number, what: string, field: number): number => {
     const start = at + ofs;
     if (ofs < 0 || start + length > end) {
-      throw new MD3Error(
+      throw r.fail(
         ofs < 0 || ofs > ofsEnd ? 'BAD_OFFSET' : 'TRUNCATED',
         `${label}: ${what} at ${ofs} needs ${length} bytes, the surface is ${ofsEnd} bytes`,
         at + field,
@@ -415,7 +432,7 @@ function readSurface(r: Reader, at: number, index: number, numFrames: number): S
     const v = fileIndices[i];
     if (v < 0 || v >= numVerts) {
       const t = Math.floor(i / 3);
-      throw new MD3Error(
+      throw r.fail(
         'BAD_TRIANGLE_INDEX',
         `${label}: triangle ${t} has index ${v}, numVerts is ${numVerts}`,
         trianglesAt + i * 4,

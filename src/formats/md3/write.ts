@@ -18,7 +18,7 @@ import { MD3Error } from './errors.js';
 import type { MD3Model, MD3Surface, Vec3 } from './types.js';
 
 function invalid(message: string): MD3Error {
-  return new MD3Error('INVALID_MODEL', `writeMD3: ${message}`, -1);
+  return new MD3Error('INVALID_MODEL', `writeMD3: ${message}`);
 }
 
 function surfaceSize(s: MD3Surface): number {
