@@ -97,13 +97,7 @@ export async function readPlayerInput(
       `player ${player.name} has no skin "${skin}": ${player.skins.map((s) => s.name).join(', ') || 'none'}`,
     );
   }
-  const read = async (path: string) => {
-    try {
-      return parseMD3(await vfs.read(path));
-    } catch (error) {
-      throw new Error(`${path}: ${error instanceof Error ? error.message : String(error)}`);
-    }
-  };
+  const read = async (path: string) => parseMD3(await vfs.read(path), { file: path });
   const [lower, upper, head] = await Promise.all(
     PLAYER_PARTS.map((part) => read(player.parts[part].path)),
   );

@@ -1,5 +1,5 @@
 import { FileLoader, Loader, type LoadingManager } from 'three';
-import { MD3Error } from '../formats/md3/errors.js';
+import type { MD3Error } from '../formats/md3/errors.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import { MD3Object, type MD3ObjectOptions } from './md3-object.js';
 
@@ -11,8 +11,8 @@ import { MD3Object, type MD3ObjectOptions } from './md3-object.js';
  * the names a model refers to onto drag-and-drop blob URLs.
  *
  * Errors: a file that does not parse is reported (to `onError`, or as the rejection of
- * `loadAsync`) as the {@link MD3Error} itself, its message prefixed with the requested URL
- * (`path + url`, before the URL modifier); its `code` and `offset` are unchanged. The manager's
+ * `loadAsync`) as the {@link MD3Error} itself, its `file` the requested URL (`path + url`,
+ * before the URL modifier), which its message starts with. The manager's
  * `itemError` is then called with the resolved URL, the one FileLoader passed to `itemStart`, so a
  * manager sees one URL per item. Fetch failures are FileLoader's (an HTTP error, a TypeError).
  *
@@ -66,9 +66,8 @@ export class MD3Loader extends Loader<MD3Object> {
       (data) => {
         let object: MD3Object;
         try {
-          object = this.parse(data);
+          object = this.#build(data, requested);
         } catch (error) {
-          if (error instanceof MD3Error) error.message = `${requested}: ${error.message}`;
           if (onError) onError(error);
           else console.error(error);
           this.manager.itemError(this.manager.resolveURL(requested));
@@ -88,7 +87,11 @@ export class MD3Loader extends Loader<MD3Object> {
    * @throws {@link MD3Error} for a broken file
    */
   parse(buffer: ArrayBuffer | Uint8Array): MD3Object {
-    return new MD3Object(parseMD3(buffer), this.#options);
+    return this.#build(buffer, undefined);
+  }
+
+  #build(buffer: ArrayBuffer | Uint8Array, file: string | undefined): MD3Object {
+    return new MD3Object(parseMD3(buffer, { file }), this.#options);
   }
 
   /** Aborts this loader's pending requests. */

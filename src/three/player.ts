@@ -17,8 +17,13 @@ import {
   type PlayerModel,
   type PlayerPart,
 } from '../formats/catalogue.js';
+import {
+  MD3ToonError,
+  type MD3ToonErrorCategory,
+  type MD3ToonErrorOptions,
+  messageOf,
+} from '../formats/error.js';
 import { diagnoseLODs } from '../formats/md3/diagnostics.js';
-import { MD3Error } from '../formats/md3/errors.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
 import { parseSkin, type Skin } from '../formats/skin.js';
@@ -28,15 +33,28 @@ import { createAnimationClips } from './clips.js';
 import type { ContentCache, ContentDiagnostic } from './content.js';
 import { MD3Object, type MD3ObjectOptions } from './md3-object.js';
 
-export type PlayerErrorCode = 'NO_PLAYER' | 'NO_SKIN' | 'BAD_LOD';
+/** Stable codes of {@link PlayerError}: match on these, not on messages. */
+export type PlayerErrorCode =
+  /** The content has no player of that name. */
+  | 'NO_PLAYER'
+  /** The player has no skin variant of that name. */
+  | 'NO_SKIN'
+  /** A LOD level asked for that not all three parts have. */
+  | 'BAD_LOD';
 
 /** A player that cannot be shown at all (one that loads with oddities gets diagnostics). */
-export class PlayerError extends Error {
+export class PlayerError extends MD3ToonError<PlayerErrorCode> {
+  /**
+   * Each code's category. BAD_LOD is `parse`, the player's content lacking the level in one of
+   * its parts (the `<md3-viewer>` element reports it as PARSE_ERROR).
+   */
+  static readonly categories: Readonly<Record<PlayerErrorCode, MD3ToonErrorCategory>> =
+    Object.freeze({ NO_PLAYER: 'not-found', NO_SKIN: 'not-found', BAD_LOD: 'parse' });
+
   override readonly name = 'PlayerError';
-  readonly code: PlayerErrorCode;
-  constructor(code: PlayerErrorCode, message: string) {
-    super(message);
-    this.code = code;
+
+  constructor(code: PlayerErrorCode, message: string, options: MD3ToonErrorOptions = {}) {
+    super(code, PlayerError.categories[code], message, message, options);
   }
 }
 
@@ -320,7 +338,7 @@ export async function loadPlayer(
   const diagnostics: ContentDiagnostic[] = [];
 
   const readModel = async (path: string): Promise<MD3Model> => {
-    const model = parseInFile(path, await vfs.read(path));
+    const model = parseMD3(await vfs.read(path), { file: path });
     model.name ||= path;
     return model;
   };
@@ -415,10 +433,6 @@ function checkParts(
   }
 }
 
-function messageOf(error: unknown): string {
-  return error instanceof Error ? error.message : String(error);
-}
-
 /** An MD3 that is not a player part, with what its loading noticed. */
 export interface LoadedModel {
   object: MD3Object;
@@ -439,21 +453,14 @@ export async function loadModel(
   options: Omit<MD3ObjectOptions, 'look'> = {},
 ): Promise<LoadedModel> {
   const diagnostics: ContentDiagnostic[] = [];
-  const model = parseInFile(path, await content.vfs.read(path));
+  const model = parseMD3(await content.vfs.read(path), { file: path });
   const looks = await content.looks(model.surfaces, undefined, path, diagnostics);
   const object = new MD3Object(model, { ...options, look: (s) => looks.get(s.name) });
   object.name = path;
   return { object, diagnostics };
 }
 
-/** parseMD3, its MD3Error's message prefixed with the file's path (as MD3Loader does). */
+/** `parseMD3(bytes, { file: path })`: an MD3Error names the file. */
 export function parseInFile(path: string, bytes: Uint8Array): MD3Model {
-  try {
-    return parseMD3(bytes);
-  } catch (error) {
-    if (error instanceof MD3Error && !error.message.startsWith(`${path}: `)) {
-      error.message = `${path}: ${error.message}`;
-    }
-    throw error;
-  }
+  return parseMD3(bytes, { file: path });
 }

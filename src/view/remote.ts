@@ -10,6 +10,12 @@
  * folder above the URL's `models/` (and beside the model when the URL has none).
  */
 import { catalogue } from '../formats/catalogue.js';
+import {
+  MD3ToonError,
+  type MD3ToonErrorCategory,
+  type MD3ToonErrorOptions,
+  messageOf,
+} from '../formats/error.js';
 import type { MD3Model } from '../formats/md3/types.js';
 import { folderMount } from '../formats/mount.js';
 import { imageCandidates, normalizeQ3Path } from '../formats/shader-path.js';
@@ -29,11 +35,23 @@ export type RemoteErrorCode =
   /** The archive or folder has no such model or player, or none at all. */
   | 'NOT_FOUND';
 
+/** What a {@link RemoteError} is made with: `file` is the URL. */
+export interface RemoteErrorOptions extends MD3ToonErrorOptions {
+  readonly file: string;
+  /** The HTTP status, for `HTTP` errors that got an answer. */
+  readonly status?: number | undefined;
+  /** Default: status 404 or 410. */
+  readonly missing?: boolean | undefined;
+}
+
 /** A URL that could not be read, or whose content holds nothing to show. */
-export class RemoteError extends Error {
+export class RemoteError extends MD3ToonError<RemoteErrorCode> {
+  /** Each code's category. */
+  static readonly categories: Readonly<Record<RemoteErrorCode, MD3ToonErrorCategory>> =
+    Object.freeze({ HTTP: 'io', BAD_URL: 'input', NOT_FOUND: 'not-found' });
+
   override readonly name = 'RemoteError';
-  readonly code: RemoteErrorCode;
-  readonly url: string;
+  declare readonly file: string;
   /** The HTTP status, for `HTTP` errors that got an answer. */
   readonly status: number | undefined;
   /**
@@ -42,17 +60,15 @@ export class RemoteError extends Error {
    */
   readonly missing: boolean;
 
-  constructor(
-    code: RemoteErrorCode,
-    url: string,
-    message: string,
-    options?: { status?: number; missing?: boolean; cause?: unknown },
-  ) {
-    super(`${url}: ${message}`, options?.cause === undefined ? {} : { cause: options.cause });
-    this.code = code;
-    this.url = url;
-    this.status = options?.status;
-    this.missing = options?.missing ?? (this.status === 404 || this.status === 410);
+  constructor(code: RemoteErrorCode, message: string, options: RemoteErrorOptions) {
+    super(code, RemoteError.categories[code], `${options.file}: ${message}`, message, options);
+    this.status = options.status;
+    this.missing = options.missing ?? (this.status === 404 || this.status === 410);
+  }
+
+  /** The URL (or `src`) that could not be read: the same as `file`. */
+  get url(): string {
+    return this.file;
   }
 }
 
@@ -143,10 +159,16 @@ async function request(
     });
   } catch (error) {
     if (options.signal?.aborted) throw options.signal.reason;
-    throw new RemoteError('HTTP', url, `request failed (${messageOf(error)})`, { cause: error });
+    throw new RemoteError('HTTP', `request failed (${messageOf(error)})`, {
+      file: url,
+      cause: error,
+    });
   }
   if (!response.ok) {
-    throw new RemoteError('HTTP', url, `HTTP ${response.status}`, { status: response.status });
+    throw new RemoteError('HTTP', `HTTP ${response.status}`, {
+      file: url,
+      status: response.status,
+    });
   }
   const type = response.headers.get('content-type') ?? '';
   if (
@@ -156,12 +178,8 @@ async function request(
     await response.body?.cancel();
     throw new RemoteError(
       'HTTP',
-      url,
       'the server answered with an HTML page, not the file (is the path right?)',
-      {
-        status: response.status,
-        missing: true,
-      },
+      { file: url, status: response.status, missing: true },
     );
   }
   return response;
@@ -194,7 +212,10 @@ async function readBody(
       onBytes?.(done, total);
     }
   } catch (error) {
-    throw new RemoteError('HTTP', url, `reading failed (${messageOf(error)})`, { cause: error });
+    throw new RemoteError('HTTP', `reading failed (${messageOf(error)})`, {
+      file: url,
+      cause: error,
+    });
   }
   if (chunks.length === 1) return chunks[0];
   const bytes = new Uint8Array(done);
@@ -205,10 +226,6 @@ async function readBody(
   }
   onBytes?.(done, done);
   return bytes;
-}
-
-function messageOf(error: unknown): string {
-  return error instanceof Error ? error.message : String(error);
 }
 
 /**
@@ -222,7 +239,7 @@ export function splitSource(src: string, base?: string): { url: URL; inside: str
   try {
     return { url: new URL(path, base ?? globalThis.location?.href), inside };
   } catch {
-    throw new RemoteError('BAD_URL', src, 'not a URL');
+    throw new RemoteError('BAD_URL', 'not a URL', { file: src });
   }
 }
 
@@ -247,7 +264,7 @@ export async function loadFromURL(
   try {
     url = new URL(path, options.base ?? globalThis.location?.href);
   } catch {
-    throw new RemoteError('BAD_URL', src, 'not a URL');
+    throw new RemoteError('BAD_URL', 'not a URL', { file: src });
   }
   const pathname = decodeURIComponent(url.pathname);
   const progress = new Progress(options.onProgress);
@@ -267,7 +284,9 @@ export async function loadFromURL(
   } else if (pathname.endsWith('/')) {
     result = { source: await folderFromURL(url, pathname, get, options) };
   } else {
-    throw new RemoteError('BAD_URL', src, 'expected a .md3, a .pk3 or a folder ending in /');
+    throw new RemoteError('BAD_URL', 'expected a .md3, a .pk3 or a folder ending in /', {
+      file: src,
+    });
   }
   progress.finish();
   return result;
@@ -287,14 +306,14 @@ export function pickInArchive(
   const label = src;
   const wanted = normalizeQ3Path(inside.trim());
   if (wanted.endsWith('.md3')) {
-    if (!vfs.has(wanted)) throw new RemoteError('NOT_FOUND', src, `no ${wanted} in it`);
+    if (!vfs.has(wanted)) throw new RemoteError('NOT_FOUND', `no ${wanted} in it`, { file: src });
     return { kind: 'content', content, label, model: wanted };
   }
   if (wanted !== '') {
     const parts = wanted.split('/').filter(Boolean);
     const player = parts[parts.length - 1];
     if (!vfs.has(`models/players/${player}/lower.md3`)) {
-      throw new RemoteError('NOT_FOUND', src, `no player ${player} in it`);
+      throw new RemoteError('NOT_FOUND', `no player ${player} in it`, { file: src });
     }
     return { kind: 'content', content, label, player };
   }
@@ -303,7 +322,7 @@ export function pickInArchive(
   if (player !== undefined) return { kind: 'content', content, label, player };
   const model = cat.models[0]?.path;
   if (model !== undefined) return { kind: 'content', content, label, model };
-  throw new RemoteError('NOT_FOUND', src, 'no MD3 models in it');
+  throw new RemoteError('NOT_FOUND', 'no MD3 models in it', { file: src });
 }
 
 type Get = (url: string) => Promise<Uint8Array>;
@@ -453,7 +472,7 @@ async function folderFromURL(
   }
   const player = mount.split('/').filter(Boolean).pop() ?? 'player';
   if (!vfs.has(`${mount}lower.md3`)) {
-    throw new RemoteError('NOT_FOUND', url.href, 'no lower.md3 in this player folder');
+    throw new RemoteError('NOT_FOUND', 'no lower.md3 in this player folder', { file: url.href });
   }
   return { kind: 'content', content: new ContentCache(vfs), label, player };
 }
@@ -479,11 +498,9 @@ async function folderListing(url: URL, options: RemoteOptions): Promise<string[]
   }
   const list: unknown = await response.json();
   if (!Array.isArray(list) || !list.every((p) => typeof p === 'string')) {
-    throw new RemoteError(
-      'BAD_URL',
-      url.href,
-      'the folder listing is not a JSON array of file names',
-    );
+    throw new RemoteError('BAD_URL', 'the folder listing is not a JSON array of file names', {
+      file: url.href,
+    });
   }
   return list as string[];
 }
