@@ -5,6 +5,7 @@
  */
 import { Box3, type DataArrayTexture, Vector3 } from 'three';
 import { catalogue } from '../formats/catalogue.js';
+import { messageOf } from '../formats/error.js';
 import { positionsToYUp } from '../formats/md3/coords.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
@@ -95,10 +96,6 @@ const panel = params.render
       },
       save,
     );
-
-function messageOf(error: unknown): string {
-  return error instanceof Error ? error.message : String(error);
-}
 
 /** The counts, the diagnostics and the missing textures of what is shown. */
 function showInfo(): void {
@@ -416,7 +413,7 @@ async function strokeTexture(files: VFSFile[]): Promise<DataArrayTexture> {
 /** `model=`: a .md3, a .pk3 or a folder listing on this site. */
 async function startFromURL(url: string): Promise<void> {
   if (/\.md3$/i.test(url)) {
-    const model = parseMD3(await fetchBytes(url));
+    const model = parseMD3(await fetchBytes(url), { file: url });
     // A bare model from a URL holds a frame (0 unless frame= says), framed on its bounds.
     params.frame ??= 0;
     await viewer.show({ kind: 'model', model, label: url }, false);

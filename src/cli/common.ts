@@ -1,7 +1,6 @@
 /** What the commands share: where they write, exit codes, targets and one-line errors. */
 import { statSync } from 'node:fs';
-import { MD3Error } from '../formats/md3/errors.js';
-import { PK3Error } from '../formats/pk3.js';
+import { MD3ToonError } from '../formats/error.js';
 
 /** Where the CLI writes. Each call is a whole chunk of text, newlines included. */
 export interface CLIIO {
@@ -52,9 +51,13 @@ export function isFileSync(path: string): boolean {
   }
 }
 
-/** An error the user can act on, as one line: the library's message or the system's. */
+/**
+ * An error the user can act on, as one line: the message of any of the library's errors
+ * ({@link MD3ToonError}), or the system's for a file that cannot be read; undefined for anything
+ * else (a bug).
+ */
 export function userMessage(error: unknown): string | undefined {
-  if (error instanceof MD3Error || error instanceof PK3Error) return error.message;
+  if (error instanceof MD3ToonError) return error.message;
   if (error instanceof Error && 'code' in error) {
     switch (error.code) {
       case 'ENOENT':

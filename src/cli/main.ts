@@ -1,5 +1,6 @@
 import { readFile, stat } from 'node:fs/promises';
 import { parseArgs } from 'node:util';
+import { messageOf } from '../formats/error.js';
 import { diagnoseLODs, type MD3Diagnostic } from '../formats/md3/diagnostics.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
@@ -204,10 +205,7 @@ async function inspectPlayer(
   try {
     report.player(summarizePlayer(arg, await readPlayerInput(source, 'default')));
   } catch (error) {
-    report.error(
-      arg,
-      userMessage(error) ?? (error instanceof Error ? error.message : String(error)),
-    );
+    report.error(arg, userMessage(error) ?? messageOf(error));
   }
 }
 

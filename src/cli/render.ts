@@ -11,6 +11,7 @@ import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
 import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
+import { messageOf } from '../formats/error.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import { normalizePK3Path, PK3Archive } from '../formats/pk3.js';
 import { parseParams } from '../view/settings.js';
@@ -279,7 +280,7 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     served = await readInput(input, values);
   } catch (error) {
     if (error instanceof UsageError) throw error;
-    const message = userMessage(error) ?? (error instanceof Error ? error.message : String(error));
+    const message = userMessage(error) ?? messageOf(error);
     return fail(message);
   }
   if (!existsSync(join(APP_DIR, 'index.html'))) {

@@ -14,15 +14,9 @@
 import { Color, Spherical, Vector3, type WebGLRenderer } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { AnimationName } from '../formats/animation.js';
-import { ImageError } from '../formats/image.js';
-import { MD3Error } from '../formats/md3/errors.js';
-import { PK3Error } from '../formats/pk3-error.js';
-import { Q3TextError } from '../formats/text-error.js';
-import { VFSError } from '../formats/vfs.js';
+import { MD3ToonError, type MD3ToonErrorCategory, messageOf } from '../formats/error.js';
 import type { ContentDiagnostic } from '../three/content.js';
-import { PlayerError } from '../three/player.js';
 import { renderToBlob, type SnapshotOptions } from '../three/snapshot.js';
-import { RemoteError } from '../view/remote.js';
 import type { AppParams } from '../view/settings.js';
 import { Stage } from '../view/stage.js';
 import {
@@ -84,20 +78,19 @@ export interface MD3ViewerEventMap {
   error: CustomEvent<MD3ViewerErrorDetail>;
 }
 
-/** The error code for what loading threw. */
+/** The `error` event's code for each category of the library's errors. */
+const CATEGORY_CODES: Readonly<Record<MD3ToonErrorCategory, MD3ViewerErrorCode>> = Object.freeze({
+  parse: 'PARSE_ERROR',
+  unsupported: 'PARSE_ERROR',
+  limit: 'PARSE_ERROR',
+  'not-found': 'NOT_FOUND',
+  io: 'LOAD_FAILED',
+  input: 'LOAD_FAILED',
+});
+
+/** The error code for what loading threw: by its category, LOAD_FAILED for anything else. */
 export function errorCode(error: unknown): MD3ViewerErrorCode {
-  if (error instanceof RemoteError) return error.code === 'NOT_FOUND' ? 'NOT_FOUND' : 'LOAD_FAILED';
-  if (error instanceof PlayerError) return error.code === 'BAD_LOD' ? 'PARSE_ERROR' : 'NOT_FOUND';
-  if (error instanceof VFSError) return error.code === 'NOT_FOUND' ? 'NOT_FOUND' : 'LOAD_FAILED';
-  if (
-    error instanceof MD3Error ||
-    error instanceof PK3Error ||
-    error instanceof Q3TextError ||
-    error instanceof ImageError
-  ) {
-    return 'PARSE_ERROR';
-  }
-  return 'LOAD_FAILED';
+  return error instanceof MD3ToonError ? CATEGORY_CODES[error.category] : 'LOAD_FAILED';
 }
 
 const STYLE = `
@@ -870,10 +863,6 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     this.#controls.update();
     this.#invalidate();
   };
-}
-
-function messageOf(error: unknown): string {
-  return error instanceof Error ? error.message : String(error);
 }
 
 // Every attribute as a property: strings as they are, numbers parsed (null when absent),

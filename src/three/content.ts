@@ -5,6 +5,7 @@
  */
 import type { Texture } from 'three';
 import { resolveSurfaceShader } from '../formats/catalogue.js';
+import { messageOf } from '../formats/error.js';
 import type { MD3Surface } from '../formats/md3/types.js';
 import {
   buildShaderLibrary,
@@ -139,7 +140,7 @@ export class ContentCache {
           diagnostics.push({
             code: 'BAD_IMAGE',
             where,
-            message: error instanceof Error ? error.message : String(error),
+            message: messageOf(error),
           });
         }
       }),

@@ -45,6 +45,7 @@ export const browserImageDecoder: ImageDecoder = async (bytes, kind, path) => {
     throw new ImageError('BAD_HEADER', `the browser could not decode it${reason}`, {
       file: path,
       label: kind,
+      cause: error,
     });
   }
   const { width, height } = bitmap;
