@@ -32,9 +32,8 @@ export interface MD3ToonErrorOptions {
 }
 
 /**
- * The base of md3-toon's error classes: {@link MD3Error}, {@link PK3Error}, {@link Q3TextError},
- * {@link ImageError}, {@link VFSError}, and in the three.js and browser parts `PlayerError` and
- * `RemoteError`. Each subclass narrows `code` to its own stable codes and gives each code one
+ * The base of md3-toon's error classes: `MD3Error`, `PK3Error`, `Q3TextError`, `ImageError`,
+ * `VFSError`, and in the three.js and browser parts `PlayerError` and `RemoteError`. Each subclass narrows `code` to its own stable codes and gives each code one
  * {@link MD3ToonErrorCategory} (its static `categories` table). Every subclass is constructed
  * the same way: `new XError(code, message, { file, offset, cause, ...its own })`, where
  * `message` says what is wrong and the class prefixes where (file, entry, line, offset).
