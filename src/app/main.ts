@@ -5,6 +5,7 @@
  */
 import { Box3, type DataArrayTexture, Vector3 } from 'three';
 import { defaultPick } from '../formats/catalogue.js';
+import { messageOf } from '../formats/error.js';
 import { positionsToYUp } from '../formats/md3/coords.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
@@ -98,10 +99,6 @@ const panel = params.render
       },
       save,
     );
-
-function messageOf(error: unknown): string {
-  return error instanceof Error ? error.message : String(error);
-}
 
 /** The counts, the diagnostics and the missing textures of what is shown. */
 function showInfo(): void {
@@ -420,7 +417,7 @@ async function strokeTexture(files: VFSFile[]): Promise<DataArrayTexture> {
  */
 async function startFromURL(url: string, settings?: Partial<Settings>): Promise<void> {
   if (/\.md3$/i.test(url)) {
-    const model = parseMD3(await fetchBytes(url));
+    const model = parseMD3(await fetchBytes(url), { file: url });
     // A bare model from a URL holds a frame (0 unless frame= says), framed on its bounds.
     params.frame ??= 0;
     await viewer.show({ kind: 'model', model, label: url }, false);
