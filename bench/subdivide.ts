@@ -24,7 +24,7 @@ import {
   type SubdivisionEngine,
   type SubdivisionTopology,
   subdivide,
-} from '../src/geometry/subdivide.js';
+} from '../src/geometry/subdivide/index.js';
 import { weldSurface } from '../src/geometry/weld.js';
 import { OPENARENA_PK3, readOpenArenaPk3 } from '../tests/utils/openarena.js';
 

@@ -1,6 +1,6 @@
 /**
  * Compiles the WebAssembly kernels of src/wasm (AssemblyScript) and writes each as a TypeScript
- * module of its bytes in base64 beside its user (src/geometry/subdivide-wasm.generated.ts), so
+ * module of its bytes in base64 beside its user (src/geometry/subdivide/wasm.generated.ts), so
  * that Node, Vitest and Vite load it alike, synchronously, with no file to fetch. The generated
  * file is not committed: npm's build, test, dev and bench scripts run this first. It names the
  * hash of what it was made from (source, flags, compiler version), and is not made again while
@@ -25,7 +25,7 @@ interface Kernel {
 const KERNELS: Kernel[] = [
   {
     source: 'src/wasm/subdivide.ts',
-    output: 'src/geometry/subdivide-wasm.generated.ts',
+    output: 'src/geometry/subdivide/wasm.generated.ts',
     exportName: 'SUBDIVIDE_WASM_BASE64',
   },
 ];

@@ -22,7 +22,7 @@ import {
   type SubdivisionBuffers,
   type SubdivisionTopology,
   subdivide,
-} from '../geometry/subdivide.js';
+} from '../geometry/subdivide/index.js';
 import type { Weld } from '../geometry/weld.js';
 import type { FrameUniforms } from './cel-material.js';
 import {
@@ -39,7 +39,7 @@ const KEY_LENGTH = 3 + 9 + 3 + 7 + 1;
 
 /**
  * The founding report's sketch rendering: every triangle of the surface cut on the CPU where
- * the shading value crosses a bucket boundary (see subdivide.ts), each bucket drawn with its
+ * the shading value crosses a bucket boundary (see src/geometry/subdivide/), each bucket drawn with its
  * own stroke texture (one draw group per bucket). The cut is redone, into buffers allocated once,
  * just before the surface is drawn whenever the frame, the light, the object's or (for a
  * view-space light) the camera's orientation, or the thresholds have changed.

@@ -1,10 +1,10 @@
 /**
  * The usual update of `subdivide` (no two thresholds equal, no shade on one) in WebAssembly,
  * written in AssemblyScript and compiled by `npm run build:wasm`: the same cuts and pieces, in
- * the same order, bit for bit, as src/geometry/subdivide-clean.ts, which is the fallback where
- * WebAssembly is missing (and which tests/geometry/subdivide-wasm.test.ts compares it with).
+ * the same order, bit for bit, as src/geometry/subdivide/fast.ts, which is the fallback where
+ * WebAssembly is missing (and which tests/geometry/subdivide/wasm.test.ts compares it with).
  *
- * The caller (src/geometry/subdivide-wasm.ts) lays the memory out and writes, once, a block of
+ * The caller (src/geometry/subdivide/wasm.ts) lays the memory out and writes, once, a block of
  * int32 parameters (see `Param`) that the exports read: sizes, and the byte offsets of the
  * arrays (int32 and float32 arrays of the topology and output, a byte per vertex for its bucket,
  * float64 thresholds padded with +Infinity to 8). Two calls an update (findBuckets, then cut),
@@ -50,9 +50,9 @@ function param(block: usize, p: Param): i32 {
 }
 
 /**
- * Writes the bucket of each vertex's shade (read from `shadeSource`) as subdivide.ts's
- * findBuckets does, and returns the same: the first vertex whose shade is not finite, else -2
- * if a shade equals a threshold, else -1.
+ * Writes the bucket of each vertex's shade (read from `shadeSource`) as findBuckets of
+ * src/geometry/subdivide/subdivide.ts does, and returns the same: the first vertex whose shade
+ * is not finite, else -2 if a shade equals a threshold, else -1.
  *
  * Four shades a step, compared in float32 with `bounds`, which the caller writes from the
  * thresholds t: first, per t, the least float32 not below it, which a float32 shade is at least
@@ -257,8 +257,8 @@ function advance(cursors: usize, k: u32, n: u32): u32 {
 
 /**
  * Sorts each triangle, or its pieces, into the bucket regions of `out`, after {@link cutEdges}:
- * cutTrianglesClean of subdivide-clean.ts, step for step (see there), with `cursors` each
- * bucket's next index slot.
+ * cutTrianglesClean of src/geometry/subdivide/fast.ts, step for step (see there), with
+ * `cursors` each bucket's next index slot.
  */
 function cutTriangles(
   numTriangles: i32,

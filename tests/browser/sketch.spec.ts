@@ -133,7 +133,7 @@ test('CPU subdivision and per-pixel buckets: the same picture but for boundary p
     const cpu = await canvas(page);
     const cpuTriangles = await trianglesDrawn(page);
     // Cut by the WebAssembly kernel, as Chromium runs it (the JavaScript engine is the same
-    // output, checked in tests/geometry/subdivide-wasm.test.ts).
+    // output, checked in tests/geometry/subdivide/wasm.test.ts).
     expect(await cutEngines(page), `${mapping}: engine`).toEqual(['wasm']);
     await load(page, `${query}&sketch=gpu`);
     const gpu = await canvas(page);

@@ -11,7 +11,7 @@ import {
   type SubdivisionBuffers,
   type SubdivisionTopology,
   subdivide,
-} from '../../src/geometry/subdivide.js';
+} from '../../src/geometry/subdivide/index.js';
 import { weldSurface } from '../../src/geometry/weld.js';
 import { readOpenArenaPk3 } from '../utils/openarena.js';
 

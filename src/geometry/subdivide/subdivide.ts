@@ -7,15 +7,15 @@
  * allocates nothing per update.
  */
 
-import { cutEdgesClean, cutTrianglesClean } from './subdivide-clean.js';
-import { cutEdges, cutTriangles } from './subdivide-cut.js';
+import { cutEdgesClean, cutTrianglesClean } from './fast.js';
+import { cutEdges, cutTriangles } from './general.js';
 import {
   allocateArrays,
   createSubdivisionMemory,
   type SubdivisionArraySizes,
   type SubdivisionMemory,
   subdivisionWasmAvailable,
-} from './subdivide-wasm.js';
+} from './wasm.js';
 
 export { subdivisionWasmAvailable };
 

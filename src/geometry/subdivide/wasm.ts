@@ -9,7 +9,7 @@
  */
 
 import type { SubdivisionBuffers, SubdivisionScratch, SubdivisionTopology } from './subdivide.js';
-import { SUBDIVIDE_WASM_BASE64 } from './subdivide-wasm.generated.js';
+import { SUBDIVIDE_WASM_BASE64 } from './wasm.generated.js';
 
 /** The kernel's exports (see src/wasm/subdivide.ts): each takes the parameter block's offset. */
 interface KernelExports {
@@ -255,7 +255,7 @@ export class SubdivisionMemory {
 
   /**
    * Makes the cuts and pieces of an update with distinct thresholds and no shade on one, as
-   * cutEdgesClean and cutTrianglesClean (subdivide-clean.ts) do, once the buckets, thresholds
+   * cutEdgesClean and cutTrianglesClean (fast.ts) do, once the buckets, thresholds
    * and the inputs but the shades are in place, and writes `bucketCounts`; returns the output
    * vertex count. `topology` must have the sizes the memory was laid out for; its arrays are
    * copied in if it is not the one they are.

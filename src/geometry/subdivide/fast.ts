@@ -2,8 +2,8 @@
  * The cutting passes of `subdivide` for the usual update, in which no two thresholds are
  * equal and no shade is exactly on one: every cut is then a new vertex, the cut of edge `e` at
  * threshold `k` is vertex `edgeStart[e] + k`, and no piece repeats a vertex, so that there is
- * nothing to look up or check. Same output as subdivide-cut.ts, which does any update (and which
- * tests/geometry/subdivide-paths.test.ts compares it with).
+ * nothing to look up or check. Same output as general.ts, which does any update (and which
+ * tests/geometry/subdivide/fast.test.ts compares it with).
  *
  * @module
  */
@@ -11,7 +11,7 @@
 import type { SubdivisionBuffers, SubdivisionTopology } from './subdivide.js';
 
 /**
- * The cuts of cutEdges (subdivide-cut.ts) when no two thresholds are equal and no shade is on
+ * The cuts of cutEdges (general.ts) when no two thresholds are equal and no shade is on
  * one. Every edge whose endpoints are in buckets `lo < hi` has a new vertex at each threshold
  * `k = lo + 1 .. hi`, numbered in edge order and then by threshold as there, so that it is vertex
  * `edgeStart[e] + k`. The cut edges are listed (in `cutEdges`), then by span (`hi - lo`, in
@@ -187,7 +187,7 @@ export function cutEdgesClean(topology: SubdivisionTopology, out: SubdivisionBuf
 }
 
 /**
- * The pieces of cutTriangles (subdivide-cut.ts), after {@link cutEdgesClean}: the same pieces in
+ * The pieces of cutTriangles (general.ts), after {@link cutEdgesClean}: the same pieces in
  * the same order, with the cuts found by adding (on the two edges each side of the corner that is
  * neither lowest nor highest, below and above it), and no check for repeated vertices (there are
  * none). Measured 5% quicker per update than the same loop over the pieces as cutTriangles, with

@@ -9,10 +9,10 @@ import {
   type SubdivisionBuffers,
   type SubdivisionTopology,
   subdivide,
-} from '../../src/geometry/subdivide.js';
-import { caught } from '../utils/errors.js';
-import { FUZZ_SEED } from '../utils/fuzz.js';
-import { fine, type ShadedMesh, soup as shadedSoup } from '../utils/subdivision-meshes.js';
+} from '../../../src/geometry/subdivide/index.js';
+import { caught } from '../../utils/errors.js';
+import { FUZZ_SEED } from '../../utils/fuzz.js';
+import { fine, type ShadedMesh, soup as shadedSoup } from '../../utils/subdivision-meshes.js';
 
 type Mesh = ShadedMesh;
 

@@ -2,7 +2,7 @@
  * The general cutting passes of `subdivide`, after it has checked its arguments, found each
  * vertex's bucket and copied the input vertices into `out`: for an update in which two
  * thresholds are equal or a shade is exactly on one, so that a cut may be a corner or another
- * cut. Other updates take the quicker way of subdivide-clean.ts, with the same output.
+ * cut. Other updates take the quicker way of fast.ts, with the same output.
  *
  * @module
  */

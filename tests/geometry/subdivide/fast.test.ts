@@ -6,9 +6,9 @@ import {
   MAX_BUCKETS,
   type SubdivisionBuffers,
   subdivide,
-} from '../../src/geometry/subdivide.js';
-import { FUZZ_SEED } from '../utils/fuzz.js';
-import { fine, type ShadedMesh, soup as shadedSoup } from '../utils/subdivision-meshes.js';
+} from '../../../src/geometry/subdivide/index.js';
+import { FUZZ_SEED } from '../../utils/fuzz.js';
+import { fine, type ShadedMesh, soup as shadedSoup } from '../../utils/subdivision-meshes.js';
 
 /**
  * subdivide cuts an update in which no two thresholds are equal and no shade is on one its own

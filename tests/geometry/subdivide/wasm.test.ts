@@ -1,7 +1,7 @@
 import fc from 'fast-check';
 import { afterEach, describe, expect, it, vi } from 'vitest';
-import { parseMD3 } from '../../src/formats/md3/read.js';
-import { PK3Archive } from '../../src/formats/pk3.js';
+import { parseMD3 } from '../../../src/formats/md3/read.js';
+import { PK3Archive } from '../../../src/formats/pk3.js';
 import {
   buildSubdivisionTopology,
   createSubdivisionBuffers,
@@ -11,11 +11,11 @@ import {
   type SubdivisionTopology,
   subdivide,
   subdivisionWasmAvailable,
-} from '../../src/geometry/subdivide.js';
-import { weldSurface } from '../../src/geometry/weld.js';
-import { FUZZ_SEED } from '../utils/fuzz.js';
-import { readOpenArenaPk3 } from '../utils/openarena.js';
-import { fine, soup as shadedSoup } from '../utils/subdivision-meshes.js';
+} from '../../../src/geometry/subdivide/index.js';
+import { weldSurface } from '../../../src/geometry/weld.js';
+import { FUZZ_SEED } from '../../utils/fuzz.js';
+import { readOpenArenaPk3 } from '../../utils/openarena.js';
+import { fine, soup as shadedSoup } from '../../utils/subdivision-meshes.js';
 
 /**
  * subdivide's WebAssembly kernel (src/wasm/subdivide.ts) against its JavaScript passes: the
@@ -280,7 +280,7 @@ describe('subdivide without WebAssembly', () => {
   it('falls back to the JavaScript engine, and refuses engine "wasm" with a clear error', async () => {
     vi.resetModules();
     vi.stubGlobal('WebAssembly', undefined);
-    const fresh = await import('../../src/geometry/subdivide.js');
+    const fresh = await import('../../../src/geometry/subdivide/index.js');
     expect(fresh.subdivisionWasmAvailable()).toBe(false);
     const topology = fresh.buildSubdivisionTopology(new Uint32Array([0, 1, 2]), 3);
     const out = fresh.createSubdivisionBuffers(topology, 4);
