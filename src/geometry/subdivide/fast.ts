@@ -8,7 +8,7 @@
  * @module
  */
 
-import type { SubdivisionBuffers, SubdivisionTopology } from './subdivide.js';
+import type { SubdivisionBuffers, SubdivisionTopology } from './types.js';
 
 /**
  * The cuts of cutEdges (general.ts) when no two thresholds are equal and no shade is on

@@ -7,7 +7,7 @@
  * @module
  */
 
-import type { SubdivisionBuffers, SubdivisionTopology } from './subdivide.js';
+import type { SubdivisionBuffers, SubdivisionTopology } from './types.js';
 
 /**
  * Makes every cut of an update with a repeated threshold or a shade on one: lists the edges whose

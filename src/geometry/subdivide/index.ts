@@ -1,9 +1,9 @@
 /**
  * Triangle subdivision for sketch rendering, cut where the shading value crosses each bucket
- * threshold (see subdivide.ts). Its files: subdivide.ts, the API; general.ts, the passes of any
- * update; fast.ts, those of the usual update, bit-identical to the general ones; wasm.ts, the
- * WebAssembly kernel of the usual update (built from src/wasm/subdivide.ts into
- * wasm.generated.ts by scripts/build-wasm.ts).
+ * threshold (see subdivide.ts). Its files: subdivide.ts, the API; types.ts, the types it and its
+ * passes share; general.ts, the passes of any update; fast.ts, those of the usual update,
+ * bit-identical to the general ones; wasm.ts, the WebAssembly kernel of the usual update (built
+ * from src/wasm/subdivide.ts into wasm.generated.ts by scripts/build-wasm.ts).
  *
  * @module
  */
@@ -15,11 +15,13 @@ export {
   defaultThresholds,
   MAX_BUCKETS,
   SUBDIVISION_BUFFER_DEFAULTS,
-  type SubdivisionBufferOptions,
-  type SubdivisionBuffers,
-  type SubdivisionEngine,
-  type SubdivisionScratch,
-  type SubdivisionTopology,
   subdivide,
-  subdivisionWasmAvailable,
 } from './subdivide.js';
+export type {
+  SubdivisionBufferOptions,
+  SubdivisionBuffers,
+  SubdivisionEngine,
+  SubdivisionScratch,
+  SubdivisionTopology,
+} from './types.js';
+export { subdivisionWasmAvailable } from './wasm.js';

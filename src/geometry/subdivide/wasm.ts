@@ -8,7 +8,12 @@
  * @module
  */
 
-import type { SubdivisionBuffers, SubdivisionScratch, SubdivisionTopology } from './subdivide.js';
+import type {
+  SubdivisionArraySizes,
+  SubdivisionArrays,
+  SubdivisionKernel,
+  SubdivisionTopology,
+} from './types.js';
 import { SUBDIVIDE_WASM_BASE64 } from './wasm.generated.js';
 
 /** The kernel's exports (see src/wasm/subdivide.ts): each takes the parameter block's offset. */
@@ -43,26 +48,6 @@ const PARAMS = [
 ] as const;
 
 const SHADE_SOURCE = PARAMS.indexOf('shadeSource');
-
-/** The typed arrays of a set of buffers (the output's and the scratch's), by name. */
-export type SubdivisionArrays = Pick<
-  SubdivisionBuffers,
-  'positions' | 'uvs' | 'shades' | 'indices' | 'bucketCounts'
-> &
-  Pick<
-    SubdivisionScratch,
-    | 'vertexBuckets'
-    | 'cutEdges'
-    | 'edgeCuts'
-    | 'thresholds'
-    | 'lowerThresholds'
-    | 'edgeStart'
-    | 'spanEnds'
-    | 'cursors'
-  >;
-
-/** Lengths of {@link SubdivisionArrays}, in elements. */
-export type SubdivisionArraySizes = { [K in keyof SubdivisionArrays]: number };
 
 type TypedArrayClass =
   | Float32ArrayConstructor
@@ -165,9 +150,10 @@ interface KernelLayout {
 
 /**
  * A set of buffers in a WebAssembly memory of their own, with the kernel that cuts them: the
- * arrays of {@link SubdivisionArrays} as views of it, and copies of the topology's arrays.
+ * arrays of {@link SubdivisionArrays} as views of it, and copies of the topology's arrays. Its
+ * methods are documented at {@link SubdivisionKernel}.
  */
-export class SubdivisionMemory {
+export class SubdivisionMemory implements SubdivisionKernel {
   readonly arrays: SubdivisionArrays;
   readonly #kernel: KernelExports;
   readonly #layout: KernelLayout;
@@ -221,13 +207,6 @@ export class SubdivisionMemory {
     this.#copyTopology(topology);
   }
 
-  /**
-   * subdivide.ts's findBuckets in the kernel, on the first `numVerts` of `shades` (copied in
-   * unless they are the output's own): writes each vertex's bucket and returns the first vertex
-   * whose shade is not finite, else -2 if a shade is on a threshold, else -1, by the
-   * `thresholds` (8, padded with +Infinity) already in place. A later {@link cut} takes the
-   * shades from where this read them.
-   */
   findBuckets(shades: Float32Array): number {
     const thresholds = this.arrays.thresholds;
     const bounds = this.#bounds;
@@ -248,18 +227,10 @@ export class SubdivisionMemory {
     return this.#kernel.findBuckets(this.#layout.block);
   }
 
-  /** Makes a later {@link cut} take the shades already in the output (written by the caller). */
   useOwnShades(): void {
     this.#block[SHADE_SOURCE] = this.#layout.arrays.shades;
   }
 
-  /**
-   * Makes the cuts and pieces of an update with distinct thresholds and no shade on one, as
-   * cutEdgesClean and cutTrianglesClean (fast.ts) do, once the buckets, thresholds
-   * and the inputs but the shades are in place, and writes `bucketCounts`; returns the output
-   * vertex count. `topology` must have the sizes the memory was laid out for; its arrays are
-   * copied in if it is not the one they are.
-   */
   cut(topology: SubdivisionTopology): number {
     if (topology !== this.#topology) {
       this.#copyTopology(topology);
