@@ -2,7 +2,7 @@ import { type DataArrayTexture, type DataTexture, ShaderMaterial, Vector3 } from
 import fragmentShader from '../../shaders/sketch.frag?raw';
 import gpuVertexShader from '../../shaders/sketch.vert?raw';
 import cpuVertexShader from '../../shaders/sketch-cpu.vert?raw';
-import { defaultThresholds, MAX_BUCKETS } from '../geometry/subdivide/index.js';
+import { defaultThresholds, MAX_BUCKETS } from '../toon/buckets.js';
 import type { CelMaterialOptions, FrameUniforms } from './cel-material.js';
 import { resolveIncludes } from './shader-chunks.js';
 

@@ -11,6 +11,8 @@
  * the same bytes everywhere. Tileable: strokes wrap around both edges.
  */
 
+import { MAX_BUCKETS } from './buckets.js';
+
 /** An RGBA8 image, rows top to bottom, 4 bytes a texel. */
 export interface SketchImage {
   width: number;
@@ -45,7 +47,6 @@ export const SKETCH_TEXTURE_DEFAULTS: Required<SketchTextureOptions> = Object.fr
 });
 
 const MIN_BUCKETS = 2;
-const MAX_BUCKETS = 8;
 const MIN_SIZE = 16;
 const MAX_SIZE = 1024;
 const MAX_RESAMPLE_SIZE = 4096;

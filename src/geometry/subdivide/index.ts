@@ -1,19 +1,18 @@
 /**
  * Triangle subdivision for sketch rendering, cut where the shading value crosses each bucket
- * threshold (see subdivide.ts). Its files: subdivide.ts, the API; types.ts, the types it and its
- * passes share; general.ts, the passes of any update; fast.ts, those of the usual update,
- * bit-identical to the general ones; wasm.ts, the WebAssembly kernel of the usual update (built
- * from src/wasm/subdivide.ts into wasm.generated.ts by scripts/build-wasm.ts).
+ * threshold (see subdivide.ts), with the buckets of src/toon/buckets.ts. Its files:
+ * subdivide.ts, the API; types.ts, the types it and its passes share; general.ts, the passes of
+ * any update; fast.ts, those of the usual update, bit-identical to the general ones; wasm.ts,
+ * the WebAssembly kernel of the usual update (built from src/wasm/subdivide.ts into
+ * wasm.generated.ts by scripts/build-wasm.ts).
  *
  * @module
  */
 
+export { bucketOf, defaultThresholds, MAX_BUCKETS } from '../../toon/buckets.js';
 export {
-  bucketOf,
   buildSubdivisionTopology,
   createSubdivisionBuffers,
-  defaultThresholds,
-  MAX_BUCKETS,
   SUBDIVISION_BUFFER_DEFAULTS,
   subdivide,
 } from './subdivide.js';

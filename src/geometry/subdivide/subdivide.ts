@@ -7,6 +7,7 @@
  * allocates nothing per update.
  */
 
+import { MAX_BUCKETS } from '../../toon/buckets.js';
 import { cutEdgesClean, cutTrianglesClean } from './fast.js';
 import { cutEdges, cutTriangles } from './general.js';
 import type {
@@ -16,9 +17,6 @@ import type {
   SubdivisionTopology,
 } from './types.js';
 import { allocateArrays, createSubdivisionMemory } from './wasm.js';
-
-/** The most buckets (stroke textures) one subdivision can output. */
-export const MAX_BUCKETS = 8;
 
 /**
  * Index slots a bucket's region holds per input triangle. A triangle's piece of one bucket lies
@@ -30,42 +28,6 @@ export const SUBDIVISION_BUFFER_DEFAULTS: Required<SubdivisionBufferOptions> = O
   sources: false,
   engine: 'auto',
 });
-
-/**
- * The bucket of shading value `s`: how many of the ascending `thresholds` are at most `s`, so
- * that bucket `k` covers `[t_k, t_(k+1))` and a value exactly on a threshold is in the upper
- * bucket. NaN is in bucket 0.
- *
- * @example
- * ```ts
- * bucketOf(0.5, [0.25, 0.5, 0.75]); // 2
- * ```
- */
-export function bucketOf(s: number, thresholds: ArrayLike<number>): number {
-  let k = 0;
-  while (k < thresholds.length && thresholds[k] <= s) k++;
-  return k;
-}
-
-/**
- * Evenly spaced thresholds for `buckets` buckets of `s` in [0, 1]: `j / buckets` for
- * `j = 1 .. buckets - 1`. Everything below the first, back faces included, is bucket 0.
- *
- * @example
- * ```ts
- * defaultThresholds(4); // [0.25, 0.5, 0.75]
- * ```
- */
-export function defaultThresholds(buckets: number): number[] {
-  if (!Number.isInteger(buckets) || buckets < 1 || buckets > MAX_BUCKETS) {
-    throw new Error(
-      `subdivide: buckets must be a whole number from 1 to ${MAX_BUCKETS}, not ${buckets}`,
-    );
-  }
-  const out: number[] = [];
-  for (let j = 1; j < buckets; j++) out.push(j / buckets);
-  return out;
-}
 
 /**
  * Builds the edges of a triangle mesh for {@link subdivide}. Edges are unordered pairs of the
@@ -237,7 +199,8 @@ export function createSubdivisionBuffers(
  * `positions` (3 per input vertex), `uvs` (2) and `shades` (1) are the input vertices; when
  * they are the very arrays of `out` (the caller wrote the inputs in place) they are not copied.
  * `thresholds` are ascending (equal neighbours make an empty bucket) and number at most
- * `out.maxBuckets - 1`; bucket `k` covers `[t_k, t_(k+1))`, see {@link bucketOf}.
+ * `out.maxBuckets - 1`; bucket `k` covers `[t_k, t_(k+1))`, see `bucketOf`
+ * (src/toon/buckets.ts).
  *
  * Output vertices `0 .. numVerts - 1` are the inputs, cut vertices follow up to
  * `out.vertexCount`. A cut is made once per edge and threshold and shared by the edge's

@@ -254,26 +254,6 @@ function splitColumn(mesh: Mesh, nx: number, ny: number, column: number): Mesh {
   return { numVerts, indices, positions, uvs, shades, key };
 }
 
-describe('bucketOf and defaultThresholds', () => {
-  it('puts a value exactly on a threshold in the upper bucket', () => {
-    expect(bucketOf(-5, [0.25, 0.5, 0.75])).toBe(0);
-    expect(bucketOf(0.25, [0.25, 0.5, 0.75])).toBe(1);
-    expect(bucketOf(0.6, [0.25, 0.5, 0.75])).toBe(2);
-    expect(bucketOf(1, [0.25, 0.5, 0.75])).toBe(3);
-    expect(bucketOf(Number.NaN, [0.5])).toBe(0);
-  });
-
-  it('spaces thresholds evenly over [0, 1]', () => {
-    expect(defaultThresholds(4)).toEqual([0.25, 0.5, 0.75]);
-    expect(defaultThresholds(2)).toEqual([0.5]);
-    expect(defaultThresholds(1)).toEqual([]);
-    expect(defaultThresholds(8)).toHaveLength(7);
-    for (const bad of [0, 9, 2.5, Number.NaN]) {
-      expect(caught(() => defaultThresholds(bad), Error).message).toMatch(/buckets/);
-    }
-  });
-});
-
 describe('buildSubdivisionTopology', () => {
   it('shares an edge between the two triangles of a quad, oriented by key', () => {
     const indices = new Uint32Array([0, 1, 2, 2, 1, 3]);
