@@ -17,22 +17,13 @@ import type {
   ContentBenchPage,
   ContentPageOptions,
   ContentPageResult,
-  Stats,
   WayTiming,
 } from './content-types.js';
+import { round, summarize } from './stats.js';
 
 type Way = 'lazy' | 'inflateAll';
 
 const CLEAR = 0x808080;
-
-const round = (v: number) => Math.round(v * 1000) / 1000;
-
-function stats(values: number[]): Stats {
-  const sorted = [...values].sort((a, b) => a - b);
-  const mid = sorted.length >> 1;
-  const median = sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
-  return { median: round(median), min: round(sorted[0]), max: round(sorted[sorted.length - 1]) };
-}
 
 function frame(): Promise<void> {
   return new Promise((resolve) => requestAnimationFrame(() => resolve()));
@@ -179,19 +170,22 @@ const page: ContentBenchPage = {
       }
     }
 
-    const timing = (list: Sample[]): WayTiming => ({
-      ms: stats(list.map((s) => s.total)),
-      samples: list.map((s) => round(s.total)),
-      heapMB: list.map((s) => s.heapMB),
-      phasesMs: {
-        mount: stats(list.map((s) => s.mount)),
-        loadPlayer: stats(list.map((s) => s.loadPlayer)),
-        firstFrame: stats(list.map((s) => s.firstFrame)),
-      },
-      // The least over the repetitions: every one of them drew at least this much.
-      coveredPixels: Math.min(...list.map((s) => s.covered)),
-      inflated: list[list.length - 1].inflated,
-    });
+    const timing = (list: Sample[]): WayTiming => {
+      const ms = (of: (s: Sample) => number) => summarize(list.map(of), 3);
+      return {
+        ms: ms((s) => s.total),
+        samples: list.map((s) => round(s.total, 3)),
+        heapMB: list.map((s) => s.heapMB),
+        phasesMs: {
+          mount: ms((s) => s.mount),
+          loadPlayer: ms((s) => s.loadPlayer),
+          firstFrame: ms((s) => s.firstFrame),
+        },
+        // The least over the repetitions: every one of them drew at least this much.
+        coveredPixels: Math.min(...list.map((s) => s.covered)),
+        inflated: list[list.length - 1].inflated,
+      };
+    };
     const lazy = samples.get('lazy')!;
     const last = lazy[lazy.length - 1];
     return {

@@ -19,6 +19,7 @@ import type {
   ContentPageResult,
   WayTiming,
 } from './content-types.js';
+import { round } from './stats.js';
 
 export interface ContentBenchOptions {
   /** The player to load (default `sergei`). */
@@ -60,8 +61,6 @@ export interface ContentBenchResult {
   pass: { lazyMs: boolean; ratio: boolean };
   totalSeconds: number;
 }
-
-const r3 = (v: number) => Math.round(v * 1000) / 1000;
 
 export async function runContentBenchmark(
   options: ContentBenchOptions = {},
@@ -112,7 +111,7 @@ export async function runContentBenchmark(
         pageOptions,
       );
       const { lazy, inflateAll } = result.ways;
-      const ratio = r3(inflateAll.ms.median / lazy.ms.median);
+      const ratio = round(inflateAll.ms.median / lazy.ms.median, 3);
       return {
         source: OPENARENA_PK3,
         player,

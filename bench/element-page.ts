@@ -25,21 +25,18 @@ import type {
   SharedPageResult,
   WebGLInfo,
 } from './element-types.js';
+import { round, summarize } from './stats.js';
 
 /** Animation time advanced per frame: 60 frames a second. */
 const STEP_MS = 1000 / 60;
 
-const round = (v: number) => Math.round(v * 1000) / 1000;
-
 function frameStats(samples: number[], drawn: number): FrameStats {
-  const sorted = [...samples].sort((a, b) => a - b);
-  const mid = sorted.length >> 1;
-  const median = sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
+  const { median, min, max } = summarize(samples, 3);
   return {
-    medianMs: round(median),
-    minMs: round(sorted[0]),
-    maxMs: round(sorted[sorted.length - 1]),
-    drawnPerFrame: round(drawn / samples.length),
+    medianMs: median,
+    minMs: min,
+    maxMs: max,
+    drawnPerFrame: round(drawn / samples.length, 3),
   };
 }
 
@@ -160,7 +157,7 @@ async function runShared(o: ElementPageOptions): Promise<SharedPageResult> {
     }
     const fresh = loads.length;
     await withTimeout(Promise.all(loads), o.loadTimeoutMs, () => `${loaded}/${fresh} loaded`);
-    loadMs[count] = round(performance.now() - started);
+    loadMs[count] = round(performance.now() - started, 3);
     checkInViewport(elements);
     // The shared renderer draws the views its IntersectionObserver has seen on screen.
     const shared = sharedRenderer();
@@ -270,7 +267,7 @@ async function runIndependent(o: ElementPageOptions): Promise<IndependentPageRes
     }
     const fresh = loads.length;
     await withTimeout(Promise.all(loads), o.loadTimeoutMs, () => `${loaded}/${fresh} loaded`);
-    loadMs[count] = round(performance.now() - started);
+    loadMs[count] = round(performance.now() - started, 3);
     checkInViewport(independent.map((v) => v.canvas));
     // Context losses from making too many are reported in a task of their own: let them land.
     await nextFrame();

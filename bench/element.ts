@@ -26,6 +26,7 @@ import type {
   IndependentStats,
   WebGLInfo,
 } from './element-types.js';
+import { round } from './stats.js';
 
 export interface ElementBenchOptions {
   /** View counts, ascending (default 1, 8, 24). */
@@ -79,8 +80,6 @@ export interface ElementBenchResult {
   module: { path: string; bytes: number; gzipBytes: number };
   totalSeconds: number;
 }
-
-const r3 = (v: number) => Math.round(v * 1000) / 1000;
 
 /**
  * The standalone module's bytes, raw and gzipped (level 9), built from the sources now into a
@@ -197,7 +196,7 @@ export async function runElementBenchmark(
       for (const e of shared.errors) say(`md3-viewer error event: ${e}`);
       const ratio = (f: (s: FrameStats) => number) =>
         Object.fromEntries(
-          counts.map((n) => [String(n), r3(f(independent.counts[n]) / f(shared.counts[n]))]),
+          counts.map((n) => [String(n), round(f(independent.counts[n]) / f(shared.counts[n]), 3)]),
         );
       const ratios = {
         independentOverShared: ratio((s) => s.medianMs),

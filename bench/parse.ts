@@ -4,6 +4,7 @@ import type { MD3Model } from '../src/formats/md3/types.js';
 import { PK3Archive } from '../src/formats/pk3.js';
 import { OPENARENA_PK3, readOpenArenaPk3 } from '../tests/utils/openarena.js';
 import { type NaiveModel, parseNaiveMD3 } from './naive-md3.js';
+import { median, round, summarize } from './stats.js';
 
 export interface ParseBenchOptions {
   /** Untimed passes of each reader before timing. */
@@ -125,24 +126,16 @@ function pass(files: readonly Uint8Array[], read: (b: Uint8Array) => { surfaces:
   return performance.now() - start;
 }
 
-function median(values: readonly number[]): number {
-  const s = [...values].sort((a, b) => a - b);
-  const mid = s.length >> 1;
-  return s.length % 2 === 1 ? s[mid] : (s[mid - 1] + s[mid]) / 2;
-}
-
-const round = (v: number, digits = 1) => Math.round(v * 10 ** digits) / 10 ** digits;
-
 function throughput(ms: readonly number[], bytes: number): Throughput {
   const mbps = ms.map((t) => bytes / 1e6 / (t / 1000));
-  const med = median(mbps);
+  const { median: med, min, max } = summarize(mbps);
   return {
-    medianMBps: round(med),
-    minMBps: round(Math.min(...mbps)),
-    maxMBps: round(Math.max(...mbps)),
+    medianMBps: round(med, 1),
+    minMBps: round(min, 1),
+    maxMBps: round(max, 1),
     medianMs: round(median(ms), 2),
-    spread: round((Math.max(...mbps) - Math.min(...mbps)) / med, 3),
-    samplesMBps: mbps.map((v) => round(v)),
+    spread: round((max - min) / med, 3),
+    samplesMBps: mbps.map((v) => round(v, 1)),
   };
 }
 

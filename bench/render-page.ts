@@ -39,8 +39,8 @@ import type {
   RenderBenchPage,
   RenderPageOptions,
   RenderPageResult,
-  Stats,
 } from './render-types.js';
+import { round, summarize } from './stats.js';
 
 const COLOR: RGB = [0.8, 0.55, 0.35];
 
@@ -63,14 +63,6 @@ function firstFrameOnly(model: MD3Model): MD3Model {
       packedNormals: s.packedNormals.slice(0, s.numVerts),
     })),
   };
-}
-
-function stats(values: number[]): Stats {
-  const sorted = [...values].sort((a, b) => a - b);
-  const mid = sorted.length >> 1;
-  const median = sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
-  const round = (v: number) => Math.round(v * 1000) / 1000;
-  return { median: round(median), min: round(sorted[0]), max: round(sorted[sorted.length - 1]) };
 }
 
 interface Mode {
@@ -345,16 +337,15 @@ const page: RenderBenchPage = {
       }
       covered.set(name, n);
     }
-    const round = (v: number) => Math.round(v * 1000) / 1000;
     const modes: Record<string, ModeTiming> = {};
     for (const [name, t] of acc) {
       modes[name] = {
-        wallMs: stats(t.wall),
-        jsMs: stats(t.js),
+        wallMs: summarize(t.wall, 3),
+        jsMs: summarize(t.js, 3),
         drawCalls: t.drawCalls,
         triangles: t.triangles,
         coveredPixels: covered.get(name) ?? 0,
-        samples: { wallMs: t.wall.map(round), jsMs: t.js.map(round) },
+        samples: { wallMs: t.wall.map((v) => round(v, 3)), jsMs: t.js.map((v) => round(v, 3)) },
       };
     }
 

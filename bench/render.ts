@@ -14,6 +14,7 @@ import { PK3Archive } from '../src/formats/pk3.js';
 import { OPENARENA_PK3, readOpenArenaPk3 } from '../tests/utils/openarena.js';
 import { serveBenchPage } from './bench-page.js';
 import type { RenderBenchPage, RenderPageOptions, RenderPageResult } from './render-types.js';
+import { round } from './stats.js';
 
 export interface RenderBenchOptions {
   model?: string;
@@ -76,8 +77,6 @@ export interface RenderBenchResult {
   totalSeconds: number;
 }
 
-const r3 = (v: number) => Math.round(v * 1000) / 1000;
-
 export async function runRenderBenchmark(
   options: RenderBenchOptions = {},
 ): Promise<RenderBenchResult> {
@@ -125,8 +124,8 @@ export async function runRenderBenchmark(
       const b = m.morphOutlineEffect;
       const g = result.gpuBytes;
       const fileBytes = result.model.fileBytes;
-      const jsGrowthA = r3(a.jsMs.median / m.md3Object1Frame.jsMs.median);
-      const perFile = r3(g.md3Object.total / fileBytes);
+      const jsGrowthA = round(a.jsMs.median / m.md3Object1Frame.jsMs.median, 3);
+      const perFile = round(g.md3Object.total / fileBytes, 3);
       return {
         source: OPENARENA_PK3,
         model,
@@ -150,26 +149,30 @@ export async function runRenderBenchmark(
         gpuBytes: g,
         perFileByte: {
           md3Object: perFile,
-          morph: r3(g.morph.total / fileBytes),
-          morphAsUploaded: r3(g.morphAsUploaded.total / fileBytes),
+          morph: round(g.morph.total / fileBytes, 3),
+          morphAsUploaded: round(g.morphAsUploaded.total / fileBytes, 3),
         },
         ratios: {
-          wallMs: r3(b.wallMs.median / a.wallMs.median),
-          jsMs: r3(b.jsMs.median / a.jsMs.median),
-          gpuBytes: r3(g.morph.total / g.md3Object.total),
-          gpuBytesAsUploaded: r3(g.morphAsUploaded.total / g.md3Object.total),
-          wallMs1Frame: r3(
+          wallMs: round(b.wallMs.median / a.wallMs.median, 3),
+          jsMs: round(b.jsMs.median / a.jsMs.median, 3),
+          gpuBytes: round(g.morph.total / g.md3Object.total, 3),
+          gpuBytesAsUploaded: round(g.morphAsUploaded.total / g.md3Object.total, 3),
+          wallMs1Frame: round(
             m.morphOutlineEffect1Frame.wallMs.median / m.md3Object1Frame.wallMs.median,
+            3,
           ),
-          jsMs1Frame: r3(m.morphOutlineEffect1Frame.jsMs.median / m.md3Object1Frame.jsMs.median),
+          jsMs1Frame: round(
+            m.morphOutlineEffect1Frame.jsMs.median / m.md3Object1Frame.jsMs.median,
+            3,
+          ),
         },
         sketch: {
-          cpuOverGpuWallMs: r3(m.sketchCPU.wallMs.median / m.sketchGPU.wallMs.median),
-          cpuOverGpuJsMs: r3(m.sketchCPU.jsMs.median / m.sketchGPU.jsMs.median),
+          cpuOverGpuWallMs: round(m.sketchCPU.wallMs.median / m.sketchGPU.wallMs.median, 3),
+          cpuOverGpuJsMs: round(m.sketchCPU.jsMs.median / m.sketchGPU.jsMs.median, 3),
         },
         jsGrowth: {
           md3Object: jsGrowthA,
-          morphOutlineEffect: r3(b.jsMs.median / m.morphOutlineEffect1Frame.jsMs.median),
+          morphOutlineEffect: round(b.jsMs.median / m.morphOutlineEffect1Frame.jsMs.median, 3),
         },
         targets: RENDER_TARGETS,
         pass: {

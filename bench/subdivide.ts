@@ -27,6 +27,7 @@ import {
 } from '../src/geometry/subdivide/index.js';
 import { weldSurface } from '../src/geometry/weld.js';
 import { OPENARENA_PK3, readOpenArenaPk3 } from '../tests/utils/openarena.js';
+import { median, round, summarize } from './stats.js';
 
 export interface SubdivideBenchOptions {
   /** Fewer repetitions (for a smoke test): 10 warm-up, 15 timed, 5 of the naive clipper. */
@@ -452,24 +453,16 @@ function measureAllocations(
   };
 }
 
-function median(values: readonly number[]): number {
-  const s = [...values].sort((a, b) => a - b);
-  const mid = s.length >> 1;
-  return s.length % 2 === 1 ? s[mid] : (s[mid - 1] + s[mid]) / 2;
-}
-
-const round = (v: number, digits = 2) => Math.round(v * 10 ** digits) / 10 ** digits;
-
 function throughput(ms: readonly number[], triangles: number): SubdivideThroughput {
   const rates = ms.map((t) => triangles / 1e6 / (t / 1000));
-  const med = median(rates);
+  const { median: med, min, max } = summarize(rates);
   return {
-    medianMTrisPerSec: round(med),
-    minMTrisPerSec: round(Math.min(...rates)),
-    maxMTrisPerSec: round(Math.max(...rates)),
+    medianMTrisPerSec: round(med, 2),
+    minMTrisPerSec: round(min, 2),
+    maxMTrisPerSec: round(max, 2),
     medianMs: round(median(ms), 3),
-    spread: round((Math.max(...rates) - Math.min(...rates)) / med, 3),
-    samplesMTrisPerSec: rates.map((v) => round(v)),
+    spread: round((max - min) / med, 3),
+    samplesMTrisPerSec: rates.map((v) => round(v, 2)),
   };
 }
 
