@@ -1,5 +1,5 @@
 // Sketch rendering, the founding report's method: the CPU has cut every triangle along the
-// shading value's bucket boundaries (src/geometry/subdivide.ts), and each bucket is drawn on its
+// shading value's bucket boundaries (src/geometry/subdivide/), and each bucket is drawn on its
 // own with its stroke texture. The cut mesh changes whenever the frame or the light does, so its
 // vertices come from a float texture by gl_VertexID (two texels each: x, y, z, s and u, v): a
 // texture is uploaded at draw time, after the cut made in onBeforeRender, where a vertex buffer
