@@ -7,20 +7,16 @@
  * allocates nothing per update.
  */
 
-import { cutEdgesClean, cutTrianglesClean } from './subdivide-clean.js';
-import { cutEdges, cutTriangles } from './subdivide-cut.js';
-import {
-  allocateArrays,
-  createSubdivisionMemory,
-  type SubdivisionArraySizes,
-  type SubdivisionMemory,
-  subdivisionWasmAvailable,
-} from './subdivide-wasm.js';
-
-export { subdivisionWasmAvailable };
-
-/** The most buckets (stroke textures) one subdivision can output. */
-export const MAX_BUCKETS = 8;
+import { MAX_BUCKETS } from '../../toon/buckets.js';
+import { cutEdgesClean, cutTrianglesClean } from './fast.js';
+import { cutEdges, cutTriangles } from './general.js';
+import type {
+  SubdivisionArraySizes,
+  SubdivisionBufferOptions,
+  SubdivisionBuffers,
+  SubdivisionTopology,
+} from './types.js';
+import { allocateArrays, createSubdivisionMemory } from './wasm.js';
 
 /**
  * Index slots a bucket's region holds per input triangle. A triangle's piece of one bucket lies
@@ -28,154 +24,10 @@ export const MAX_BUCKETS = 8;
  */
 const INDICES_PER_TRIANGLE = 9;
 
-/** The triangles and edges of a mesh, static per mesh: build it once. */
-export interface SubdivisionTopology {
-  numVerts: number;
-  numTriangles: number;
-  /** Three per triangle, in the input winding (which the output keeps). */
-  indices: Uint32Array;
-  numEdges: number;
-  /** Three per triangle: the edge ids of `(i0, i1)`, `(i1, i2)` and `(i2, i0)`. */
-  triEdges: Uint32Array;
-  /** Per edge, its canonical first vertex: cut points are interpolated from it. */
-  edgeFrom: Uint32Array;
-  /** Per edge, its canonical second vertex. */
-  edgeTo: Uint32Array;
-}
-
-/**
- * State that {@link subdivide} keeps between updates. Internal: read it only to debug.
- */
-export interface SubdivisionScratch {
-  /** Per input vertex, its bucket in the current update. */
-  vertexBuckets: Uint8Array;
-  /** The edges cut in the current update (the first `cutCount`), in edge order. */
-  cutEdges: Uint32Array;
-  /**
-   * How many of `cutEdges` the current update cut (with the kernel: how many cuts it listed
-   * in `edgeCuts`).
-   */
-  cutCount: number;
-  /**
-   * When two thresholds are equal or a shade is on one: per edge and threshold `k` (at
-   * `edge * (maxBuckets - 1) + k - 1`), its cut's vertex. Else, the cut edges by span (the
-   * difference of their endpoints' buckets): those of span `g` from `(g - 1) * numEdges` on, up
-   * to `spanEnds[g]`.
-   */
-  edgeCuts: Uint32Array;
-  /** The current thresholds, as doubles. */
-  thresholds: Float64Array;
-  /** Per bucket, the threshold it starts at (-Infinity for bucket 0), to find shades on one. */
-  lowerThresholds: Float64Array;
-  /**
-   * Unless two thresholds are equal or a shade is on one: per cut edge, its cut at threshold `k`
-   * is vertex `edgeStart[edge] + k` (other edges' entries are left as they were).
-   */
-  edgeStart: Int32Array;
-  /** Per span, the end of its list in `edgeCuts` (see there). */
-  spanEnds: Uint32Array;
-  /** Per bucket, the next index slot to write. */
-  cursors: Uint32Array;
-  /**
-   * With the WebAssembly kernel: the memory all these arrays and the output's are views of.
-   * Its usual update lists the cuts in `edgeCuts`, one entry each (`edge << 3 | threshold`).
-   */
-  memory: SubdivisionMemory | null;
-}
-
-/** Output of {@link subdivide}, allocated once for the worst case by {@link createSubdivisionBuffers}. */
-export interface SubdivisionBuffers {
-  readonly maxBuckets: number;
-  /**
-   * What cuts the usual update (see {@link SubdivisionBufferOptions.engine}): `'wasm'`, the
-   * WebAssembly kernel, whose memory the arrays below are views of (never grown, so they stay
-   * valid), or `'js'`. Both make the same output, bit for bit.
-   */
-  readonly engine: SubdivisionEngine;
-  /** Output vertices there is room for: `numVerts + numEdges * (maxBuckets - 1)`. */
-  readonly vertexCapacity: number;
-  /** Three per output vertex; entries `0 .. numVerts - 1` are the input vertices. */
-  positions: Float32Array;
-  /** Two per output vertex. */
-  uvs: Float32Array;
-  /** One per output vertex: the shading value `s`. */
-  shades: Float32Array;
-  /** Output vertices written by the last {@link subdivide}: the inputs, then the cuts. */
-  vertexCount: number;
-  /** Index slots per bucket region: `9 * numTriangles`. */
-  readonly bucketCapacity: number;
-  /** `maxBuckets` regions of triangle indices; bucket `k`'s start at `k * bucketCapacity`. */
-  indices: Uint32Array;
-  /** Indices written to each bucket's region by the last {@link subdivide}. */
-  bucketCounts: Uint32Array;
-  /**
-   * When requested, the input triangle of each output triangle, in regions laid out as
-   * `indices` but with one entry per triangle (bucket `k`'s start at `k * bucketCapacity / 3`).
-   */
-  sources: Uint32Array | null;
-  /** Internal state. */
-  readonly scratch: SubdivisionScratch;
-}
-
-/** What makes the cuts: see {@link SubdivisionBufferOptions.engine}. */
-export type SubdivisionEngine = 'wasm' | 'js';
-
-/** Options of {@link createSubdivisionBuffers}. */
-export interface SubdivisionBufferOptions {
-  /**
-   * Also record each output triangle's input triangle in `sources` (for debugging and tests:
-   * updates then take the JavaScript passes, which write them).
-   */
-  sources?: boolean;
-  /**
-   * `'auto'`: the WebAssembly kernel where it runs (WebAssembly with SIMD, and compiling
-   * allowed), else JavaScript. `'wasm'` throws where the kernel cannot run; `'js'` never uses
-   * it. The kernel does the usual update, with no two thresholds equal and no shade on one;
-   * the others take the JavaScript passes either way.
-   */
-  engine?: 'auto' | SubdivisionEngine;
-}
-
 export const SUBDIVISION_BUFFER_DEFAULTS: Required<SubdivisionBufferOptions> = Object.freeze({
   sources: false,
   engine: 'auto',
 });
-
-/**
- * The bucket of shading value `s`: how many of the ascending `thresholds` are at most `s`, so
- * that bucket `k` covers `[t_k, t_(k+1))` and a value exactly on a threshold is in the upper
- * bucket. NaN is in bucket 0.
- *
- * @example
- * ```ts
- * bucketOf(0.5, [0.25, 0.5, 0.75]); // 2
- * ```
- */
-export function bucketOf(s: number, thresholds: ArrayLike<number>): number {
-  let k = 0;
-  while (k < thresholds.length && thresholds[k] <= s) k++;
-  return k;
-}
-
-/**
- * Evenly spaced thresholds for `buckets` buckets of `s` in [0, 1]: `j / buckets` for
- * `j = 1 .. buckets - 1`. Everything below the first, back faces included, is bucket 0.
- *
- * @example
- * ```ts
- * defaultThresholds(4); // [0.25, 0.5, 0.75]
- * ```
- */
-export function defaultThresholds(buckets: number): number[] {
-  if (!Number.isInteger(buckets) || buckets < 1 || buckets > MAX_BUCKETS) {
-    throw new Error(
-      `subdivide: buckets must be a whole number from 1 to ${MAX_BUCKETS}, not ${buckets}`,
-    );
-  }
-  const out: number[] = [];
-  for (let j = 1; j < buckets; j++) out.push(j / buckets);
-  return out;
-}
 
 /**
  * Builds the edges of a triangle mesh for {@link subdivide}. Edges are unordered pairs of the
@@ -347,7 +199,8 @@ export function createSubdivisionBuffers(
  * `positions` (3 per input vertex), `uvs` (2) and `shades` (1) are the input vertices; when
  * they are the very arrays of `out` (the caller wrote the inputs in place) they are not copied.
  * `thresholds` are ascending (equal neighbours make an empty bucket) and number at most
- * `out.maxBuckets - 1`; bucket `k` covers `[t_k, t_(k+1))`, see {@link bucketOf}.
+ * `out.maxBuckets - 1`; bucket `k` covers `[t_k, t_(k+1))`, see `bucketOf`
+ * (src/toon/buckets.ts).
  *
  * Output vertices `0 .. numVerts - 1` are the inputs, cut vertices follow up to
  * `out.vertexCount`. A cut is made once per edge and threshold and shared by the edge's
