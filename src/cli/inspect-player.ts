@@ -1,3 +1,4 @@
+import { PLAYER_PARTS } from '../formats/catalogue.js';
 import type { PlayerInput } from './content-input.js';
 
 /** What `md3-toon inspect` reports about a player (`archive.pk3:models/players/NAME`, a folder). */
@@ -60,7 +61,7 @@ export function summarizePlayer(file: string, input: PlayerInput): PlayerSummary
 export function formatPlayer(s: PlayerSummary): string {
   const lines = [
     `${s.file}: player ${s.name} (${s.folder})`,
-    ...(['lower', 'upper', 'head'] as const).map((p) => {
+    ...PLAYER_PARTS.map((p) => {
       const x = s.parts[p];
       return `  ${p}: ${x.file}, ${x.frames} frames, ${x.surfaces} surfaces, tags ${x.tags.join(' ') || '-'}${x.lods.length ? `, LODs ${x.lods.join(' ')}` : ''}`;
     }),

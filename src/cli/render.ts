@@ -4,24 +4,20 @@
  * with one line before any browser starts.
  */
 import { existsSync } from 'node:fs';
-import { readFile, stat, writeFile } from 'node:fs/promises';
+import { open, readFile, stat, writeFile } from 'node:fs/promises';
 import { createServer, type Server } from 'node:http';
 import { extname, join, normalize, sep } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
 import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
+import { catalogue, defaultPick } from '../formats/catalogue.js';
 import { messageOf } from '../formats/error.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import { normalizePK3Path, PK3Archive } from '../formats/pk3.js';
-import {
-  readSettings,
-  SETTINGS,
-  type SettingKey,
-  settingsFor,
-  settingsHelp,
-  wrap,
-} from '../view/settings.js';
+import { VirtualFS } from '../formats/vfs.js';
+import { readSettings, SETTINGS, type SettingKey, settingsFor } from '../view/settings.js';
+import { settingsHelp, wrap } from '../view/settings-docs.js';
 import { CHROMIUM_ARGS, CHROMIUM_PATH } from './chromium.js';
 import {
   type CLIIO,
@@ -29,10 +25,14 @@ import {
   EXIT_OK,
   isFileSync,
   isParseArgsError,
+  MD3_MAGIC,
   PROGRAM,
   splitTarget,
+  startsWith,
+  type Target,
   UsageError,
   userMessage,
+  ZIP_MAGIC,
 } from './common.js';
 import { readPlayerInput } from './content-input.js';
 
@@ -46,7 +46,8 @@ const SETTING_FLAGS = new Map<string, SettingKey>(
 
 export const RENDER_USAGE = `Usage: md3-toon render <model> --out file.png [options]
   <model>: file.md3, archive.pk3:path.md3, or a player: archive.pk3:models/players/NAME
-  or a models/players/NAME folder (legs, torso and head assembled on their tags)
+  or a models/players/NAME folder (legs, torso and head assembled on their tags);
+  a bare archive.pk3: its first player, else its first model (as the page shows it)
   --width N --height N          image size in pixels (default 512 x 512)
 Drawing settings (the page's URL parameters and <md3-viewer>'s attributes of the same names):
 ${settingsHelp()}${wrap(`Older names still accepted: ${CLI_SETTINGS.flatMap((k) => SETTINGS[k].flagAliases.map((a) => `--${a} (--${SETTINGS[k].name})`)).join(', ')}.`, '', 0, 100).join('\n')}
@@ -164,7 +165,11 @@ async function readInput(
   arg: string,
   values: Record<string, string | boolean | undefined>,
 ): Promise<{ input: Input; query: Record<string, string> }> {
-  const target = splitTarget(arg, isFileSync);
+  let target = splitTarget(arg, isFileSync);
+  // A bare archive: what the page and the element show first of it.
+  if (target.kind === 'file' && (await isArchiveFile(target.path))) {
+    target = await firstInArchive(target.path);
+  }
   const skin = typeof values.skin === 'string' ? values.skin.toLowerCase() : 'default';
   const animations = { legsAnimation: 'legs-animation', torsoAnimation: 'torso-animation' };
   const asPlayer =
@@ -181,7 +186,7 @@ async function readInput(
         throw new UsageError(`render: --${flag} is for players; ${arg} is one .md3`);
       }
     }
-    const bytes = await readModel(arg);
+    const bytes = await readModel(target);
     parseMD3(bytes);
     return {
       input: new Map([['/__input/model.md3', async () => bytes]]),
@@ -215,8 +220,34 @@ async function readInput(
   return { input, query: { model: base, player: player.player.name } };
 }
 
-async function readModel(arg: string): Promise<Uint8Array> {
-  const target = splitTarget(arg, isFileSync);
+/** A .pk3 by name, or a zip by its first bytes (never a file starting "IDP3"). */
+async function isArchiveFile(path: string): Promise<boolean> {
+  if (!isFileSync(path)) return false;
+  const head = new Uint8Array(4);
+  const file = await open(path, 'r');
+  try {
+    await file.read(head, 0, 4, 0);
+  } finally {
+    await file.close();
+  }
+  if (startsWith(head, MD3_MAGIC)) return false;
+  return /\.pk3$/i.test(path) || startsWith(head, ZIP_MAGIC);
+}
+
+/** The archive's member {@link defaultPick} chooses: its first player, else its first model. */
+async function firstInArchive(path: string): Promise<Target> {
+  const vfs = new VirtualFS();
+  vfs.addPK3(new Uint8Array(await readFile(path)), path);
+  const pick = defaultPick(catalogue(vfs));
+  if (pick === undefined) throw new Error('no MD3 models in it');
+  return {
+    kind: 'member',
+    archive: path,
+    member: 'player' in pick ? `models/players/${pick.player}` : pick.model,
+  };
+}
+
+async function readModel(target: Target): Promise<Uint8Array> {
   if (target.kind === 'file') {
     if ((await stat(target.path)).isDirectory())
       throw new Error('is a directory, not an .md3 file');

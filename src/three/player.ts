@@ -478,8 +478,3 @@ export async function loadModel(
   object.name = path;
   return { object, diagnostics };
 }
-
-/** `parseMD3(bytes, { file: path })`: an MD3Error names the file. */
-export function parseInFile(path: string, bytes: Uint8Array): MD3Model {
-  return parseMD3(bytes, { file: path });
-}

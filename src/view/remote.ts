@@ -9,13 +9,14 @@
  * `.skin` files, then every image the skins and the models name, looked for from the game
  * folder above the URL's `models/` (and beside the model when the URL has none).
  */
-import { catalogue } from '../formats/catalogue.js';
+import { defaultPick, PLAYER_PARTS } from '../formats/catalogue.js';
 import {
   MD3ToonError,
   type MD3ToonErrorCategory,
   type MD3ToonErrorOptions,
   messageOf,
 } from '../formats/error.js';
+import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
 import { folderMount } from '../formats/mount.js';
 import { imageCandidates, normalizeQ3Path } from '../formats/shader-path.js';
@@ -23,7 +24,6 @@ import { parseSkin } from '../formats/skin.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { decodeLatin1 } from '../formats/zip.js';
 import { ContentCache } from '../three/content.js';
-import { parseInFile } from '../three/player.js';
 import type { Source } from './stage.js';
 
 /** Stable codes of {@link RemoteError}. */
@@ -317,12 +317,9 @@ export function pickInArchive(
     }
     return { kind: 'content', content, label, player };
   }
-  const cat = catalogue(vfs);
-  const player = cat.players[0]?.name;
-  if (player !== undefined) return { kind: 'content', content, label, player };
-  const model = cat.models[0]?.path;
-  if (model !== undefined) return { kind: 'content', content, label, model };
-  throw new RemoteError('NOT_FOUND', 'no MD3 models in it', { file: src });
+  const pick = defaultPick(content.catalogue());
+  if (pick === undefined) throw new RemoteError('NOT_FOUND', 'no MD3 models in it', { file: src });
+  return { kind: 'content', content, label, ...pick };
 }
 
 type Get = (url: string) => Promise<Uint8Array>;
@@ -374,7 +371,7 @@ async function fetchImages(
 
 async function md3FromURL(url: URL, pathname: string, get: Get): Promise<RemoteContent> {
   const bytes = await get(url.href);
-  const model = parseInFile(pathname, bytes);
+  const model = parseMD3(bytes, { file: pathname });
   const root = gameRoot(url, pathname);
   const slash = pathname.lastIndexOf('/');
   // Mounted where the game has it: from the URL's models/ on, else as its folder's.
@@ -391,8 +388,6 @@ async function md3FromURL(url: URL, pathname: string, get: Get): Promise<RemoteC
   };
 }
 
-const PARTS = ['lower', 'upper', 'head'] as const;
-
 /**
  * A player folder's files by the names the engine loads: the three parts, the skin's .skin
  * files, animation.cfg, and every image the skins and models name.
@@ -406,8 +401,8 @@ async function playerFiles(
 ): Promise<VFSFile[]> {
   const skin = options.skin ?? 'default';
   const names = [
-    ...PARTS.map((p) => `${p}.md3`),
-    ...PARTS.map((p) => `${p}_${skin}.skin`),
+    ...PLAYER_PARTS.map((p) => `${p}.md3`),
+    ...PLAYER_PARTS.map((p) => `${p}_${skin}.skin`),
     'animation.cfg',
   ];
   // lower.md3 first: a folder without it is no player, and says so before other requests.
@@ -433,7 +428,7 @@ async function playerFiles(
       for (const shader of parseSkin(decodeLatin1(f.bytes), f.path).surfaces.values())
         shaderNames.push(shader);
     } else if (f.path.endsWith('.md3')) {
-      for (const s of parseInFile(f.path, f.bytes).surfaces) {
+      for (const s of parseMD3(f.bytes, { file: f.path }).surfaces) {
         for (const sh of s.shaders) shaderNames.push(sh.name);
       }
     }

@@ -11,265 +11,35 @@
  * takes its default too, with a warning, so a bad URL or attribute never breaks the view.
  */
 
-export type Vec3 = [number, number, number];
+import {
+  animation,
+  choice,
+  color,
+  FACES,
+  type Face,
+  type Faces,
+  flag,
+  inRange,
+  name,
+  numberIn,
+  optionalNumber,
+  type PropertyKind,
+  parseList,
+  type Setting,
+  setting,
+  type Vec3,
+} from './setting-kinds.js';
 
-/** Where a setting can be given: the page's URL, the element's attributes, the CLI's flags. */
-export type Face = 'url' | 'element' | 'cli';
-
-/** Which faces offer a setting. */
-export type Faces = 'all' | 'url+cli' | 'url';
-
-const FACES: Record<Faces, readonly Face[]> = {
-  all: ['url', 'element', 'cli'],
-  'url+cli': ['url', 'cli'],
-  url: ['url'],
-};
-
-/**
- * How a change to a setting reaches what is shown: `rebuild` the model's objects, move the
- * `light` (uniforms only), `animation` (play it on the player), `skin` (rebuild, or read the
- * folder again for a skin it has not read), `view` (redraw only), or `load` (what to load).
- */
-export type Apply = 'rebuild' | 'light' | 'animation' | 'skin' | 'view' | 'load';
-
-/** The element property's type: numbers parsed from the attribute, strings as written. */
-export type PropertyKind = 'number' | 'string' | 'boolean';
-
-/** What a parser may look at besides the text: the settings that come before it in the table. */
-export interface ParseContext {
-  readonly mode: string;
-  readonly tones: number;
-  readonly buckets: number;
-}
-
-/** One setting's declaration. */
-export interface Setting<T, F extends Faces = Faces, P extends PropertyKind = PropertyKind> {
-  /** The URL parameter, attribute and CLI flag (kebab-case). */
-  readonly name: string;
-  /** Older URL parameter names, still read (`width` for `outline-width`). */
-  readonly urlAliases: readonly string[];
-  /** Older CLI flag names, still accepted (`--legs` for `--legs-animation`). */
-  readonly flagAliases: readonly string[];
-  readonly default: T;
-  /** The value for a written one; undefined when it is not valid. */
-  parse(text: string, context: ParseContext): T | undefined;
-  /** What a valid value looks like (for warnings and `--help`). */
-  expected(context: ParseContext): string;
-  /** The value written the way {@link parse} reads it. */
-  format(value: T): string;
-  /** The values a choice takes (empty for other settings), for menus. */
-  readonly choices: readonly string[];
-  /** The placeholder in `--help`, e.g. `N` or `cel|sketch`. */
-  readonly metavar: string;
-  /** One line for `--help`, the element's docs and the README. */
-  readonly doc: string;
-  /** What the README's table says the values are. */
-  readonly values: string;
-  readonly apply: Apply;
-  readonly faces: F;
-  readonly property: P;
-  /** Kept in the page's hash and storage (false for one-shot settings such as `render`). */
-  readonly remembered: boolean;
-}
-
-interface Meta<F extends Faces> {
-  name: string;
-  doc: string;
-  apply?: Apply;
-  faces?: F;
-  urlAliases?: readonly string[];
-  flagAliases?: readonly string[];
-  metavar?: string;
-  remembered?: boolean;
-  /** What the values are, for the README (default: what the parser expects). */
-  values?: string;
-}
-
-function setting<T, F extends Faces, P extends PropertyKind>(
-  meta: Meta<F>,
-  spec: {
-    default: T;
-    parse(text: string, context: ParseContext): T | undefined;
-    expected: string | ((context: ParseContext) => string);
-    format?: (value: T) => string;
-    metavar: string;
-    property: P;
-    choices?: readonly string[];
-  },
-): Setting<T, F, P> {
-  const expected = spec.expected;
-  return {
-    name: meta.name,
-    urlAliases: meta.urlAliases ?? [],
-    flagAliases: meta.flagAliases ?? [],
-    default: spec.default,
-    parse: spec.parse,
-    expected: typeof expected === 'string' ? () => expected : expected,
-    format: spec.format ?? ((v) => (Array.isArray(v) ? v.join(',') : String(v))),
-    choices: spec.choices ?? [],
-    metavar: meta.metavar ?? spec.metavar,
-    doc: meta.doc,
-    values: meta.values ?? (typeof expected === 'string' ? expected : ''),
-    apply: meta.apply ?? 'rebuild',
-    faces: meta.faces ?? ('all' as F),
-    property: spec.property,
-    remembered: meta.remembered ?? true,
-  };
-}
-
-/** A finite decimal number (no hex, no empty string, no `Infinity`). */
-function parseNumber(text: string): number | undefined {
-  const t = text.trim();
-  if (!/^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i.test(t)) return undefined;
-  const n = Number(t);
-  return Number.isFinite(n) ? n : undefined;
-}
-
-/** Numbers separated by commas or spaces (`1,2,3`, `1 2 3`). */
-function parseList(text: string): number[] | undefined {
-  const parts = text.trim().split(/[\s,]+/);
-  const values = parts.map(parseNumber);
-  return values.every((v) => v !== undefined) ? (values as number[]) : undefined;
-}
-
-/** `rgb`, `rrggbb`, with or without `#` (write `%23` in a URL) or `0x`. */
-export function parseHexColor(text: string): number | undefined {
-  const m = /^(?:#|0x)?([0-9a-f]{3}|[0-9a-f]{6})$/i.exec(text.trim());
-  if (!m) return undefined;
-  const hex = m[1].length === 3 ? [...m[1]].map((c) => c + c).join('') : m[1];
-  return Number.parseInt(hex, 16);
-}
-
-const hex6 = (n: number) => n.toString(16).padStart(6, '0');
-
-function words(choices: readonly string[]): string {
-  return choices.length <= 2
-    ? choices.join(' or ')
-    : `${choices.slice(0, -1).join(', ')} or ${choices[choices.length - 1]}`;
-}
-
-function choice<const V extends readonly string[], F extends Faces = 'all'>(
-  choices: V,
-  fallback: V[number],
-  meta: Meta<F>,
-): Setting<V[number], F, 'string'> {
-  return setting(meta, {
-    default: fallback,
-    parse: (text) =>
-      (choices as readonly string[]).includes(text.trim()) ? (text.trim() as V[number]) : undefined,
-    expected: words(choices),
-    metavar: choices.join('|'),
-    property: 'string',
-    choices,
-  });
-}
-
-interface Range {
-  min: number;
-  max: number;
-  /** `min` itself excluded. */
-  aboveMin?: boolean;
-  integer?: boolean;
-}
-
-function inRange(range: Range): (text: string) => number | undefined {
-  return (text) => {
-    const n = parseNumber(text);
-    if (n === undefined || n > range.max || (range.integer && !Number.isInteger(n))) {
-      return undefined;
-    }
-    return n > range.min || (n === range.min && !range.aboveMin) ? n : undefined;
-  };
-}
-
-function rangeText(range: Range, unit = ''): string {
-  if (range.integer) return `an integer in ${range.min}..${range.max}`;
-  return `a number in ${range.aboveMin ? '(' : '['}${range.min}, ${range.max}]${unit}`;
-}
-
-function numberIn<F extends Faces = 'all'>(
-  range: Range,
-  fallback: number,
-  meta: Meta<F> & { expected?: string },
-): Setting<number, F, 'number'> {
-  return setting(meta, {
-    default: fallback,
-    parse: inRange(range),
-    expected: meta.expected ?? rangeText(range),
-    metavar: 'N',
-    property: 'number',
-  });
-}
-
-/** A number that is undefined unless given (a fixed frame or time). */
-function optionalNumber<F extends Faces>(
-  range: Range,
-  meta: Meta<F> & { expected: string },
-): Setting<number | undefined, F, 'number'> {
-  return setting(meta, {
-    default: undefined as number | undefined,
-    parse: inRange(range),
-    expected: meta.expected,
-    format: (v) => String(v),
-    metavar: 'N',
-    property: 'number',
-  });
-}
-
-function color<F extends Faces = 'all'>(
-  fallback: number,
-  meta: Meta<F>,
-): Setting<number, F, 'string'> {
-  return setting(meta, {
-    default: fallback,
-    parse: parseHexColor,
-    expected: `a hex colour such as ${hex6(fallback === 0 ? 0 : fallback)} or %23ff0`,
-    format: hex6,
-    metavar: 'RRGGBB',
-    property: 'string',
-  });
-}
-
-/** A name as a Quake 3 folder or skin has it: letters, digits, `.`, `_`, `-`; lower-cased. */
-function name<F extends Faces = 'all'>(
-  fallback: string | undefined,
-  what: string,
-  meta: Meta<F>,
-): Setting<string | undefined, F, 'string'> {
-  return setting(meta, {
-    default: fallback,
-    parse: (t) => (/^[\w.-]{1,64}$/.test(t.trim()) ? t.trim().toLowerCase() : undefined),
-    expected: what,
-    format: (v) => v ?? '',
-    metavar: 'NAME',
-    property: 'string',
-  });
-}
-
-function animation<F extends Faces = 'all'>(
-  example: string,
-  meta: Meta<F>,
-): Setting<string | undefined, F, 'string'> {
-  return setting(meta, {
-    default: undefined as string | undefined,
-    parse: (t) => (/^(BOTH|LEGS|TORSO)_[A-Z0-9]+$/.test(t.trim()) ? t.trim() : undefined),
-    expected: `an animation name such as ${example}`,
-    format: (v) => v ?? '',
-    metavar: 'ANIM',
-    property: 'string',
-  });
-}
-
-function flag<F extends Faces>(fallback: boolean, meta: Meta<F>): Setting<boolean, F, 'boolean'> {
-  return setting(meta, {
-    default: fallback,
-    parse: (t) => (t.trim() === '1' ? true : t.trim() === '0' ? false : undefined),
-    expected: '0 or 1',
-    format: (v) => (v ? '1' : '0'),
-    metavar: '0|1',
-    property: 'boolean',
-  });
-}
+export {
+  type Apply,
+  type Face,
+  type Faces,
+  type ParseContext,
+  type PropertyKind,
+  parseHexColor,
+  type Setting,
+  type Vec3,
+} from './setting-kinds.js';
 
 export const MAX_OUTLINE_WIDTH = 64;
 
@@ -714,66 +484,4 @@ export function serializeSettings(
     out.set(s.name, s.format(value));
   }
   return out.toString();
-}
-
-/** The keys whose change, from `before` to `after`, asks for `apply`. */
-export function changedSettings(
-  before: Readonly<Settings>,
-  after: Readonly<Settings>,
-): SettingKey[] {
-  return SETTING_KEYS.filter((k) => JSON.stringify(before[k]) !== JSON.stringify(after[k]));
-}
-
-/** Words wrapped to `width` columns, every line after the first indented by `indent`. */
-export function wrap(text: string, first: string, indent: number, width: number): string[] {
-  const lines: string[] = [];
-  let line = first;
-  for (const word of text.split(' ')) {
-    if (line.length + 1 + word.length > width && line.trim() !== '' && line.length > indent) {
-      lines.push(line);
-      line = ' '.repeat(indent) + word;
-    } else {
-      line = line.length === indent ? line + word : `${line} ${word}`;
-    }
-  }
-  lines.push(line);
-  return lines;
-}
-
-/**
- * `--help` lines for the CLI's settings: the flag and its placeholder, then the doc, the range
- * of a number and the default, wrapped to `width` columns.
- */
-export function settingsHelp(indent = '  ', column = 32, width = 100): string {
-  const lines: string[] = [];
-  for (const key of settingsFor('cli')) {
-    const s = settingOf(key);
-    const left = `${indent}--${s.name} ${s.metavar}`;
-    const shown = s.default === undefined ? '' : s.format(s.default);
-    const range =
-      s.property === 'number' && s.default !== undefined ? `, ${s.expected(SETTING_DEFAULTS)}` : '';
-    const fallback = shown === '' || /\(default/.test(s.doc) ? '' : ` (default ${shown})`;
-    const text = `${s.doc}${range}${fallback}`;
-    if (left.length + 1 < column) lines.push(...wrap(text, left.padEnd(column - 1), column, width));
-    else lines.push(left, ...wrap(text, ' '.repeat(column), column, width));
-  }
-  return `${lines.join('\n')}\n`;
-}
-
-/** The README's table of settings (Markdown), generated from the table. */
-export function settingsTable(): string {
-  const rows = SETTING_KEYS.map((key) => {
-    const s = settingOf(key);
-    const faces = FACES[SETTINGS[key].faces];
-    const shown = s.default === undefined ? '' : `\`${s.format(s.default)}\``;
-    const aliases = [...new Set([...s.urlAliases, ...s.flagAliases])];
-    const values = s.choices.length > 0 ? s.choices.map((c) => `\`${c}\``).join(', ') : s.values;
-    return `| \`${s.name}\` | \`${key}\` | ${values} | ${shown} | ${faces.join(', ')} | ${aliases.map((a) => `\`${a}\``).join(', ')} | ${s.doc} |`;
-  });
-  return [
-    '| name | property | values | default | faces | older names | what it does |',
-    '|---|---|---|---|---|---|---|',
-    ...rows,
-    '',
-  ].join('\n');
 }

@@ -199,6 +199,40 @@ describe('md3-toon render', () => {
     expect(existsSync(out)).toBe(false);
   });
 
+  it('renders a bare pk3 as the page shows it, with the flags the page has', async () => {
+    const out = join(dir, 'first.png');
+    const r = await cli(
+      'render',
+      OPENARENA_PK3,
+      '--out',
+      out,
+      '--width',
+      '256',
+      '--height',
+      '256',
+      '--outline',
+      'silhouette',
+      '--crease',
+      '30',
+      '--outline-color',
+      'ff00ff',
+      '--shade',
+      'fragment',
+      '--light-space',
+      'view',
+    );
+    expect(r.stderr).toBe('');
+    expect(r.code).toBe(0);
+    const png = PNG.sync.read(readFileSync(out));
+    let ink = 0;
+    for (let i = 0; i < png.data.length; i += 4) {
+      const [red, green, blue] = [png.data[i], png.data[i + 1], png.data[i + 2]];
+      if (red > 200 && green < 60 && blue > 200) ink++;
+    }
+    // The outline colour reached the page: magenta ink, which no OpenArena skin has this much of.
+    expect(ink).toBeGreaterThan(300);
+  }, 120_000);
+
   it('reports bad options as usage errors', async () => {
     const r = await cli('render', 'x.md3');
     expect(r.code).toBe(2);

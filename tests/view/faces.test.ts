@@ -19,8 +19,8 @@ import {
   type SettingKey,
   settingOf,
   settingsFor,
-  settingsTable,
 } from '../../src/view/settings.js';
+import { settingsTable } from '../../src/view/settings-docs.js';
 
 /** A valid value other than the default for each setting, written as a user writes it. */
 const EXAMPLES: Record<SettingKey, string> = {
