@@ -4,6 +4,7 @@
  */
 import {
   type PropertyKind,
+  type PropertyType,
   parseHexColor,
   readSettings,
   SETTINGS,
@@ -45,12 +46,6 @@ export const VIEW_ATTRIBUTES = {
   /** `eager` (default) or `lazy`. */
   loading: { name: 'loading', property: 'string' },
 } as const satisfies Record<string, { name: string; property: PropertyKind }>;
-
-type PropertyType<P> = P extends 'number'
-  ? number | null
-  : P extends 'boolean'
-    ? boolean
-    : string | null;
 
 /** The element's properties for its own attributes. */
 export type ViewProperties = {

@@ -28,6 +28,13 @@ export type Apply = 'rebuild' | 'light' | 'animation' | 'skin' | 'view' | 'load'
 /** The element property's type: numbers parsed from the attribute, strings as written. */
 export type PropertyKind = 'number' | 'string' | 'boolean';
 
+/** The type of an element property of a kind: numbers and strings are null when absent. */
+export type PropertyType<P> = P extends 'number'
+  ? number | null
+  : P extends 'boolean'
+    ? boolean
+    : string | null;
+
 /** What a parser may look at besides the text: the settings that come before it in the table. */
 export interface ParseContext {
   readonly mode: string;

@@ -24,6 +24,7 @@ import {
   numberIn,
   optionalNumber,
   type PropertyKind,
+  type PropertyType,
   parseList,
   type Setting,
   setting,
@@ -36,6 +37,7 @@ export {
   type Faces,
   type ParseContext,
   type PropertyKind,
+  type PropertyType,
   parseHexColor,
   type Setting,
   type Vec3,
@@ -361,12 +363,6 @@ export function defaultSettings(overrides: Partial<Settings> = {}): Settings {
 type ElementKey = {
   [K in SettingKey]: (typeof SETTINGS)[K]['faces'] extends 'all' ? K : never;
 }[SettingKey];
-
-type PropertyType<P> = P extends 'number'
-  ? number | null
-  : P extends 'boolean'
-    ? boolean
-    : string | null;
 
 /**
  * The element's properties for its settings: each reflects the attribute of the setting's name

@@ -78,7 +78,7 @@ test('cel tones: two and three tones on the torso; invalid parameters are ignore
   // Bad values fall back to the defaults with a warning each; the page still renders.
   await load(page, 'tones=9&width=abc&outline=dashed&bogus=1&frame=1');
   const params = await page.evaluate(() => window.md3toon?.params);
-  expect(params).toMatchObject({ tones: 2, width: 3, outline: 'backface', frame: 1 });
+  expect(params).toMatchObject({ tones: 2, outlineWidth: 3, outline: 'backface', frame: 1 });
   expect(warnings.filter((w) => w.startsWith('md3-toon:'))).toHaveLength(4);
   expect(await torsoTones(page, decode(await page.locator('#view').screenshot()))).toHaveLength(2);
 

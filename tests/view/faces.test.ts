@@ -3,7 +3,7 @@
  * attribute and property, the CLI's flag (in `--help`, accepted, passed to the page). A setting
  * added to the table without an example here fails the first test, so none is forgotten.
  */
-import { describe, expect, it } from 'vitest';
+import { describe, expect, expectTypeOf, it } from 'vitest';
 import { RENDER_USAGE, settingsQuery } from '../../src/cli/render.js';
 import {
   OBSERVED_ATTRIBUTES,
@@ -126,6 +126,20 @@ describe.each(settingsFor('url'))('URL: %s', (key) => {
       expect(warnings).toEqual([]);
       expect(settings[key]).toEqual(expectedValue(key));
     }
+  });
+});
+
+describe('<md3-viewer> for TypeScript users', () => {
+  it('types each setting property from the table (checked by tsc)', () => {
+    expectTypeOf<MD3ViewerElement['outlineWidth']>().toEqualTypeOf<number | null>();
+    expectTypeOf<MD3ViewerElement['shadingFactor']>().toEqualTypeOf<number | null>();
+    expectTypeOf<MD3ViewerElement['legsAnimation']>().toEqualTypeOf<string | null>();
+    expectTypeOf<MD3ViewerElement['cameraControls']>().toEqualTypeOf<boolean>();
+    expectTypeOf<MD3ViewerElement>().not.toHaveProperty('frame');
+    // Every observed attribute is a property too.
+    expect(REFLECTED_PROPERTIES.map((p) => p.attribute).sort()).toEqual(
+      [...OBSERVED_ATTRIBUTES].sort(),
+    );
   });
 });
 
