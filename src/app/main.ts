@@ -1,21 +1,25 @@
 /**
- * The viewer page: starts on the bundled sample (an ordinary player folder); drop files, folders or a .pk3 anywhere (or use
- * Open files…) to see them; the panel tunes every setting live; the settings live in the URL
- * hash (a link reproduces the view) and in localStorage (a visit resumes the last one).
+ * The viewer page, wired: the settings (persist.ts), the view (viewer.ts over the shared stage),
+ * the panel, the overlay, the page's input, and what to load. It starts on the bundled sample (an
+ * ordinary player folder); drop files, folders or a .pk3 anywhere (or use Open files…) to see
+ * them; the panel tunes every setting live; the settings live in the URL hash (a link reproduces
+ * the view) and in localStorage (a visit resumes the last one).
  */
-import { Box3, type DataArrayTexture, Vector3 } from 'three';
+import { Box3, Vector3 } from 'three';
 import { defaultPick } from '../formats/catalogue.js';
 import { messageOf } from '../formats/error.js';
 import { positionsToYUp } from '../formats/md3/coords.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { ContentCache } from '../three/content.js';
-import { createSketchTexture } from '../three/sketch-texture.js';
-import { decodeImage } from '../three/textures.js';
 import { fetchBytes, loadFromURL } from '../view/remote.js';
-import { parseSettings, type Settings, serializeSettings } from '../view/settings.js';
-import { filesFromDrop, filesFromList, onReadProgress } from './drop.js';
-import { createPanel, fromAngles, toAngles } from './panel.js';
+import type { Settings } from '../view/settings.js';
+import { loadStrokes, strokeTexture } from '../view/strokes.js';
+import { onReadProgress } from './drop.js';
+import { listenForFiles, listenForKeys, listenForLightDrag } from './input.js';
+import { type Choice, Overlay } from './overlay.js';
+import { createPanel } from './panel.js';
+import { initialSettings, remember as rememberSettings } from './persist.js';
 import { type Source, Viewer } from './viewer.js';
 
 /** What the page shows when the URL names nothing: a player folder, walking and waving. */
@@ -23,54 +27,23 @@ const SAMPLE = {
   url: `${import.meta.env.BASE_URL}models/players/toonbot/`,
   settings: { legsAnimation: 'LEGS_WALK', torsoAnimation: 'TORSO_GESTURE' },
 } as const satisfies { url: string; settings: Partial<Settings> };
-const STORAGE_KEY = 'md3-toon settings';
 
-/**
- * The settings: the URL query, then the hash (a shared link), else the last visit's. Invalid
- * values warn and keep their defaults.
- */
-function initialParams(): Settings {
-  const query = new URLSearchParams(window.location.search);
-  const hash = new URLSearchParams(window.location.hash.slice(1));
-  const stored = hash.size === 0 && query.size === 0 ? localStorage.getItem(STORAGE_KEY) : null;
-  const merged = new URLSearchParams(stored ?? '');
-  for (const [k, v] of query) merged.set(k, v);
-  for (const [k, v] of hash) merged.set(k, v);
-  return parseSettings(merged);
-}
-
-const params = initialParams();
+const params = initialSettings();
 const canvas = document.querySelector<HTMLCanvasElement>('#view')!;
-const status = document.querySelector<HTMLParagraphElement>('#status')!;
-const info = document.querySelector<HTMLElement>('#info')!;
-const catalogueBox = document.querySelector<HTMLElement>('#catalogue')!;
-const dropOverlay = document.querySelector<HTMLElement>('#drop')!;
 const picker = document.querySelector<HTMLInputElement>('#picker')!;
 const progress = document.querySelector<HTMLProgressElement>('#progress')!;
-
-function setStatus(text: string, state: 'loading' | 'ready' | 'error'): void {
-  status.textContent = text;
-  status.dataset.state = state;
-  document.body.dataset.status = state;
-}
+const overlay = new Overlay({
+  status: document.querySelector<HTMLElement>('#status')!,
+  info: document.querySelector<HTMLElement>('#info')!,
+  catalogue: document.querySelector<HTMLElement>('#catalogue')!,
+});
+const setStatus = (text: string, state: 'loading' | 'ready' | 'error') =>
+  overlay.status(text, state);
+const showInfo = () => overlay.info(viewer);
+const remember = () => rememberSettings(params);
 
 const viewer = new Viewer(canvas, params);
 const save = { scale: 1, transparent: false };
-
-/** Puts the settings in the hash and localStorage (not the one-shot ones of md3-toon render). */
-function remember(): void {
-  const text = serializeSettings(params);
-  history.replaceState(
-    null,
-    '',
-    `${window.location.pathname}${window.location.search}${text ? `#${text}` : ''}`,
-  );
-  try {
-    localStorage.setItem(STORAGE_KEY, text);
-  } catch {
-    // Private windows may refuse storage: the hash still holds the settings.
-  }
-}
 
 let rebuilding: Promise<void> = Promise.resolve();
 /** Rebuilds for new settings, one rebuild at a time; a failure keeps the previous model. */
@@ -100,36 +73,6 @@ const panel = params.render
       save,
     );
 
-/** The counts, the diagnostics and the missing textures of what is shown. */
-function showInfo(): void {
-  const shown = viewer.shown;
-  if (!shown) return;
-  const n = viewer.info();
-  const diagnostics = shown.diagnostics;
-  info.replaceChildren();
-  const line = document.createElement('p');
-  line.textContent =
-    `${shown.label}: ${n.surfaces} surfaces, ${n.vertices} vertices, ${n.triangles} triangles, ` +
-    `${n.frames} frames · ${viewer.renderer.info.render.calls} draw calls · ` +
-    `${viewer.frameMs.toFixed(1)} ms/frame`;
-  info.append(line);
-  if (diagnostics.length > 0) {
-    const details = document.createElement('details');
-    const summary = document.createElement('summary');
-    const missing = diagnostics.filter((d) => d.code === 'MISSING_IMAGE' || d.code === 'NO_SHADER');
-    summary.textContent = `${diagnostics.length} diagnostics (${missing.length} missing textures)`;
-    const list = document.createElement('ul');
-    for (const d of diagnostics) {
-      const item = document.createElement('li');
-      item.textContent = d.message;
-      item.dataset.code = d.code;
-      list.append(item);
-    }
-    details.append(summary, list);
-    info.append(details);
-  }
-}
-
 /** Shows a source; on failure, says why and keeps what was shown. */
 async function show(source: Source, label: string): Promise<boolean> {
   setStatus(`Loading ${label}…`, 'loading');
@@ -149,47 +92,19 @@ async function show(source: Source, label: string): Promise<boolean> {
   }
 }
 
-/** The content's players and models as buttons, when it holds more than one thing. */
+/** The content's catalogue (not in md3-toon render's picture); a click shows what it names. */
 function showCatalogue(content: ContentCache, label: string): void {
-  const cat = viewer.catalogue();
-  catalogueBox.replaceChildren();
-  catalogueBox.hidden = true;
-  // md3-toon render wants the picture alone.
-  if (params.render || !cat || cat.players.length + cat.models.length < 2) return;
-  const heading = document.createElement('h2');
-  heading.textContent = label;
-  const list = document.createElement('ul');
-  for (const player of cat.players) {
-    const item = document.createElement('li');
-    const button = document.createElement('button');
-    button.type = 'button';
-    button.textContent = `${player.name} (${player.skins.map((s) => s.name).join(', ')})`;
-    button.dataset.player = player.name;
-    const icon = player.skins[0]?.icon;
-    if (icon) void addIcon(content, icon, button);
-    button.addEventListener('click', () => {
-      params.player = player.name;
-      params.skin = player.skins[0]?.name ?? 'default';
+  if (params.render) return;
+  overlay.catalogue(viewer, content, label, (choice: Choice) => {
+    if ('player' in choice) {
+      params.player = choice.player.name;
+      params.skin = choice.player.skins[0]?.name ?? 'default';
       remember();
-      void show({ kind: 'content', content, label, player: player.name }, player.name);
-    });
-    item.append(button);
-    list.append(item);
-  }
-  for (const model of cat.models) {
-    const item = document.createElement('li');
-    const button = document.createElement('button');
-    button.type = 'button';
-    button.textContent = model.path;
-    button.dataset.model = model.path;
-    button.addEventListener('click', () => {
-      void show({ kind: 'content', content, label, model: model.path }, model.path);
-    });
-    item.append(button);
-    list.append(item);
-  }
-  catalogueBox.append(heading, list);
-  catalogueBox.hidden = false;
+      void show({ kind: 'content', content, label, player: params.player }, params.player);
+    } else {
+      void show({ kind: 'content', content, label, model: choice.model }, choice.model);
+    }
+  });
 }
 
 /** Dropped images as sketch mode's stroke textures, one bucket each (sorted by name). */
@@ -206,28 +121,6 @@ async function openStrokes(files: VFSFile[]): Promise<void> {
     setStatus(`sketch strokes: ${sorted.map((f) => f.path).join(', ')}`, 'ready');
   } catch (error) {
     setStatus(`stroke images: ${messageOf(error)}`, 'error');
-  }
-}
-
-/** The player's icon (icon_default.tga) before its name, 24 px. */
-async function addIcon(content: ContentCache, path: string, button: HTMLElement): Promise<void> {
-  try {
-    const { texture } = await content.image(path);
-    const { data, width, height } = texture.image as ImageData;
-    const full = document.createElement('canvas');
-    full.width = width;
-    full.height = height;
-    full
-      .getContext('2d')
-      ?.putImageData(new ImageData(new Uint8ClampedArray(data), width, height), 0, 0);
-    const img = document.createElement('img');
-    img.src = full.toDataURL();
-    img.alt = '';
-    img.width = 24;
-    img.height = 24;
-    button.prepend(img);
-  } catch {
-    // No icon: the name alone.
   }
 }
 
@@ -324,92 +217,15 @@ async function savePNG(): Promise<void> {
   setTimeout(() => URL.revokeObjectURL(link.href), 1000);
 }
 
-// Drag and drop anywhere on the page.
-let dragDepth = 0;
-window.addEventListener('dragenter', (e) => {
-  e.preventDefault();
-  dragDepth++;
-  dropOverlay.hidden = false;
+listenForFiles(document.querySelector<HTMLElement>('#drop')!, picker, (files, label) => {
+  void open(files, label);
 });
-window.addEventListener('dragover', (e) => e.preventDefault());
-window.addEventListener('dragleave', () => {
-  dragDepth = Math.max(0, dragDepth - 1);
-  if (dragDepth === 0) dropOverlay.hidden = true;
+listenForLightDrag(viewer, { moved: () => panel?.syncLight(), done: remember });
+listenForKeys(viewer, (mode) => {
+  params.mode = mode;
+  for (const c of panel?.gui.controllersRecursive() ?? []) c.updateDisplay();
+  changed(true);
 });
-window.addEventListener('drop', (e) => {
-  e.preventDefault();
-  dragDepth = 0;
-  dropOverlay.hidden = true;
-  if (!e.dataTransfer) return;
-  void filesFromDrop(e.dataTransfer).then((files) =>
-    open(files, files.length === 1 ? files[0].path : `${files.length} files`),
-  );
-});
-picker.addEventListener('change', () => {
-  const files = filesFromList(picker.files);
-  void open(files, files.length === 1 ? files[0].path : `${files.length} files`);
-  picker.value = '';
-});
-
-// Shift-drag in the view moves the light (azimuth, elevation); plain drags orbit as usual.
-let lightDrag: { x: number; y: number } | undefined;
-canvas.addEventListener('pointerdown', (e) => {
-  if (!e.shiftKey) return;
-  lightDrag = { x: e.clientX, y: e.clientY };
-  viewer.controls.enabled = false;
-  canvas.setPointerCapture(e.pointerId);
-});
-canvas.addEventListener('pointermove', (e) => {
-  if (!lightDrag) return;
-  const { azimuth, elevation } = toAngles(params.light);
-  const az = azimuth + (e.clientX - lightDrag.x) * 0.5;
-  const el = Math.max(-89, Math.min(89, elevation - (e.clientY - lightDrag.y) * 0.5));
-  lightDrag = { x: e.clientX, y: e.clientY };
-  viewer.setLight(fromAngles(((az + 540) % 360) - 180, el));
-  panel?.syncLight();
-});
-canvas.addEventListener('pointerup', () => {
-  if (!lightDrag) return;
-  lightDrag = undefined;
-  viewer.controls.enabled = true;
-  remember();
-});
-
-const MODE_KEYS: Record<string, Settings['mode']> = {
-  '1': 'cel',
-  '2': 'sketch',
-  '3': 'plain',
-  '4': 'normals',
-};
-
-// Keyboard: space play/pause, arrows step, 1-4 modes, R reset the camera.
-window.addEventListener('keydown', (e) => {
-  if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) return;
-  if (e.key === ' ') {
-    viewer.playing = !viewer.playing;
-    e.preventDefault();
-  } else if (e.key === 'ArrowRight' || e.key === 'ArrowLeft') {
-    viewer.playing = false;
-    viewer.time = Math.max(0, viewer.time + (e.key === 'ArrowRight' ? 50 : -50));
-  } else if (e.key in MODE_KEYS) {
-    params.mode = MODE_KEYS[e.key];
-    for (const c of panel?.gui.controllersRecursive() ?? []) c.updateDisplay();
-    changed(true);
-  } else if (e.key === 'r' || e.key === 'R') {
-    viewer.frame();
-  }
-});
-
-/** `strokes=`: the user's own stroke images, decoded like any texture, one layer each. */
-async function loadStrokes(urls: string[]): Promise<DataArrayTexture> {
-  return strokeTexture(urls.map((url) => ({ path: url, read: () => fetchBytes(url) })));
-}
-
-/** Stroke images, in the given order (darkest first), as one texture array layer each. */
-async function strokeTexture(files: VFSFile[]): Promise<DataArrayTexture> {
-  const images = await Promise.all(files.map(async (f) => decodeImage(await f.read!(), f.path)));
-  return createSketchTexture(images, 256);
-}
 
 /**
  * `model=`: a .md3, a .pk3 or a folder listing on this site; or the sample's folder, with the
@@ -448,10 +264,7 @@ async function startFromURL(url: string, settings?: Partial<Settings>): Promise<
 }
 
 async function start(): Promise<void> {
-  if (params.render) {
-    status.hidden = true;
-    info.hidden = true;
-  }
+  if (params.render) overlay.hide();
   setStatus(params.model ? `Loading ${params.model}…` : 'Loading the sample model…', 'loading');
   try {
     if (params.mode === 'sketch' && params.strokes) {

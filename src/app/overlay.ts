@@ -1,0 +1,134 @@
+/**
+ * What the page writes over the view: the status line, the information line with the loader's
+ * diagnostics, and the catalogue of the content's players and models to pick from.
+ */
+import type { PlayerModel } from '../formats/catalogue.js';
+import type { ContentCache } from '../three/content.js';
+import type { Viewer } from './viewer.js';
+
+export type Status = 'loading' | 'ready' | 'error';
+
+export interface OverlayElements {
+  status: HTMLElement;
+  info: HTMLElement;
+  catalogue: HTMLElement;
+}
+
+/** What a click in the catalogue asks for. */
+export type Choice = { player: PlayerModel } | { model: string };
+
+export class Overlay {
+  readonly #el: OverlayElements;
+
+  constructor(elements: OverlayElements) {
+    this.#el = elements;
+  }
+
+  /** The picture alone (md3-toon render): no status or information line. */
+  hide(): void {
+    this.#el.status.hidden = true;
+    this.#el.info.hidden = true;
+  }
+
+  /** The status line, and the body's `data-status` (tests and md3-toon render wait on it). */
+  status(text: string, state: Status): void {
+    this.#el.status.textContent = text;
+    this.#el.status.dataset.state = state;
+    document.body.dataset.status = state;
+  }
+
+  /** The counts, the diagnostics and the missing textures of what is shown. */
+  info(viewer: Viewer): void {
+    const shown = viewer.shown;
+    if (!shown) return;
+    const n = viewer.info();
+    const diagnostics = shown.diagnostics;
+    const info = this.#el.info;
+    info.replaceChildren();
+    const line = document.createElement('p');
+    line.textContent =
+      `${shown.label}: ${n.surfaces} surfaces, ${n.vertices} vertices, ${n.triangles} triangles, ` +
+      `${n.frames} frames · ${viewer.renderer.info.render.calls} draw calls · ` +
+      `${viewer.frameMs.toFixed(1)} ms/frame`;
+    info.append(line);
+    if (diagnostics.length > 0) {
+      const details = document.createElement('details');
+      const summary = document.createElement('summary');
+      const missing = diagnostics.filter(
+        (d) => d.code === 'MISSING_IMAGE' || d.code === 'NO_SHADER',
+      );
+      summary.textContent = `${diagnostics.length} diagnostics (${missing.length} missing textures)`;
+      const list = document.createElement('ul');
+      for (const d of diagnostics) {
+        const item = document.createElement('li');
+        item.textContent = d.message;
+        item.dataset.code = d.code;
+        list.append(item);
+      }
+      details.append(summary, list);
+      info.append(details);
+    }
+  }
+
+  /**
+   * The content's players (with their icons) and models as buttons, when it holds more than one
+   * thing; `pick` is told of a click. Hidden otherwise.
+   */
+  catalogue(
+    viewer: Viewer,
+    content: ContentCache,
+    label: string,
+    pick: (choice: Choice) => void,
+  ): void {
+    const box = this.#el.catalogue;
+    const cat = viewer.catalogue();
+    box.replaceChildren();
+    box.hidden = true;
+    if (!cat || cat.players.length + cat.models.length < 2) return;
+    const heading = document.createElement('h2');
+    heading.textContent = label;
+    const list = document.createElement('ul');
+    const add = (text: string, data: Record<string, string>, choice: Choice): HTMLElement => {
+      const item = document.createElement('li');
+      const button = document.createElement('button');
+      button.type = 'button';
+      button.textContent = text;
+      Object.assign(button.dataset, data);
+      button.addEventListener('click', () => pick(choice));
+      item.append(button);
+      list.append(item);
+      return button;
+    };
+    for (const player of cat.players) {
+      const skins = player.skins.map((s) => s.name).join(', ');
+      const button = add(`${player.name} (${skins})`, { player: player.name }, { player });
+      const icon = player.skins[0]?.icon;
+      if (icon) void addIcon(content, icon, button);
+    }
+    for (const model of cat.models) add(model.path, { model: model.path }, { model: model.path });
+    box.append(heading, list);
+    box.hidden = false;
+  }
+}
+
+/** The player's icon (icon_default.tga) before its name, 24 px. */
+async function addIcon(content: ContentCache, path: string, button: HTMLElement): Promise<void> {
+  try {
+    const { texture } = await content.image(path);
+    const { data, width, height } = texture.image as ImageData;
+    const full = document.createElement('canvas');
+    full.width = width;
+    full.height = height;
+    full
+      .getContext('2d')
+      ?.putImageData(new ImageData(new Uint8ClampedArray(data), width, height), 0, 0);
+    const img = document.createElement('img');
+    img.src = full.toDataURL();
+    img.alt = '';
+    img.width = 24;
+    img.height = 24;
+    button.prepend(img);
+  } catch {
+    // No icon: the name alone.
+  }
+}
