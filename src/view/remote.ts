@@ -10,12 +10,6 @@
  * folder above the URL's `models/` (and beside the model when the URL has none).
  */
 import { defaultPick, PLAYER_PARTS } from '../formats/catalogue.js';
-import {
-  MD3ToonError,
-  type MD3ToonErrorCategory,
-  type MD3ToonErrorOptions,
-  messageOf,
-} from '../formats/error.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
 import { folderMount } from '../formats/mount.js';
@@ -24,53 +18,15 @@ import { parseSkin } from '../formats/skin.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { decodeLatin1 } from '../formats/zip.js';
 import { ContentCache } from '../three/content.js';
+import { fetchBytes, Progress, RemoteError } from './http.js';
 import type { Source } from './stage.js';
 
-/** Stable codes of {@link RemoteError}. */
-export type RemoteErrorCode =
-  /** The server answered with an error status, or the request failed (network, CORS). */
-  | 'HTTP'
-  /** The URL is none of the kinds this reads (.md3, .pk3, folder ending in `/`). */
-  | 'BAD_URL'
-  /** The archive or folder has no such model or player, or none at all. */
-  | 'NOT_FOUND';
-
-/** What a {@link RemoteError} is made with: `file` is the URL. */
-export interface RemoteErrorOptions extends MD3ToonErrorOptions {
-  readonly file: string;
-  /** The HTTP status, for `HTTP` errors that got an answer. */
-  readonly status?: number | undefined;
-  /** Default: status 404 or 410. */
-  readonly missing?: boolean | undefined;
-}
-
-/** A URL that could not be read, or whose content holds nothing to show. */
-export class RemoteError extends MD3ToonError<RemoteErrorCode> {
-  /** Each code's category. */
-  static readonly categories: Readonly<Record<RemoteErrorCode, MD3ToonErrorCategory>> =
-    Object.freeze({ HTTP: 'io', BAD_URL: 'input', NOT_FOUND: 'not-found' });
-
-  override readonly name = 'RemoteError';
-  declare readonly file: string;
-  /** The HTTP status, for `HTTP` errors that got an answer. */
-  readonly status: number | undefined;
-  /**
-   * The file is not there: 404 or 410, or an HTML page where a file was asked for (what a
-   * server that falls back to its index.html answers for a missing file).
-   */
-  readonly missing: boolean;
-
-  constructor(code: RemoteErrorCode, message: string, options: RemoteErrorOptions) {
-    super(code, RemoteError.categories[code], `${options.file}: ${message}`, message, options);
-    this.status = options.status;
-    this.missing = options.missing ?? (this.status === 404 || this.status === 410);
-  }
-
-  /** The URL (or `src`) that could not be read: the same as `file`. */
-  get url(): string {
-    return this.file;
-  }
-}
+export {
+  fetchBytes,
+  RemoteError,
+  type RemoteErrorCode,
+  type RemoteErrorOptions,
+} from './http.js';
 
 export interface RemoteOptions {
   /** What relative URLs are relative to (default: the document's URL). */
@@ -95,137 +51,6 @@ export interface RemoteContent {
   source: Extract<Source, { kind: 'content' }>;
   /** The single model's parsed file, for a `.md3` URL. */
   model?: MD3Model;
-}
-
-/** Sums byte counts over several requests into one never-decreasing fraction. */
-class Progress {
-  readonly #files = new Map<string, { done: number; total: number }>();
-  readonly #report: ((fraction: number) => void) | undefined;
-  #last = 0;
-
-  constructor(report: ((fraction: number) => void) | undefined) {
-    this.#report = report;
-  }
-
-  track(url: string): (done: number, total: number) => void {
-    return (done, total) => {
-      this.#files.set(url, { done, total: Math.max(done, total) });
-      let d = 0;
-      let t = 0;
-      for (const f of this.#files.values()) {
-        d += f.done;
-        t += f.total;
-      }
-      // Short of 1 until everything is read: more requests may follow.
-      const fraction = Math.min(0.99, t > 0 ? d / t : 0);
-      if (fraction > this.#last) {
-        this.#last = fraction;
-        this.#report?.(fraction);
-      }
-    };
-  }
-
-  finish(): void {
-    this.#last = 1;
-    this.#report?.(1);
-  }
-}
-
-/**
- * Fetches `url` whole, reporting `(bytesRead, bytesExpected)` as it arrives (expected from
- * Content-Length; 0 when the server does not say).
- * @throws RemoteError `HTTP` for an error status or a failed request; the signal's reason when aborted
- */
-export async function fetchBytes(
-  url: string,
-  options: {
-    signal?: AbortSignal;
-    onBytes?: (done: number, total: number) => void;
-    fetch?: typeof fetch;
-  } = {},
-): Promise<Uint8Array> {
-  const response = await request(url, options);
-  return readBody(url, response, options.onBytes);
-}
-
-async function request(
-  url: string,
-  options: { signal?: AbortSignal; fetch?: typeof fetch },
-): Promise<Response> {
-  let response: Response;
-  try {
-    response = await (options.fetch ?? fetch)(url, {
-      ...(options.signal ? { signal: options.signal } : {}),
-    });
-  } catch (error) {
-    if (options.signal?.aborted) throw options.signal.reason;
-    throw new RemoteError('HTTP', `request failed (${messageOf(error)})`, {
-      file: url,
-      cause: error,
-    });
-  }
-  if (!response.ok) {
-    throw new RemoteError('HTTP', `HTTP ${response.status}`, {
-      file: url,
-      status: response.status,
-    });
-  }
-  const type = response.headers.get('content-type') ?? '';
-  if (
-    /^text\/html/i.test(type) &&
-    !/\.html?$/i.test(new URL(response.url || url, 'http://x/').pathname)
-  ) {
-    await response.body?.cancel();
-    throw new RemoteError(
-      'HTTP',
-      'the server answered with an HTML page, not the file (is the path right?)',
-      { file: url, status: response.status, missing: true },
-    );
-  }
-  return response;
-}
-
-async function readBody(
-  url: string,
-  response: Response,
-  onBytes: ((done: number, total: number) => void) | undefined,
-): Promise<Uint8Array> {
-  const length = Number(response.headers.get('content-length') ?? 0);
-  // Compressed answers give the compressed length: not a total to count decoded bytes against.
-  const encoded = (response.headers.get('content-encoding') ?? 'identity') !== 'identity';
-  const total = Number.isFinite(length) && !encoded ? length : 0;
-  const reader = response.body?.getReader();
-  if (!reader) {
-    const bytes = new Uint8Array(await response.arrayBuffer());
-    onBytes?.(bytes.length, bytes.length);
-    return bytes;
-  }
-  const chunks: Uint8Array[] = [];
-  let done = 0;
-  onBytes?.(0, total);
-  try {
-    for (;;) {
-      const next = await reader.read();
-      if (next.done) break;
-      chunks.push(next.value);
-      done += next.value.length;
-      onBytes?.(done, total);
-    }
-  } catch (error) {
-    throw new RemoteError('HTTP', `reading failed (${messageOf(error)})`, {
-      file: url,
-      cause: error,
-    });
-  }
-  if (chunks.length === 1) return chunks[0];
-  const bytes = new Uint8Array(done);
-  let at = 0;
-  for (const c of chunks) {
-    bytes.set(c, at);
-    at += c.length;
-  }
-  onBytes?.(done, done);
-  return bytes;
 }
 
 /**
