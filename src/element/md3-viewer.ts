@@ -19,6 +19,7 @@ import type { ContentDiagnostic } from '../three/content.js';
 import { renderToBlob, type SnapshotOptions } from '../three/snapshot.js';
 import { type Apply, SETTINGS, type SettingProperties, type Settings } from '../view/settings.js';
 import { Stage } from '../view/stage.js';
+import { loadStrokes } from '../view/strokes.js';
 import {
   OBSERVED_ATTRIBUTES,
   parseBackground,
@@ -159,6 +160,12 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   #loadingSrc: string | undefined;
   #pendingLoad: MD3ViewerLoadDetail | undefined;
   #rebuildQueued = false;
+  /** Bumped by each change of `strokes`: a slower earlier load does not land over a later one. */
+  #strokesToken = 0;
+  /** The stroke images were freed with the GPU resources: loaded again with the next src. */
+  #strokesFreed = false;
+  /** The stroke images asked for last (settled, never rejected): a load shows with them. */
+  #strokesLoading: Promise<void> = Promise.resolve();
   /** The load or rebuild under way (settled, never rejected). */
   #work: Promise<unknown> = Promise.resolve();
   #drawWaiters: (() => void)[] = [];
@@ -258,6 +265,8 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
       this.#controls.disconnect();
       this.#controls.domElement = null;
     }
+    this.#strokesToken++;
+    this.#strokesFreed = true;
     this.stage.dispose();
   }
 
@@ -319,6 +328,9 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
         this.stage.params = this.#settings();
         this.#playSettings();
         break;
+      case 'strokes':
+        this.#loadStrokes();
+        return;
       case 'view':
         break;
       case 'rebuild':
@@ -519,6 +531,10 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     }
     if (src === this.#loadedSrc || src === this.#loadingSrc) return;
     if (parseLoading(this.getAttribute('loading')) === 'lazy' && !this.#nearViewport) return;
+    if (this.#strokesFreed) {
+      this.#strokesFreed = false;
+      if (this.hasAttribute('strokes')) this.#loadStrokes(false);
+    }
     this.#work = this.#load(src);
   }
 
@@ -537,6 +553,8 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     this.#stopLoading();
     this.#progress.hidden = true;
     this.#clearError();
+    this.#strokesToken++;
+    this.#strokesFreed = true;
     this.stage.dispose();
     this.canvas.getContext('2d')?.clearRect(0, 0, this.canvas.width, this.canvas.height);
     this.#applyAlt();
@@ -557,6 +575,8 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
       });
       this.#leases.add(lease);
       const { source } = await lease.content;
+      if (token !== this.#loadToken) return;
+      await this.#strokesLoading;
       if (token !== this.#loadToken) return;
       this.stage.params = this.#settings();
       this.#fitAspect();
@@ -631,6 +651,33 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
         this.#fail(errorCode(error), this.#loadedSrc ?? '', messageOf(error), error);
       }
     });
+  }
+
+  /**
+   * `strokes`: the images loaded (in the work queue, so updateComplete waits for them) and made
+   * the stroke texture, then a rebuild; none, or ones that fail, give the generated strokes back.
+   */
+  #loadStrokes(rebuild = true): void {
+    const list = this.#settings().strokes;
+    const token = ++this.#strokesToken;
+    const loading = (async () => {
+      try {
+        const texture = list ? await loadStrokes(list) : undefined;
+        if (token !== this.#strokesToken) {
+          texture?.dispose();
+          return;
+        }
+        if (texture && list) this.stage.setStrokes(texture, list.length);
+        else this.stage.clearStrokes();
+      } catch (error) {
+        if (token !== this.#strokesToken) return;
+        this.stage.clearStrokes();
+        this.#fail(errorCode(error), this.#loadedSrc ?? '', messageOf(error), error);
+      }
+    })();
+    this.#strokesLoading = loading;
+    this.#work = Promise.all([this.#work, loading]);
+    if (rebuild) this.#queueRebuild();
   }
 
   /** legs-animation and torso-animation on the shown player. */

@@ -21,9 +21,10 @@ export const FACES: Record<Faces, readonly Face[]> = {
 /**
  * How a change to a setting reaches what is shown: `rebuild` the model's objects, move the
  * `light` (uniforms only), `animation` (play it on the player), `skin` (rebuild, or read the
- * folder again for a skin it has not read), `view` (redraw only), or `load` (what to load).
+ * folder again for a skin it has not read), `strokes` (load the images, then rebuild), `view`
+ * (redraw only), or `load` (what to load).
  */
-export type Apply = 'rebuild' | 'light' | 'animation' | 'skin' | 'view' | 'load';
+export type Apply = 'rebuild' | 'light' | 'animation' | 'skin' | 'strokes' | 'view' | 'load';
 
 /** The element property's type: numbers parsed from the attribute, strings as written. */
 export type PropertyKind = 'number' | 'string' | 'boolean';
@@ -85,7 +86,7 @@ export interface Meta<F extends Faces> {
   values?: string;
 }
 
-export function setting<T, F extends Faces, P extends PropertyKind>(
+export function setting<T, F extends Faces = 'all', P extends PropertyKind = PropertyKind>(
   meta: Meta<F>,
   spec: {
     default: T;

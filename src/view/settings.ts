@@ -147,7 +147,7 @@ export const SETTINGS = {
   strokes: setting(
     {
       name: 'strokes',
-      faces: 'url+cli',
+      apply: 'strokes',
       doc: 'sketch: your own stroke images (.png, .jpg, .tga), darkest first, one per bucket',
       metavar: 'a.png,b.png,...',
       values: 'buckets image paths: on the page, on its site; in the CLI, files',
@@ -155,7 +155,7 @@ export const SETTINGS = {
     {
       default: undefined as string[] | undefined,
       parse: (t, c) => {
-        const list = t.split(',').map((p) => p.trim());
+        const list = t.trim().split(/[\s,]+/);
         const ok = list.every((p) => SITE_PATH.test(p) && /\.(png|jpe?g|tga)$/i.test(p));
         return ok && list.length === c.buckets ? list : undefined;
       },

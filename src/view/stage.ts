@@ -168,6 +168,13 @@ export class Stage {
     this.#strokesBuckets = buckets;
   }
 
+  /** Back to the generated pencil strokes (made at the next build that needs them). */
+  clearStrokes(): void {
+    this.#strokes?.dispose();
+    this.#strokes = undefined;
+    this.#strokesBuckets = 0;
+  }
+
   /** What the current content holds (players, skins, models), for the catalogue. */
   catalogue(): Catalogue | undefined {
     return this.source?.kind === 'content' ? this.source.content.catalogue() : undefined;

@@ -5,6 +5,7 @@
  */
 import { readFileSync } from 'node:fs';
 import { expect, type Page, test } from '@playwright/test';
+import { PNG } from 'pngjs';
 import { parseMD3 } from '../../src/formats/md3/read.js';
 import { OPENARENA_PK3 } from '../utils/openarena.js';
 import { count, decode, isBlue, isDark, isRed, type Picture, type RGB } from './pixels.js';
@@ -536,6 +537,49 @@ test.describe('md3-viewer', () => {
     const pic = await shot(page, 'v0');
     expect(count(pic, isDark)).toBeGreaterThan(100);
     expect(count(pic, (c) => !near(c, [255, 255, 255]) && !isDark(c))).toBeGreaterThan(1000);
+  });
+
+  test('strokes: the images as the sketch buckets, live, and back to pencil without them', async ({
+    page,
+  }) => {
+    test.setTimeout(90_000);
+    const colours: RGB[] = [
+      [30, 30, 150],
+      [30, 150, 30],
+      [150, 30, 30],
+    ];
+    await page.route(
+      (url) => /^\/strokes\/[0-2]\.png$/.test(url.pathname),
+      (route) => {
+        const c = colours[Number(/([0-2])\.png$/.exec(route.request().url())![1])];
+        const png = new PNG({ width: 4, height: 4 });
+        for (let i = 0; i < 16; i++) png.data.set([...c, 255], i * 4);
+        return route.fulfill({ body: PNG.sync.write(png), contentType: 'image/png' });
+      },
+    );
+    await page.goto(PAGE);
+    await addViewers(page, [
+      {
+        src: TOONBOT,
+        mode: 'sketch',
+        buckets: '3',
+        strokes: '/strokes/0.png /strokes/1.png /strokes/2.png',
+        background: '#ffffff',
+        paused: '',
+      },
+    ]);
+    await waitForEvent(page, 'v0:load');
+    const ofColour = (pic: Picture, c: RGB) => count(pic, (p) => near(p, c, 12));
+    const mine = await shot(page, 'v0');
+    for (const c of colours) expect(ofColour(mine, c), `pixels of ${c}`).toBeGreaterThan(100);
+    // Removed: the generated pencil strokes again (grey on paper), none of the colours.
+    await page.evaluate(() => {
+      document.querySelector('md3-viewer')!.strokes = null;
+    });
+    await settled(page, 'v0');
+    const pencil = await shot(page, 'v0');
+    for (const c of colours) expect(ofColour(pencil, c), `pixels of ${c}`).toBeLessThan(20);
+    expect(count(pencil, (p) => p[0] > 200 && p[1] > 195 && p[2] > 180)).toBeGreaterThan(500);
   });
 
   test('draws at the device pixel ratio', async ({ browser }) => {

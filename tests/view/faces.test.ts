@@ -136,6 +136,11 @@ describe('<md3-viewer> for TypeScript users', () => {
     expectTypeOf<MD3ViewerElement['legsAnimation']>().toEqualTypeOf<string | null>();
     expectTypeOf<MD3ViewerElement['cameraControls']>().toEqualTypeOf<boolean>();
     expectTypeOf<MD3ViewerElement>().not.toHaveProperty('frame');
+    // Settings declared with the general builder are properties too.
+    expectTypeOf<MD3ViewerElement['light']>().toEqualTypeOf<string | null>();
+    expectTypeOf<MD3ViewerElement['thresholds']>().toEqualTypeOf<string | null>();
+    expectTypeOf<MD3ViewerElement['lod']>().toEqualTypeOf<string | null>();
+    expectTypeOf<MD3ViewerElement['strokes']>().toEqualTypeOf<string | null>();
     // Every observed attribute is a property too.
     expect(REFLECTED_PROPERTIES.map((p) => p.attribute).sort()).toEqual(
       [...OBSERVED_ATTRIBUTES].sort(),
