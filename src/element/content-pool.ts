@@ -37,7 +37,12 @@ export class ContentPool {
    */
   acquire(src: string, options: { skin: string; onProgress?: (fraction: number) => void }): Lease {
     const { url, inside } = splitSource(src);
-    const archive = /\.pk3$/i.test(decodeURIComponent(url.pathname));
+    // A malformed %-escape is loadFromURL's to report (BAD_URL, naming src), not a URIError here.
+    let pathname = url.pathname;
+    try {
+      pathname = decodeURIComponent(pathname);
+    } catch {}
+    const archive = /\.pk3$/i.test(pathname);
     const key = archive ? url.href : `${url.href}\n${options.skin}`;
     let entry = this.#entries.get(key);
     if (!entry) {

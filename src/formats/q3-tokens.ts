@@ -49,7 +49,7 @@ export function tokenize(text: string, fail: Fail): { tokens: Token[]; lastLine:
 
   const nul = text.indexOf('\0');
   if (nul >= 0) {
-    const nulLine = text.slice(0, nul).split(/\r\n|\r|\n/).length;
+    const nulLine = lineAt(text, nul);
     fail('INVALID_CHARACTER', 'NUL character (the engine would stop reading here)', nulLine);
   }
 
@@ -103,4 +103,19 @@ export function tokenize(text: string, fail: Fail): { tokens: Token[]; lastLine:
     tokens.push({ text: text.slice(from, pos), line: start });
   }
   return { tokens, lastLine: line };
+}
+
+/**
+ * The 1-based line of `text[index]` ("\n", "\r\n" and a lone "\r" each end one), counted
+ * without making a string per line: a text of 2e8 newlines is no reason to run out of memory.
+ */
+export function lineAt(text: string, index: number): number {
+  let line = 1;
+  const end = Math.min(index, text.length);
+  for (let i = 0; i < end; i++) {
+    const c = text.charCodeAt(i);
+    if (c === CHAR_NEWLINE) line++;
+    else if (c === CHAR_RETURN && text.charCodeAt(i + 1) !== CHAR_NEWLINE) line++;
+  }
+  return line;
 }

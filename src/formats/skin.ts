@@ -13,6 +13,7 @@ import {
   CHAR_SPACE,
   CHAR_STAR,
   FIRST_NON_ASCII,
+  lineAt,
   type Token,
 } from './q3-tokens.js';
 import { Q3TextError, type Q3TextErrorCode, type TextWarning } from './text-error.js';
@@ -161,11 +162,6 @@ class CommaScanner {
     if (c === CHAR_NEWLINE) this.#line++;
     else if (c === CHAR_RETURN && this.#text.charCodeAt(this.#pos) !== CHAR_NEWLINE) this.#line++;
   }
-}
-
-function lineAt(text: string, index: number): number {
-  const lines = text.slice(0, index).split(/\r\n|\r|\n/);
-  return lines.length;
 }
 
 /**

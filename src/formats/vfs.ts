@@ -227,7 +227,7 @@ export class VirtualFS implements FileLookup {
     batch.mounts[layers.length] = { label, items: loose };
 
     return Promise.all(pending).then(() => {
-      this.#problems.push(...problems);
+      for (const p of problems) this.#problems.push(p);
       return {
         files: count,
         archives: layers.flatMap((l, slot) =>

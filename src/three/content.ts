@@ -5,10 +5,11 @@
  */
 import type { Texture } from 'three';
 import { type Catalogue, catalogue, resolveSurfaceShader } from '../formats/catalogue.js';
-import { messageOf } from '../formats/error.js';
+import { MD3ToonError, messageOf } from '../formats/error.js';
 import type { MD3Surface } from '../formats/md3/types.js';
 import {
   buildShaderLibrary,
+  type ShaderFile,
   type ShaderLibrary,
   type SurfaceMaterial,
   surfaceMaterial,
@@ -85,11 +86,24 @@ export class ContentCache {
   shaders(): Promise<ShaderLibrary> {
     this.#shaders ??= (async () => {
       const paths = this.vfs.list('scripts/').filter((p) => p.endsWith('.shader'));
+      // A script that cannot be read (a bad CRC, say) is left out with a diagnostic; the others
+      // stay, as the engine drops one file and carries on.
       const files = await Promise.all(
-        paths.map(async (path) => ({ path, text: await this.vfs.readText(path) })),
+        paths.map(async (path): Promise<ShaderFile> => {
+          try {
+            return { path, text: await this.vfs.readText(path) };
+          } catch (error) {
+            if (!(error instanceof MD3ToonError)) throw error;
+            return { path, unreadable: error.message };
+          }
+        }),
       );
       return buildShaderLibrary(files);
     })();
+    // A failure is not kept: the next call tries again.
+    this.#shaders.catch(() => {
+      this.#shaders = undefined;
+    });
     return this.#shaders;
   }
 

@@ -60,11 +60,25 @@ export interface RemoteContent {
 export function splitSource(src: string, base?: string): { url: URL; inside: string } {
   const hash = src.indexOf('#');
   const path = hash >= 0 ? src.slice(0, hash) : src;
-  const inside = hash >= 0 ? decodeURIComponent(src.slice(hash + 1)) : '';
+  const inside = hash >= 0 ? decodeSource(src, src.slice(hash + 1)) : '';
   try {
     return { url: new URL(path, base ?? globalThis.location?.href), inside };
   } catch {
     throw new RemoteError('BAD_URL', 'not a URL', { file: src });
+  }
+}
+
+/**
+ * `text` (a part of `src`) with its %-escapes decoded.
+ * @throws RemoteError `BAD_URL` for a malformed escape (a lone `%`), naming `src`
+ */
+function decodeSource(src: string, text: string): string {
+  try {
+    return decodeURIComponent(text);
+  } catch {
+    throw new RemoteError('BAD_URL', `malformed %-escape in ${JSON.stringify(text)}`, {
+      file: src,
+    });
   }
 }
 
@@ -82,16 +96,8 @@ export async function loadFromURL(
   src: string,
   options: RemoteOptions = {},
 ): Promise<RemoteContent> {
-  const hash = src.indexOf('#');
-  const path = hash >= 0 ? src.slice(0, hash) : src;
-  const inside = hash >= 0 ? decodeURIComponent(src.slice(hash + 1)) : '';
-  let url: URL;
-  try {
-    url = new URL(path, options.base ?? globalThis.location?.href);
-  } catch {
-    throw new RemoteError('BAD_URL', 'not a URL', { file: src });
-  }
-  const pathname = decodeURIComponent(url.pathname);
+  const { url, inside } = splitSource(src, options.base);
+  const pathname = decodeSource(src, url.pathname);
   const progress = new Progress(options.onProgress);
   const get = (u: string) =>
     fetchBytes(u, {

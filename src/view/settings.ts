@@ -45,8 +45,24 @@ export {
 
 export const MAX_OUTLINE_WIDTH = 64;
 
-/** A path on this site: starts with one `/`, no backslash. */
-const SITE_PATH = /^\/(?!\/)[^\\]*$/;
+/**
+ * A path on this site: starts with one `/`, no backslash, no control character, and
+ * still on this site once the URL parser has normalised it (which drops tabs and newlines, so
+ * `/\t/host/x` would otherwise reach `//host/x`, another origin).
+ */
+function isSitePath(text: string): boolean {
+  if (!/^\/(?!\/)[^\\]*$/.test(text)) return false;
+  for (let i = 0; i < text.length; i++) {
+    const c = text.charCodeAt(i);
+    if (c < 0x20 || c === 0x7f) return false;
+  }
+  const base = 'https://site.invalid';
+  try {
+    return new URL(text, `${base}/`).origin === base;
+  } catch {
+    return false;
+  }
+}
 
 /**
  * The settings, in the order they are read (a parser may look at the ones before it). The doc
@@ -156,7 +172,7 @@ export const SETTINGS = {
       default: undefined as string[] | undefined,
       parse: (t, c) => {
         const list = t.trim().split(/[\s,]+/);
-        const ok = list.every((p) => SITE_PATH.test(p) && /\.(png|jpe?g|tga)$/i.test(p));
+        const ok = list.every((p) => isSitePath(p) && /\.(png|jpe?g|tga)$/i.test(p));
         return ok && list.length === c.buckets ? list : undefined;
       },
       expected: (c) =>
@@ -255,7 +271,7 @@ export const SETTINGS = {
     },
     {
       default: undefined as string | undefined,
-      parse: (t) => (SITE_PATH.test(t) && /(\.md3|\.pk3|\/)$/i.test(t) ? t : undefined),
+      parse: (t) => (isSitePath(t) && /(\.md3|\.pk3|\/)$/i.test(t) ? t : undefined),
       expected: 'a path on this site ending in .md3, .pk3 or /',
       format: (v) => v ?? '',
       metavar: 'PATH',

@@ -254,7 +254,7 @@ export class Stage {
     );
     shown.player.attachToTag(object, 'tag_weapon');
     shown.weapon = object;
-    shown.diagnostics.push(...diagnostics);
+    for (const d of diagnostics) shown.diagnostics.push(d);
   }
 
   /** Shows or hides the debug views for what is shown. */

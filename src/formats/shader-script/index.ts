@@ -7,7 +7,7 @@
  * default shader, and prints a warning. So does this module, returning each warning as a
  * {@link ShaderDiagnostic}; it throws only when called wrongly.
  */
-export { buildShaderLibrary, surfaceMaterial } from './library.js';
+export { buildShaderLibrary, type ShaderFile, surfaceMaterial } from './library.js';
 export { parseShaderScript, shaderLookupName } from './parse.js';
 export type {
   AlphaFunc,

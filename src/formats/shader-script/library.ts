@@ -39,6 +39,11 @@ class Library implements ShaderLibrary {
   }
 }
 
+/** A script for {@link buildShaderLibrary}: its text, or why it could not be read. */
+export type ShaderFile =
+  | { readonly path: string; readonly text: string }
+  | { readonly path: string; readonly unreadable: string };
+
 /**
  * The shaders the engine can find among several scripts, with its precedence. Give the files in
  * the order the engine's FS_ListFiles("scripts", ".shader") lists them: the search path from
@@ -54,15 +59,28 @@ class Library implements ShaderLibrary {
  * library.get('models/players/x/hair.tga')?.file // 'scripts/a.shader' when both define it
  */
 export function buildShaderLibrary(
-  files: Iterable<{ readonly path: string; readonly text: string }>,
+  files: Iterable<ShaderFile>,
   options?: ShaderScriptOptions,
 ): ShaderLibrary {
   checkOptions(options);
   const library = new Library();
   const seen = new Set<string>();
   const listed: { path: string; text: string }[] = [];
-  for (const { path, text } of files) {
+  for (const file of files) {
+    const { path } = file;
     const key = asciiLower(path);
+    if ('unreadable' in file) {
+      // The engine lists the file, fails to read it and goes on without it.
+      seen.add(key);
+      library.diagnostics.push({
+        code: 'IGNORED_FILE',
+        file: path,
+        line: 1,
+        message: `${path}: not read: ${file.unreadable}`,
+      });
+      continue;
+    }
+    const { text } = file;
     const reason = seen.has(key)
       ? 'listed twice: only the first is read'
       : listed.length === MAX_SHADER_FILES
@@ -81,7 +99,8 @@ export function buildShaderLibrary(
     listed.push({ path, text });
   }
   const scripts = listed.map(({ path, text }) => parseShaderScript(text, path, options));
-  for (const script of scripts) library.diagnostics.push(...script.diagnostics);
+  // One push per diagnostic: a spread of ~150k arguments overflows the call stack.
+  for (const script of scripts) for (const d of script.diagnostics) library.diagnostics.push(d);
   for (let i = scripts.length - 1; i >= 0; i--) {
     for (const definition of scripts[i].shaders) library.add(definition);
     if (scripts[i].endsIndex) break;

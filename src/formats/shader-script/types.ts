@@ -54,7 +54,10 @@ export type ShaderDiagnosticCode =
   | 'UNREACHABLE_NAME'
   /** A definition hidden by an earlier one of the same name in the engine's text. */
   | 'SHADOWED'
-  /** A script path given twice, or past the engine's MAX_SHADER_FILES: only the first is read. */
+  /**
+   * A script path given twice, or past the engine's MAX_SHADER_FILES (only the first is read), or
+   * one that could not be read (a bad CRC, say): its shaders are left out, the others stay.
+   */
   | 'IGNORED_FILE'
   /** Past {@link ShaderScriptOptions.maxLength}: the file is ignored. */
   | 'FILE_TOO_LONG'

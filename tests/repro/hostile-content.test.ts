@@ -1,0 +1,107 @@
+/**
+ * Regressions of hostile content reported in issue 14, each rebuilt here from a few lines (no
+ * fixture files): text that crashed the tab, a shader script that stopped every model, a bad
+ * script that was cached as a failure, URLs that left the site, and a `%` in a `src`.
+ */
+import { zipSync } from 'fflate';
+import { describe, expect, it } from 'vitest';
+import { MD3ToonError } from '../../src/formats/error.js';
+import { buildShaderLibrary } from '../../src/formats/shader-script/index.js';
+import { parseSkin } from '../../src/formats/skin.js';
+import { Q3TextError } from '../../src/formats/text-error.js';
+import { VirtualFS } from '../../src/formats/vfs.js';
+import { ContentCache } from '../../src/three/content.js';
+import { loadFromURL, RemoteError } from '../../src/view/remote.js';
+import { parseSettings } from '../../src/view/settings.js';
+import { caught } from '../utils/errors.js';
+
+describe('hostile text', () => {
+  it('names the line of a NUL after 2e8 newlines without a string per line', () => {
+    // Splitting this into lines ran Node out of memory and crashed the page.
+    const error = caught(() => parseSkin(`${'\n'.repeat(2e8)}\0`, 'x.skin'), Q3TextError);
+    expect(error.code).toBe('INVALID_CHARACTER');
+    expect(error.line).toBe(2e8 + 1);
+    expect(error.message).toMatch(/^x\.skin line 200000001: NUL/);
+  });
+
+  it('collects 150,000 diagnostics of one script (a spread of them overflowed the stack)', () => {
+    let text = '';
+    for (let i = 0; i < 150_000; i++) text += `s${i}\n{\nbogus\n}\n`;
+    const library = buildShaderLibrary([{ path: 'scripts/many.shader', text }], {
+      maxShaders: 200_000,
+    });
+    expect(library.diagnostics.filter((d) => d.code === 'UNKNOWN_KEYWORD')).toHaveLength(150_000);
+  });
+});
+
+describe('a shader script with a bad CRC', () => {
+  const good = 'models/x/skin\n{\n{\nmap models/x/skin.tga\n}\n}\n';
+  /** A stored pk3 whose scripts/bad.shader fails its CRC check. */
+  function pack(): Uint8Array {
+    const bytes = zipSync(
+      {
+        'scripts/bad.shader': [new TextEncoder().encode('BADMARK\n{\n}\n'), { level: 0 }],
+        'scripts/good.shader': [new TextEncoder().encode(good), { level: 0 }],
+      },
+      { level: 0 },
+    );
+    const text = new TextDecoder('latin1').decode(bytes);
+    const at = text.indexOf('BADMARK\n');
+    expect(at).toBeGreaterThan(0);
+    bytes[at] ^= 0x20;
+    return bytes;
+  }
+
+  it('costs only its own shaders, and a failure is not kept', async () => {
+    const vfs = new VirtualFS();
+    vfs.addPK3(pack(), 'bad.pk3');
+    const content = new ContentCache(vfs);
+    const library = await content.shaders();
+    expect(library.get('models/x/skin')?.file).toBe('scripts/good.shader');
+    const ignored = library.diagnostics.find((d) => d.file === 'scripts/bad.shader');
+    expect(ignored?.code).toBe('IGNORED_FILE');
+    expect(ignored?.message).toMatch(/CRC-32/);
+    // The same library for the next model: nothing read twice.
+    expect(await content.shaders()).toBe(library);
+  });
+});
+
+describe('URLs from settings stay on the site', () => {
+  it.each([
+    ['model', '%2F%09%2Fhost%2Fx.pk3'],
+    ['model', '%2F%0A%2Fhost%2Fx.pk3'],
+    ['model', '//host/x.pk3'],
+    ['model', '/%5Chost/x.pk3'],
+    ['strokes', '%2F%09%2Fhost%2Fa.png,/b.png,/c.png,/d.png'],
+  ])('refuses %s=%s', (name, value) => {
+    const warnings: string[] = [];
+    const settings = parseSettings(`${name}=${value}`, { warn: (m) => warnings.push(m) });
+    expect(settings.model).toBeUndefined();
+    expect(settings.strokes).toBeUndefined();
+    expect(warnings.join('\n')).toMatch(new RegExp(`${name}=.* ignored`));
+  });
+
+  it('still takes paths on the site, spaces and escapes included', () => {
+    const settings = parseSettings(
+      'model=/content/my%20pack.pk3&mode=sketch&buckets=2&strokes=/a.png,/b.png',
+    );
+    expect(settings.model).toBe('/content/my pack.pk3');
+    expect(settings.strokes).toEqual(['/a.png', '/b.png']);
+  });
+});
+
+describe('a % in src', () => {
+  it('is a typed error naming the source, not a URIError', async () => {
+    const fetch = async () => new Response('');
+    for (const src of ['/x.pk3#models/%zz', '/models/%zz/x.md3']) {
+      const error = await loadFromURL(src, { base: 'https://site.example/', fetch }).then(
+        () => undefined,
+        (e: unknown) => e,
+      );
+      expect(error).toBeInstanceOf(RemoteError);
+      expect(error).toBeInstanceOf(MD3ToonError);
+      expect((error as RemoteError).code).toBe('BAD_URL');
+      expect((error as RemoteError).message).toContain(src);
+    }
+  });
+});
