@@ -13,7 +13,7 @@ import { defaultPick, PLAYER_PARTS } from '../formats/catalogue.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
 import { folderMount } from '../formats/mount.js';
-import { imageCandidates, normalizeQ3Path } from '../formats/shader-path.js';
+import { imageCandidates, isLoadableQ3Path, normalizeQ3Path } from '../formats/shader-path.js';
 import { parseSkin } from '../formats/skin.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { decodeLatin1 } from '../formats/zip.js';
@@ -176,7 +176,7 @@ async function fetchImages(
   const unique = new Map<string, string>();
   for (const name of names) {
     const written = name.replaceAll('\\', '/').replace(/^\//, '');
-    if (written !== '' && !written.includes('..')) unique.set(normalizeQ3Path(written), written);
+    if (isFetchableGamePath(written)) unique.set(normalizeQ3Path(written), written);
   }
   const found = await Promise.all(
     [...unique.values()].map(async (written) => {
@@ -185,19 +185,41 @@ async function fetchImages(
         // The name as written (servers are case-sensitive), with the candidate's extension.
         const stem = written.replace(/\.[^./]*$/, '');
         const file = `${stem}${candidate.slice(candidate.lastIndexOf('.'))}`;
-        const u = root
-          ? new URL(file, root).href
-          : new URL(file.slice(file.lastIndexOf('/') + 1), folder).href;
+        const u = root ? below(root, file) : below(folder, file.slice(file.lastIndexOf('/') + 1));
+        if (u === undefined) return undefined;
         try {
           return { path: normalizeQ3Path(file), bytes: await get(u) };
         } catch (error) {
-          if (!(error instanceof RemoteError && error.missing)) throw error;
+          // An image that cannot be had is left out (the surface shows its fallback, and the
+          // loader says so); only an abort stops the load.
+          if (!(error instanceof RemoteError)) throw error;
+          if (!error.missing) return undefined;
         }
       }
       return undefined;
     }),
   );
   return found.filter((f): f is { path: string; bytes: Uint8Array } => f !== undefined);
+}
+
+/**
+ * True for a name from a file (a shader or a skin's path, "/" for "\\", one leading slash
+ * dropped) that could name a file of the content: a game path, never a URL. Not when the engine
+ * would refuse it (`..`, `::`) or find nothing (a drive letter or other `:`, an empty segment such
+ * as a second leading slash); not with a `%` (no escapes: the name is the file's own).
+ */
+function isFetchableGamePath(path: string): boolean {
+  if (path === '' || !isLoadableQ3Path(path) || /[:%?#]/.test(path)) return false;
+  for (let i = 0; i < path.length; i++) if (path.charCodeAt(i) < 0x20) return false;
+  return !path.split('/').some((segment) => segment === '' || segment === '.');
+}
+
+/** The URL of a game path below `base`, its segments escaped; undefined if it is not below. */
+function below(base: URL, path: string): string | undefined {
+  const url = new URL(path.split('/').map(encodeURIComponent).join('/'), base);
+  return url.origin === base.origin && url.pathname.startsWith(base.pathname)
+    ? url.href
+    : undefined;
 }
 
 async function md3FromURL(url: URL, pathname: string, get: Get): Promise<RemoteContent> {

@@ -6,6 +6,7 @@
 import { zipSync } from 'fflate';
 import { describe, expect, it } from 'vitest';
 import { MD3ToonError } from '../../src/formats/error.js';
+import { writeMD3 } from '../../src/formats/md3/write.js';
 import { buildShaderLibrary } from '../../src/formats/shader-script/index.js';
 import { parseSkin } from '../../src/formats/skin.js';
 import { Q3TextError } from '../../src/formats/text-error.js';
@@ -14,6 +15,7 @@ import { ContentCache } from '../../src/three/content.js';
 import { loadFromURL, RemoteError } from '../../src/view/remote.js';
 import { parseSettings } from '../../src/view/settings.js';
 import { caught } from '../utils/errors.js';
+import { makeModel } from '../utils/md3-fixtures.js';
 
 describe('hostile text', () => {
   it('names the line of a NUL after 2e8 newlines without a string per line', () => {
@@ -103,5 +105,60 @@ describe('a % in src', () => {
       expect((error as RemoteError).code).toBe('BAD_URL');
       expect((error as RemoteError).message).toContain(src);
     }
+  });
+});
+
+describe('names from files are game paths', () => {
+  /** A model whose surfaces name these shaders, on a server that answers for `good` only. */
+  function site(shaders: string[], fail: (url: URL) => boolean = () => false) {
+    const model = makeModel(1);
+    model.surfaces = shaders.map((name, i) => ({
+      ...model.surfaces[i % 2],
+      name: `s${i}`,
+      shaders: [{ name, index: 0 }],
+    }));
+    const bytes = writeMD3(model);
+    const requested: string[] = [];
+    const fetch = (async (input: RequestInfo | URL) => {
+      const url = new URL(String(input));
+      requested.push(url.href);
+      if (fail(url)) throw new TypeError('Failed to fetch');
+      if (url.pathname === '/game/models/mapobjects/x/x.md3') return new Response(bytes as Uint8Array<ArrayBuffer>);
+      if (url.pathname === '/game/models/mapobjects/x/good.tga') return new Response('tga');
+      return new Response('not found', { status: 404 });
+    }) as typeof globalThis.fetch;
+    return { fetch, requested };
+  }
+
+  it('never fetches a shader name as a URL, and loads with what it finds', async () => {
+    // OpenArena's major names "D:\\projects\\oamajor\\head": a URL with scheme d:, once.
+    const { fetch, requested } = site([
+      'D:\\projects\\oamajor\\head',
+      'http://evil.example/x',
+      '///evil.example/x',
+      'models/%2e%2e/%2e%2e/x',
+      'models/../../x',
+      'models/mapobjects/x/good',
+    ]);
+    const { source } = await loadFromURL('/game/models/mapobjects/x/x.md3', {
+      base: 'https://site.example/',
+      fetch,
+    });
+    expect(source.content.vfs.has('models/mapobjects/x/good.tga')).toBe(true);
+    for (const href of requested) {
+      expect(href.startsWith('https://site.example/game/'), href).toBe(true);
+      expect(href, href).not.toMatch(/evil|%2e|\.\.|d:|D%3A/i);
+    }
+  });
+
+  it('leaves out an image whose request fails, instead of failing the load', async () => {
+    const { fetch } = site(['models/mapobjects/x/good', 'models/mapobjects/x/cors'], (url) =>
+      url.pathname.includes('cors'),
+    );
+    const { source } = await loadFromURL('/game/models/mapobjects/x/x.md3', {
+      base: 'https://site.example/',
+      fetch,
+    });
+    expect(source.content.vfs.has('models/mapobjects/x/good.tga')).toBe(true);
   });
 });
