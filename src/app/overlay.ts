@@ -116,18 +116,16 @@ async function addIcon(content: ContentCache, path: string, button: HTMLElement)
   try {
     const { texture } = await content.image(path);
     const { data, width, height } = texture.image as ImageData;
-    const full = document.createElement('canvas');
-    full.width = width;
-    full.height = height;
-    full
+    // A canvas, not an <img> of a data: URL, which a policy of img-src 'self' blocks.
+    const icon = document.createElement('canvas');
+    icon.width = width;
+    icon.height = height;
+    icon
       .getContext('2d')
       ?.putImageData(new ImageData(new Uint8ClampedArray(data), width, height), 0, 0);
-    const img = document.createElement('img');
-    img.src = full.toDataURL();
-    img.alt = '';
-    img.width = 24;
-    img.height = 24;
-    button.prepend(img);
+    icon.className = 'icon';
+    icon.setAttribute('aria-hidden', 'true');
+    button.prepend(icon);
   } catch {
     // No icon: the name alone.
   }

@@ -40,7 +40,12 @@ export function createPanel(
   save: { scale: number; transparent: boolean },
   container?: HTMLElement,
 ) {
-  const gui = new GUI({ title: 'md3-toon', ...(container ? { container } : {}) });
+  // Its stylesheet comes with the page's (style.css): an injected <style> breaks a strict CSP.
+  const gui = new GUI({
+    title: 'md3-toon',
+    injectStyles: false,
+    ...(container ? { container } : {}),
+  });
   gui.domElement.dataset.ui = 'panel';
   const p = viewer.params;
   const rebuild = () => actions.changed(true);

@@ -117,6 +117,30 @@ canvas { display: block; width: 100%; height: 100%; touch-action: var(--md3-view
 
 const BaseElement = (globalThis.HTMLElement ?? class {}) as typeof HTMLElement;
 
+/** One constructed stylesheet for every element's shadow root (made on first use). */
+let sheet: CSSStyleSheet | undefined;
+
+/**
+ * The element's style in its shadow root as a constructed stylesheet, which a
+ * Content-Security-Policy of `style-src 'self'` allows (a `<style>` element it blocks); a
+ * `<style>` only where the browser cannot construct stylesheets.
+ */
+function adoptStyle(shadow: ShadowRoot): void {
+  if (typeof CSSStyleSheet === 'function' && 'adoptedStyleSheets' in shadow) {
+    try {
+      sheet ??= new CSSStyleSheet();
+      if (sheet.cssRules.length === 0) sheet.replaceSync(STYLE);
+      shadow.adoptedStyleSheets = [sheet];
+      return;
+    } catch {
+      // No constructable stylesheets: the <style> below.
+    }
+  }
+  const style = document.createElement('style');
+  style.textContent = STYLE;
+  shadow.append(style);
+}
+
 /** Degrees a key press turns the camera; zoom factor of one press. */
 const KEY_TURN = (10 * Math.PI) / 180;
 const KEY_ZOOM = 1.15;
@@ -179,8 +203,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   constructor() {
     super();
     const shadow = this.attachShadow({ mode: 'open' });
-    const style = document.createElement('style');
-    style.textContent = STYLE;
+    adoptStyle(shadow);
     this.canvas = document.createElement('canvas');
     this.canvas.setAttribute('part', 'canvas');
     this.canvas.width = 300;
@@ -195,7 +218,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     this.#error.setAttribute('part', 'error');
     this.#error.setAttribute('role', 'alert');
     this.#error.hidden = true;
-    shadow.append(style, this.canvas, this.#progress, this.#error);
+    shadow.append(this.canvas, this.#progress, this.#error);
     this.stage = new Stage(this.#settings());
     this.#controls = new OrbitControls(this.stage.camera);
     this.#controls.enableDamping = true;

@@ -234,7 +234,7 @@ test('the catalogue of the real pk3 shows the players with their icons', async (
   await page.addStyleTag({ content: '[data-ui] { visibility: visible !important; }' });
   await drop(page, { 'pak2-players.pk3': readFileSync(OPENARENA_PK3) });
   await ready(page, /assassin \(default\): ready/);
-  await expect(page.locator('#catalogue button[data-player] img')).toHaveCount(12, {
+  await expect(page.locator('#catalogue button[data-player] canvas.icon')).toHaveCount(12, {
     timeout: 30_000,
   });
 });

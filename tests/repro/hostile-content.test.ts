@@ -123,7 +123,8 @@ describe('names from files are game paths', () => {
       const url = new URL(String(input));
       requested.push(url.href);
       if (fail(url)) throw new TypeError('Failed to fetch');
-      if (url.pathname === '/game/models/mapobjects/x/x.md3') return new Response(bytes as Uint8Array<ArrayBuffer>);
+      if (url.pathname === '/game/models/mapobjects/x/x.md3')
+        return new Response(bytes as Uint8Array<ArrayBuffer>);
       if (url.pathname === '/game/models/mapobjects/x/good.tga') return new Response('tga');
       return new Response('not found', { status: 404 });
     }) as typeof globalThis.fetch;
