@@ -167,7 +167,9 @@ async function open(files: VFSFile[], label: string): Promise<void> {
   const content = new ContentCache(vfs);
   const pick = defaultPick(content.catalogue());
   if (!pick) {
-    setStatus(`${label}: no MD3 models in it`, 'error');
+    // A broken pk3 says why, rather than that the rest holds no model.
+    const why = result.problems.map((p) => `${p.source}: ${p.error.message}`).join('; ');
+    setStatus(`${label}: no MD3 models in it${why ? ` (${why})` : ''}`, 'error');
     return;
   }
   const ok = await show({ kind: 'content', content, label, ...pick }, label);

@@ -88,3 +88,16 @@ export function isParseArgsError(error: unknown): error is Error {
     error.code.startsWith('ERR_PARSE_ARGS')
   );
 }
+
+/**
+ * `text` safe to print on a terminal: control characters (C0, DEL, C1) as `\xNN`, so a name in a
+ * file cannot move the cursor, clear the screen or fake a line of output.
+ */
+export function printable(text: string): string {
+  let out = '';
+  for (const ch of text) {
+    const c = ch.codePointAt(0) ?? 0;
+    out += c < 0x20 || (c >= 0x7f && c <= 0x9f) ? `\\x${c.toString(16).padStart(2, '0')}` : ch;
+  }
+  return out;
+}

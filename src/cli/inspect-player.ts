@@ -1,4 +1,5 @@
 import { PLAYER_PARTS } from '../formats/catalogue.js';
+import { printable } from './common.js';
 import type { PlayerInput } from './content-input.js';
 
 /** What `md3-toon inspect` reports about a player (`archive.pk3:models/players/NAME`, a folder). */
@@ -68,5 +69,5 @@ export function formatPlayer(s: PlayerSummary): string {
     `  skins: ${s.skins.map((k) => (k.complete ? k.name : `${k.name} (incomplete)`)).join(', ')}`,
     `  animations: ${s.animations ? s.animations.length : 'none (no animation.cfg)'}`,
   ];
-  return `${lines.join('\n')}\n`;
+  return `${lines.map(printable).join('\n')}\n`;
 }

@@ -1,5 +1,6 @@
 import { diagnoseMD3, type MD3Diagnostic } from '../formats/md3/diagnostics.js';
 import type { MD3Model, MD3Surface, Vec3 } from '../formats/md3/types.js';
+import { printable } from './common.js';
 
 /** One vertex of frame 0, in file coordinates (Z up, units). */
 export interface VertexSample {
@@ -167,7 +168,7 @@ export function formatSummary(s: ModelSummary): string {
     lines.push(`  diagnostics  ${s.diagnostics.length}`);
     for (const d of s.diagnostics) lines.push(`    ${d.severity} ${d.code}: ${d.message}`);
   }
-  return `${lines.join('\n')}\n`;
+  return `${lines.map(printable).join('\n')}\n`;
 }
 
 /** The `--json` form of a summary: one line, ending in "\n" (JSON Lines). */

@@ -14,6 +14,7 @@ import {
   isParseArgsError,
   MD3_MAGIC,
   PROGRAM,
+  printable,
   splitTarget,
   startsWith,
   UsageError,
@@ -97,7 +98,9 @@ class Reporter {
 
   error(label: string, message: string): void {
     this.failed = true;
-    this.#io.stderr(`${PROGRAM}: ${label}: ${message.replace(/\s*[\r\n]+\s*/g, ' ')}\n`);
+    this.#io.stderr(
+      `${PROGRAM}: ${printable(label)}: ${printable(message.replace(/\s*[\r\n]+\s*/g, ' '))}\n`,
+    );
   }
 }
 

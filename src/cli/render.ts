@@ -314,6 +314,9 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     const message = userMessage(error) ?? messageOf(error);
     return fail(message);
   }
+  if (existsSync(values.out) && (await stat(values.out)).isDirectory()) {
+    return fail(`--out ${values.out} is a folder: give a file name such as picture.png`);
+  }
   if (!existsSync(join(APP_DIR, 'index.html'))) {
     return fail(`the page is not built (${APP_DIR}): run npm run build`);
   }
@@ -352,7 +355,12 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     const image = await page.locator('#view').screenshot();
     if (coverage(PNG.sync.read(image)) < 0.001)
       return fail('the rendered image is blank (nothing in view)');
-    await writeFile(values.out, image);
+    try {
+      await writeFile(values.out, image);
+    } catch (error) {
+      // One line, never a stack trace: a folder, a missing folder, no permission.
+      return fail(`cannot write --out ${values.out}: ${messageOf(error)}`);
+    }
     io.stdout(`wrote ${values.out} (${width}x${height})\n`);
     return EXIT_OK;
   } finally {

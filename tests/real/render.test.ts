@@ -233,6 +233,18 @@ describe('md3-toon render', () => {
     expect(ink).toBeGreaterThan(300);
   }, 120_000);
 
+  it('says in one line that --out is a folder, and that a folder for it is missing', async () => {
+    const target = `${OPENARENA_PK3}:models/players/sergei/upper.md3`;
+    const folder = await cli('render', target, '--out', dir);
+    expect(folder.code).toBe(1);
+    expect(folder.stderr.trim().split('\n')).toHaveLength(1);
+    expect(folder.stderr).toMatch(/is a folder/);
+    const missing = await cli('render', target, '--out', join(dir, 'no', 'such', 'x.png'));
+    expect(missing.code).toBe(1);
+    expect(missing.stderr.trim().split('\n')).toHaveLength(1);
+    expect(missing.stderr).toMatch(/cannot write --out .*ENOENT/);
+  }, 120_000);
+
   it('reports bad options as usage errors', async () => {
     const r = await cli('render', 'x.md3');
     expect(r.code).toBe(2);
