@@ -1,5 +1,6 @@
 /** What the commands share: where they write, exit codes, targets and one-line errors. */
 import { statSync } from 'node:fs';
+import { readFile, stat } from 'node:fs/promises';
 import { MD3ToonError } from '../formats/error.js';
 
 /** Where the CLI writes. Each call is a whole chunk of text, newlines included. */
@@ -57,7 +58,7 @@ export function isFileSync(path: string): boolean {
  * else (a bug).
  */
 export function userMessage(error: unknown): string | undefined {
-  if (error instanceof MD3ToonError) return error.message;
+  if (error instanceof MD3ToonError || error instanceof InputFileError) return error.message;
   if (error instanceof Error && 'code' in error) {
     switch (error.code) {
       case 'ENOENT':
@@ -70,6 +71,31 @@ export function userMessage(error: unknown): string | undefined {
     }
   }
   return undefined;
+}
+
+/** The most one input file may hold: Node reads no more than 2 GiB - 1 into one buffer. */
+export const MAX_INPUT_BYTES = 2 ** 31 - 1;
+
+/** An input file that is no regular file, or too big to read: said before reading a byte. */
+export class InputFileError extends Error {
+  override readonly name = 'InputFileError';
+}
+
+/**
+ * Reads an input file whole, after checking what it is: a folder, a device (`/dev/zero`), a FIFO
+ * or a file over `max` bytes is an {@link InputFileError} at once, instead of a read that never
+ * ends or runs out of memory.
+ */
+export async function readInputFile(path: string, max = MAX_INPUT_BYTES): Promise<Uint8Array> {
+  const info = await stat(path);
+  if (info.isDirectory()) throw new InputFileError('is a directory, not an .md3 or .pk3 file');
+  if (!info.isFile()) {
+    throw new InputFileError('is not a regular file (a device, FIFO or socket): not read');
+  }
+  if (info.size > max) {
+    throw new InputFileError(`is ${info.size} bytes, over the ${max}-byte limit: not read`);
+  }
+  return new Uint8Array(await readFile(path));
 }
 
 export const ZIP_MAGIC = [0x50, 0x4b];

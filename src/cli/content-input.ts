@@ -4,7 +4,7 @@
  * with the format library (the player exists, has the skin, its parts parse), so bad input
  * fails with one line before any browser starts.
  */
-import { readdir, readFile, stat } from 'node:fs/promises';
+import { readdir, stat } from 'node:fs/promises';
 import { join, relative, resolve, sep } from 'node:path';
 import { type AnimationConfig, parseAnimationCfg } from '../formats/animation-cfg.js';
 import { catalogue, PLAYER_PARTS, type PlayerModel } from '../formats/catalogue.js';
@@ -12,6 +12,7 @@ import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
 import { folderMount } from '../formats/mount.js';
 import { VirtualFS } from '../formats/vfs.js';
+import { readInputFile } from './common.js';
 
 /** A player folder's files, as URL paths below the server's `/__input/` and their disk paths. */
 export interface FolderFiles {
@@ -70,7 +71,7 @@ export async function readPlayerInput(
   let folder: FolderFiles | undefined;
   let name: string;
   if ('archive' in source) {
-    archive = new Uint8Array(await readFile(source.archive));
+    archive = await readInputFile(source.archive);
     vfs.addPK3(archive, source.archive);
     name = source.member.replace(/\\/g, '/').replace(/\/+$/, '').split('/').pop() ?? '';
   } else {
@@ -80,7 +81,7 @@ export async function readPlayerInput(
     await vfs.addFiles(
       [...folder.files].map(([path, file]) => ({
         path: mount + path,
-        read: async () => new Uint8Array(await readFile(file)),
+        read: () => readInputFile(file),
       })),
     );
     name = mount.replace(/\/$/, '').split('/').pop() ?? '';

@@ -1,4 +1,4 @@
-import { readFile, stat } from 'node:fs/promises';
+import { stat } from 'node:fs/promises';
 import { parseArgs } from 'node:util';
 import { messageOf } from '../formats/error.js';
 import { diagnoseLODs, type MD3Diagnostic } from '../formats/md3/diagnostics.js';
@@ -15,6 +15,7 @@ import {
   MD3_MAGIC,
   PROGRAM,
   printable,
+  readInputFile,
   splitTarget,
   startsWith,
   UsageError,
@@ -118,12 +119,7 @@ function attempt<T>(report: Reporter, label: string, fn: () => T): T | undefined
 
 async function readInput(report: Reporter, label: string, path: string) {
   try {
-    const info = await stat(path);
-    if (info.isDirectory()) {
-      report.error(label, 'is a directory, not an .md3 or .pk3 file');
-      return undefined;
-    }
-    return new Uint8Array(await readFile(path));
+    return await readInputFile(path);
   } catch (error) {
     const message = userMessage(error);
     if (message === undefined) throw error;

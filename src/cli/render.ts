@@ -27,6 +27,7 @@ import {
   isParseArgsError,
   MD3_MAGIC,
   PROGRAM,
+  readInputFile,
   splitTarget,
   startsWith,
   type Target,
@@ -215,7 +216,7 @@ async function readInput(
   const list = JSON.stringify([...files.keys()]);
   input.set(base, async () => list);
   for (const [path, file] of files) {
-    input.set(base + path, async () => new Uint8Array(await readFile(file)));
+    input.set(base + path, () => readInputFile(file));
   }
   return { input, query: { model: base, player: player.player.name } };
 }
@@ -237,7 +238,7 @@ async function isArchiveFile(path: string): Promise<boolean> {
 /** The archive's member {@link defaultPick} chooses: its first player, else its first model. */
 async function firstInArchive(path: string): Promise<Target> {
   const vfs = new VirtualFS();
-  vfs.addPK3(new Uint8Array(await readFile(path)), path);
+  vfs.addPK3(await readInputFile(path), path);
   const pick = defaultPick(catalogue(vfs));
   if (pick === undefined) throw new Error('no MD3 models in it');
   return {
@@ -249,11 +250,9 @@ async function firstInArchive(path: string): Promise<Target> {
 
 async function readModel(target: Target): Promise<Uint8Array> {
   if (target.kind === 'file') {
-    if ((await stat(target.path)).isDirectory())
-      throw new Error('is a directory, not an .md3 file');
-    return new Uint8Array(await readFile(target.path));
+    return readInputFile(target.path);
   }
-  const archive = PK3Archive.open(new Uint8Array(await readFile(target.archive)));
+  const archive = PK3Archive.open(await readInputFile(target.archive));
   const entry = archive.get(target.member);
   if (entry === undefined || entry.isDirectory) {
     throw new Error(`no file "${normalizePK3Path(target.member)}" in the archive`);
@@ -330,7 +329,7 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   for (const [i, file] of strokeFiles.entries()) {
     const path = file.trim();
     if (!isFileSync(path)) return fail(`--strokes: no image file ${path}`);
-    served.input.set(strokePaths[i], async () => new Uint8Array(await readFile(path)));
+    served.input.set(strokePaths[i], () => readInputFile(path));
   }
   for (const [key, value] of Object.entries(served.query)) query.set(key, value);
   // A picture of a moment: players stand at time 0 unless --time says otherwise.

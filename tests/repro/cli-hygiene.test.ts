@@ -1,7 +1,9 @@
 /**
  * Regressions of the CLI's promises (issue 14): names from a file cannot write control
- * characters to the terminal in text mode.
+ * characters to the terminal in text mode; a device, a FIFO or a file too big to read is one
+ * line at once, before a byte is read.
  */
+import { execFileSync } from 'node:child_process';
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -36,5 +38,48 @@ describe('md3-toon inspect in text mode', () => {
       const c = out.charCodeAt(i);
       if (c !== 10) expect(c < 0x20 || (c >= 0x7f && c <= 0x9f), `char ${c} at ${i}`).toBe(false);
     }
+  });
+});
+
+/** Runs the CLI in-process; its output and exit code. */
+async function run(...args: string[]): Promise<{ code: number; out: string; err: string }> {
+  let out = '';
+  let err = '';
+  const code = await main(args, {
+    stdout: (t) => {
+      out += t;
+    },
+    stderr: (t) => {
+      err += t;
+    },
+  });
+  return { code, out, err };
+}
+
+describe('inputs that are no file to read', () => {
+  it('refuses /dev/zero at once (it grew to 4.3 GB)', async () => {
+    const t0 = performance.now();
+    const r = await run('inspect', '/dev/zero');
+    expect(performance.now() - t0).toBeLessThan(5000);
+    expect(r.code).toBe(1);
+    expect(r.err.trim().split('\n')).toEqual([
+      'md3-toon: /dev/zero: is not a regular file (a device, FIFO or socket): not read',
+    ]);
+  });
+
+  it('refuses a FIFO without waiting for a writer', async () => {
+    const fifo = join(dir, 'pipe.md3');
+    execFileSync('mkfifo', [fifo]);
+    const r = await run('inspect', fifo);
+    expect(r.code).toBe(1);
+    expect(r.err).toMatch(/pipe\.md3: is not a regular file/);
+  });
+
+  it('refuses a file over 2 GiB before reading it (a sparse one: no disk used)', async () => {
+    const big = join(dir, 'big.pk3');
+    execFileSync('truncate', ['-s', '3G', big]);
+    const r = await run('inspect', big);
+    expect(r.code).toBe(1);
+    expect(r.err).toMatch(/big\.pk3: is 3221225472 bytes, over the 2147483647-byte limit/);
   });
 });
