@@ -9,30 +9,11 @@ import {
   type ModelSummary,
   summarizeModel,
 } from '../../src/cli/inspect.js';
-import { EXIT_INPUT, EXIT_OK, EXIT_USAGE, main, splitTarget } from '../../src/cli/main.js';
+import { EXIT_INPUT, EXIT_OK, EXIT_USAGE, splitTarget } from '../../src/cli/main.js';
 import { SURFACE } from '../../src/formats/md3/constants.js';
 import { writeMD3 } from '../../src/formats/md3/write.js';
+import { type Run, run } from '../utils/cli.js';
 import { layout, makeBytes, makeModel, setI32 } from '../utils/md3-fixtures.js';
-
-interface Run {
-  code: number;
-  stdout: string;
-  stderr: string;
-}
-
-async function run(...argv: string[]): Promise<Run> {
-  let stdout = '';
-  let stderr = '';
-  const code = await main(argv, {
-    stdout: (s) => {
-      stdout += s;
-    },
-    stderr: (s) => {
-      stderr += s;
-    },
-  });
-  return { code, stdout, stderr };
-}
 
 function jsonLines(stdout: string): ModelSummary[] {
   expect(stdout.endsWith('\n')).toBe(true);

@@ -8,8 +8,8 @@ import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, describe, expect, it } from 'vitest';
-import { main } from '../../src/cli/main.js';
 import { writeMD3 } from '../../src/formats/md3/write.js';
+import { run } from '../utils/cli.js';
 import { makeModel } from '../utils/md3-fixtures.js';
 
 const dir = mkdtempSync(join(tmpdir(), 'md3-toon-hygiene-'));
@@ -23,13 +23,7 @@ describe('md3-toon inspect in text mode', () => {
     model.surfaces[0].shaders = [{ name: 'x\u009b31m', index: 0 }];
     const file = join(dir, 'evil.md3');
     writeFileSync(file, writeMD3(model));
-    let out = '';
-    const code = await main(['inspect', file], {
-      stdout: (t) => {
-        out += t;
-      },
-      stderr: () => {},
-    });
+    const { code, stdout: out } = await run('inspect', file);
     expect(code).toBe(0);
     expect(out).toContain('evil\\x1b[2J\\x0dfake');
     expect(out).toContain('a\\x0amodel.md3: all fine');
@@ -41,28 +35,13 @@ describe('md3-toon inspect in text mode', () => {
   });
 });
 
-/** Runs the CLI in-process; its output and exit code. */
-async function run(...args: string[]): Promise<{ code: number; out: string; err: string }> {
-  let out = '';
-  let err = '';
-  const code = await main(args, {
-    stdout: (t) => {
-      out += t;
-    },
-    stderr: (t) => {
-      err += t;
-    },
-  });
-  return { code, out, err };
-}
-
 describe('inputs that are no file to read', () => {
   it('refuses /dev/zero at once (it grew to 4.3 GB)', async () => {
     const t0 = performance.now();
     const r = await run('inspect', '/dev/zero');
     expect(performance.now() - t0).toBeLessThan(5000);
     expect(r.code).toBe(1);
-    expect(r.err.trim().split('\n')).toEqual([
+    expect(r.stderr.trim().split('\n')).toEqual([
       'md3-toon: /dev/zero: is not a regular file (a device, FIFO or socket): not read',
     ]);
   });
@@ -72,7 +51,7 @@ describe('inputs that are no file to read', () => {
     execFileSync('mkfifo', [fifo]);
     const r = await run('inspect', fifo);
     expect(r.code).toBe(1);
-    expect(r.err).toMatch(/pipe\.md3: is not a regular file/);
+    expect(r.stderr).toMatch(/pipe\.md3: is not a regular file/);
   });
 
   it('refuses a file over 2 GiB before reading it (a sparse one: no disk used)', async () => {
@@ -80,6 +59,6 @@ describe('inputs that are no file to read', () => {
     execFileSync('truncate', ['-s', '3G', big]);
     const r = await run('inspect', big);
     expect(r.code).toBe(1);
-    expect(r.err).toMatch(/big\.pk3: is 3221225472 bytes, over the 2147483647-byte limit/);
+    expect(r.stderr).toMatch(/big\.pk3: is 3221225472 bytes, over the 2147483647-byte limit/);
   });
 });
