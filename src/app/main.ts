@@ -253,16 +253,12 @@ async function startFromURL(url: string, settings?: Partial<Settings>): Promise<
       progress.value = fraction;
     },
   });
-  const content = source.content;
-  const player = params.player ?? source.player;
-  if (player === undefined) throw new Error(`${url}: no player models in it`);
-  await viewer.show({
-    ...source,
-    label: url,
-    player,
-    ...(settings ? { settings } : {}),
-  });
-  showCatalogue(content, url);
+  // What the URL names (or the content's defaultPick: its first player, else its first model),
+  // unless player= asks for another player.
+  const { model, ...rest } = source;
+  const pick = params.player !== undefined ? { ...rest, player: params.player } : source;
+  await viewer.show({ ...pick, label: url, ...(settings ? { settings } : {}) });
+  showCatalogue(source.content, url);
 }
 
 async function start(): Promise<void> {

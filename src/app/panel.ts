@@ -63,16 +63,11 @@ export function createPanel(
       rebuild();
     });
   const thresholds = { text: p.thresholds?.join(', ') ?? '' };
+  // Read as the URL and the element read them (count and range for the mode); an invalid text
+  // keeps the thresholds there were.
   const setThresholds = (text: string) => {
-    const values = text
-      .split(/[\s,]+/)
-      .filter(Boolean)
-      .map(Number);
-    const count = (p.mode === 'sketch' ? p.buckets : p.tones) - 1;
-    const ok =
-      values.length === count &&
-      values.every((v, i) => Number.isFinite(v) && (i === 0 || v > values[i - 1]));
-    p.thresholds = text.trim() === '' ? undefined : ok ? values : p.thresholds;
+    p.thresholds =
+      text.trim() === '' ? undefined : (SETTINGS.thresholds.parse(text, p) ?? p.thresholds);
     rebuild();
   };
   cel.add(thresholds, 'text').name('Thresholds').onFinishChange(setThresholds);

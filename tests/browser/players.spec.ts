@@ -4,6 +4,7 @@
  */
 import { readFileSync } from 'node:fs';
 import { expect, type Page, test } from '@playwright/test';
+import { zipSync } from 'fflate';
 import { resolveSurfaceShader } from '../../src/formats/catalogue.js';
 import { parseMD3 } from '../../src/formats/md3/read.js';
 import { buildShaderLibrary, surfaceMaterial } from '../../src/formats/shader-script.js';
@@ -117,4 +118,31 @@ test('major from the pk3, sketched with the outline; a bad player name is an err
   await page.goto(`/?model=${PACK_URL}&player=sarge`);
   await expect(page.locator('body')).toHaveAttribute('data-status', 'error', { timeout: 30_000 });
   await expect(page.locator('#status')).toHaveText(/no player "sarge": the content has assassin/);
+});
+
+test('a pk3 of models and no player, from the URL: its first model, as a drop shows it', async ({
+  page,
+}) => {
+  // A pack of two of sergei's parts under another folder: no player, two models.
+  const vfs = new VirtualFS();
+  vfs.addPK3(readFileSync(OPENARENA_PK3), 'pak2-players.pk3');
+  const upper = await vfs.read('models/players/sergei/upper.md3');
+  const head = await vfs.read('models/players/sergei/head.md3');
+  const body = Buffer.from(
+    zipSync({ 'models/mapobjects/statue/b.md3': head, 'models/mapobjects/statue/a.md3': upper }),
+  );
+  await page.route(
+    (url) => url.pathname === '/content/statues.pk3',
+    (route) => route.fulfill({ body, contentType: 'application/octet-stream' }),
+  );
+  await load(page, 'model=/content/statues.pk3&frame=0');
+  expect(await page.evaluate(() => window.md3toon?.viewer.shown?.label)).toBe(
+    'models/mapobjects/statue/a.md3',
+  );
+  const pic = decode(await page.locator('#view').screenshot());
+  expect(
+    count(pic, (c) => !isBackground(c)),
+    'model pixels',
+  ).toBeGreaterThan(2000);
+  expect(count(pic, isDark), 'outline pixels').toBeGreaterThan(100);
 });

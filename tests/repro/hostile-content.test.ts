@@ -66,6 +66,22 @@ describe('a shader script with a bad CRC', () => {
     // The same library for the next model: nothing read twice.
     expect(await content.shaders()).toBe(library);
   });
+
+  it('is not kept when reading the scripts fails: the next call reads them again', async () => {
+    const vfs = new VirtualFS();
+    vfs.addPK3(pack(), 'bad.pk3');
+    const readText = vfs.readText.bind(vfs);
+    let fail = true;
+    vfs.readText = async (path: string) => {
+      if (fail) throw new TypeError('the disk went away');
+      return readText(path);
+    };
+    const content = new ContentCache(vfs);
+    await expect(content.shaders()).rejects.toThrow('the disk went away');
+    fail = false;
+    const library = await content.shaders();
+    expect(library.get('models/x/skin')?.file).toBe('scripts/good.shader');
+  });
 });
 
 describe('URLs from settings stay on the site', () => {
