@@ -101,6 +101,12 @@ export async function readInputFile(path: string, max = MAX_INPUT_BYTES): Promis
 export const ZIP_MAGIC = [0x50, 0x4b];
 export const MD3_MAGIC = [0x49, 0x44, 0x50, 0x33];
 
+/** An archive by name or by content; a file starting "IDP3" is a model whatever its name. */
+export function isArchive(path: string, bytes: Uint8Array): boolean {
+  if (startsWith(bytes, MD3_MAGIC)) return false;
+  return /\.pk3$/i.test(path) || startsWith(bytes, ZIP_MAGIC);
+}
+
 export function startsWith(bytes: Uint8Array, magic: readonly number[]): boolean {
   return magic.every((b, i) => bytes[i] === b);
 }

@@ -10,17 +10,15 @@ import {
   EXIT_INPUT,
   EXIT_OK,
   EXIT_USAGE,
+  isArchive,
   isFileSync,
   isParseArgsError,
-  MD3_MAGIC,
   PROGRAM,
   printable,
   readInputFile,
   splitTarget,
-  startsWith,
   UsageError,
   userMessage,
-  ZIP_MAGIC,
 } from './common.js';
 import { readPlayerInput } from './content-input.js';
 import {
@@ -60,12 +58,6 @@ Options for inspect:
 Exit status: 0 success, 1 an input could not be read or parsed (one line on stderr per
 failure; the models that could be read are still printed), 2 usage error.
 `;
-
-/** An archive by name or by content; a file starting "IDP3" is a model whatever its name. */
-function isArchive(path: string, bytes: Uint8Array): boolean {
-  if (startsWith(bytes, MD3_MAGIC)) return false;
-  return /\.pk3$/i.test(path) || startsWith(bytes, ZIP_MAGIC);
-}
 
 /** Collects the results of one run: output in order, and whether any input failed. */
 class Reporter {

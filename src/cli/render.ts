@@ -23,17 +23,15 @@ import {
   type CLIIO,
   EXIT_INPUT,
   EXIT_OK,
+  isArchive,
   isFileSync,
   isParseArgsError,
-  MD3_MAGIC,
   PROGRAM,
   readInputFile,
   splitTarget,
-  startsWith,
   type Target,
   UsageError,
   userMessage,
-  ZIP_MAGIC,
 } from './common.js';
 import { readPlayerInput } from './content-input.js';
 
@@ -57,6 +55,17 @@ Chromium: /usr/bin/chromium, or CHROMIUM_PATH.
 
 const STRING_OPTIONS = ['out', 'width', 'height', ...SETTING_FLAGS.keys()] as const;
 
+/** The settings only a player has: a usage error for one .md3. */
+const PLAYER_SETTINGS: ReadonlySet<SettingKey> = new Set([
+  'skin',
+  'legsAnimation',
+  'torsoAnimation',
+  'time',
+  'lod',
+]);
+/** The settings that name an animation, checked against the player's animation.cfg. */
+const ANIMATION_SETTINGS: ReadonlySet<SettingKey> = new Set(['legsAnimation', 'torsoAnimation']);
+
 /**
  * The page's query for the settings flags given: each under the setting's name. The values are
  * checked as the page reads them; an invalid one is a usage error naming the flag as given.
@@ -67,7 +76,8 @@ export function settingsQuery(
 ): URLSearchParams {
   const given = new Map<SettingKey, string>();
   for (const [flag, key] of SETTING_FLAGS) {
-    if (typeof values[flag] === 'string') given.set(key, flag);
+    // The name before its older names, as readSettings reads them: the value checked is sent.
+    if (typeof values[flag] === 'string' && !given.has(key)) given.set(key, flag);
   }
   const query = new URLSearchParams();
   readSettings(
@@ -172,7 +182,6 @@ async function readInput(
     target = await firstInArchive(target.path);
   }
   const skin = typeof values.skin === 'string' ? values.skin.toLowerCase() : 'default';
-  const animations = { legsAnimation: 'legs-animation', torsoAnimation: 'torso-animation' };
   const asPlayer =
     target.kind === 'member'
       ? !/\.md3$/i.test(target.member)
@@ -182,8 +191,7 @@ async function readInput(
         );
   if (!asPlayer) {
     for (const [flag, key] of SETTING_FLAGS) {
-      const forPlayers = ['skin', 'legsAnimation', 'torsoAnimation', 'time', 'lod'];
-      if (values[flag] !== undefined && forPlayers.includes(key)) {
+      if (values[flag] !== undefined && PLAYER_SETTINGS.has(key)) {
         throw new UsageError(`render: --${flag} is for players; ${arg} is one .md3`);
       }
     }
@@ -199,7 +207,7 @@ async function readInput(
     skin,
   );
   for (const [flag, key] of SETTING_FLAGS) {
-    if (!(key in animations)) continue;
+    if (!ANIMATION_SETTINGS.has(key)) continue;
     const name = values[flag];
     if (typeof name === 'string' && player.animation && !(name in player.animation.byName)) {
       throw new Error(`--${flag} ${name}: player ${player.player.name} has no such animation`);
@@ -221,7 +229,7 @@ async function readInput(
   return { input, query: { model: base, player: player.player.name } };
 }
 
-/** A .pk3 by name, or a zip by its first bytes (never a file starting "IDP3"). */
+/** {@link isArchive} of a file, from its first four bytes. */
 async function isArchiveFile(path: string): Promise<boolean> {
   if (!isFileSync(path)) return false;
   const head = new Uint8Array(4);
@@ -231,8 +239,7 @@ async function isArchiveFile(path: string): Promise<boolean> {
   } finally {
     await file.close();
   }
-  if (startsWith(head, MD3_MAGIC)) return false;
-  return /\.pk3$/i.test(path) || startsWith(head, ZIP_MAGIC);
+  return isArchive(path, head);
 }
 
 /** The archive's member {@link defaultPick} chooses: its first player, else its first model. */
