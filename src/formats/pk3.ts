@@ -105,6 +105,7 @@ export class PK3Archive {
   readonly #byPath: Map<string, PK3Entry>;
   readonly #meta: Map<PK3Entry, EntryMeta>;
   #bytesInflated = 0;
+  readonly #failed = new Map<PK3Entry, PK3Error>();
 
   private constructor(
     bytes: Uint8Array,
@@ -144,7 +145,12 @@ export class PK3Archive {
     return new PK3Archive(bytes, view, limits, dir.offset, entries, meta);
   }
 
-  /** Bytes produced by successful reads so far, counted against `maxTotalInflated`. */
+  /**
+   * Bytes inflated so far, counted against `maxTotalInflated`: what successful reads produced,
+   * and the declared size of each entry whose stream was inflated and then refused (a corrupt
+   * stream, a wrong length, a bad CRC). Such an entry is refused again at once, with the same
+   * error, and not counted twice.
+   */
   get bytesInflated(): number {
     return this.#bytesInflated;
   }
@@ -182,9 +188,29 @@ export class PK3Archive {
    */
   read(pathOrEntry: string | PK3Entry): Uint8Array {
     const entry = this.#resolve(pathOrEntry);
-    const data = this.#extract(entry);
-    this.#bytesInflated += data.length;
-    return data;
+    // An entry's bytes never change: one that failed fails again, at no cost the second time.
+    const failed = this.#failed.get(entry);
+    if (failed !== undefined) throw failed;
+    let inflating = false;
+    try {
+      const data = this.#extract(entry, () => {
+        inflating = true;
+      });
+      this.#bytesInflated += data.length;
+      return data;
+    } catch (error) {
+      if (error instanceof PK3Error && error.code !== 'TOTAL_LIMIT') {
+        this.#failed.set(entry, error);
+        // A stream inflated and then refused (corrupt, too long, a bad CRC) cost its work too.
+        if (inflating) this.#bytesInflated += entry.size;
+      }
+      throw error;
+    }
+  }
+
+  /** The error an earlier {@link read} of `entry` failed with, which a new read throws at once. */
+  failure(entry: PK3Entry): PK3Error | undefined {
+    return this.#failed.get(entry);
   }
 
   /**
@@ -209,7 +235,7 @@ export class PK3Archive {
     return entry;
   }
 
-  #extract(entry: PK3Entry): Uint8Array {
+  #extract(entry: PK3Entry, inflating: () => void): Uint8Array {
     const { flags } = this.#meta.get(entry)!;
     const at = entry.localHeaderOffset;
     const fail = (code: PK3ErrorCode, message: string, offset = at): PK3Error =>
@@ -253,6 +279,7 @@ export class PK3Archive {
 
     const start = this.#checkLocalHeader(entry, flags, fail, where);
     const data = this.#bytes.subarray(start, start + entry.compressedSize);
+    inflating();
     let out: Uint8Array;
     if (entry.method === METHOD_STORED) {
       out = data.slice();

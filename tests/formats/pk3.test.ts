@@ -456,7 +456,13 @@ describe('read', () => {
       ),
     );
     expect(error.offset).toBe(local);
-    expect(archive.bytesInflated).toBe(0);
+    // The stream was inflated: its work is counted, once.
+    const { size } = archive.get('scripts/stored.txt')!;
+    expect(archive.bytesInflated).toBe(size);
+    // And the entry is refused again at once, with the same error, counted no more.
+    expect(archive.failure(archive.get('scripts/stored.txt')!)).toBe(error);
+    expect(() => archive.read('scripts/stored.txt')).toThrow(error);
+    expect(archive.bytesInflated).toBe(size);
   });
 
   it('detects a deflate stream that inflates to more or fewer bytes than declared', () => {
