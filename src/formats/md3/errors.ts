@@ -31,6 +31,11 @@ export type MD3ErrorCode =
   | 'BAD_SURFACE_CHAIN'
   /** A triangle refers to a vertex the surface does not have. */
   | 'BAD_TRIANGLE_INDEX'
+  /**
+   * A count is past the format's maximum (1024 frames, 32 surfaces, 4096 vertices or 8192
+   * triangles a surface) and the parse did not allow large models.
+   */
+  | 'OVER_MAXIMUM'
   /** The model given to the writer is inconsistent. */
   | 'INVALID_MODEL';
 
@@ -45,7 +50,10 @@ export type MD3ErrorCode =
  * // e.message: 'lower.md3: header: ofsEnd is 9000, the file has 300 bytes (offset 0x68)'
  */
 export class MD3Error extends MD3ToonError<MD3ErrorCode> {
-  /** Each code's category: every one `parse`, except the caller's mistakes, `input`. */
+  /**
+   * Each code's category: every one `parse`, except the caller's mistakes, `input`, and a count
+   * past the format's maxima, `limit`.
+   */
   static readonly categories: Readonly<Record<MD3ErrorCode, MD3ToonErrorCategory>> = Object.freeze({
     BAD_INPUT: 'input',
     TRUNCATED: 'parse',
@@ -59,6 +67,7 @@ export class MD3Error extends MD3ToonError<MD3ErrorCode> {
     SURFACE_FRAME_COUNT: 'parse',
     BAD_SURFACE_CHAIN: 'parse',
     BAD_TRIANGLE_INDEX: 'parse',
+    OVER_MAXIMUM: 'limit',
     INVALID_MODEL: 'input',
   });
 

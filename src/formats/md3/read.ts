@@ -6,6 +6,10 @@ import {
   MD3_FRAME_SIZE,
   MD3_HEADER_SIZE,
   MD3_IDENT,
+  MD3_MAX_FRAMES,
+  MD3_MAX_SURFACES,
+  MD3_MAX_TRIANGLES,
+  MD3_MAX_VERTS,
   MD3_SHADER_SIZE,
   MD3_ST_SIZE,
   MD3_SURFACE_HEADER_SIZE,
@@ -36,10 +40,13 @@ class Reader {
   readonly file: string | undefined;
   /** Reads must end at or before this offset: the header's ofsEnd once it is known. */
   limit: number;
+  /** Counts past the format's maxima are read (else refused). */
+  readonly largeModels: boolean;
 
-  constructor(bytes: Uint8Array, file: string | undefined) {
+  constructor(bytes: Uint8Array, file: string | undefined, largeModels: boolean) {
     this.bytes = bytes;
     this.file = file;
+    this.largeModels = largeModels;
     this.view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
     this.limit = bytes.byteLength;
   }
@@ -148,6 +155,20 @@ function toBytes(input: ArrayBuffer | ArrayBufferView, file: string | undefined)
   throw new MD3Error('BAD_INPUT', 'md3: expected an ArrayBuffer or Uint8Array', { file });
 }
 
+/**
+ * Throws `OVER_MAXIMUM` for a count past the format's maximum (qfiles.h), unless the caller
+ * allows large models.
+ */
+function checkMaximum(r: Reader, count: number, max: number, at: number, what: string): void {
+  if (count > max && !r.largeModels) {
+    throw r.fail(
+      'OVER_MAXIMUM',
+      `${what} is ${count}, over the format's maximum of ${max}; the large-models setting (parse option largeModels) reads it`,
+      at,
+    );
+  }
+}
+
 /** Throws unless 0 <= count and count * size bytes fit in what is left of the file. */
 function checkCount(r: Reader, count: number, size: number, at: number, what: string): void {
   if (count < 0 || count * size > r.limit) {
@@ -162,6 +183,13 @@ export interface MD3ParseOptions {
    * at the start of its message. Default: none, and the message starts with the field at fault.
    */
   file?: string;
+  /**
+   * Read counts past the format's maxima (qfiles.h: 1024 frames, 32 surfaces, 4096 vertices and
+   * 8192 triangles a surface). Default false: such a file is refused with `OVER_MAXIMUM` before
+   * anything is allocated, as a model made for the game never has them and a hostile one uses
+   * them to exhaust memory.
+   */
+  largeModels?: boolean;
 }
 
 /**
@@ -178,7 +206,7 @@ export function parseMD3(
   input: ArrayBuffer | ArrayBufferView,
   options: MD3ParseOptions = {},
 ): MD3Model {
-  const r = new Reader(toBytes(input, options.file), options.file);
+  const r = new Reader(toBytes(input, options.file), options.file, options.largeModels === true);
   const size = r.bytes.byteLength;
   r.require(0, MD3_HEADER_SIZE, 'header');
 
@@ -228,6 +256,8 @@ export function parseMD3(
   checkCount(r, numFrames, MD3_FRAME_SIZE, HEADER.numFrames, 'header: numFrames');
   checkCount(r, numTags, MD3_TAG_SIZE * numFrames, HEADER.numTags, 'header: numTags');
   checkCount(r, numSurfaces, MD3_SURFACE_HEADER_SIZE, HEADER.numSurfaces, 'header: numSurfaces');
+  checkMaximum(r, numFrames, MD3_MAX_FRAMES, HEADER.numFrames, 'header: numFrames');
+  checkMaximum(r, numSurfaces, MD3_MAX_SURFACES, HEADER.numSurfaces, 'header: numSurfaces');
   r.require(
     ofsFrames,
     numFrames * MD3_FRAME_SIZE,
@@ -362,6 +392,14 @@ function readSurface(r: Reader, at: number, index: number, numFrames: number): S
     r,
     numTriangles,
     MD3_TRIANGLE_SIZE,
+    at + SURFACE.numTriangles,
+    `${label}: numTriangles`,
+  );
+  checkMaximum(r, numVerts, MD3_MAX_VERTS, at + SURFACE.numVerts, `${label}: numVerts`);
+  checkMaximum(
+    r,
+    numTriangles,
+    MD3_MAX_TRIANGLES,
     at + SURFACE.numTriangles,
     `${label}: numTriangles`,
   );
