@@ -32,7 +32,14 @@ describe('hostile text', () => {
     const library = buildShaderLibrary([{ path: 'scripts/many.shader', text }], {
       maxShaders: 200_000,
     });
-    expect(library.diagnostics.filter((d) => d.code === 'UNKNOWN_KEYWORD')).toHaveLength(150_000);
+    const unknown = () => library.diagnostics.filter((d) => d.code === 'UNKNOWN_KEYWORD');
+    // Definitions are read for the names asked for: none yet.
+    expect(library.names()).toHaveLength(150_000);
+    expect(unknown()).toHaveLength(0);
+    expect(library.get('s7')?.failure).toMatch(/bogus/);
+    expect(unknown()).toHaveLength(1);
+    for (const name of library.names()) library.get(name);
+    expect(unknown()).toHaveLength(150_000);
   });
 });
 

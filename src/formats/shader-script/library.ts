@@ -1,7 +1,7 @@
 /** Several scripts joined with the engine's precedence, and what a surface draws from them. */
 import { asciiLower } from '../q3.js';
 import { imageCandidates } from '../shader-path.js';
-import { checkOptions, parseShaderScript, shaderLookupName } from './parse.js';
+import { checkOptions, type IndexedScript, indexShaderScript, shaderLookupName } from './parse.js';
 import type {
   ShaderDefinition,
   ShaderDiagnostic,
@@ -12,30 +12,70 @@ import type {
 } from './types.js';
 import { MAX_SHADER_FILES } from './types.js';
 
-class Library implements ShaderLibrary {
-  readonly diagnostics: ShaderDiagnostic[] = [];
-  readonly #byName = new Map<string, ShaderDefinition>();
+/** SHADOWED diagnostics kept; past this, one more says how many there were. */
+const MAX_SHADOWED = 1000;
 
-  add(definition: ShaderDefinition): void {
-    const winner = this.#byName.get(definition.name);
+class Library implements ShaderLibrary {
+  /** The library's own diagnostics (files left out), before the scripts'. */
+  readonly #own: ShaderDiagnostic[] = [];
+  readonly #shadowed: ShaderDiagnostic[] = [];
+  #moreShadowed = 0;
+  readonly #scripts: IndexedScript[] = [];
+  readonly #byName = new Map<string, { script: IndexedScript; index: number }>();
+
+  report(diagnostic: ShaderDiagnostic): void {
+    this.#own.push(diagnostic);
+  }
+
+  addScript(script: IndexedScript): void {
+    this.#scripts.push(script);
+  }
+
+  add(script: IndexedScript, index: number): void {
+    const shader = script.shaders[index];
+    const winner = this.#byName.get(shader.name);
     if (winner === undefined) {
-      this.#byName.set(definition.name, definition);
+      this.#byName.set(shader.name, { script, index });
       return;
     }
-    this.diagnostics.push({
+    if (this.#shadowed.length === MAX_SHADOWED) {
+      this.#moreShadowed++;
+      return;
+    }
+    const first = winner.script.shaders[winner.index];
+    this.#shadowed.push({
       code: 'SHADOWED',
-      file: definition.file,
-      line: definition.line,
-      message: `shader '${definition.name}' is hidden by its definition in ${winner.file || 'the same text'} line ${winner.line}`,
+      file: shader.file,
+      line: shader.line,
+      message: `shader '${shader.name}' is hidden by its definition in ${first.file || 'the same text'} line ${first.line}`,
     });
   }
 
   get(name: string): ShaderDefinition | undefined {
-    return name === '' ? undefined : this.#byName.get(shaderLookupName(name));
+    if (name === '') return undefined;
+    const found = this.#byName.get(shaderLookupName(name));
+    return found?.script.define(found.index);
   }
 
   names(): string[] {
     return [...this.#byName.keys()];
+  }
+
+  /** The files left out, each script's (its definitions' as they are read), then the shadowed. */
+  get diagnostics(): readonly ShaderDiagnostic[] {
+    const all = [...this.#own];
+    for (const script of this.#scripts) for (const d of script.diagnostics) all.push(d);
+    for (const d of this.#shadowed) all.push(d);
+    if (this.#moreShadowed > 0) {
+      const last = this.#shadowed[this.#shadowed.length - 1];
+      all.push({
+        code: 'SHADOWED',
+        file: last.file,
+        line: last.line,
+        message: `and ${this.#moreShadowed} more shaders hidden by earlier definitions (not listed)`,
+      });
+    }
+    return all;
   }
 }
 
@@ -72,7 +112,7 @@ export function buildShaderLibrary(
     if ('unreadable' in file) {
       // The engine lists the file, fails to read it and goes on without it.
       seen.add(key);
-      library.diagnostics.push({
+      library.report({
         code: 'IGNORED_FILE',
         file: path,
         line: 1,
@@ -87,7 +127,7 @@ export function buildShaderLibrary(
         ? `past the engine's ${MAX_SHADER_FILES} shader files`
         : undefined;
     if (reason !== undefined) {
-      library.diagnostics.push({
+      library.report({
         code: 'IGNORED_FILE',
         file: path,
         line: 1,
@@ -98,12 +138,13 @@ export function buildShaderLibrary(
     seen.add(key);
     listed.push({ path, text });
   }
-  const scripts = listed.map(({ path, text }) => parseShaderScript(text, path, options));
-  // One push per diagnostic: a spread of ~150k arguments overflows the call stack.
-  for (const script of scripts) for (const d of script.diagnostics) library.diagnostics.push(d);
+  // Each script's names are indexed now; a definition is read when a surface asks for it.
+  const scripts = listed.map(({ path, text }) => indexShaderScript(text, path, options));
+  for (const script of scripts) library.addScript(script);
   for (let i = scripts.length - 1; i >= 0; i--) {
-    for (const definition of scripts[i].shaders) library.add(definition);
-    if (scripts[i].endsIndex) break;
+    const script = scripts[i];
+    for (let k = 0; k < script.shaders.length; k++) library.add(script, k);
+    if (script.endsIndex) break;
   }
   return library;
 }
