@@ -6,6 +6,7 @@
  * the view) and in localStorage (a visit resumes the last one).
  */
 import { Box3, Vector3 } from 'three';
+import { ContentBudget } from '../formats/budget.js';
 import { defaultPick } from '../formats/catalogue.js';
 import { messageOf } from '../formats/error.js';
 import { positionsToYUp } from '../formats/md3/coords.js';
@@ -13,7 +14,7 @@ import { parseMD3 } from '../formats/md3/read.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { ContentCache } from '../three/content.js';
 import { fetchBytes, loadFromURL } from '../view/remote.js';
-import type { Settings } from '../view/settings.js';
+import { budgetOf, type Settings } from '../view/settings.js';
 import { loadStrokes, strokeTexture } from '../view/strokes.js';
 import { onReadProgress } from './drop.js';
 import { listenForFiles, listenForKeys, listenForLightDrag } from './input.js';
@@ -144,14 +145,14 @@ async function open(files: VFSFile[], label: string): Promise<void> {
     setStatus(`Loading ${label}…`, 'loading');
     try {
       const bytes = await files[0].read!();
-      const model = parseMD3(bytes);
+      const model = parseMD3(bytes, { file: label, largeModels: params.largeModels });
       await show({ kind: 'model', model, label }, label);
     } catch (error) {
       setStatus(`${label}: ${messageOf(error)}`, 'error');
     }
     return;
   }
-  const vfs = new VirtualFS();
+  const vfs = new VirtualFS({ budget: new ContentBudget(budgetOf(params)) });
   const result = await vfs.addFiles(await withProgress(files), label);
   if (
     result.problems.length > 0 &&
@@ -235,7 +236,8 @@ listenForKeys(viewer, (mode) => {
  */
 async function startFromURL(url: string, settings?: Partial<Settings>): Promise<void> {
   if (/\.md3$/i.test(url)) {
-    const model = parseMD3(await fetchBytes(url), { file: url });
+    const bytes = await fetchBytes(url, { budget: new ContentBudget(budgetOf(params)) });
+    const model = parseMD3(bytes, { file: url, largeModels: params.largeModels });
     // A bare model from a URL holds a frame (0 unless frame= says), framed on its bounds.
     params.frame ??= 0;
     await viewer.show({ kind: 'model', model, label: url }, false);
@@ -248,6 +250,7 @@ async function startFromURL(url: string, settings?: Partial<Settings>): Promise<
     skin: params.skin,
     // The sample is served as plain files: no request for a listing it cannot answer.
     listing: settings ? 'fallback' : 'first',
+    budget: budgetOf(params),
     onProgress: (fraction) => {
       progress.hidden = fraction >= 1;
       progress.value = fraction;

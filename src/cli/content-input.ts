@@ -7,6 +7,7 @@
 import { readdir, stat } from 'node:fs/promises';
 import { join, relative, resolve, sep } from 'node:path';
 import { type AnimationConfig, parseAnimationCfg } from '../formats/animation-cfg.js';
+import { type BudgetLimits, ContentBudget } from '../formats/budget.js';
 import { catalogue, PLAYER_PARTS, type PlayerModel } from '../formats/catalogue.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
@@ -65,8 +66,9 @@ export async function readFolder(path: string): Promise<FolderFiles> {
 export async function readPlayerInput(
   source: { archive: string; member: string } | { folder: string },
   skin: string,
+  budget?: Partial<BudgetLimits>,
 ): Promise<PlayerInput> {
-  const vfs = new VirtualFS();
+  const vfs = new VirtualFS({ budget: new ContentBudget(budget) });
   let archive: Uint8Array | undefined;
   let folder: FolderFiles | undefined;
   let name: string;
@@ -98,7 +100,8 @@ export async function readPlayerInput(
       `player ${player.name} has no skin "${skin}": ${player.skins.map((s) => s.name).join(', ') || 'none'}`,
     );
   }
-  const read = async (path: string) => parseMD3(await vfs.read(path), { file: path });
+  const read = async (path: string) =>
+    parseMD3(await vfs.read(path), { file: path, largeModels: vfs.budget.limits.largeModels });
   const [lower, upper, head] = await Promise.all(
     PLAYER_PARTS.map((part) => read(player.parts[part].path)),
   );

@@ -53,6 +53,8 @@ A path that exists as a file is always taken whole, so names containing ":" work
 Options for inspect:
   --json          one JSON document per model, one per line (JSON Lines)
   --vertices N    list the first N vertices of frame 0 of each surface (firstVertices)
+  --large-models  read models past the format's maxima (1024 frames, 32 surfaces, 4096
+                  vertices, 8192 triangles), which are refused otherwise
   -h, --help      print this help
 
 Exit status: 0 success, 1 an input could not be read or parsed (one line on stderr per
@@ -97,6 +99,11 @@ class Reporter {
   }
 }
 
+/** What inspect reads with: the summary's options, and whether large models are read. */
+interface InspectOptions extends SummaryOptions {
+  readonly largeModels: boolean;
+}
+
 /** Runs `fn`; a user-facing error is reported under `label`, anything else is a bug and rethrown. */
 function attempt<T>(report: Reporter, label: string, fn: () => T): T | undefined {
   try {
@@ -125,6 +132,7 @@ function archiveLODDiagnostics(
   archive: PK3Archive,
   basePath: string,
   base: MD3Model,
+  options: InspectOptions,
 ): MD3Diagnostic[] {
   const paths = archive.list('.md3').map((e) => e.path);
   const group = groupLODs(paths).find((g) => g.base === basePath);
@@ -132,7 +140,7 @@ function archiveLODDiagnostics(
   const lods: MD3Model[] = [];
   for (const path of group.lods) {
     try {
-      lods.push(parseMD3(archive.read(path)));
+      lods.push(parseMD3(archive.read(path), { largeModels: options.largeModels }));
     } catch (error) {
       if (userMessage(error) === undefined) throw error;
     }
@@ -144,7 +152,7 @@ function inspectArchive(
   report: Reporter,
   label: string,
   bytes: Uint8Array,
-  options: SummaryOptions,
+  options: InspectOptions,
 ): void {
   const archive = attempt(report, label, () => PK3Archive.open(bytes));
   if (archive === undefined) return;
@@ -158,7 +166,9 @@ function inspectArchive(
   const byPath = new Map(entries.map((e) => [e.path, e]));
   const memberLabel = (path: string) => `${label}:${byPath.get(path)?.name ?? path}`;
   const parse = (path: string) =>
-    attempt(report, memberLabel(path), () => parseMD3(archive.read(path)));
+    attempt(report, memberLabel(path), () =>
+      parseMD3(archive.read(path), { largeModels: options.largeModels }),
+    );
 
   // Parse a group at a time so that at most one player part's models are in memory at once.
   const results = new Map<string, ModelSummary | undefined>();
@@ -192,26 +202,28 @@ async function inspectPlayer(
   report: Reporter,
   arg: string,
   source: { archive: string; member: string } | { folder: string },
+  options: InspectOptions,
 ): Promise<void> {
   try {
-    report.player(summarizePlayer(arg, await readPlayerInput(source, 'default')));
+    const input = await readPlayerInput(source, 'default', { largeModels: options.largeModels });
+    report.player(summarizePlayer(arg, input));
   } catch (error) {
     report.error(arg, userMessage(error) ?? messageOf(error));
   }
 }
 
-async function inspectTarget(report: Reporter, arg: string, options: SummaryOptions) {
+async function inspectTarget(report: Reporter, arg: string, options: InspectOptions) {
   const target = splitTarget(arg, isFileSync);
   const folder = await stat(target.kind === 'file' ? target.path : '').then(
     (s) => s.isDirectory(),
     () => false,
   );
   if (target.kind === 'file' && folder) {
-    await inspectPlayer(report, arg, { folder: target.path });
+    await inspectPlayer(report, arg, { folder: target.path }, options);
     return;
   }
   if (target.kind === 'member' && !/\.md3$/i.test(target.member)) {
-    await inspectPlayer(report, arg, target);
+    await inspectPlayer(report, arg, target, options);
     return;
   }
   if (target.kind === 'file') {
@@ -221,7 +233,7 @@ async function inspectTarget(report: Reporter, arg: string, options: SummaryOpti
       inspectArchive(report, arg, bytes, options);
       return;
     }
-    const model = attempt(report, arg, () => parseMD3(bytes));
+    const model = attempt(report, arg, () => parseMD3(bytes, { largeModels: options.largeModels }));
     if (model !== undefined) report.model(summarizeModel(arg, model, options));
     return;
   }
@@ -236,9 +248,11 @@ async function inspectTarget(report: Reporter, arg: string, options: SummaryOpti
     return;
   }
   const label = `${target.archive}:${entry.name}`;
-  const model = attempt(report, label, () => parseMD3(archive.read(entry)));
+  const model = attempt(report, label, () =>
+    parseMD3(archive.read(entry), { largeModels: options.largeModels }),
+  );
   if (model === undefined) return;
-  const lodDiagnostics = archiveLODDiagnostics(archive, entry.path, model);
+  const lodDiagnostics = archiveLODDiagnostics(archive, entry.path, model, options);
   report.model(summarizeModel(label, model, options, lodDiagnostics));
 }
 
@@ -268,7 +282,10 @@ async function inspect(args: string[], io: CLIIO): Promise<number> {
     return EXIT_OK;
   }
   if (positionals.length === 0) throw new UsageError('inspect: no file given');
-  const options: SummaryOptions = { vertices: parseVertices(values.vertices) };
+  const options: InspectOptions = {
+    vertices: parseVertices(values.vertices),
+    largeModels: values['large-models'] === true,
+  };
   const report = new Reporter(io, values.json === true);
   for (const arg of positionals) await inspectTarget(report, arg, options);
   return report.failed ? EXIT_INPUT : EXIT_OK;
@@ -282,6 +299,7 @@ function parseInspectArgs(args: string[]) {
     options: {
       json: { type: 'boolean' },
       vertices: { type: 'string' },
+      'large-models': { type: 'boolean' },
       help: { type: 'boolean', short: 'h' },
     },
   });

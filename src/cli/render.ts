@@ -11,12 +11,19 @@ import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
 import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
+import { type BudgetLimits, ContentBudget } from '../formats/budget.js';
 import { catalogue, defaultPick } from '../formats/catalogue.js';
 import { messageOf } from '../formats/error.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import { normalizePK3Path, PK3Archive } from '../formats/pk3.js';
 import { VirtualFS } from '../formats/vfs.js';
-import { readSettings, SETTINGS, type SettingKey, settingsFor } from '../view/settings.js';
+import {
+  budgetOf,
+  readSettings,
+  SETTINGS,
+  type SettingKey,
+  settingsFor,
+} from '../view/settings.js';
 import { settingsHelp, wrap } from '../view/settings-docs.js';
 import { CHROMIUM_ARGS, CHROMIUM_PATH } from './chromium.js';
 import {
@@ -177,9 +184,16 @@ async function readInput(
   values: Record<string, string | boolean | undefined>,
 ): Promise<{ input: Input; query: Record<string, string> }> {
   let target = splitTarget(arg, isFileSync);
+  // The budget the flags give (checked already by settingsQuery), for what is read here too.
+  const budget = budgetOf(
+    readSettings((name) => (typeof values[name] === 'string' ? values[name] : undefined), {
+      face: 'cli',
+      warn: () => {},
+    }),
+  );
   // A bare archive: what the page and the element show first of it.
   if (target.kind === 'file' && (await isArchiveFile(target.path))) {
-    target = await firstInArchive(target.path);
+    target = await firstInArchive(target.path, budget);
   }
   const skin = typeof values.skin === 'string' ? values.skin.toLowerCase() : 'default';
   const asPlayer =
@@ -196,7 +210,7 @@ async function readInput(
       }
     }
     const bytes = await readModel(target);
-    parseMD3(bytes);
+    parseMD3(bytes, { file: arg, largeModels: budget.largeModels });
     return {
       input: new Map([['/__input/model.md3', async () => bytes]]),
       query: { model: '/__input/model.md3' },
@@ -205,6 +219,7 @@ async function readInput(
   const player = await readPlayerInput(
     target.kind === 'member' ? target : { folder: target.path },
     skin,
+    budget,
   );
   for (const [flag, key] of SETTING_FLAGS) {
     if (!ANIMATION_SETTINGS.has(key)) continue;
@@ -243,8 +258,8 @@ async function isArchiveFile(path: string): Promise<boolean> {
 }
 
 /** The archive's member {@link defaultPick} chooses: its first player, else its first model. */
-async function firstInArchive(path: string): Promise<Target> {
-  const vfs = new VirtualFS();
+async function firstInArchive(path: string, budget: BudgetLimits): Promise<Target> {
+  const vfs = new VirtualFS({ budget: new ContentBudget(budget) });
   vfs.addPK3(await readInputFile(path), path);
   const pick = defaultPick(catalogue(vfs));
   if (pick === undefined) throw new Error('no MD3 models in it');

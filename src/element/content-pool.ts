@@ -3,6 +3,7 @@
  * file (the same pk3 with any `#path`, or the same folder or .md3 with the same skin) fetch and
  * parse it once and share its textures; it is freed when the last of them lets go.
  */
+import type { BudgetLimits } from '../formats/budget.js';
 import { loadFromURL, pickInArchive, type RemoteContent, splitSource } from '../view/remote.js';
 
 interface Entry {
@@ -35,7 +36,10 @@ export class ContentPool {
    * the shared download's progress (at once, if it is under way). The promise rejects as
    * {@link loadFromURL} does; a rejected entry is dropped, so asking again retries.
    */
-  acquire(src: string, options: { skin: string; onProgress?: (fraction: number) => void }): Lease {
+  acquire(
+    src: string,
+    options: { skin: string; budget?: BudgetLimits; onProgress?: (fraction: number) => void },
+  ): Lease {
     const { url, inside } = splitSource(src);
     // A malformed %-escape is loadFromURL's to report (BAD_URL, naming src), not a URIError here.
     let pathname = url.pathname;
@@ -43,7 +47,9 @@ export class ContentPool {
       pathname = decodeURIComponent(pathname);
     } catch {}
     const archive = /\.pk3$/i.test(pathname);
-    const key = archive ? url.href : `${url.href}\n${options.skin}`;
+    // Elements with other budgets read the content each under their own.
+    const budget = options.budget === undefined ? '' : `\n${JSON.stringify(options.budget)}`;
+    const key = `${archive ? url.href : `${url.href}\n${options.skin}`}${budget}`;
     let entry = this.#entries.get(key);
     if (!entry) {
       const abort = new AbortController();
@@ -57,6 +63,7 @@ export class ContentPool {
         loading: loadFromURL(archive ? url.href : src, {
           skin: options.skin,
           signal: abort.signal,
+          ...(options.budget ? { budget: options.budget } : {}),
           onProgress: (fraction) => {
             created.progress = fraction;
             for (const l of listeners) l(fraction);

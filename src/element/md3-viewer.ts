@@ -17,7 +17,13 @@ import type { AnimationName } from '../formats/animation.js';
 import { MD3ToonError, type MD3ToonErrorCategory, messageOf } from '../formats/error.js';
 import type { ContentDiagnostic } from '../three/content.js';
 import { renderToBlob, type SnapshotOptions } from '../three/snapshot.js';
-import { type Apply, SETTINGS, type SettingProperties, type Settings } from '../view/settings.js';
+import {
+  type Apply,
+  budgetOf,
+  SETTINGS,
+  type SettingProperties,
+  type Settings,
+} from '../view/settings.js';
 import { Stage } from '../view/stage.js';
 import { loadStrokes } from '../view/strokes.js';
 import {
@@ -42,6 +48,11 @@ export type MD3ViewerErrorCode =
   | 'PARSE_ERROR'
   /** The content holds no such player, skin or model. */
   | 'NOT_FOUND'
+  /**
+   * Over a limit: one of the content's budgets (`max-download` and the others), an MD3 past the
+   * format's maxima without `large-models`, an image or archive entry over its size limit.
+   */
+  | 'TOO_LARGE'
   /** The shared WebGL context was lost; the element draws again when it is restored. */
   | 'CONTEXT_LOST'
   /** The browser gives no WebGL2 context. */
@@ -84,7 +95,7 @@ export interface MD3ViewerEventMap {
 const CATEGORY_CODES: Readonly<Record<MD3ToonErrorCategory, MD3ViewerErrorCode>> = Object.freeze({
   parse: 'PARSE_ERROR',
   unsupported: 'PARSE_ERROR',
-  limit: 'PARSE_ERROR',
+  limit: 'TOO_LARGE',
   'not-found': 'NOT_FOUND',
   io: 'LOAD_FAILED',
   input: 'LOAD_FAILED',
@@ -360,6 +371,12 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
       case 'load':
         this.#queueRebuild();
         return;
+      case 'content':
+        // Read again under the new budget: what it refused may load now.
+        this.#loadedSrc = undefined;
+        this.#loadingSrc = undefined;
+        this.#maybeLoad();
+        return;
     }
     this.#invalidate();
   }
@@ -592,6 +609,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     try {
       lease = contentPool.acquire(src, {
         skin: this.#settings().skin,
+        budget: budgetOf(this.#settings()),
         onProgress: (fraction) => {
           if (token === this.#loadToken) this.#setProgress(fraction, src);
         },

@@ -4,6 +4,7 @@
  * (FS_AddGameDirectory in code/qcommon/files.c).
  */
 
+import { ContentBudget } from './budget.js';
 import {
   MD3ToonError,
   type MD3ToonErrorCategory,
@@ -105,6 +106,15 @@ export interface VFSStats {
   readonly bytesInflated: number;
 }
 
+/** Options of {@link VirtualFS}. */
+export interface VFSOptions {
+  /**
+   * What the content may cost (default: a new {@link ContentBudget} with the defaults): each
+   * archive entry read is counted against its `inflated` total before it is inflated.
+   */
+  readonly budget?: ContentBudget;
+}
+
 /** The part of a {@link VirtualFS} that lookups need: a PK3Archive fits it too. */
 export interface FileLookup {
   has(path: string): boolean;
@@ -153,12 +163,18 @@ const PK3DIR = '.pk3dir';
  * const skin = parseSkin(await vfs.readText('models/players/sarge/head_default.skin'));
  */
 export class VirtualFS implements FileLookup {
+  /** What this content may cost, shared with everything that reads it. */
+  readonly budget: ContentBudget;
   readonly #batches: Batch[] = [];
   readonly #problems: VFSProblem[] = [];
   #index: Map<string, Resolved> | undefined;
   #generation = 0;
   #inflated = 0;
   #bytesInflated = 0;
+
+  constructor(options: VFSOptions = {}) {
+    this.budget = options.budget ?? new ContentBudget();
+  }
 
   /** Counts the mounts: it changes whenever what the VFS holds may have changed. */
   get generation(): number {
@@ -259,7 +275,8 @@ export class VirtualFS implements FileLookup {
    * {@link stats}; a loose file's bytes are returned as given (not copied) or read now.
    *
    * @throws {@link VFSError} `NOT_FOUND`, `NO_CONTENT` or `READ_FAILED`; {@link PK3Error} for an
-   *   archive entry that fails its checks
+   *   archive entry that fails its checks; {@link BudgetError} when the entry's size would pass
+   *   the budget's `inflated` total (each read counts, a failed one too)
    */
   async read(path: string): Promise<Uint8Array> {
     const found = this.#lookup().get(normalizeQ3Path(path));
@@ -267,10 +284,26 @@ export class VirtualFS implements FileLookup {
       throw new VFSError('NOT_FOUND', 'not found in any source', { file: path });
     const { item } = found;
     if (item.kind === 'file') return readLoose(item.file, path);
+    // An entry that failed before fails again at no cost: not counted twice.
+    if (item.archive.failure(item.entry) === undefined) {
+      this.budget.charge('inflated', item.entry.size, path);
+    }
     const data = item.archive.read(item.entry);
     this.#inflated++;
     this.#bytesInflated += data.length;
     return data;
+  }
+
+  /**
+   * The size in bytes of the file `path` resolves to, when known before reading it: an archive
+   * entry's declared size, a loose file's given bytes; undefined for a loose file read on demand
+   * or a path nothing has.
+   */
+  size(path: string): number | undefined {
+    const found = this.#lookup().get(normalizeQ3Path(path));
+    if (found === undefined) return undefined;
+    const { item } = found;
+    return item.kind === 'entry' ? item.entry.size : item.file.bytes?.length;
   }
 
   /**

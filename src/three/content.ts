@@ -6,6 +6,7 @@
 import type { Texture } from 'three';
 import { type Catalogue, catalogue, resolveSurfaceShader } from '../formats/catalogue.js';
 import { MD3ToonError, messageOf } from '../formats/error.js';
+import { checkImageSize, type DecodedImage, imageDimensions, imageKind } from '../formats/image.js';
 import type { MD3Surface } from '../formats/md3/types.js';
 import {
   buildShaderLibrary,
@@ -86,18 +87,23 @@ export class ContentCache {
   shaders(): Promise<ShaderLibrary> {
     this.#shaders ??= (async () => {
       const paths = this.vfs.list('scripts/').filter((p) => p.endsWith('.shader'));
-      // A script that cannot be read (a bad CRC, say) is left out with a diagnostic; the others
-      // stay, as the engine drops one file and carries on.
-      const files = await Promise.all(
-        paths.map(async (path): Promise<ShaderFile> => {
-          try {
-            return { path, text: await this.vfs.readText(path) };
-          } catch (error) {
-            if (!(error instanceof MD3ToonError)) throw error;
-            return { path, unreadable: error.message };
-          }
-        }),
-      );
+      const budget = this.vfs.budget;
+      // A script that cannot be read (a bad CRC, say) or would pass the shader text budget is
+      // left out with a diagnostic; the others stay, as the engine drops one file and carries on.
+      // One at a time, each counted before it is read: past the budget nothing more is inflated.
+      const files: ShaderFile[] = [];
+      for (const path of paths) {
+        try {
+          const size = this.vfs.size(path);
+          if (size !== undefined) budget.charge('shaderText', size, path);
+          const text = await this.vfs.readText(path);
+          if (size === undefined) budget.charge('shaderText', text.length, path);
+          files.push({ path, text });
+        } catch (error) {
+          if (!(error instanceof MD3ToonError)) throw error;
+          files.push({ path, unreadable: error.detail });
+        }
+      }
       return buildShaderLibrary(files);
     })();
     // A failure is not kept: the next call tries again.
@@ -107,12 +113,31 @@ export class ContentCache {
     return this.#shaders;
   }
 
-  /** The texture and average colour of an image file (rejects with ImageError or VFSError). */
+  /**
+   * The texture and average colour of an image file, its pixels counted against the budget's
+   * `texturePixels` before it is decoded (rejects with ImageError, VFSError, PK3Error or
+   * BudgetError; a failure is not kept, so a later call tries again).
+   */
   image(path: string): Promise<LoadedImage> {
     let image = this.#images.get(path);
     if (!image) {
       image = (async () => {
-        const decoded = await decodeImage(await this.vfs.read(path), path, this.#decoder);
+        const bytes = await this.vfs.read(path);
+        const kind = imageKind(path, bytes);
+        let pixels = 0;
+        if (kind !== undefined) {
+          const { width, height } = imageDimensions(bytes, kind, path);
+          checkImageSize({ width, height }, {}, path, kind);
+          this.vfs.budget.charge('texturePixels', width * height, path);
+          pixels = width * height;
+        }
+        let decoded: DecodedImage;
+        try {
+          decoded = await decodeImage(bytes, path, this.#decoder);
+        } catch (error) {
+          this.vfs.budget.release('texturePixels', pixels);
+          throw error;
+        }
         const { data, width, height } = decoded;
         return {
           texture: imageTexture(decoded, { name: path }),
@@ -121,6 +146,10 @@ export class ContentCache {
         };
       })();
       this.#images.set(path, image);
+      const kept = image;
+      kept.catch(() => {
+        if (this.#images.get(path) === kept) this.#images.delete(path);
+      });
     }
     return image;
   }

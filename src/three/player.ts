@@ -357,7 +357,10 @@ export async function loadPlayer(
   const diagnostics: ContentDiagnostic[] = [];
 
   const readModel = async (path: string): Promise<MD3Model> => {
-    const model = parseMD3(await vfs.read(path), { file: path });
+    const model = parseMD3(await vfs.read(path), {
+      file: path,
+      largeModels: vfs.budget.limits.largeModels,
+    });
     model.name ||= path;
     return model;
   };
@@ -396,20 +399,53 @@ export async function loadPlayer(
     }
   };
 
-  const partFiles = (part: PlayerPart) =>
-    levels.map((level) =>
+  const partFiles = (part: PlayerPart, wanted: number[]) =>
+    wanted.map((level) =>
       level === 0
         ? info.parts[part].path
         : info.parts[part].path.replace(/\.md3$/, `_${level}.md3`),
     );
-  const [animations, ...parts] = await Promise.all([
-    readAnimations(),
-    ...PLAYER_PARTS.map(async (part) => {
-      const files = partFiles(part);
-      const [skin, models] = await Promise.all([readSkin(part), Promise.all(files.map(readModel))]);
-      return { part, files, skin, models };
-    }),
-  ]);
+  // A LOD model that does not load costs its level only (a diagnostic); level 0 must load.
+  const readLevel = async (path: string, level: number): Promise<MD3Model | undefined> => {
+    try {
+      return await readModel(path);
+    } catch (error) {
+      if (level === 0 || !(error instanceof MD3ToonError)) throw error;
+      diagnostics.push({
+        code: 'BAD_LOD',
+        where: path,
+        message: `${messageOf(error)}; LOD ${level} is left out`,
+      });
+      return undefined;
+    }
+  };
+  const readParts = (wanted: number[]) =>
+    Promise.all(
+      PLAYER_PARTS.map(async (part) => {
+        const files = partFiles(part, wanted);
+        const [skin, models] = await Promise.all([
+          readSkin(part),
+          Promise.all(files.map((f, i) => readLevel(f, wanted[i]))),
+        ]);
+        return { part, files, skin, models };
+      }),
+    );
+  const [animations, read] = await Promise.all([readAnimations(), readParts(levels)]);
+  let shownLod = lod;
+  const kept = levels.flatMap((_, i) => (read.every((p) => p.models[i]) ? [i] : []));
+  let shownLevels = kept.map((i) => levels[i]);
+  let parts = read.map(({ part, files, skin, models }) => ({
+    part,
+    skin,
+    files: kept.map((i) => files[i]),
+    models: kept.map((i) => models[i] as MD3Model),
+  }));
+  if (kept.length === 0) {
+    // The one level asked for is broken: the player at level 0, as the engine falls back.
+    shownLod = 0;
+    shownLevels = [0];
+    parts = (await readParts([0])).map((p) => ({ ...p, models: p.models as MD3Model[] }));
+  }
 
   const objects = {} as Record<PlayerPart, MD3Object[]>;
   for (const { part, files, skin, models } of parts) {
@@ -418,12 +454,12 @@ export async function loadPlayer(
       models.map(async (model, i) => {
         const looks = await content.looks(model.surfaces, skin, files[i], diagnostics);
         const object = new MD3Object(model, { ...options, look: (s) => looks.get(s.name) });
-        object.name = `${info.name} ${part}${levels[i] ? `_${levels[i]}` : ''}`;
+        object.name = `${info.name} ${part}${shownLevels[i] ? `_${shownLevels[i]}` : ''}`;
         return object;
       }),
     );
   }
-  return new MD3Player(info, skinName, objects, animations, lod, diagnostics);
+  return new MD3Player(info, skinName, objects, animations, shownLod, diagnostics);
 }
 
 /** LOD models whose frames or tags differ from the base model's, and missing attachment tags. */
@@ -472,7 +508,10 @@ export async function loadModel(
   options: Omit<MD3ObjectOptions, 'look'> = {},
 ): Promise<LoadedModel> {
   const diagnostics: ContentDiagnostic[] = [];
-  const model = parseMD3(await content.vfs.read(path), { file: path });
+  const model = parseMD3(await content.vfs.read(path), {
+    file: path,
+    largeModels: content.vfs.budget.limits.largeModels,
+  });
   const looks = await content.looks(model.surfaces, undefined, path, diagnostics);
   const object = new MD3Object(model, { ...options, look: (s) => looks.get(s.name) });
   object.name = path;

@@ -2,6 +2,7 @@
  * HTTP for the view's loaders: one URL fetched whole with byte progress, summed over several
  * requests, and the one error for a URL that could not be read or holds nothing to show.
  */
+import type { ContentBudget } from '../formats/budget.js';
 import {
   MD3ToonError,
   type MD3ToonErrorCategory,
@@ -92,7 +93,10 @@ export class Progress {
 /**
  * Fetches `url` whole, reporting `(bytesRead, bytesExpected)` as it arrives (expected from
  * Content-Length; 0 when the server does not say).
- * @throws RemoteError `HTTP` for an error status or a failed request; the signal's reason when aborted
+ * With a `budget`, every byte read counts against its `download` total: a Content-Length over
+ * what is left stops before the body, and a body that passes it stops there.
+ * @throws RemoteError `HTTP` for an error status or a failed request; BudgetError past the
+ *   budget; the signal's reason when aborted
  */
 export async function fetchBytes(
   url: string,
@@ -100,10 +104,11 @@ export async function fetchBytes(
     signal?: AbortSignal;
     onBytes?: (done: number, total: number) => void;
     fetch?: typeof fetch;
+    budget?: ContentBudget;
   } = {},
 ): Promise<Uint8Array> {
   const response = await request(url, options);
-  return readBody(url, response, options.onBytes);
+  return readBody(url, response, options.onBytes, options.budget);
 }
 
 async function request(
@@ -147,29 +152,43 @@ async function readBody(
   url: string,
   response: Response,
   onBytes: ((done: number, total: number) => void) | undefined,
+  budget: ContentBudget | undefined,
 ): Promise<Uint8Array> {
   const length = Number(response.headers.get('content-length') ?? 0);
   // Compressed answers give the compressed length: not a total to count decoded bytes against.
   const encoded = (response.headers.get('content-encoding') ?? 'identity') !== 'identity';
   const total = Number.isFinite(length) && !encoded ? length : 0;
+  if (budget && total > budget.left('download')) {
+    await response.body?.cancel();
+    budget.charge('download', total, url);
+  }
   const reader = response.body?.getReader();
   if (!reader) {
     const bytes = new Uint8Array(await response.arrayBuffer());
+    budget?.charge('download', bytes.length, url);
     onBytes?.(bytes.length, bytes.length);
     return bytes;
   }
   const chunks: Uint8Array[] = [];
   let done = 0;
   onBytes?.(0, total);
+  let overBudget = false;
   try {
     for (;;) {
       const next = await reader.read();
       if (next.done) break;
+      if (budget && next.value.length > budget.left('download')) {
+        await reader.cancel();
+        overBudget = true;
+        budget.charge('download', next.value.length, url);
+      }
+      budget?.charge('download', next.value.length, url);
       chunks.push(next.value);
       done += next.value.length;
       onBytes?.(done, total);
     }
   } catch (error) {
+    if (overBudget) throw error;
     throw new RemoteError('HTTP', `reading failed (${messageOf(error)})`, {
       file: url,
       cause: error,

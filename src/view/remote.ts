@@ -9,6 +9,7 @@
  * `.skin` files, then every image the skins and the models name, looked for from the game
  * folder above the URL's `models/` (and beside the model when the URL has none).
  */
+import { type BudgetLimits, ContentBudget } from '../formats/budget.js';
 import { defaultPick, PLAYER_PARTS } from '../formats/catalogue.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
@@ -44,6 +45,11 @@ export interface RemoteOptions {
    * when there is no lower.md3 (so a plain static server sees no request that fails).
    */
   listing?: 'first' | 'fallback';
+  /**
+   * What the content may cost (defaults: {@link BUDGET_DEFAULTS}): every byte downloaded for it
+   * counts against `download`, and the content's VirtualFS and ContentCache keep counting.
+   */
+  budget?: Partial<BudgetLimits>;
 }
 
 /** What a URL gave: a source for {@link Stage.show}, and the player or model it names. */
@@ -99,21 +105,23 @@ export async function loadFromURL(
   const { url, inside } = splitSource(src, options.base);
   const pathname = decodeSource(src, url.pathname);
   const progress = new Progress(options.onProgress);
+  const budget = new ContentBudget(options.budget);
   const get = (u: string) =>
     fetchBytes(u, {
       ...(options.signal ? { signal: options.signal } : {}),
       ...(options.fetch ? { fetch: options.fetch } : {}),
       onBytes: progress.track(u),
+      budget,
     });
   let result: RemoteContent;
   if (/\.pk3$/i.test(pathname)) {
-    const vfs = new VirtualFS();
+    const vfs = new VirtualFS({ budget });
     vfs.addPK3(await get(url.href), pathname.slice(pathname.lastIndexOf('/') + 1));
     result = { source: pickInArchive(new ContentCache(vfs), src, inside) };
   } else if (/\.md3$/i.test(pathname)) {
-    result = await md3FromURL(url, pathname, get);
+    result = await md3FromURL(url, pathname, get, budget);
   } else if (pathname.endsWith('/')) {
-    result = { source: await folderFromURL(url, pathname, get, options) };
+    result = { source: await folderFromURL(url, pathname, get, options, budget) };
   } else {
     throw new RemoteError('BAD_URL', 'expected a .md3, a .pk3 or a folder ending in /', {
       file: src,
@@ -222,9 +230,14 @@ function below(base: URL, path: string): string | undefined {
     : undefined;
 }
 
-async function md3FromURL(url: URL, pathname: string, get: Get): Promise<RemoteContent> {
+async function md3FromURL(
+  url: URL,
+  pathname: string,
+  get: Get,
+  budget: ContentBudget,
+): Promise<RemoteContent> {
   const bytes = await get(url.href);
-  const model = parseMD3(bytes, { file: pathname });
+  const model = parseMD3(bytes, { file: pathname, largeModels: budget.limits.largeModels });
   const root = gameRoot(url, pathname);
   const slash = pathname.lastIndexOf('/');
   // Mounted where the game has it: from the URL's models/ on, else as its folder's.
@@ -233,7 +246,7 @@ async function md3FromURL(url: URL, pathname: string, get: Get): Promise<RemoteC
     : normalizeQ3Path(`${folderMount(pathname.slice(0, slash + 1))}${pathname.slice(slash + 1)}`);
   const shaderNames = model.surfaces.flatMap((s) => s.shaders.map((sh) => sh.name));
   const images = await fetchImages(shaderNames, root, new URL('./', url), get);
-  const vfs = new VirtualFS();
+  const vfs = new VirtualFS({ budget });
   await vfs.addFiles([{ path: at, bytes }, ...images], url.href);
   return {
     source: { kind: 'content', content: new ContentCache(vfs), label: url.href, model: at },
@@ -251,6 +264,7 @@ async function playerFiles(
   mount: string,
   get: Get,
   options: RemoteOptions,
+  budget: ContentBudget,
 ): Promise<VFSFile[]> {
   const skin = options.skin ?? 'default';
   const names = [
@@ -281,7 +295,8 @@ async function playerFiles(
       for (const shader of parseSkin(decodeLatin1(f.bytes), f.path).surfaces.values())
         shaderNames.push(shader);
     } else if (f.path.endsWith('.md3')) {
-      for (const s of parseMD3(f.bytes, { file: f.path }).surfaces) {
+      const parsed = parseMD3(f.bytes, { file: f.path, largeModels: budget.limits.largeModels });
+      for (const s of parsed.surfaces) {
         for (const sh of s.shaders) shaderNames.push(sh.name);
       }
     }
@@ -295,14 +310,15 @@ async function folderFromURL(
   pathname: string,
   get: Get,
   options: RemoteOptions,
+  budget: ContentBudget,
 ): Promise<RemoteContent['source']> {
   const mount = folderMount(pathname);
   const label = url.href;
-  const vfs = new VirtualFS();
+  const vfs = new VirtualFS({ budget });
   let listed = options.listing === 'first' ? await folderListing(url, options) : undefined;
   if (!listed) {
     try {
-      await vfs.addFiles(await playerFiles(url, pathname, mount, get, options), label);
+      await vfs.addFiles(await playerFiles(url, pathname, mount, get, options, budget), label);
     } catch (error) {
       if (!(error instanceof RemoteError && error.missing)) throw error;
       listed = options.listing === 'first' ? undefined : await folderListing(url, options);

@@ -24,7 +24,12 @@ export const FACES: Record<Faces, readonly Face[]> = {
  * folder again for a skin it has not read), `strokes` (load the images, then rebuild), `view`
  * (redraw only), or `load` (what to load).
  */
-export type Apply = 'rebuild' | 'light' | 'animation' | 'skin' | 'strokes' | 'view' | 'load';
+/**
+ * How a change applies: `content` reads the content again (a budget: what was refused may now
+ * load), `load` starts the view afresh.
+ */
+export type Apply =
+  'rebuild' | 'light' | 'animation' | 'skin' | 'strokes' | 'view' | 'load' | 'content';
 
 /** The element property's type: numbers parsed from the attribute, strings as written. */
 export type PropertyKind = 'number' | 'string' | 'boolean';
@@ -267,7 +272,11 @@ export function flag<F extends Faces>(
 ): Setting<boolean, F, 'boolean'> {
   return setting(meta, {
     default: fallback,
-    parse: (t) => (t.trim() === '1' ? true : t.trim() === '0' ? false : undefined),
+    // '' is an attribute given bare (`<md3-viewer large-models>`) or `?render` with no value.
+    parse: (t) => {
+      const v = t.trim();
+      return v === '1' || v === '' ? true : v === '0' ? false : undefined;
+    },
     expected: '0 or 1',
     format: (v) => (v ? '1' : '0'),
     metavar: '0|1',

@@ -11,6 +11,7 @@
  * takes its default too, with a warning, so a bad URL or attribute never breaks the view.
  */
 
+import { BUDGET_DEFAULTS, type BudgetLimits } from '../formats/budget.js';
 import {
   animation,
   choice,
@@ -44,6 +45,8 @@ export {
 } from './setting-kinds.js';
 
 export const MAX_OUTLINE_WIDTH = 64;
+
+const MiB = 1024 * 1024;
 
 /**
  * A path on this site: starts with one `/`, no backslash, no control character, and
@@ -329,6 +332,46 @@ export const SETTINGS = {
       property: 'string',
     },
   ),
+  /** Bytes one content may download, in MiB (1..65536; 256). */
+  maxDownload: numberIn({ min: 1, max: 65536 }, BUDGET_DEFAULTS.download / MiB, {
+    name: 'max-download',
+    apply: 'content',
+    remembered: false,
+    expected: 'MiB in [1, 65536]',
+    doc: 'budget: MiB one content may download (a .pk3, a folder, its images)',
+  }),
+  /** Bytes one content may inflate from its archives, in MiB, failed reads counted (1..65536; 256). */
+  maxInflated: numberIn({ min: 1, max: 65536 }, BUDGET_DEFAULTS.inflated / MiB, {
+    name: 'max-inflated',
+    apply: 'content',
+    remembered: false,
+    expected: 'MiB in [1, 65536]',
+    doc: 'budget: MiB one content may inflate from its archives, failed reads counted',
+  }),
+  /** Texture pixels one content may decode, in Mi pixels (1..4096; 32). */
+  maxTexturePixels: numberIn({ min: 1, max: 4096 }, BUDGET_DEFAULTS.texturePixels / MiB, {
+    name: 'max-texture-pixels',
+    apply: 'content',
+    remembered: false,
+    expected: 'Mi pixels in [1, 4096]',
+    doc: 'budget: Mi pixels of textures one content may decode (each 4 bytes, again on the GPU)',
+  }),
+  /** Shader script text one content may read, in Mi characters (1..1024; 8). */
+  maxShaderText: numberIn({ min: 1, max: 1024 }, BUDGET_DEFAULTS.shaderText / MiB, {
+    name: 'max-shader-text',
+    apply: 'content',
+    remembered: false,
+    expected: 'Mi characters in [1, 1024]',
+    doc: 'budget: Mi characters of shader scripts one content may read',
+  }),
+  /** Read MD3 files past the format's maxima (1024 frames, 32 surfaces, 4096 vertices, 8192 triangles). */
+  largeModels: flag(BUDGET_DEFAULTS.largeModels, {
+    name: 'large-models',
+    faces: 'all',
+    apply: 'content',
+    remembered: false,
+    doc: "read MD3 files past the format's maxima (1024 frames, 32 surfaces, 4096 vertices, 8192 triangles); refused by default",
+  }),
   /** Multisampled edges (`0`: one sample a pixel, e.g. to compare renderings). */
   antialias: flag(true, {
     name: 'antialias',
@@ -496,4 +539,15 @@ export function serializeSettings(
     out.set(s.name, s.format(value));
   }
   return out.toString();
+}
+
+/** The content budget the settings give (`max-download` and the others), for {@link ContentBudget}. */
+export function budgetOf(settings: Readonly<Settings>): BudgetLimits {
+  return {
+    download: settings.maxDownload * MiB,
+    inflated: settings.maxInflated * MiB,
+    texturePixels: settings.maxTexturePixels * MiB,
+    shaderText: settings.maxShaderText * MiB,
+    largeModels: settings.largeModels,
+  };
 }

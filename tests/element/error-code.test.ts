@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { errorCode, type MD3ViewerErrorCode } from '../../src/element/md3-viewer.js';
+import { BudgetError } from '../../src/formats/budget.js';
 import { MD3ToonError, type MD3ToonErrorCategory } from '../../src/formats/error.js';
 import { ImageError } from '../../src/formats/image.js';
 import { MD3Error } from '../../src/formats/md3/errors.js';
@@ -9,7 +10,7 @@ import { VFSError } from '../../src/formats/vfs.js';
 import { PlayerError } from '../../src/three/player.js';
 import { RemoteError } from '../../src/view/remote.js';
 
-/** Every code of all seven error classes, as an error. */
+/** Every code of all eight error classes, as an error. */
 function everyError(): MD3ToonError[] {
   const all = <C extends string>(
     categories: Readonly<Record<C, MD3ToonErrorCategory>>,
@@ -26,6 +27,17 @@ function everyError(): MD3ToonError[] {
     ...all(VFSError.categories, (c) => new VFSError(c, 'x', { file: 'a.md3' })),
     ...all(PlayerError.categories, (c) => new PlayerError(c, 'x')),
     ...all(RemoteError.categories, (c) => new RemoteError(c, 'x', { file: 'http://x/a.md3' })),
+    ...all(
+      BudgetError.categories,
+      (c) =>
+        new BudgetError(c, 'x', {
+          file: 'a.tga',
+          limit: 'texturePixels',
+          max: 1,
+          used: 0,
+          requested: 2,
+        }),
+    ),
   ];
 }
 
@@ -47,7 +59,8 @@ function byClass(error: unknown): MD3ViewerErrorCode {
 
 /**
  * Where mapping by category differs from the list of classes: codes loading never produces (the
- * element hands parseMD3 bytes and writes no models; VirtualFS reads only files it lists).
+ * element hands parseMD3 bytes and writes no models; VirtualFS reads only files it lists), and
+ * every limit, TOO_LARGE since the content budgets.
  */
 const CHANGED: Record<string, MD3ViewerErrorCode> = {
   'MD3Error BAD_INPUT': 'LOAD_FAILED',
@@ -60,14 +73,15 @@ describe('errorCode', () => {
   it('maps every code of every error class by its category', () => {
     const errors = everyError();
     expect(errors.length).toBe(
-      [MD3Error, PK3Error, Q3TextError, ImageError, VFSError, PlayerError, RemoteError]
+      [MD3Error, PK3Error, Q3TextError, ImageError, VFSError, PlayerError, RemoteError, BudgetError]
         .map((type) => Object.keys(type.categories).length)
         .reduce((a, b) => a + b),
     );
     for (const error of errors) {
       expect(error).toBeInstanceOf(MD3ToonError);
       const key = `${error.name} ${error.code}`;
-      expect([key, errorCode(error)]).toEqual([key, CHANGED[key] ?? byClass(error)]);
+      const expected = error.category === 'limit' ? 'TOO_LARGE' : (CHANGED[key] ?? byClass(error));
+      expect([key, errorCode(error)]).toEqual([key, expected]);
     }
   });
 
@@ -81,7 +95,7 @@ describe('errorCode', () => {
     expect(Object.fromEntries([...codes].map(([k, v]) => [k, [...v]]))).toEqual({
       parse: ['PARSE_ERROR'],
       unsupported: ['PARSE_ERROR'],
-      limit: ['PARSE_ERROR'],
+      limit: ['TOO_LARGE'],
       'not-found': ['NOT_FOUND'],
       io: ['LOAD_FAILED'],
       input: ['LOAD_FAILED'],

@@ -53,6 +53,11 @@ const EXAMPLES: Record<SettingKey, string> = {
   torsoAnimation: 'TORSO_ATTACK',
   time: '1500',
   lod: 'auto',
+  maxDownload: '512',
+  maxInflated: '1024',
+  maxTexturePixels: '64',
+  maxShaderText: '16',
+  largeModels: '1',
   antialias: '0',
   render: '1',
 };
@@ -169,6 +174,17 @@ describe.each(settingsFor('element'))('<md3-viewer>: %s', (key) => {
     const element = fakeElement();
     const reflected = REFLECTED_PROPERTIES.find((p) => p.property === key);
     expect(reflected?.attribute).toBe(name);
+    if (reflected?.kind === 'boolean') {
+      // By presence, as HTML's boolean attributes: present (bare) is the setting's 1.
+      expect(settingOf(key).parse('', { mode: 'cel', tones: 2, buckets: 4 })).toBe(true);
+      descriptor?.set?.call(element, true);
+      expect(element.attributes.get(name)).toBe('');
+      expect(descriptor?.get?.call(element)).toBe(true);
+      descriptor?.set?.call(element, false);
+      expect(element.attributes.has(name)).toBe(false);
+      expect(descriptor?.get?.call(element)).toBe(false);
+      return;
+    }
     const value = reflected?.kind === 'number' ? Number(EXAMPLES[key]) : EXAMPLES[key];
     descriptor?.set?.call(element, value);
     expect(element.attributes.get(name)).toBe(EXAMPLES[key]);

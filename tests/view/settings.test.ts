@@ -79,6 +79,11 @@ describe('parseSettings', () => {
       torsoAnimation: undefined,
       time: undefined,
       lod: 0,
+      maxDownload: 256,
+      maxInflated: 256,
+      maxTexturePixels: 32,
+      maxShaderText: 8,
+      largeModels: false,
       antialias: true,
     });
   });

@@ -1,0 +1,165 @@
+/**
+ * What one content (one VirtualFS and everything read from it) may cost: bytes downloaded,
+ * bytes inflated from archives, decoded texture pixels and shader script text, each a running
+ * total against a limit, and whether MD3 counts past the format's maxima are read. A load over
+ * a limit fails with a {@link BudgetError} naming the limit and the file; what was shown before
+ * is kept, and the other files of the content still load.
+ */
+import { MD3ToonError, type MD3ToonErrorCategory, type MD3ToonErrorOptions } from './error.js';
+
+const MiB = 1024 * 1024;
+
+/** The running totals a {@link ContentBudget} keeps. */
+export type BudgetName = 'download' | 'inflated' | 'texturePixels' | 'shaderText';
+
+/** The limits of a {@link ContentBudget}. */
+export interface BudgetLimits {
+  /** Bytes fetched over the network for the content (responses read, whole or in part). */
+  readonly download: number;
+  /** Bytes extracted from archives, each read counted at its entry's size, failed ones too. */
+  readonly inflated: number;
+  /** Pixels of the images decoded for textures, in total (4 bytes each in memory, again on the GPU). */
+  readonly texturePixels: number;
+  /** Characters of shader script text read, in total. */
+  readonly shaderText: number;
+  /**
+   * Read MD3 files with more frames, surfaces, vertices or triangles than the format allows
+   * (qfiles.h: 1024, 32, 4096 and 8192): false refuses them, as a model made for the game never
+   * needs more.
+   */
+  readonly largeModels: boolean;
+}
+
+/**
+ * The defaults: sized so that one content stays well within what a phone's browser tab may use
+ * (the worst case measured is in the README).
+ */
+export const BUDGET_DEFAULTS: Readonly<BudgetLimits> = Object.freeze({
+  download: 256 * MiB,
+  inflated: 256 * MiB,
+  texturePixels: 32 * MiB,
+  shaderText: 8 * MiB,
+  largeModels: false,
+});
+
+/** How each total is named to users: the setting that raises it, and its unit. */
+export const BUDGET_INFO: Readonly<
+  Record<BudgetName, { readonly setting: string; readonly what: string; readonly unit: string }>
+> = Object.freeze({
+  download: { setting: 'max-download', what: 'download', unit: 'bytes' },
+  inflated: { setting: 'max-inflated', what: 'inflated', unit: 'bytes' },
+  texturePixels: { setting: 'max-texture-pixels', what: 'texture', unit: 'pixels' },
+  shaderText: { setting: 'max-shader-text', what: 'shader text', unit: 'characters' },
+});
+
+/** Stable codes of {@link BudgetError}. */
+export type BudgetErrorCode = 'OVER_BUDGET';
+
+/** What a {@link BudgetError} is made with. */
+export interface BudgetErrorOptions extends MD3ToonErrorOptions {
+  readonly file: string;
+  readonly limit: BudgetName;
+  readonly max: number;
+  readonly used: number;
+  readonly requested: number;
+}
+
+/** A file that would take one of the content's totals past its limit. */
+export class BudgetError extends MD3ToonError<BudgetErrorCode> {
+  static readonly categories: Readonly<Record<BudgetErrorCode, MD3ToonErrorCategory>> =
+    Object.freeze({ OVER_BUDGET: 'limit' });
+
+  override readonly name = 'BudgetError';
+  declare readonly file: string;
+  /** Which total. */
+  readonly limit: BudgetName;
+  /** Its limit. */
+  readonly max: number;
+  /** What the content had used before this file. */
+  readonly used: number;
+  /** What this file asked for. */
+  readonly requested: number;
+
+  constructor(code: BudgetErrorCode, message: string, options: BudgetErrorOptions) {
+    super(code, BudgetError.categories[code], `${options.file}: ${message}`, message, options);
+    this.limit = options.limit;
+    this.max = options.max;
+    this.used = options.used;
+    this.requested = options.requested;
+  }
+}
+
+/** "256 MiB" for a byte count, "32 Mi pixels" for pixels, "8 Mi characters". */
+export function formatAmount(amount: number, unit: string): string {
+  const [value, suffix] =
+    amount >= MiB ? [amount / MiB, 'Mi '] : amount >= 1024 ? [amount / 1024, 'Ki '] : [amount, ''];
+  const text = Number.isInteger(value) ? String(value) : value.toFixed(1);
+  return unit === 'bytes' ? `${text} ${suffix}B` : `${text} ${suffix}${unit}`;
+}
+
+/**
+ * The running totals of one content against its limits. Share one between everything that
+ * reads for that content (the VirtualFS, its ContentCache, the loader that downloads it).
+ *
+ * @example
+ * const budget = new ContentBudget({ texturePixels: 64 * 1024 * 1024 });
+ * budget.charge('texturePixels', 4096 * 4096, 'models/x/skin.tga'); // throws BudgetError when over
+ */
+export class ContentBudget {
+  readonly limits: Readonly<BudgetLimits>;
+  readonly #used: Record<BudgetName, number> = {
+    download: 0,
+    inflated: 0,
+    texturePixels: 0,
+    shaderText: 0,
+  };
+
+  /** @throws RangeError for a limit that is not a non-negative number */
+  constructor(limits: Partial<BudgetLimits> = {}) {
+    const resolved = { ...BUDGET_DEFAULTS };
+    for (const key of Object.keys(BUDGET_INFO) as BudgetName[]) {
+      const value = limits[key];
+      if (value === undefined) continue;
+      if (typeof value !== 'number' || Number.isNaN(value) || value < 0) {
+        throw new RangeError(`budget: ${key} must be a non-negative number, got ${value}`);
+      }
+      resolved[key] = value;
+    }
+    if (limits.largeModels !== undefined) resolved.largeModels = limits.largeModels === true;
+    this.limits = Object.freeze(resolved);
+  }
+
+  /** What the content has used of each total. */
+  get used(): Readonly<Record<BudgetName, number>> {
+    return { ...this.#used };
+  }
+
+  /** What is left of `name`. */
+  left(name: BudgetName): number {
+    return Math.max(0, this.limits[name] - this.#used[name]);
+  }
+
+  /**
+   * Counts `amount` against `name`, or throws and counts nothing when it would go over.
+   * @throws {@link BudgetError} `OVER_BUDGET` naming the limit and `file`
+   */
+  charge(name: BudgetName, amount: number, file: string): void {
+    const used = this.#used[name];
+    const max = this.limits[name];
+    if (used + amount > max) {
+      const { setting, what, unit } = BUDGET_INFO[name];
+      const before = used > 0 ? ` (${formatAmount(used, unit)} used before it)` : '';
+      throw new BudgetError(
+        'OVER_BUDGET',
+        `over the ${what} budget: ${formatAmount(amount, unit)} more would pass the limit of ${formatAmount(max, unit)}${before}; the ${setting} setting raises it`,
+        { file, limit: name, max, used, requested: amount },
+      );
+    }
+    this.#used[name] = used + amount;
+  }
+
+  /** Gives back `amount` of `name` charged for something that was not kept (a decode that failed). */
+  release(name: BudgetName, amount: number): void {
+    this.#used[name] = Math.max(0, this.#used[name] - amount);
+  }
+}
