@@ -11,6 +11,7 @@
  * const lower = parseMD3(await vfs.read('models/players/sarge/lower.md3'));
  */
 export * from './formats/animation-cfg.js';
+export * from './formats/budget.js';
 export * from './formats/catalogue.js';
 export {
   MD3ToonError,

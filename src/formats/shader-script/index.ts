@@ -8,7 +8,13 @@
  * {@link ShaderDiagnostic}; it throws only when called wrongly.
  */
 export { buildShaderLibrary, type ShaderFile, surfaceMaterial } from './library.js';
-export { parseShaderScript, shaderLookupName } from './parse.js';
+export {
+  type IndexedScript,
+  type IndexedShader,
+  indexShaderScript,
+  parseShaderScript,
+  shaderLookupName,
+} from './parse.js';
 export type {
   AlphaFunc,
   BlendFactor,

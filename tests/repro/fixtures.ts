@@ -1,0 +1,123 @@
+/**
+ * The hostile content of issue 14, built from a few lines each (nothing committed as megabytes):
+ * for the regression tests in this folder and for `npm run bench`'s hostile cases.
+ */
+import { zipSync } from 'fflate';
+import { MD3_HEADER_SIZE } from '../../src/formats/md3/constants.js';
+import { writeMD3 } from '../../src/formats/md3/write.js';
+import type { VFSFile } from '../../src/formats/vfs.js';
+import { boxSurface, makeModel } from '../utils/md3-fixtures.js';
+
+const encoder = new TextEncoder();
+
+/** A 24-bit run-length TGA (type 10) of one colour: 4 bytes per 128 pixels. */
+export function rleTGA(width: number, height: number, bgr: [number, number, number]): Uint8Array {
+  const pixels = width * height;
+  const packets = Math.ceil(pixels / 128);
+  const out = new Uint8Array(18 + packets * 4);
+  out[2] = 10;
+  out[12] = width & 0xff;
+  out[13] = width >> 8;
+  out[14] = height & 0xff;
+  out[15] = height >> 8;
+  out[16] = 24;
+  out[17] = 0x20; // top-left origin
+  let left = pixels;
+  for (let p = 0; p < packets; p++) {
+    const run = Math.min(128, left);
+    left -= run;
+    out.set([0x80 | (run - 1), ...bgr], 18 + p * 4);
+  }
+  return out;
+}
+
+/** A model of `surfaces` boxes, each naming its own image `models/hostile/sN.tga`. */
+export function manySurfacesMD3(surfaces: number): Uint8Array {
+  const model = makeModel(1);
+  model.surfaces = Array.from({ length: surfaces }, (_, i) => {
+    const s = boxSurface(`s${i}`, 1);
+    s.shaders = [{ name: `models/hostile/s${i}.tga`, index: 0 }];
+    return s;
+  });
+  return writeMD3(model);
+}
+
+/**
+ * The texture bomb: a pk3 of one model whose `surfaces` surfaces each have their own
+ * `size`×`size` RLE TGA (issue 14: 60 surfaces of 4096×4096 in 66 kB took 23 s and a 3.86 GB
+ * heap).
+ */
+export function textureBombPk3(surfaces: number, size: number): Uint8Array {
+  const files: Record<string, Uint8Array> = {
+    'models/hostile/box.md3': manySurfacesMD3(surfaces),
+  };
+  for (let i = 0; i < surfaces; i++) {
+    files[`models/hostile/s${i}.tga`] = rleTGA(size, size, [i * 4, 128, 255 - i * 4]);
+  }
+  return zipSync(files, { level: 1 });
+}
+
+/**
+ * An MD3 of `bytes` bytes that is nearly all frames (zeros but for the header): no surfaces, no
+ * tags. Issue 14: 256 MB of it, 250 kB compressed, cost 1.7 GB.
+ */
+export function framesOnlyMD3(bytes: number): Uint8Array {
+  const frames = Math.floor((bytes - MD3_HEADER_SIZE) / 56);
+  const end = MD3_HEADER_SIZE + frames * 56;
+  const out = new Uint8Array(end);
+  const v = new DataView(out.buffer);
+  out.set(encoder.encode('IDP3'), 0);
+  v.setInt32(4, 15, true);
+  v.setInt32(76, frames, true);
+  v.setInt32(92, MD3_HEADER_SIZE, true); // ofsFrames
+  v.setInt32(96, end, true); // ofsTags
+  v.setInt32(100, end, true); // ofsSurfaces
+  v.setInt32(104, end, true); // ofsEnd
+  return out;
+}
+
+/** {@link framesOnlyMD3} in a deflated pk3, at `models/hostile/frames.md3`. */
+export function framesOnlyPk3(bytes: number): Uint8Array {
+  return zipSync({ 'models/hostile/frames.md3': framesOnlyMD3(bytes) }, { level: 1 });
+}
+
+/**
+ * A stored pk3 with one entry of `size` bytes whose CRC check fails (issue 14: a 200 MB one read
+ * ten times cost 27 s of CPU), beside a small good one.
+ */
+export function badCrcPk3(size: number): Uint8Array {
+  const big = new Uint8Array(size);
+  big.set(encoder.encode('BADMARK'), 0);
+  const bytes = zipSync(
+    {
+      'models/hostile/big.bin': [big, { level: 0 }],
+      'models/hostile/good.txt': [encoder.encode('good'), { level: 0 }],
+    },
+    { level: 0 },
+  );
+  // The first byte of big.bin's data: just after its local header (30 bytes + its name).
+  const at = 30 + 'models/hostile/big.bin'.length;
+  bytes[at] ^= 0x20;
+  return bytes;
+}
+
+/**
+ * `files` shader scripts of `shaders` definitions each (issue 14: 4096 x 2000 ran past 60 s), as
+ * loose files sharing one buffer: the text is `files` times the buffer, the memory once.
+ */
+export function shaderFlood(files: number, shaders: number): VFSFile[] {
+  let text = '';
+  for (let i = 0; i < shaders; i++) {
+    text += `models/flood/s${i}\n{\n\tcull none\n\t{\n\t\tmap models/flood/s${i}.tga\n\t\trgbGen lightingDiffuse\n\t}\n}\n`;
+  }
+  const bytes = encoder.encode(text);
+  return Array.from({ length: files }, (_, i) => ({
+    path: `scripts/flood${String(i).padStart(4, '0')}.shader`,
+    bytes,
+  }));
+}
+
+/** A skin of 2e8 newlines then a NUL, in a pk3 beside a small player (issue 14's 200 kB pk3). */
+export function newlineSkinText(newlines = 2e8): string {
+  return `${'\n'.repeat(newlines)}\0`;
+}
