@@ -145,6 +145,7 @@ async function open(files: VFSFile[], label: string): Promise<void> {
     setStatus(`Loading ${label}…`, 'loading');
     try {
       const bytes = await files[0].read!();
+      new ContentBudget(budgetOf(params)).checkFile(bytes.length, label);
       const model = parseMD3(bytes, { file: label, largeModels: params.largeModels });
       await show({ kind: 'model', model, label }, label);
     } catch (error) {
@@ -236,7 +237,9 @@ listenForKeys(viewer, (mode) => {
  */
 async function startFromURL(url: string, settings?: Partial<Settings>): Promise<void> {
   if (/\.md3$/i.test(url)) {
-    const bytes = await fetchBytes(url, { budget: new ContentBudget(budgetOf(params)) });
+    const budget = new ContentBudget(budgetOf(params));
+    const bytes = await fetchBytes(url, { budget });
+    budget.checkFile(bytes.length, url);
     const model = parseMD3(bytes, { file: url, largeModels: params.largeModels });
     // A bare model from a URL holds a frame (0 unless frame= says), framed on its bounds.
     params.frame ??= 0;

@@ -23,6 +23,13 @@ export interface BudgetLimits {
   /** Characters of shader script text read, in total. */
   readonly shaderText: number;
   /**
+   * Bytes of any one file read from the content (an archive's entry, a loose file, a model
+   * fetched alone), checked before it is inflated: what one model can cost once parsed (about
+   * three times its size, and as much again on the GPU). Archives themselves count against
+   * `download`.
+   */
+  readonly file: number;
+  /**
    * Read MD3 files with more frames, surfaces, vertices or triangles than the format allows
    * (qfiles.h: 1024, 32, 4096 and 8192): false refuses them, as a model made for the game never
    * needs more.
@@ -39,6 +46,7 @@ export const BUDGET_DEFAULTS: Readonly<BudgetLimits> = Object.freeze({
   inflated: 256 * MiB,
   texturePixels: 32 * MiB,
   shaderText: 8 * MiB,
+  file: 32 * MiB,
   largeModels: false,
 });
 
@@ -52,13 +60,16 @@ export const BUDGET_INFO: Readonly<
   shaderText: { setting: 'max-shader-text', what: 'shader text', unit: 'characters' },
 });
 
+/** What a {@link BudgetError} names: one of the totals, or the size of one file. */
+export type BudgetLimit = BudgetName | 'file';
+
 /** Stable codes of {@link BudgetError}. */
 export type BudgetErrorCode = 'OVER_BUDGET';
 
 /** What a {@link BudgetError} is made with. */
 export interface BudgetErrorOptions extends MD3ToonErrorOptions {
   readonly file: string;
-  readonly limit: BudgetName;
+  readonly limit: BudgetLimit;
   readonly max: number;
   readonly used: number;
   readonly requested: number;
@@ -71,8 +82,8 @@ export class BudgetError extends MD3ToonError<BudgetErrorCode> {
 
   override readonly name = 'BudgetError';
   declare readonly file: string;
-  /** Which total. */
-  readonly limit: BudgetName;
+  /** Which total, or `file` for one file's size. */
+  readonly limit: BudgetLimit;
   /** Its limit. */
   readonly max: number;
   /** What the content had used before this file. */
@@ -125,6 +136,12 @@ export class ContentBudget {
       }
       resolved[key] = value;
     }
+    if (limits.file !== undefined) {
+      if (typeof limits.file !== 'number' || Number.isNaN(limits.file) || limits.file < 0) {
+        throw new RangeError(`budget: file must be a non-negative number, got ${limits.file}`);
+      }
+      resolved.file = limits.file;
+    }
     if (limits.largeModels !== undefined) resolved.largeModels = limits.largeModels === true;
     this.limits = Object.freeze(resolved);
   }
@@ -156,6 +173,21 @@ export class ContentBudget {
       );
     }
     this.#used[name] = used + amount;
+  }
+
+  /**
+   * Checks one file's size against the `file` limit (nothing is counted).
+   * @throws {@link BudgetError} `OVER_BUDGET` with limit `file`
+   */
+  checkFile(size: number, file: string): void {
+    const max = this.limits.file;
+    if (size > max) {
+      throw new BudgetError(
+        'OVER_BUDGET',
+        `${formatAmount(size, 'bytes')}, over the limit of ${formatAmount(max, 'bytes')} for one file; the max-file setting raises it`,
+        { file, limit: 'file', max, used: 0, requested: size },
+      );
+    }
   }
 
   /** Gives back `amount` of `name` charged for something that was not kept (a decode that failed). */

@@ -275,15 +275,23 @@ export class VirtualFS implements FileLookup {
    * {@link stats}; a loose file's bytes are returned as given (not copied) or read now.
    *
    * @throws {@link VFSError} `NOT_FOUND`, `NO_CONTENT` or `READ_FAILED`; {@link PK3Error} for an
-   *   archive entry that fails its checks; {@link BudgetError} when the entry's size would pass
-   *   the budget's `inflated` total (each read counts, a failed one too)
+   *   archive entry that fails its checks; {@link BudgetError} for a file over the budget's
+   *   `file` limit, or an entry whose size would pass its `inflated` total (each read counts, a
+   *   failed one too)
    */
   async read(path: string): Promise<Uint8Array> {
     const found = this.#lookup().get(normalizeQ3Path(path));
     if (found === undefined)
       throw new VFSError('NOT_FOUND', 'not found in any source', { file: path });
     const { item } = found;
-    if (item.kind === 'file') return readLoose(item.file, path);
+    if (item.kind === 'file') {
+      const given = item.file.bytes?.length;
+      if (given !== undefined) this.budget.checkFile(given, path);
+      const bytes = await readLoose(item.file, path);
+      if (given === undefined) this.budget.checkFile(bytes.length, path);
+      return bytes;
+    }
+    this.budget.checkFile(item.entry.size, path);
     // An entry that failed before fails again at no cost: not counted twice.
     if (item.archive.failure(item.entry) === undefined) {
       this.budget.charge('inflated', item.entry.size, path);

@@ -237,6 +237,7 @@ async function md3FromURL(
   budget: ContentBudget,
 ): Promise<RemoteContent> {
   const bytes = await get(url.href);
+  budget.checkFile(bytes.length, url.href);
   const model = parseMD3(bytes, { file: pathname, largeModels: budget.limits.largeModels });
   const root = gameRoot(url, pathname);
   const slash = pathname.lastIndexOf('/');

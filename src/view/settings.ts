@@ -364,6 +364,14 @@ export const SETTINGS = {
     expected: 'Mi characters in [1, 1024]',
     doc: 'budget: Mi characters of shader scripts one content may read',
   }),
+  /** Bytes of any one file of the content, in MiB (1..2047; 32). */
+  maxFile: numberIn({ min: 1, max: 2047 }, BUDGET_DEFAULTS.file / MiB, {
+    name: 'max-file',
+    apply: 'content',
+    remembered: false,
+    expected: 'MiB in [1, 2047]',
+    doc: 'budget: MiB of any one file of the content (a model, an image, a script)',
+  }),
   /** Read MD3 files past the format's maxima (1024 frames, 32 surfaces, 4096 vertices, 8192 triangles). */
   largeModels: flag(BUDGET_DEFAULTS.largeModels, {
     name: 'large-models',
@@ -548,6 +556,7 @@ export function budgetOf(settings: Readonly<Settings>): BudgetLimits {
     inflated: settings.maxInflated * MiB,
     texturePixels: settings.maxTexturePixels * MiB,
     shaderText: settings.maxShaderText * MiB,
+    file: settings.maxFile * MiB,
     largeModels: settings.largeModels,
   };
 }

@@ -56,7 +56,7 @@ describe('ContentBudget', () => {
     expect(
       budgetOf(
         parseSettings(
-          'max-download=1&max-inflated=2&max-texture-pixels=3&max-shader-text=4&large-models=1',
+          'max-download=1&max-inflated=2&max-texture-pixels=3&max-shader-text=4&max-file=5&large-models=1',
         ),
       ),
     ).toEqual({
@@ -64,6 +64,7 @@ describe('ContentBudget', () => {
       inflated: 2 * MiB,
       texturePixels: 3 * MiB,
       shaderText: 4 * MiB,
+      file: 5 * MiB,
       largeModels: true,
     });
   });
@@ -98,7 +99,25 @@ describe('MD3 past the format maxima', () => {
     expect(pk3.length).toBeLessThan(MiB);
     const vfs = new VirtualFS();
     vfs.addPK3(pk3, 'frames.pk3');
-    const bytes = await vfs.read('models/hostile/frames.md3');
+    // Over the 32 MiB of one file: refused before it is inflated.
+    const big = await vfs.read('models/hostile/frames.md3').then(
+      () => undefined,
+      (e: unknown) => e,
+    );
+    expect(big).toBeInstanceOf(BudgetError);
+    expect(big).toMatchObject({
+      limit: 'file',
+      max: 32 * MiB,
+      requested: 108 + Math.floor((64 * MiB - 108) / 56) * 56,
+    });
+    expect((big as BudgetError).message).toBe(
+      'models/hostile/frames.md3: 64.0 Mi B, over the limit of 32 Mi B for one file; the max-file setting raises it',
+    );
+    expect(vfs.stats.inflated).toBe(0);
+    // With a larger file limit, the frame count refuses it.
+    const roomy = new VirtualFS({ budget: new ContentBudget({ file: 128 * MiB }) });
+    roomy.addPK3(pk3, 'frames.pk3');
+    const bytes = await roomy.read('models/hostile/frames.md3');
     const error = caught(() => parseMD3(bytes, { file: 'frames.md3' }), MD3Error);
     expect(error.code).toBe('OVER_MAXIMUM');
     const frames = Math.floor((64 * MiB - 108) / 56);
@@ -241,7 +260,9 @@ describe('the download budget', () => {
       (e: unknown) => e,
     );
     expect(error).toBeInstanceOf(BudgetError);
-    expect((error as BudgetError).message).toMatch(/^http:\/\/x\/big\.pk3: over the download budget/);
+    expect((error as BudgetError).message).toMatch(
+      /^http:\/\/x\/big\.pk3: over the download budget/,
+    );
     expect(state.pulled).toBeLessThanOrEqual(1);
   });
 

@@ -57,6 +57,7 @@ const EXAMPLES: Record<SettingKey, string> = {
   maxInflated: '1024',
   maxTexturePixels: '64',
   maxShaderText: '16',
+  maxFile: '64',
   largeModels: '1',
   antialias: '0',
   render: '1',

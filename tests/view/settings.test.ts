@@ -83,6 +83,7 @@ describe('parseSettings', () => {
       maxInflated: 256,
       maxTexturePixels: 32,
       maxShaderText: 8,
+      maxFile: 32,
       largeModels: false,
       antialias: true,
     });
