@@ -10,6 +10,7 @@
  *   npm run bench -- --passes 30 --warmup 5
  *   npm run bench -- --render-frames 30 --render-warmup 5
  *   npm run bench -- --element-frames 30 --element-warmup 5
+ *   npm run bench -- --only hostile --hostile-runs 5   # issue 14's hostile content (npm run build first)
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { arch, cpus, loadavg, platform } from 'node:os';
@@ -33,6 +34,7 @@ const { values } = parseArgs({
     'render-warmup': { type: 'string' },
     'element-frames': { type: 'string' },
     'element-warmup': { type: 'string' },
+    'hostile-runs': { type: 'string' },
     only: { type: 'string' },
   },
 });
@@ -42,8 +44,9 @@ const renderFrames = count(values['render-frames'], 'render-frames');
 const renderWarmup = count(values['render-warmup'], 'render-warmup');
 const elementFrames = count(values['element-frames'], 'element-frames');
 const elementWarmup = count(values['element-warmup'], 'element-warmup');
+const hostileRuns = count(values['hostile-runs'], 'hostile-runs');
 
-const BENCHMARKS = ['parse', 'subdivide', 'render', 'content', 'element'] as const;
+const BENCHMARKS = ['parse', 'subdivide', 'render', 'content', 'element', 'hostile'] as const;
 type BenchmarkName = (typeof BENCHMARKS)[number];
 /** The benchmarks to run: `--only a,b`, or all. */
 const only = new Set<BenchmarkName>(
@@ -77,6 +80,7 @@ const results: {
   render?: Awaited<ReturnType<typeof import('./render.js').runRenderBenchmark>>;
   content?: Awaited<ReturnType<typeof import('./content.js').runContentBenchmark>>;
   element?: Awaited<ReturnType<typeof import('./element.js').runElementBenchmark>>;
+  hostile?: ReturnType<typeof import('./hostile.js').runHostileBenchmark>;
 } = {};
 if (only.has('parse')) {
   results.parse = runParseBenchmark({
@@ -107,6 +111,12 @@ if (only.has('element')) {
   results.element = await runElementBenchmark({
     ...(elementFrames === undefined ? {} : { frames: elementFrames }),
     ...(elementWarmup === undefined ? {} : { warmupFrames: elementWarmup }),
+  });
+}
+if (only.has('hostile')) {
+  const { runHostileBenchmark } = await import('./hostile.js');
+  results.hostile = runHostileBenchmark({
+    ...(hostileRuns === undefined ? {} : { runs: hostileRuns }),
   });
 }
 machine.loadAfter = Math.round(loadavg()[0] * 100) / 100;
