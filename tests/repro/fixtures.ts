@@ -121,3 +121,49 @@ export function shaderFlood(files: number, shaders: number): VFSFile[] {
 export function newlineSkinText(newlines = 2e8): string {
   return `${'\n'.repeat(newlines)}\0`;
 }
+
+/**
+ * A player `models/players/frail/` whose LOD 1 upper part, lower skin and head texture are
+ * broken as `broken` says (each a file the engine would skip), with good files beside them.
+ */
+export function frailPlayerFiles(broken: ReadonlySet<'lod' | 'skin' | 'image'>): VFSFile[] {
+  const dir = 'models/players/frail/';
+  const withTags = (names: string[]) => {
+    const model = makeModel(2);
+    const n = names.length;
+    model.tags = {
+      names,
+      origins: new Float32Array(2 * n * 3),
+      axes: new Float32Array(2 * n * 9).map((_, i) => ((i % 9) % 4 === 0 ? 1 : 0)),
+    };
+    model.surfaces.forEach((s, i) => {
+      s.name = `box${i}`;
+      s.shaders = [];
+    });
+    return writeMD3(model);
+  };
+  const lower = withTags(['tag_torso']);
+  const upper = withTags(['tag_head', 'tag_weapon']);
+  const head = withTags([]);
+  const good = rleTGA(4, 4, [30, 30, 200]);
+  const truncated = good.slice(0, 20);
+  const files: Record<string, Uint8Array | string> = {
+    [`${dir}lower.md3`]: lower,
+    [`${dir}upper.md3`]: upper,
+    [`${dir}head.md3`]: head,
+    [`${dir}lower_1.md3`]: lower,
+    [`${dir}upper_1.md3`]: broken.has('lod') ? upper.slice(0, 200) : upper,
+    [`${dir}head_1.md3`]: head,
+    [`${dir}lower_default.skin`]: broken.has('skin')
+      ? 'box0,models/players/frail/blue.tga\n\0'
+      : 'box0,models/players/frail/blue.tga\n',
+    [`${dir}upper_default.skin`]: 'box0,models/players/frail/blue.tga\n',
+    [`${dir}head_default.skin`]: 'box0,models/players/frail/face.tga\n',
+    [`${dir}blue.tga`]: good,
+    [`${dir}face.tga`]: broken.has('image') ? truncated : good,
+  };
+  return Object.entries(files).map(([path, v]) => ({
+    path,
+    bytes: typeof v === 'string' ? encoder.encode(v) : v,
+  }));
+}
