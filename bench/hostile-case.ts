@@ -55,7 +55,7 @@ const begin = (): void => {
 };
 
 /** The largest model the default budgets let through: 1024 frames of 3900 vertices. */
-function largestModelPk3(): Uint8Array {
+export function largestModelPk3(): Uint8Array {
   const model = makeModel(1024);
   const surface = boxSurface('big', 1);
   const verts = 3900;

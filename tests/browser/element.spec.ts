@@ -7,6 +7,7 @@ import { readFileSync } from 'node:fs';
 import { expect, type Page, test } from '@playwright/test';
 import { PNG } from 'pngjs';
 import { parseMD3 } from '../../src/formats/md3/read.js';
+import { manySurfacesMD3 } from '../repro/fixtures.js';
 import { OPENARENA_PK3 } from '../utils/openarena.js';
 import { count, decode, isBlue, isDark, isRed, type Picture, type RGB } from './pixels.js';
 
@@ -220,6 +221,38 @@ test.describe('md3-viewer', () => {
     });
     await waitForEvent(page, 'v3:load');
     await expect(page.locator('#v3 >> [part="error"]')).toBeHidden();
+  });
+
+  test('a budget: over it, TOO_LARGE naming the setting; raising it reads the src again', async ({
+    page,
+  }) => {
+    // 33 surfaces: one past the format's maximum, refused unless large-models is on.
+    const body = Buffer.from(manySurfacesMD3(33));
+    await page.route('**/many.md3', (route) =>
+      route.fulfill({ body, contentType: 'application/octet-stream' }),
+    );
+    await page.goto(PAGE);
+    await addViewers(page, [{ id: 'big', src: '/models/many.md3', background: '#ffffff' }]);
+    await waitForEvent(page, 'big:error');
+    const events = await page.evaluate(() => window.events);
+    const error = events.find((e) => e.type === 'big:error')?.detail as {
+      code: string;
+      message: string;
+    };
+    expect(error.code).toBe('TOO_LARGE');
+    expect(error.message).toMatch(
+      /numSurfaces is 33, over the format's maximum of 32; the large-models setting/,
+    );
+    await page.evaluate(() => {
+      const el = document.querySelector<HTMLElementTagNameMap['md3-viewer']>('#big')!;
+      el.largeModels = true;
+    });
+    await waitForEvent(page, 'big:load');
+    expect(await page.locator('#big').getAttribute('large-models')).toBe('');
+    await expect(page.locator('#big >> [part="error"]')).toBeHidden();
+    // The boxes are drawn: their fallback colour and outline on the white background.
+    const pic = await shot(page, 'big');
+    expect(count(pic, (c) => c[0] + c[1] + c[2] < 600)).toBeGreaterThan(200);
   });
 
   test('attribute and property changes apply live', async ({ page }) => {
