@@ -11,10 +11,11 @@ import { type ReaderStats, runBatch, runCase } from '../utils/mutators/run.js';
 import { target } from '../utils/mutators/targets.js';
 
 /**
- * Generous, because CI machines are busy: a slow case is re-timed twice and judged by its
- * fastest run. A healthy case takes well under 10 ms.
+ * Generous, because CI machines are busy (the old single-shot 250 ms limit failed a run now and
+ * then on a loaded two-core machine): a slow case is also re-timed twice and judged by its
+ * fastest run. A healthy case takes well under 10 ms; this catches the quadratic and the hung.
  */
-export const MAX_CASE_MS = 250;
+export const MAX_CASE_MS = 1000;
 
 /** Fuzzes each reader for its number of cases. */
 export function fuzzReaders(title: string, readers: readonly (readonly [string, number])[]): void {
