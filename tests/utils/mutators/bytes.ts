@@ -237,3 +237,35 @@ export function weighted<T>(r: Random, ops: readonly (readonly [number, T])[]): 
   }
   return ops[ops.length - 1][1];
 }
+
+/** One structure-aware mutation: returns the new bytes when it changed their length. */
+export type Mutation<L> = (
+  bytes: Uint8Array,
+  layout: L,
+  r: Random,
+  log: Log,
+) => Uint8Array | undefined;
+
+/**
+ * One to `maxSteps` mutations of a copy of `source` (mostly one), each picked by weight and
+ * given the layout as the steps before it left the file. A step that finds nothing to change
+ * (no triangles to corrupt, no run-length packets) falls back to a blind mutation, so that no
+ * case is the unchanged file.
+ */
+export function mutateSteps<L>(
+  source: Uint8Array,
+  r: Random,
+  log: Log,
+  layoutOf: (bytes: Uint8Array) => L,
+  ops: readonly (readonly [number, Mutation<L>])[],
+  maxSteps: number,
+): Uint8Array {
+  let bytes: Uint8Array = source.slice();
+  const steps = r.chance(0.6) ? 1 : r.range(2, maxSteps);
+  for (let i = 0; i < steps; i++) {
+    const before = log.length;
+    bytes = weighted(r, ops)(bytes, layoutOf(bytes), r, log) ?? bytes;
+    if (log.length === before) bytes = blind(bytes, r, log);
+  }
+  return bytes;
+}

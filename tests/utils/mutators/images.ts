@@ -14,12 +14,13 @@ import {
   insertBytes,
   type Layout,
   type Log,
+  type Mutation,
+  mutateSteps,
   randomRun,
   readField,
   setField,
   swapFields,
   truncateAtBoundary,
-  weighted,
   writeField,
 } from './bytes.js';
 
@@ -140,9 +141,7 @@ function reshapeTGA(bytes: Uint8Array, layout: TGALayout, r: Random, log: Log): 
   }
 }
 
-type Op<L> = (bytes: Uint8Array, layout: L, r: Random, log: Log) => Uint8Array | undefined;
-
-const TGA_OPS: readonly (readonly [number, Op<TGALayout>])[] = [
+const TGA_OPS: readonly (readonly [number, Mutation<TGALayout>])[] = [
   [25, (b, l, r, log) => void setField(b, l, r, log, TGA_VALUES)],
   [15, (b, l, r, log) => corruptPacket(b, l, r, log)],
   [10, (b, l, r, log) => void reshapeTGA(b, l, r, log)],
@@ -152,11 +151,7 @@ const TGA_OPS: readonly (readonly [number, Op<TGALayout>])[] = [
 ];
 
 export function mutateTGA(source: Uint8Array, r: Random, log: Log): Uint8Array {
-  let bytes: Uint8Array = source.slice();
-  const steps = r.chance(0.6) ? 1 : r.range(2, 3);
-  for (let i = 0; i < steps; i++)
-    bytes = weighted(r, TGA_OPS)(bytes, tgaLayout(bytes), r, log) ?? bytes;
-  return bytes;
+  return mutateSteps(source, r, log, tgaLayout, TGA_OPS, 3);
 }
 
 // ---------------------------------------------------------------------------------------- PNG
@@ -227,7 +222,7 @@ function fixIHDRCrc(bytes: Uint8Array, log: Log): void {
   log.push('IHDR CRC recomputed');
 }
 
-const PNG_OPS: readonly (readonly [number, Op<PNGLayout>])[] = [
+const PNG_OPS: readonly (readonly [number, Mutation<PNGLayout>])[] = [
   [15, (b, l, r, log) => void setField(b, l, r, log, PNG_VALUES)],
   [
     25,
@@ -250,11 +245,7 @@ const PNG_OPS: readonly (readonly [number, Op<PNGLayout>])[] = [
 ];
 
 export function mutatePNG(source: Uint8Array, r: Random, log: Log): Uint8Array {
-  let bytes: Uint8Array = source.slice();
-  const steps = r.chance(0.6) ? 1 : r.range(2, 3);
-  for (let i = 0; i < steps; i++)
-    bytes = weighted(r, PNG_OPS)(bytes, pngLayout(bytes), r, log) ?? bytes;
-  return bytes;
+  return mutateSteps(source, r, log, pngLayout, PNG_OPS, 3);
 }
 
 // --------------------------------------------------------------------------------------- JPEG
@@ -372,7 +363,7 @@ function moveSegment(bytes: Uint8Array, layout: JPEGLayout, r: Random, log: Log)
   ]);
 }
 
-const JPEG_OPS: readonly (readonly [number, Op<JPEGLayout>])[] = [
+const JPEG_OPS: readonly (readonly [number, Mutation<JPEGLayout>])[] = [
   [30, (b, l, r, log) => void setField(b, l, r, log, JPEG_VALUES)],
   [5, (b, l, r, log) => void swapFields(b, l, r, log)],
   [12, (b, l, r, log) => insertMarker(b, l, r, log)],
@@ -382,10 +373,5 @@ const JPEG_OPS: readonly (readonly [number, Op<JPEGLayout>])[] = [
 ];
 
 export function mutateJPEG(source: Uint8Array, r: Random, log: Log): Uint8Array {
-  let bytes: Uint8Array = source.slice();
-  const steps = r.chance(0.6) ? 1 : r.range(2, 3);
-  for (let i = 0; i < steps; i++) {
-    bytes = weighted(r, JPEG_OPS)(bytes, jpegLayout(bytes), r, log) ?? bytes;
-  }
-  return bytes;
+  return mutateSteps(source, r, log, jpegLayout, JPEG_OPS, 3);
 }

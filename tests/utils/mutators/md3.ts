@@ -30,12 +30,13 @@ import {
   flipBits,
   type Layout,
   type Log,
+  type Mutation,
+  mutateSteps,
   randomRun,
   readField,
   setField,
   swapFields,
   truncateAtBoundary,
-  weighted,
   writeField,
 } from './bytes.js';
 
@@ -394,9 +395,7 @@ function shortOfsEnd(bytes: Uint8Array, layout: MD3Layout, r: Random, log: Log):
   log.push(`header.ofsEnd = ${cut.at} (${cut.name})`);
 }
 
-type Op = (bytes: Uint8Array, layout: MD3Layout, r: Random, log: Log) => Uint8Array | undefined;
-
-const OPS: readonly (readonly [number, Op])[] = [
+const OPS: readonly (readonly [number, Mutation<MD3Layout>])[] = [
   [25, (b, l, r, log) => void setField(b, l, r, log, MD3_VALUES)],
   [10, (b, l, r, log) => void swapFields(b, l, r, log)],
   [10, (b, l, r, log) => void shrinkCount(b, l, r, log)],
@@ -413,12 +412,5 @@ const OPS: readonly (readonly [number, Op])[] = [
 
 /** One to four MD3 mutations of a copy of `source`, mostly one. */
 export function mutateMD3(source: Uint8Array, r: Random, log: Log): Uint8Array {
-  let bytes: Uint8Array = source.slice();
-  const steps = r.chance(0.6) ? 1 : r.range(2, 4);
-  for (let i = 0; i < steps; i++) {
-    // Later steps see the layout as the earlier ones left it.
-    const layout = md3Layout(bytes);
-    bytes = weighted(r, OPS)(bytes, layout, r, log) ?? bytes;
-  }
-  return bytes;
+  return mutateSteps(source, r, log, md3Layout, OPS, 4);
 }

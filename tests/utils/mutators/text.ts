@@ -312,7 +312,14 @@ export function mutateText(source: string, words: readonly string[], r: Random, 
   let text = source;
   const steps = r.chance(0.6) ? 1 : r.range(2, 4);
   for (let i = 0; i < steps; i++) {
+    const before = log.length;
     text = weighted(r, OPS)(text, pieces(text), words, r, log);
+    if (log.length === before) {
+      // Nothing to change (no token to delete in an empty text): insert a token instead.
+      const w = word(words, r);
+      log.push(`insert ${show(w)} at 0`);
+      text = w + text;
+    }
     if (text.length > MAX_TEXT) {
       text = text.slice(0, MAX_TEXT);
       log.push(`cut to ${MAX_TEXT} chars`);

@@ -14,12 +14,13 @@ import {
   insertBytes,
   type Layout,
   type Log,
+  type Mutation,
+  mutateSteps,
   randomRun,
   readField,
   setField,
   swapFields,
   truncateAtBoundary,
-  weighted,
   writeField,
 } from './bytes.js';
 
@@ -331,9 +332,7 @@ function leading(bytes: Uint8Array, r: Random, log: Log): Uint8Array {
   return insertBytes(bytes, 0, new Uint8Array(n));
 }
 
-type Op = (bytes: Uint8Array, layout: ZipLayout, r: Random, log: Log) => Uint8Array | undefined;
-
-const OPS: readonly (readonly [number, Op])[] = [
+const OPS: readonly (readonly [number, Mutation<ZipLayout>])[] = [
   [25, (b, l, r, log) => void setField(b, l, r, log, ZIP_VALUES)],
   [8, (b, l, r, log) => void swapFields(b, l, r, log)],
   [10, (b, l, r, log) => void setBoth(b, l, r, log)],
@@ -350,10 +349,5 @@ const OPS: readonly (readonly [number, Op])[] = [
 
 /** One to four zip mutations of a copy of `source`, mostly one. */
 export function mutateZip(source: Uint8Array, r: Random, log: Log): Uint8Array {
-  let bytes: Uint8Array = source.slice();
-  const steps = r.chance(0.6) ? 1 : r.range(2, 4);
-  for (let i = 0; i < steps; i++) {
-    bytes = weighted(r, OPS)(bytes, zipLayout(bytes), r, log) ?? bytes;
-  }
-  return bytes;
+  return mutateSteps(source, r, log, zipLayout, OPS, 4);
 }
