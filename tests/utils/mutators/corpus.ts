@@ -180,6 +180,7 @@ function withComment(zip: Uint8Array, comment: string): Uint8Array {
 }
 
 function zips(
+  small: Uint8Array,
   model: Uint8Array,
   skin: string,
   cfg: string,
@@ -189,6 +190,10 @@ function zips(
   const mixed = zipSync({
     'models/players/x/': {},
     'models/players/x/lower.md3': [model, { level: 6 }],
+    'models/players/x/upper.md3': [small, { level: 6 }],
+    'models/players/x/head.md3': [small, { level: 0 }],
+    'models/players/x/upper_default.skin': [strToU8(skin), { level: 6 }],
+    'models/players/x/head_default.skin': [strToU8(skin), { level: 6 }],
     'models\\players\\x\\lower_default.skin': [strToU8(skin), { level: 0 }],
     'models/players/x/animation.cfg': [strToU8(cfg), { level: 9 }],
     'scripts/x.shader': [strToU8(shader), { level: 1 }],
@@ -222,7 +227,7 @@ export function loadCorpus(): Corpus {
   const tga = [...tgas(), ...realTga];
   cached = {
     md3,
-    pk3: zips(md3[2], skin[0], animation[0], shader[0], tga[3]),
+    pk3: zips(md3[0], md3[2], skin[0], animation[0], shader[0], tga[3]),
     tga,
     png: pngs(),
     jpeg: jpegs(),

@@ -4,7 +4,7 @@
  * an input it accepts goes on through everything downstream: a model through diagnostics, the
  * writer (and a re-read of what it wrote), welding, edges, creases, normals and tag
  * interpolation; an archive through listing and reading every entry, each read entry through
- * its own reader; images through the header, decoder and dimension readers; text through the
+ * its own reader, and the archive mounted and catalogued; images through the header, decoder and dimension readers; text through the
  * lookups built on it. Anything else thrown, or a broken invariant, is a failure.
  */
 import {
@@ -12,6 +12,7 @@ import {
   frameForTime,
   parseAnimationCfg,
 } from '../../../src/formats/animation-cfg.js';
+import { catalogue, defaultPick } from '../../../src/formats/catalogue.js';
 import { MD3ToonError } from '../../../src/formats/error.js';
 import {
   checkImageSize,
@@ -43,6 +44,7 @@ import {
   skinShaderFor,
 } from '../../../src/formats/skin.js';
 import { decodeTGA, readTGAHeader } from '../../../src/formats/tga.js';
+import { VirtualFS } from '../../../src/formats/vfs.js';
 import { buildEdges, creaseEdges, NO_FACE } from '../../../src/geometry/edges.js';
 import { computeNormals, faceNormals } from '../../../src/geometry/normals.js';
 import { lerpTag, tagFrameCount, tagIndex, tagMatrix4 } from '../../../src/geometry/tags.js';
@@ -245,6 +247,12 @@ function exercisePK3(input: Uint8Array, ctx: Context): void {
     } else if (ext === 'md3') nested(ctx, ext, (inner) => exerciseMD3(data, inner));
     else if (ext === 'tga') nested(ctx, ext, (inner) => exerciseTGA(data, inner));
   }
+  ctx.stage = 'catalogue';
+  const vfs = new VirtualFS();
+  vfs.addPK3(input, 'fuzz.pk3', PK3_LIMITS);
+  const found = catalogue(vfs);
+  defaultPick(found);
+  if (found.players.length > 0) ctx.note('catalogue player');
 }
 
 // ------------------------------------------------------------------------------------- images
