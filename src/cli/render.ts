@@ -5,7 +5,7 @@
  */
 import { existsSync } from 'node:fs';
 import { open, readFile, stat, writeFile } from 'node:fs/promises';
-import { createServer, type Server } from 'node:http';
+import { createServer, type IncomingMessage, type Server, type ServerResponse } from 'node:http';
 import { extname, join, normalize, sep } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
@@ -124,12 +124,44 @@ function size(value: string | undefined, name: string, fallback: number): number
 }
 
 /** What the page is given to show: files at URL paths below `/__input/`. */
-type Input = Map<string, () => Promise<Uint8Array | string>>;
+export type Input = Map<string, () => Promise<Uint8Array | string>>;
 
-/** Serves the built page and the input on 127.0.0.1 only. */
-function serve(input: Input): Promise<{ server: Server; origin: string }> {
-  const server = createServer((request, response) => {
-    const path = decodeURIComponent(new URL(request.url ?? '/', 'http://x').pathname);
+/**
+ * The path a request asks for, decoded; undefined for one that cannot name a file: a URL that
+ * does not parse (`//`), a malformed escape (a file named `50%.tga` asked for as it is) or a NUL.
+ */
+export function requestPath(url: string | undefined): string | undefined {
+  let path: string;
+  try {
+    path = decodeURIComponent(new URL(url ?? '/', 'http://x').pathname);
+  } catch {
+    return undefined;
+  }
+  return path.includes('\0') ? undefined : path;
+}
+
+/**
+ * Serves the built page and the input on 127.0.0.1 only, to requests naming that address as
+ * their host (a page elsewhere that rebinds a name to 127.0.0.1 gets 403). Never throws: a path
+ * that cannot be decoded is 400 (the page reports the file as missing), one outside the page's
+ * folder 403, anything else not there 404.
+ */
+export function serve(input: Input): Promise<{ server: Server; origin: string }> {
+  let host = '';
+  const answer = (request: IncomingMessage, response: ServerResponse) => {
+    if (request.headers.host !== host) {
+      response.writeHead(403).end();
+      return;
+    }
+    if (request.method !== 'GET' && request.method !== 'HEAD') {
+      response.writeHead(405, { allow: 'GET, HEAD' }).end();
+      return;
+    }
+    const path = requestPath(request.url);
+    if (path === undefined) {
+      response.writeHead(400).end();
+      return;
+    }
     const item = input.get(path);
     if (item) {
       item().then(
@@ -157,13 +189,23 @@ function serve(input: Input): Promise<{ server: Server; origin: string }> {
       },
       () => response.writeHead(404).end(),
     );
+  };
+  const server = createServer((request, response) => {
+    try {
+      answer(request, response);
+    } catch {
+      // Nothing above should throw; if it does, that request fails, never the render.
+      if (!response.headersSent) response.writeHead(500);
+      response.end();
+    }
   });
   return new Promise((resolve, reject) => {
     server.once('error', reject);
     server.listen(0, '127.0.0.1', () => {
       const address = server.address();
       const port = typeof address === 'object' && address ? address.port : 0;
-      resolve({ server, origin: `http://127.0.0.1:${port}` });
+      host = `127.0.0.1:${port}`;
+      resolve({ server, origin: `http://${host}` });
     });
   });
 }
