@@ -6,10 +6,10 @@
 import { existsSync } from 'node:fs';
 import { open, readFile, stat, writeFile } from 'node:fs/promises';
 import { createServer, type IncomingMessage, type Server, type ServerResponse } from 'node:http';
-import { extname, join, normalize, sep } from 'node:path';
+import { dirname, extname, join, normalize, resolve, sep } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
-import { chromium } from 'playwright-core';
+import { type Browser, chromium, errors, type Page } from 'playwright-core';
 import { PNG } from 'pngjs';
 import { catalogue, defaultPick } from '../formats/catalogue.js';
 import { messageOf } from '../formats/error.js';
@@ -27,6 +27,7 @@ import {
   isFileSync,
   isParseArgsError,
   PROGRAM,
+  printable,
   readInputFile,
   splitTarget,
   type Target,
@@ -271,6 +272,13 @@ async function readInput(
   return { input, query: { model: base, player: player.player.name } };
 }
 
+async function isFolder(path: string): Promise<boolean> {
+  return stat(path).then(
+    (s) => s.isDirectory(),
+    () => false,
+  );
+}
+
 /** {@link isArchive} of a file, from its first four bytes. */
 async function isArchiveFile(path: string): Promise<boolean> {
   if (!isFileSync(path)) return false;
@@ -350,7 +358,9 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   const height = size(values.height, 'height', 512);
   const input = positionals[0];
   const fail = (message: string) => {
-    io.stderr(`${PROGRAM}: ${input}: ${message.replace(/\s*[\r\n]+\s*/g, ' ')}\n`);
+    io.stderr(
+      `${PROGRAM}: ${printable(input)}: ${printable(message.replace(/\s*[\r\n]+\s*/g, ' '))}\n`,
+    );
     return EXIT_INPUT;
   };
 
@@ -364,6 +374,10 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   }
   if (existsSync(values.out) && (await stat(values.out)).isDirectory()) {
     return fail(`--out ${values.out} is a folder: give a file name such as picture.png`);
+  }
+  // Said before the render, not after it: the picture would have nowhere to go.
+  if (!(await isFolder(dirname(resolve(values.out))))) {
+    return fail(`cannot write --out ${values.out}: no folder ${dirname(values.out)}`);
   }
   if (!existsSync(join(APP_DIR, 'index.html'))) {
     return fail(`the page is not built (${APP_DIR}): run npm run build`);
@@ -384,37 +398,101 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   // A picture of a moment: players stand at time 0 unless --time says otherwise.
   if (served.query.player && !query.has('time')) query.set('time', '0');
   const { server, origin } = await serve(served.input);
-  const browser = await chromium.launch({
-    executablePath,
-    args: [...CHROMIUM_ARGS],
+  try {
+    let browser: Browser;
+    try {
+      browser = await chromium.launch({ executablePath, args: [...CHROMIUM_ARGS] });
+    } catch (error) {
+      return fail(`Chromium (${executablePath}) did not start (${launchFailure(error)})`);
+    }
+    try {
+      let page: Page;
+      try {
+        page = await browser.newPage({ viewport: { width, height }, deviceScaleFactor: 1 });
+      } catch (error) {
+        return fail(pageFailure(error, false));
+      }
+      const shot = await capture(page, `${origin}/?${query}`);
+      if (typeof shot === 'string') return fail(shot);
+      if (coverage(PNG.sync.read(shot)) < 0.001) {
+        return fail('the rendered image is blank (nothing in view)');
+      }
+      try {
+        await writeFile(values.out, shot);
+      } catch (error) {
+        // One line, never a stack trace: no permission, a full disk.
+        return fail(`cannot write --out ${values.out}: ${messageOf(error)}`);
+      }
+      io.stdout(`wrote ${values.out} (${width}x${height})\n`);
+      return EXIT_OK;
+    } finally {
+      // Closing a browser that crashed or was killed can fail too: it is gone either way.
+      await browser.close().catch(() => undefined);
+    }
+  } finally {
+    server.close();
+  }
+}
+
+/** How long the page may take to show the model. */
+const READY_TIMEOUT_MS = 120_000;
+
+/**
+ * The page at `url` screenshotted once it is ready (`body[data-status=ready]`), or why not, as
+ * one line: the page's own error, or the page crashed, the browser closed, or it took over
+ * `timeout` ms. Any page of any browser: it throws for nothing the page or the browser does.
+ */
+export async function capture(
+  page: Page,
+  url: string,
+  timeout = READY_TIMEOUT_MS,
+): Promise<Buffer | string> {
+  let crashed = false;
+  page.once('crash', () => {
+    crashed = true;
   });
   try {
-    const page = await browser.newPage({ viewport: { width, height }, deviceScaleFactor: 1 });
-    await page.goto(`${origin}/?${query}`);
-    await page.waitForSelector('body[data-status=ready], body[data-status=error]', {
-      timeout: 120_000,
-    });
+    await page.goto(url, { timeout });
+    await page.waitForSelector('body[data-status=ready], body[data-status=error]', { timeout });
     if ((await page.getAttribute('body', 'data-status')) === 'error') {
-      return fail((await page.textContent('#status')) ?? 'the page failed');
+      return (await page.textContent('#status')) || 'the page failed';
     }
     await page.evaluate(
       () => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))),
     );
-    const image = await page.locator('#view').screenshot();
-    if (coverage(PNG.sync.read(image)) < 0.001)
-      return fail('the rendered image is blank (nothing in view)');
-    try {
-      await writeFile(values.out, image);
-    } catch (error) {
-      // One line, never a stack trace: a folder, a missing folder, no permission.
-      return fail(`cannot write --out ${values.out}: ${messageOf(error)}`);
-    }
-    io.stdout(`wrote ${values.out} (${width}x${height})\n`);
-    return EXIT_OK;
-  } finally {
-    await browser.close();
-    server.close();
+    return await page.locator('#view').screenshot();
+  } catch (error) {
+    return pageFailure(error, crashed, timeout);
   }
+}
+
+/** A Playwright error of the page or the browser, as one line saying which went wrong. */
+function pageFailure(error: unknown, crashed: boolean, timeout?: number): string {
+  const detail = firstLine(error);
+  if (crashed || /\bcrash/i.test(detail)) return `the page crashed (${detail})`;
+  if (timeout !== undefined && error instanceof errors.TimeoutError) {
+    return `the page was not ready within ${timeout / 1000} s (${detail})`;
+  }
+  if (/\bclosed\b/i.test(detail)) return `the browser closed (${detail})`;
+  return `the page failed (${detail})`;
+}
+
+/** Why Chromium did not start: Playwright's first line, and how the process ended if it did. */
+function launchFailure(error: unknown): string {
+  const message = error instanceof Error ? error.message : String(error);
+  const exit = /process did exit: exitCode=(\w+), signal=(\w+)/.exec(message);
+  const how = !exit
+    ? ''
+    : exit[2] !== 'null'
+      ? `; it was killed by ${exit[2]}`
+      : `; it exited with code ${exit[1]}`;
+  return `${firstLine(error)}${how}`;
+}
+
+/** The first line of an error's message (Playwright's go on with a call log). */
+function firstLine(error: unknown): string {
+  const message = error instanceof Error ? error.message : String(error);
+  return message.trim().split(/\r?\n/, 1)[0].trim() || 'no message';
 }
 
 function parseRenderArgs(args: string[]) {

@@ -242,7 +242,7 @@ describe('md3-toon render', () => {
     const missing = await cli('render', target, '--out', join(dir, 'no', 'such', 'x.png'));
     expect(missing.code).toBe(1);
     expect(missing.stderr.trim().split('\n')).toHaveLength(1);
-    expect(missing.stderr).toMatch(/cannot write --out .*ENOENT/);
+    expect(missing.stderr).toMatch(/cannot write --out .*: no folder /);
   }, 120_000);
 
   it('reports bad options as usage errors', async () => {
