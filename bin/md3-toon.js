@@ -19,6 +19,23 @@ process.stdout.on('error', (error) => {
   throw error;
 });
 
+// Every failure is one line and a non-zero exit, never a stack trace: what main() does not
+// report itself (a bug, or an error thrown where nothing awaits it) is said here, in one line.
+const internal = (error) => {
+  const message = error instanceof Error ? error.message : String(error);
+  // The first line, its control characters (C0, DEL, C1) as spaces.
+  const line = Array.from(message.trim().split(/\r?\n/, 1)[0], (ch) => {
+    const c = ch.codePointAt(0) ?? 0;
+    return c < 0x20 || (c >= 0x7f && c <= 0x9f) ? ' ' : ch;
+  }).join('');
+  process.stderr.write(
+    `md3-toon: internal error: ${line || 'no message'} (a bug: please report it)\n`,
+  );
+  process.exit(1);
+};
+process.on('uncaughtException', internal);
+process.on('unhandledRejection', internal);
+
 const { main } = await import(entry.href);
 // exitCode rather than exit(): let piped output drain first.
 process.exitCode = await main(process.argv.slice(2), {
