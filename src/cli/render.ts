@@ -112,6 +112,8 @@ const TYPES: Record<string, string> = {
   '.tga': 'application/octet-stream',
   '.skin': 'text/plain',
   '.cfg': 'text/plain',
+  '.svg': 'image/svg+xml',
+  '.woff2': 'font/woff2',
 };
 
 function size(value: string | undefined, name: string, fallback: number): number {
