@@ -410,7 +410,13 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     try {
       let page: Page;
       try {
-        page = await browser.newPage({ viewport: { width, height }, deviceScaleFactor: 1 });
+        // Raced with the browser's end: a newPage() of a browser killed meanwhile can wait forever.
+        page = await Promise.race([
+          browser.newPage({ viewport: { width, height }, deviceScaleFactor: 1 }),
+          new Promise<never>((_, reject) =>
+            browser.once('disconnected', () => reject(new Error('disconnected'))),
+          ),
+        ]);
       } catch (error) {
         return fail(pageFailure(error, false));
       }
@@ -450,10 +456,15 @@ export async function capture(
   timeout = READY_TIMEOUT_MS,
 ): Promise<Buffer | string> {
   let crashed = false;
-  page.once('crash', () => {
-    crashed = true;
+  // Raced with the page's end: a call on a page whose browser went away can wait forever.
+  const gone = new Promise<string>((resolve) => {
+    page.once('crash', () => {
+      crashed = true;
+      resolve('the page crashed (its renderer process ended)');
+    });
+    page.once('close', () => resolve('the browser closed (the page was closed)'));
   });
-  try {
+  const shoot = async (): Promise<Buffer | string> => {
     await page.goto(url, { timeout });
     await page.waitForSelector('body[data-status=ready], body[data-status=error]', { timeout });
     if ((await page.getAttribute('body', 'data-status')) === 'error') {
@@ -463,9 +474,13 @@ export async function capture(
       () => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))),
     );
     return await page.locator('#view').screenshot();
-  } catch (error) {
-    return pageFailure(error, crashed, timeout);
-  }
+  };
+  const failed = async (error: unknown): Promise<string> => {
+    // A navigation the crash aborted fails before Playwright tells of the crash: said as the crash.
+    const end = await Promise.race([gone, new Promise<undefined>((done) => setTimeout(done, 250))]);
+    return end ?? pageFailure(error, crashed, timeout);
+  };
+  return Promise.race([shoot().catch(failed), gone]);
 }
 
 /** A Playwright error of the page or the browser, as one line saying which went wrong. */
@@ -475,7 +490,7 @@ function pageFailure(error: unknown, crashed: boolean, timeout?: number): string
   if (timeout !== undefined && error instanceof errors.TimeoutError) {
     return `the page was not ready within ${timeout / 1000} s (${detail})`;
   }
-  if (/\bclosed\b/i.test(detail)) return `the browser closed (${detail})`;
+  if (/\bclosed\b|\bdisconnected\b/i.test(detail)) return `the browser closed (${detail})`;
   return `the page failed (${detail})`;
 }
 

@@ -86,14 +86,21 @@ function descendants(pid: number): { pid: number; args: string }[] {
 }
 
 /**
- * Kills, every 100 ms while the command runs, the processes `pick` chooses among its
- * descendants: the way a page or the browser really goes away (out of memory, a crash).
+ * Kills, every 100 ms while the command runs and from `after` ms after it has a page (a renderer
+ * process) on, the processes `pick` chooses among its descendants: the way a page or the browser
+ * really goes away (out of memory, a crash, a kill).
  */
-function killing(pick: (all: { pid: number; args: string }[]) => number[]) {
+function killing(pick: (all: { pid: number; args: string }[]) => number[], after: number) {
   return (child: ChildProcess) => {
+    let paged: number | undefined;
     const timer = setInterval(() => {
       if (child.pid === undefined) return;
-      for (const pid of pick(descendants(child.pid))) {
+      const all = descendants(child.pid);
+      if (paged === undefined && all.some((p) => p.args.includes('--type=renderer'))) {
+        paged = performance.now();
+      }
+      if (paged === undefined || performance.now() - paged < after) return;
+      for (const pid of pick(all)) {
         try {
           process.kill(pid, 'SIGKILL');
         } catch {
@@ -184,26 +191,29 @@ describe('usage errors', () => {
 });
 
 describe('the browser going away', () => {
-  it('a page that crashes is one line', async () => {
-    const r = await cli(['render', TOONBOT, '--out', join(dir, 'crash.png')], {
-      during: killing((all) =>
-        all.filter((p) => p.args.includes('--type=renderer')).map((p) => p.pid),
-      ),
-    });
-    expectOneLine(r, /toonbot\/?: the page crashed \(.*\)$/);
-  }, 120_000);
+  // At once (Playwright's newPage() waits on it) and once the page is loading (goto, the wait).
+  for (const after of [0, 1500]) {
+    it(`a page that crashes is one line (${after} ms after it opens)`, async () => {
+      const r = await cli(['render', TOONBOT, '--out', join(dir, 'crash.png')], {
+        during: killing(
+          (all) => all.filter((p) => p.args.includes('--type=renderer')).map((p) => p.pid),
+          after,
+        ),
+      });
+      expectOneLine(r, /toonbot\/?: the page crashed \(.*\)$/);
+    }, 120_000);
 
-  it('a browser that closes is one line', async () => {
-    const r = await cli(['render', TOONBOT, '--out', join(dir, 'closed.png')], {
-      // The browser process (no --type=), once it has a page (a renderer).
-      during: killing((all) =>
-        all.some((p) => p.args.includes('--type=renderer'))
-          ? all.filter((p) => !p.args.includes('--type=')).map((p) => p.pid)
-          : [],
-      ),
-    });
-    expectOneLine(r, /toonbot\/?: the (browser closed|page crashed) \(.*\)$/);
-  }, 120_000);
+    it(`a browser that closes is one line (${after} ms after it opens a page)`, async () => {
+      const r = await cli(['render', TOONBOT, '--out', join(dir, 'closed.png')], {
+        // The browser process: the one without --type=.
+        during: killing(
+          (all) => all.filter((p) => !p.args.includes('--type=')).map((p) => p.pid),
+          after,
+        ),
+      });
+      expectOneLine(r, /toonbot\/?: the (browser closed|page crashed) \(.*\)$/);
+    }, 120_000);
+  }
 
   it('a browser that does not start is one line', async () => {
     const r = await cli(['render', TOONBOT, '--out', join(dir, 'none.png')], {
