@@ -5,11 +5,11 @@
  */
 import { existsSync } from 'node:fs';
 import { open, readFile, stat, writeFile } from 'node:fs/promises';
-import { createServer, type Server } from 'node:http';
-import { extname, join, normalize, sep } from 'node:path';
+import { createServer, type IncomingMessage, type Server, type ServerResponse } from 'node:http';
+import { dirname, extname, join, normalize, resolve, sep } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
-import { chromium } from 'playwright-core';
+import { type Browser, chromium, errors, type Page } from 'playwright-core';
 import { PNG } from 'pngjs';
 import { type BudgetLimits, ContentBudget } from '../formats/budget.js';
 import { catalogue, defaultPick } from '../formats/catalogue.js';
@@ -34,6 +34,7 @@ import {
   isFileSync,
   isParseArgsError,
   PROGRAM,
+  printable,
   readInputFile,
   splitTarget,
   type Target,
@@ -118,6 +119,8 @@ const TYPES: Record<string, string> = {
   '.tga': 'application/octet-stream',
   '.skin': 'text/plain',
   '.cfg': 'text/plain',
+  '.svg': 'image/svg+xml',
+  '.woff2': 'font/woff2',
 };
 
 function size(value: string | undefined, name: string, fallback: number): number {
@@ -131,12 +134,44 @@ function size(value: string | undefined, name: string, fallback: number): number
 }
 
 /** What the page is given to show: files at URL paths below `/__input/`. */
-type Input = Map<string, () => Promise<Uint8Array | string>>;
+export type Input = Map<string, () => Promise<Uint8Array | string>>;
 
-/** Serves the built page and the input on 127.0.0.1 only. */
-function serve(input: Input): Promise<{ server: Server; origin: string }> {
-  const server = createServer((request, response) => {
-    const path = decodeURIComponent(new URL(request.url ?? '/', 'http://x').pathname);
+/**
+ * The path a request asks for, decoded; undefined for one that cannot name a file: a URL that
+ * does not parse (`//`), a malformed escape (a file named `50%.tga` asked for as it is) or a NUL.
+ */
+export function requestPath(url: string | undefined): string | undefined {
+  let path: string;
+  try {
+    path = decodeURIComponent(new URL(url ?? '/', 'http://x').pathname);
+  } catch {
+    return undefined;
+  }
+  return path.includes('\0') ? undefined : path;
+}
+
+/**
+ * Serves the built page and the input on 127.0.0.1 only, to requests naming that address as
+ * their host (a page elsewhere that rebinds a name to 127.0.0.1 gets 403). Never throws: a path
+ * that cannot be decoded is 400 (the page reports the file as missing), one outside the page's
+ * folder 403, anything else not there 404.
+ */
+export function serve(input: Input): Promise<{ server: Server; origin: string }> {
+  let host = '';
+  const answer = (request: IncomingMessage, response: ServerResponse) => {
+    if (request.headers.host !== host) {
+      response.writeHead(403).end();
+      return;
+    }
+    if (request.method !== 'GET' && request.method !== 'HEAD') {
+      response.writeHead(405, { allow: 'GET, HEAD' }).end();
+      return;
+    }
+    const path = requestPath(request.url);
+    if (path === undefined) {
+      response.writeHead(400).end();
+      return;
+    }
     const item = input.get(path);
     if (item) {
       item().then(
@@ -164,13 +199,23 @@ function serve(input: Input): Promise<{ server: Server; origin: string }> {
       },
       () => response.writeHead(404).end(),
     );
+  };
+  const server = createServer((request, response) => {
+    try {
+      answer(request, response);
+    } catch {
+      // Nothing above should throw; if it does, that request fails, never the render.
+      if (!response.headersSent) response.writeHead(500);
+      response.end();
+    }
   });
   return new Promise((resolve, reject) => {
     server.once('error', reject);
     server.listen(0, '127.0.0.1', () => {
       const address = server.address();
       const port = typeof address === 'object' && address ? address.port : 0;
-      resolve({ server, origin: `http://127.0.0.1:${port}` });
+      host = `127.0.0.1:${port}`;
+      resolve({ server, origin: `http://${host}` });
     });
   });
 }
@@ -242,6 +287,13 @@ async function readInput(
     input.set(base + path, () => readInputFile(file));
   }
   return { input, query: { model: base, player: player.player.name } };
+}
+
+async function isFolder(path: string): Promise<boolean> {
+  return stat(path).then(
+    (s) => s.isDirectory(),
+    () => false,
+  );
 }
 
 /** {@link isArchive} of a file, from its first four bytes. */
@@ -323,7 +375,9 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   const height = size(values.height, 'height', 512);
   const input = positionals[0];
   const fail = (message: string) => {
-    io.stderr(`${PROGRAM}: ${input}: ${message.replace(/\s*[\r\n]+\s*/g, ' ')}\n`);
+    io.stderr(
+      `${PROGRAM}: ${printable(input)}: ${printable(message.replace(/\s*[\r\n]+\s*/g, ' '))}\n`,
+    );
     return EXIT_INPUT;
   };
 
@@ -337,6 +391,10 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   }
   if (existsSync(values.out) && (await stat(values.out)).isDirectory()) {
     return fail(`--out ${values.out} is a folder: give a file name such as picture.png`);
+  }
+  // Said before the render, not after it: the picture would have nowhere to go.
+  if (!(await isFolder(dirname(resolve(values.out))))) {
+    return fail(`cannot write --out ${values.out}: no folder ${dirname(values.out)}`);
   }
   if (!existsSync(join(APP_DIR, 'index.html'))) {
     return fail(`the page is not built (${APP_DIR}): run npm run build`);
@@ -357,37 +415,116 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   // A picture of a moment: players stand at time 0 unless --time says otherwise.
   if (served.query.player && !query.has('time')) query.set('time', '0');
   const { server, origin } = await serve(served.input);
-  const browser = await chromium.launch({
-    executablePath,
-    args: [...CHROMIUM_ARGS],
-  });
   try {
-    const page = await browser.newPage({ viewport: { width, height }, deviceScaleFactor: 1 });
-    await page.goto(`${origin}/?${query}`);
-    await page.waitForSelector('body[data-status=ready], body[data-status=error]', {
-      timeout: 120_000,
+    let browser: Browser;
+    try {
+      browser = await chromium.launch({ executablePath, args: [...CHROMIUM_ARGS] });
+    } catch (error) {
+      return fail(`Chromium (${executablePath}) did not start (${launchFailure(error)})`);
+    }
+    try {
+      let page: Page;
+      try {
+        // Raced with the browser's end: a newPage() of a browser killed meanwhile can wait forever.
+        page = await Promise.race([
+          browser.newPage({ viewport: { width, height }, deviceScaleFactor: 1 }),
+          new Promise<never>((_, reject) =>
+            browser.once('disconnected', () => reject(new Error('disconnected'))),
+          ),
+        ]);
+      } catch (error) {
+        return fail(pageFailure(error, false));
+      }
+      const shot = await capture(page, `${origin}/?${query}`);
+      if (typeof shot === 'string') return fail(shot);
+      if (coverage(PNG.sync.read(shot)) < 0.001) {
+        return fail('the rendered image is blank (nothing in view)');
+      }
+      try {
+        await writeFile(values.out, shot);
+      } catch (error) {
+        // One line, never a stack trace: no permission, a full disk.
+        return fail(`cannot write --out ${values.out}: ${messageOf(error)}`);
+      }
+      io.stdout(`wrote ${values.out} (${width}x${height})\n`);
+      return EXIT_OK;
+    } finally {
+      // Closing a browser that crashed or was killed can fail too: it is gone either way.
+      await browser.close().catch(() => undefined);
+    }
+  } finally {
+    server.close();
+  }
+}
+
+/** How long the page may take to show the model. */
+const READY_TIMEOUT_MS = 120_000;
+
+/**
+ * The page at `url` screenshotted once it is ready (`body[data-status=ready]`), or why not, as
+ * one line: the page's own error, or the page crashed, the browser closed, or it took over
+ * `timeout` ms. Any page of any browser: it throws for nothing the page or the browser does.
+ */
+export async function capture(
+  page: Page,
+  url: string,
+  timeout = READY_TIMEOUT_MS,
+): Promise<Buffer | string> {
+  let crashed = false;
+  // Raced with the page's end: a call on a page whose browser went away can wait forever.
+  const gone = new Promise<string>((resolve) => {
+    page.once('crash', () => {
+      crashed = true;
+      resolve('the page crashed (its renderer process ended)');
     });
+    page.once('close', () => resolve('the browser closed (the page was closed)'));
+  });
+  const shoot = async (): Promise<Buffer | string> => {
+    await page.goto(url, { timeout });
+    await page.waitForSelector('body[data-status=ready], body[data-status=error]', { timeout });
     if ((await page.getAttribute('body', 'data-status')) === 'error') {
-      return fail((await page.textContent('#status')) ?? 'the page failed');
+      return (await page.textContent('#status')) || 'the page failed';
     }
     await page.evaluate(
       () => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))),
     );
-    const image = await page.locator('#view').screenshot();
-    if (coverage(PNG.sync.read(image)) < 0.001)
-      return fail('the rendered image is blank (nothing in view)');
-    try {
-      await writeFile(values.out, image);
-    } catch (error) {
-      // One line, never a stack trace: a folder, a missing folder, no permission.
-      return fail(`cannot write --out ${values.out}: ${messageOf(error)}`);
-    }
-    io.stdout(`wrote ${values.out} (${width}x${height})\n`);
-    return EXIT_OK;
-  } finally {
-    await browser.close();
-    server.close();
+    return await page.locator('#view').screenshot();
+  };
+  const failed = async (error: unknown): Promise<string> => {
+    // A navigation the crash aborted fails before Playwright tells of the crash: said as the crash.
+    const end = await Promise.race([gone, new Promise<undefined>((done) => setTimeout(done, 250))]);
+    return end ?? pageFailure(error, crashed, timeout);
+  };
+  return Promise.race([shoot().catch(failed), gone]);
+}
+
+/** A Playwright error of the page or the browser, as one line saying which went wrong. */
+function pageFailure(error: unknown, crashed: boolean, timeout?: number): string {
+  const detail = firstLine(error);
+  if (crashed || /\bcrash/i.test(detail)) return `the page crashed (${detail})`;
+  if (timeout !== undefined && error instanceof errors.TimeoutError) {
+    return `the page was not ready within ${timeout / 1000} s (${detail})`;
   }
+  if (/\bclosed\b|\bdisconnected\b/i.test(detail)) return `the browser closed (${detail})`;
+  return `the page failed (${detail})`;
+}
+
+/** Why Chromium did not start: Playwright's first line, and how the process ended if it did. */
+function launchFailure(error: unknown): string {
+  const message = error instanceof Error ? error.message : String(error);
+  const exit = /process did exit: exitCode=(\w+), signal=(\w+)/.exec(message);
+  const how = !exit
+    ? ''
+    : exit[2] !== 'null'
+      ? `; it was killed by ${exit[2]}`
+      : `; it exited with code ${exit[1]}`;
+  return `${firstLine(error)}${how}`;
+}
+
+/** The first line of an error's message (Playwright's go on with a call log). */
+function firstLine(error: unknown): string {
+  const message = error instanceof Error ? error.message : String(error);
+  return message.trim().split(/\r?\n/, 1)[0].trim() || 'no message';
 }
 
 function parseRenderArgs(args: string[]) {
