@@ -327,13 +327,14 @@ async function folderFromURL(
     }
   }
   if (listed) {
-    await vfs.addFiles(
-      listed.map((name) => ({
-        path: mount + name,
-        read: () => get(new URL(name, url).href),
-      })),
-      label,
-    );
+    // Each name is a path below the folder, fetched one escaped segment at a time: a `%` is part
+    // of the name, and a name that would leave the folder (`../x`, `//host/x`) is left out.
+    const files: VFSFile[] = [];
+    for (const name of listed) {
+      const at = below(url, name);
+      if (at !== undefined) files.push({ path: mount + name, read: () => get(at) });
+    }
+    await vfs.addFiles(files, label);
   }
   const player = mount.split('/').filter(Boolean).pop() ?? 'player';
   if (!vfs.has(`${mount}lower.md3`)) {

@@ -152,6 +152,42 @@ describe('loadFromURL', () => {
     expect(error.code).toBe('NOT_FOUND');
   });
 
+  it("fetches a listing's names below the folder only, each segment escaped", async () => {
+    const files = toonbotAt('/escaped/models/players/toonbot/');
+    files['/escaped/models/players/toonbot/50%.tga'] = { body: 'percent' };
+    const names = [
+      ...Object.keys(TOONBOT),
+      '50%.tga',
+      '../../../../secret.txt',
+      '//elsewhere.example/x.tga',
+      'http://elsewhere.example/y.tga',
+      '/escaped/root.tga',
+    ];
+    files['/escaped/models/players/toonbot/'] = {
+      body: JSON.stringify(names),
+      type: 'application/json',
+    };
+    const served = server(files);
+    const { source } = await loadFromURL('/escaped/models/players/toonbot/', {
+      base: BASE,
+      fetch: served.fetch,
+      listing: 'first',
+    });
+    const vfs = source.content.vfs;
+    expect(await vfs.readText('models/players/toonbot/50%.tga')).toBe('percent');
+    expect(served.requests).toContain('/escaped/models/players/toonbot/50%25.tga');
+    // The names that would leave the folder are not mounted, and were never asked for.
+    expect(vfs.list().filter((p) => /secret|x\.tga|root/.test(p))).toEqual([]);
+    expect(served.requests.filter((r) => /secret|root|^\/\/|^\/x\.tga/.test(r))).toEqual([]);
+    // "http://elsewhere.example/y.tga" is the name of a file in the folder, ":" escaped.
+    const literal = vfs.list().filter((p) => p.includes('elsewhere'));
+    expect(literal).toHaveLength(1);
+    await vfs.read(literal[0]).catch(() => {});
+    expect(served.requests.filter((r) => r.includes('elsewhere'))).toEqual([
+      '/escaped/models/players/toonbot/http%3A//elsewhere.example/y.tga',
+    ]);
+  });
+
   describe('a pk3', () => {
     const pk3 = zipSync({
       ...Object.fromEntries(
