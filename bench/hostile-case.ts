@@ -10,17 +10,14 @@
  * what the same content cost before issue 14.
  */
 
-import { zipSync } from 'fflate';
-import { writeMD3 } from '../src/formats/md3/write.js';
 import {
   badCrcPk3,
   framesOnlyPk3,
+  largestModelPk3,
   newlineSkinText,
-  rleTGA,
   shaderFlood,
   textureBombPk3,
 } from '../tests/repro/fixtures.js';
-import { boxSurface, makeModel } from '../tests/utils/md3-fixtures.js';
 
 /** The built library, as an installed package gives it (npm run build first). */
 const DIST = new URL('../dist/browser.js', import.meta.url).href;
@@ -53,35 +50,6 @@ let start = 0;
 const begin = (): void => {
   start = performance.now();
 };
-
-/** The largest model the default budgets let through: 1024 frames of 3900 vertices. */
-export function largestModelPk3(): Uint8Array {
-  const model = makeModel(1024);
-  const surface = boxSurface('big', 1);
-  const verts = 3900;
-  const frames = 1024;
-  surface.numVerts = verts;
-  surface.numFrames = frames;
-  surface.positions = new Float32Array(frames * verts * 3).map((_, i) => (i % 97) - 48);
-  surface.normals = new Float32Array(frames * verts * 3).fill(0.57735);
-  surface.packedNormals = new Uint16Array(frames * verts);
-  surface.st = new Float32Array(verts * 2);
-  surface.indices = new Uint32Array(
-    Array.from({ length: 8190 * 3 }, (_, i) => (i % 3) + (Math.floor(i / 3) % (verts - 2))),
-  );
-  surface.shaders = [{ name: 'models/worst/a.tga', index: 0 }];
-  const second = boxSurface('b', 1024, 8, 0);
-  second.shaders = [{ name: 'models/worst/b.tga', index: 0 }];
-  model.surfaces = [surface, second];
-  return zipSync(
-    {
-      'models/worst/worst.md3': writeMD3(model),
-      'models/worst/a.tga': rleTGA(4096, 4096, [10, 20, 30]),
-      'models/worst/b.tga': rleTGA(4096, 4096, [30, 20, 10]),
-    },
-    { level: 1 },
-  );
-}
 
 async function run(): Promise<string> {
   switch (name) {

@@ -167,3 +167,35 @@ export function frailPlayerFiles(broken: ReadonlySet<'lod' | 'skin' | 'image'>):
     bytes: typeof v === 'string' ? encoder.encode(v) : v,
   }));
 }
+
+/**
+ * The largest content the default budgets let through: a 31.5 MiB model (1024 frames, one
+ * surface of 3900 vertices and 8190 triangles, one box) and two 4096x4096 textures (32 Mi pixels).
+ */
+export function largestModelPk3(): Uint8Array {
+  const model = makeModel(1024);
+  const surface = boxSurface('big', 1);
+  const verts = 3900;
+  const frames = 1024;
+  surface.numVerts = verts;
+  surface.numFrames = frames;
+  surface.positions = new Float32Array(frames * verts * 3).map((_, i) => (i % 97) - 48);
+  surface.normals = new Float32Array(frames * verts * 3).fill(0.57735);
+  surface.packedNormals = new Uint16Array(frames * verts);
+  surface.st = new Float32Array(verts * 2);
+  surface.indices = new Uint32Array(
+    Array.from({ length: 8190 * 3 }, (_, i) => (i % 3) + (Math.floor(i / 3) % (verts - 2))),
+  );
+  surface.shaders = [{ name: 'models/worst/a.tga', index: 0 }];
+  const second = boxSurface('b', 1024, 8, 0);
+  second.shaders = [{ name: 'models/worst/b.tga', index: 0 }];
+  model.surfaces = [surface, second];
+  return zipSync(
+    {
+      'models/worst/worst.md3': writeMD3(model),
+      'models/worst/a.tga': rleTGA(4096, 4096, [10, 20, 30]),
+      'models/worst/b.tga': rleTGA(4096, 4096, [30, 20, 10]),
+    },
+    { level: 1 },
+  );
+}
