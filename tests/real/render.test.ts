@@ -1,30 +1,14 @@
-import { spawn } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { PNG } from 'pngjs';
 import { afterAll, describe, expect, it } from 'vitest';
+import { runBin } from '../utils/cli.js';
 import { OPENARENA_PK3, readOpenArenaPk3 } from '../utils/openarena.js';
 
-/** The real command (dist/ and dist-app/ built by `npm run build`, which the test command runs). */
-const BIN = fileURLToPath(new URL('../../bin/md3-toon.js', import.meta.url));
-
-function cli(...args: string[]): Promise<{ code: number | null; stdout: string; stderr: string }> {
-  return new Promise((resolve, reject) => {
-    const child = spawn(process.execPath, [BIN, ...args]);
-    let stdout = '';
-    let stderr = '';
-    child.stdout.on('data', (d) => {
-      stdout += d;
-    });
-    child.stderr.on('data', (d) => {
-      stderr += d;
-    });
-    child.on('error', reject);
-    child.on('close', (code) => resolve({ code, stdout, stderr }));
-  });
-}
+/** The real command, with its arguments as a list. */
+const cli = (...args: string[]) => runBin(args);
 
 const dir = mkdtempSync(join(tmpdir(), 'md3-toon-render-'));
 afterAll(() => rmSync(dir, { recursive: true, force: true }));

@@ -3,53 +3,24 @@
  * stack trace. Each failure is run here through the real command (`bin/md3-toon.js`, which loads
  * dist/ and dist-app/: `npm run build` first), so a stack trace from anywhere would show.
  */
-import { type ChildProcess, execFileSync, spawn } from 'node:child_process';
+import { type ChildProcess, execFileSync } from 'node:child_process';
 import { cpSync, mkdirSync, mkdtempSync, rmSync, truncateSync, writeFileSync } from 'node:fs';
 import { request } from 'node:http';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { zipSync } from 'fflate';
 import { chromium } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { CHROMIUM_ARGS, CHROMIUM_PATH } from '../../src/cli/chromium.js';
 import { capture, serve } from '../../src/cli/render.js';
-import { writeMD3 } from '../../src/formats/md3/write.js';
-import { makeBytes, makeModel } from '../utils/md3-fixtures.js';
+import { type BinRun, runBin } from '../utils/cli.js';
+import { makeBytes } from '../utils/md3-fixtures.js';
+import { newlineSkinPk3 } from './fixtures.js';
 
-const BIN = fileURLToPath(new URL('../../bin/md3-toon.js', import.meta.url));
 const TOONBOT = fileURLToPath(new URL('../../public/models/players/toonbot/', import.meta.url));
 
-interface Result {
-  code: number | null;
-  stdout: string;
-  stderr: string;
-  ms: number;
-}
-
-/** The command as a user runs it; `during` is given the child while it runs. */
-function cli(
-  args: string[],
-  options: { env?: NodeJS.ProcessEnv; during?: (child: ChildProcess) => void } = {},
-): Promise<Result> {
-  return new Promise((resolve, reject) => {
-    const t0 = performance.now();
-    const child = spawn(process.execPath, [BIN, ...args], { env: options.env ?? process.env });
-    let stdout = '';
-    let stderr = '';
-    child.stdout.on('data', (d) => {
-      stdout += d;
-    });
-    child.stderr.on('data', (d) => {
-      stderr += d;
-    });
-    child.on('error', reject);
-    child.on('close', (code) =>
-      resolve({ code, stdout, stderr, ms: Math.round(performance.now() - t0) }),
-    );
-    options.during?.(child);
-  });
-}
+type Result = BinRun;
+const cli = runBin;
 
 /** A failure as the issue wants it: a non-zero exit and one line, no stack, no error dump. */
 function expectOneLine(r: Result, pattern: RegExp): void {
@@ -310,23 +281,7 @@ describe('the little server of render', () => {
 
 describe('the pk3 of issue 14', () => {
   it('renders a 200 kB pk3 whose skin is 2e8 newlines and a NUL, or fails in one line', async () => {
-    const part = (tags: string[]) => {
-      const m = makeModel(1);
-      m.tags.names = tags;
-      return writeMD3(m);
-    };
-    const p = 'models/players/evil/';
-    const bytes = zipSync(
-      {
-        [`${p}lower.md3`]: part(['tag_torso', 'tag_x']),
-        [`${p}upper.md3`]: part(['tag_torso', 'tag_head']),
-        [`${p}head.md3`]: part(['tag_head', 'tag_x']),
-        [`${p}lower_default.skin`]: new TextEncoder().encode('box_a,models/players/evil/a.tga\n'),
-        [`${p}upper_default.skin`]: new TextEncoder().encode(`${'\n'.repeat(2e8)}\0`),
-        [`${p}head_default.skin`]: new TextEncoder().encode('box_a,models/players/evil/a.tga\n'),
-      },
-      { level: 9 },
-    );
+    const bytes = newlineSkinPk3();
     expect(bytes.length).toBeLessThan(250_000);
     const pk3 = join(dir, 'evil.pk3');
     writeFileSync(pk3, bytes);

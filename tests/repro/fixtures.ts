@@ -117,9 +117,33 @@ export function shaderFlood(files: number, shaders: number): VFSFile[] {
   }));
 }
 
-/** A skin of 2e8 newlines then a NUL, in a pk3 beside a small player (issue 14's 200 kB pk3). */
+/** A skin of 2e8 newlines then a NUL (issue 14: naming its line ran Node out of memory). */
 export function newlineSkinText(newlines = 2e8): string {
   return `${'\n'.repeat(newlines)}\0`;
+}
+
+/**
+ * Issue 14's 200 kB pk3: a player `evil` whose upper skin is {@link newlineSkinText} (it crashed
+ * the page, and `md3-toon render` died of an uncaught Playwright error).
+ */
+export function newlineSkinPk3(): Uint8Array {
+  const part = (tags: string[]) => {
+    const m = makeModel(1);
+    m.tags.names = tags;
+    return writeMD3(m);
+  };
+  const p = 'models/players/evil/';
+  return zipSync(
+    {
+      [`${p}lower.md3`]: part(['tag_torso', 'tag_x']),
+      [`${p}upper.md3`]: part(['tag_torso', 'tag_head']),
+      [`${p}head.md3`]: part(['tag_head', 'tag_x']),
+      [`${p}lower_default.skin`]: encoder.encode('box_a,models/players/evil/a.tga\n'),
+      [`${p}upper_default.skin`]: encoder.encode(newlineSkinText()),
+      [`${p}head_default.skin`]: encoder.encode('box_a,models/players/evil/a.tga\n'),
+    },
+    { level: 9 },
+  );
 }
 
 /**
