@@ -10,12 +10,13 @@
  * folder above the URL's `models/` (and beside the model when the URL has none).
  */
 import { type BudgetLimits, ContentBudget } from '../formats/budget.js';
-import { defaultPick, PLAYER_PARTS } from '../formats/catalogue.js';
+import { defaultPick, PLAYER_PARTS, resolveSurfaceShader } from '../formats/catalogue.js';
+import { MD3ToonError } from '../formats/error.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
 import { folderMount } from '../formats/mount.js';
 import { imageCandidates, isLoadableQ3Path, normalizeQ3Path } from '../formats/shader-path.js';
-import { parseSkin } from '../formats/skin.js';
+import { parseSkin, type Skin } from '../formats/skin.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { decodeLatin1 } from '../formats/zip.js';
 import { ContentCache } from '../three/content.js';
@@ -290,16 +291,29 @@ async function playerFiles(
     }),
   );
   const present = [lower, ...files.filter((f): f is { path: string; bytes: Uint8Array } => !!f)];
+  // The shaders the engine draws each part with: its skin's where it has one (a skin replaces
+  // the model's own names, which are not asked for), else the model's own.
   const shaderNames: string[] = [];
-  for (const f of present) {
-    if (f.path.endsWith('.skin')) {
-      for (const shader of parseSkin(decodeLatin1(f.bytes), f.path).surfaces.values())
-        shaderNames.push(shader);
-    } else if (f.path.endsWith('.md3')) {
-      const parsed = parseMD3(f.bytes, { file: f.path, largeModels: budget.limits.largeModels });
-      for (const s of parsed.surfaces) {
-        for (const sh of s.shaders) shaderNames.push(sh.name);
+  for (const part of PLAYER_PARTS) {
+    const model = present.find((f) => f.path === `${mount}${part}.md3`);
+    const skinFile = present.find((f) => f.path === `${mount}${part}_${skin}.skin`);
+    if (model === undefined) continue;
+    let parsedSkin: Skin | undefined;
+    if (skinFile !== undefined) {
+      try {
+        parsedSkin = parseSkin(decodeLatin1(skinFile.bytes), skinFile.path);
+      } catch (error) {
+        // A broken skin is the loader's to report; the part then uses its own shaders.
+        if (!(error instanceof MD3ToonError)) throw error;
       }
+    }
+    const parsed = parseMD3(model.bytes, {
+      file: model.path,
+      largeModels: budget.limits.largeModels,
+    });
+    for (const s of parsed.surfaces) {
+      const shader = resolveSurfaceShader(parsedSkin, s.name, s.shaders[0]?.name);
+      if (shader !== undefined) shaderNames.push(shader);
     }
   }
   const images = await fetchImages(shaderNames, gameRoot(url, pathname), url, get);

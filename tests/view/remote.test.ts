@@ -6,8 +6,10 @@ import { readdirSync, readFileSync } from 'node:fs';
 import { zipSync } from 'fflate';
 import { describe, expect, it } from 'vitest';
 import { MD3Error } from '../../src/formats/md3/errors.js';
+import { writeMD3 } from '../../src/formats/md3/write.js';
 import { PK3Error } from '../../src/formats/pk3-error.js';
 import { loadFromURL, RemoteError } from '../../src/view/remote.js';
+import { makeModel } from '../utils/md3-fixtures.js';
 
 const TOONBOT_DIR = 'public/models/players/toonbot/';
 const TOONBOT: Record<string, Uint8Array> = Object.fromEntries(
@@ -80,6 +82,25 @@ describe('loadFromURL', () => {
     expect(source.content.vfs.has('models/players/toonbot/upper_green.skin')).toBe(true);
     expect(source.content.vfs.has('models/players/toonbot/torso_green.tga')).toBe(true);
     expect(requests).not.toContain('/models/players/toonbot/upper_default.skin');
+  });
+
+  it("asks for the images a skin names, not the model's own names it replaces", async () => {
+    const m = makeModel(1); // its shaders: models/test/box_a.tga, models/test/box_b.tga
+    m.surfaces[0].name = 'coat';
+    m.surfaces[1].name = 'boots';
+    const model = writeMD3(m);
+    const dir = '/q3/models/players/skinned/';
+    const files: Record<string, Served> = {};
+    for (const part of ['lower', 'upper', 'head']) {
+      files[`${dir}${part}.md3`] = { body: model };
+      files[`${dir}${part}_default.skin`] = { body: 'coat,models/players/skinned/coat.tga\n' };
+    }
+    files[`${dir}coat.tga`] = { body: TOONBOT['legs.tga'] ?? new Uint8Array(18) };
+    const { fetch, requests } = server(files);
+    await loadFromURL(dir, { base: BASE, fetch });
+    expect(requests).toContain(`${dir}coat.tga`);
+    // boots has no skin entry: the engine draws its default shader; its own name is not used.
+    expect(requests.filter((r) => r.includes('/models/test/'))).toEqual([]);
   });
 
   it('mounts a folder outside models/ as models/players/NAME/ and finds images beside it', async () => {
