@@ -29,6 +29,7 @@ export interface ContentDiagnostic {
     | 'BAD_IMAGE'
     | 'BAD_SKIN'
     | 'MISSING_SKIN'
+    | 'NO_SKIN_FILES'
     | 'NO_ANIMATION_CFG'
     | 'BAD_ANIMATION_CFG'
     | 'BAD_LOD'

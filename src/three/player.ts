@@ -337,12 +337,23 @@ export async function loadPlayer(
   const vfs = content.vfs;
   const info = typeof which === 'string' ? findPlayer(content.catalogue(), which) : which;
   const skinName = (options.skin ?? PLAYER_DEFAULTS.skin).toLowerCase();
-  const variant = info.skins.find((s) => s.name === skinName);
+  const diagnostics: ContentDiagnostic[] = [];
+  let variant = info.skins.find((s) => s.name === skinName);
   if (!variant) {
-    throw new PlayerError(
-      'NO_SKIN',
-      `player ${info.name} has no skin "${skinName}": ${info.skins.map((s) => s.name).join(', ') || 'none'}`,
-    );
+    if (info.skins.length > 0) {
+      throw new PlayerError(
+        'NO_SKIN',
+        `player ${info.name} has no skin "${skinName}": it has ${info.skins.map((s) => s.name).join(', ')}`,
+      );
+    }
+    // No .skin at all (a pack with the models only): drawn with the models' own shaders, as the
+    // renderer draws a model given no skin. The game itself would not show this player.
+    variant = { name: skinName, files: {}, complete: false, icon: undefined };
+    diagnostics.push({
+      code: 'NO_SKIN_FILES',
+      where: info.folder,
+      message: `${info.folder}: no .skin files: drawn with the models' own shaders; the game refuses this player (cgame falls back to its default model)`,
+    });
   }
   const lod = options.lod ?? PLAYER_DEFAULTS.lod;
   const levels = lod === 'auto' ? [0, ...info.lodLevels] : [lod];
@@ -354,7 +365,6 @@ export async function loadPlayer(
       );
     }
   }
-  const diagnostics: ContentDiagnostic[] = [];
 
   const readModel = async (path: string): Promise<MD3Model> => {
     const model = parseMD3(await vfs.read(path), {
@@ -366,6 +376,7 @@ export async function loadPlayer(
   };
   const readSkin = async (part: PlayerPart): Promise<Skin | undefined> => {
     const path = variant.files[part];
+    if (!path && info.skins.length === 0) return undefined;
     if (!path) {
       diagnostics.push({
         code: 'MISSING_SKIN',

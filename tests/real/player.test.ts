@@ -180,7 +180,7 @@ describe('loading one player from the pack', () => {
       /no player "sarge": the content has assassin/,
     );
     await expect(loadPlayer(content, 'sergei', { skin: 'pink' })).rejects.toThrow(
-      /player sergei has no skin "pink": default, blue/,
+      /player sergei has no skin "pink": it has default, blue/,
     );
   });
 });

@@ -89,3 +89,28 @@ describe('a broken file costs only itself', () => {
     second.dispose();
   });
 });
+
+describe('partial content shows what is there', () => {
+  it("a player with no .skin files is drawn with its models' own shaders, and says why", async () => {
+    const files = frailPlayerFiles(new Set()).filter((f) => !f.path.endsWith('.skin'));
+    const vfs = new VirtualFS();
+    await vfs.addFiles(files, 'models only');
+    const player = await loadPlayer(new ContentCache(vfs), 'frail');
+    const why = player.diagnostics.filter((d) => d.code === 'NO_SKIN_FILES');
+    expect(why).toHaveLength(1);
+    expect(why[0].message).toMatch(
+      /no \.skin files: drawn with the models' own shaders; the game refuses this player/,
+    );
+    expect(player.diagnostics.some((d) => d.code === 'MISSING_SKIN')).toBe(false);
+    expect(player.lower.surfaces).toHaveLength(2);
+    player.dispose();
+  });
+
+  it('a skin that is not there names the skins there are', async () => {
+    const vfs = new VirtualFS();
+    await vfs.addFiles(frailPlayerFiles(new Set()), 'frail');
+    await expect(loadPlayer(new ContentCache(vfs), 'frail', { skin: 'green' })).rejects.toThrow(
+      'player frail has no skin "green": it has default',
+    );
+  });
+});
