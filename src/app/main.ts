@@ -167,15 +167,45 @@ async function open(files: VFSFile[], label: string): Promise<void> {
     return;
   }
   const content = new ContentCache(vfs);
-  const pick = defaultPick(content.catalogue());
-  if (!pick) {
+  if (!defaultPick(content.catalogue())) {
     // A broken pk3 says why, rather than that the rest holds no model.
     const why = result.problems.map((p) => `${p.source}: ${p.error.message}`).join('; ');
     setStatus(`${label}: no MD3 models in it${why ? ` (${why})` : ''}`, 'error');
     return;
   }
-  const ok = await show({ kind: 'content', content, label, ...pick }, label);
-  if (ok) showCatalogue(content, label);
+  // The catalogue lists everything, whether or not the first pick loads.
+  await showFirst(content, label);
+  showCatalogue(content, label);
+}
+
+/** How many of a content's players and models the page tries before it gives up. */
+const FIRST_TRIES = 8;
+
+/**
+ * The content's first player (by name) that loads, with the skin asked for where it has it,
+ * else its default or first skin; else its first model that loads. What failed stays in the
+ * status line only if nothing loads.
+ */
+async function showFirst(content: ContentCache, label: string): Promise<boolean> {
+  const { players, models } = content.catalogue();
+  const candidates: Source[] = [
+    ...players.map((p): Source => {
+      const has = (name: string) => p.skins.some((s) => s.name === name);
+      const skin = has(params.skin) ? undefined : has('default') ? 'default' : p.skins[0]?.name;
+      return {
+        kind: 'content',
+        content,
+        label,
+        player: p.name,
+        ...(skin === undefined ? {} : { settings: { skin } }),
+      };
+    }),
+    ...models.map((m): Source => ({ kind: 'content', content, label, model: m.path })),
+  ];
+  for (const candidate of candidates.slice(0, FIRST_TRIES)) {
+    if (await show(candidate, label)) return true;
+  }
+  return false;
 }
 
 /** Reads pk3s up front (their central directory is needed at once) with a progress bar. */

@@ -99,16 +99,43 @@ export class Overlay {
       list.append(item);
       return button;
     };
+    // What the catalogue found wrong with a folder, to mark its entry with.
+    const notes = (folder: string) =>
+      cat.diagnostics.filter((d) => d.path.startsWith(folder)).map((d) => d.message);
     for (const player of cat.players) {
-      const skins = player.skins.map((s) => s.name).join(', ');
+      const skins = player.skins.map((s) => s.name).join(', ') || 'no skins';
       const button = add(`${player.name} (${skins})`, { player: player.name }, { player });
+      const why = notes(player.folder);
+      if (player.skins.length === 0) {
+        why.push(`${player.folder}: no .skin files: drawn with the models' own shaders`);
+      }
+      if (why.length > 0) markIncomplete(button, why);
       const icon = player.skins[0]?.icon;
       if (icon) void addIcon(content, icon, button);
+    }
+    // A player folder missing a part is no player: listed with the reason, its models below.
+    for (const d of cat.diagnostics.filter((x) => x.code === 'MISSING_PART')) {
+      const item = document.createElement('li');
+      item.className = 'incomplete';
+      item.dataset.missing = d.path;
+      item.textContent = d.message;
+      list.append(item);
     }
     for (const model of cat.models) add(model.path, { model: model.path }, { model: model.path });
     box.append(heading, list);
     box.hidden = false;
   }
+}
+
+/** Marks a catalogue entry as incomplete: a sign after its name, the reasons as its title. */
+function markIncomplete(button: HTMLElement, reasons: string[]): void {
+  button.dataset.incomplete = '';
+  button.title = reasons.join('\n');
+  const sign = document.createElement('span');
+  sign.className = 'warning';
+  sign.textContent = ' ⚠';
+  sign.setAttribute('aria-label', `incomplete: ${reasons.join('; ')}`);
+  button.append(sign);
 }
 
 /** The player's icon (icon_default.tga) before its name, 24 px. */

@@ -7,6 +7,7 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { expect, type Page, test } from '@playwright/test';
 import { PNG } from 'pngjs';
+import { partialPlayersPk3 } from '../repro/fixtures.js';
 import { OPENARENA_PK3 } from '../utils/openarena.js';
 import { count, decode, isBackground, isDark, isRed, load, type Picture, tones } from './pixels.js';
 
@@ -148,6 +149,35 @@ test('panel settings change the picture as they should, and live in a link', asy
   await load(fresh, `frame=1${hash}`);
   expect(differ(await canvas(fresh), sketched)).toBeLessThan(30);
   await fresh.close();
+});
+
+test('a pack of partial players: every one listed, the incomplete marked, the first that loads shown', async ({
+  page,
+}) => {
+  // "aaa" has models but no skins (drawn with the models' own shaders); "bbb" has no head.md3;
+  // "ccc" has only a red skin, not the default one.
+  const pack = Buffer.from(partialPlayersPk3());
+  await load(page, '');
+  await drop(page, { 'partial.pk3': pack });
+  await ready(page, /aaa \(default\): ready/);
+  const items = page.locator('#catalogue li');
+  await expect(items.filter({ hasText: 'aaa (no skins)' })).toHaveCount(1);
+  await expect(page.locator('#catalogue button[data-player="aaa"]')).toHaveAttribute(
+    'data-incomplete',
+    '',
+  );
+  await expect(page.locator('#catalogue li.incomplete')).toHaveText(
+    /models\/players\/bbb\/: no head\.md3, so no player/,
+  );
+  await expect(items.filter({ hasText: 'ccc (red)' })).toHaveCount(1);
+  expect(modelPixels(await canvas(page))).toBeGreaterThan(300);
+  // ccc loads with the skin it has.
+  await page.addStyleTag({ content: '[data-ui] { visibility: visible !important; }' });
+  await page.locator('#catalogue button[data-player="ccc"]').click();
+  await ready(page, /ccc \(red\): ready/);
+  await page.addStyleTag({ content: '[data-ui], .lil-gui { visibility: hidden !important; }' });
+  // The red skin's texture on screen.
+  expect(count(await canvas(page), isRed)).toBeGreaterThan(200);
 });
 
 test('save a PNG of the requested size, transparent when asked', async ({ page }) => {

@@ -223,3 +223,45 @@ export function largestModelPk3(): Uint8Array {
     { level: 1 },
   );
 }
+
+/**
+ * Issue 15's partial packs: player `aaa` with its three models and no .skin file, `bbb` without
+ * head.md3, and `ccc` with only a red skin (its texture a red TGA), no default one.
+ */
+export function partialPlayersPk3(): Uint8Array {
+  const part = (tags: string[]) => {
+    const m = makeModel(1);
+    const n = tags.length;
+    m.tags = {
+      names: tags,
+      origins: new Float32Array(n * 3),
+      axes: new Float32Array(n * 9).map((_, i) => ((i % 9) % 4 === 0 ? 1 : 0)),
+    };
+    m.surfaces.forEach((s, i) => {
+      s.name = `box${i}`;
+    });
+    return writeMD3(m);
+  };
+  const player = (name: string, parts: readonly string[]): Record<string, Uint8Array> => {
+    const out: Record<string, Uint8Array> = {};
+    const tags: Record<string, string[]> = {
+      lower: ['tag_torso'],
+      upper: ['tag_head', 'tag_weapon'],
+      head: [],
+    };
+    for (const p of parts) out[`models/players/${name}/${p}.md3`] = part(tags[p] ?? []);
+    return out;
+  };
+  const files: Record<string, Uint8Array> = {
+    ...player('aaa', ['lower', 'upper', 'head']),
+    ...player('bbb', ['lower', 'upper']),
+    ...player('ccc', ['lower', 'upper', 'head']),
+    'models/players/ccc/red.tga': rleTGA(8, 8, [30, 30, 220]),
+  };
+  for (const p of ['lower', 'upper', 'head']) {
+    files[`models/players/ccc/${p}_red.skin`] = encoder.encode(
+      'box0,models/players/ccc/red.tga\nbox1,models/players/ccc/red.tga\n',
+    );
+  }
+  return zipSync(files, { level: 1 });
+}
