@@ -265,3 +265,79 @@ export function partialPlayersPk3(): Uint8Array {
   }
   return zipSync(files, { level: 1 });
 }
+
+/** A player part with these tags (identity axes) and `frames` frames, surfaces box0 and box1. */
+function playerPart(tags: string[], frames = 1): Uint8Array {
+  const m = makeModel(frames);
+  const n = tags.length;
+  m.tags = {
+    names: tags,
+    origins: new Float32Array(frames * n * 3),
+    axes: new Float32Array(frames * n * 9).map((_, i) => ((i % 9) % 4 === 0 ? 1 : 0)),
+  };
+  m.surfaces.forEach((s, i) => {
+    s.name = `box${i}`;
+  });
+  return writeMD3(m);
+}
+
+const PART_TAGS: Record<string, string[]> = {
+  lower: ['tag_torso'],
+  upper: ['tag_head', 'tag_weapon'],
+  head: [],
+};
+
+/**
+ * Issue 15's game folder `baseq3/` as a user has it, as dropped files:
+ * - `pak0.pk3`: player `base` (10-frame legs, skins naming `skin.tga`, a blue skin.tga, an
+ *   animation.cfg whose legs run to frame 9) and a shader script;
+ * - `pak1.pk3`, a patch: `base`'s lower.md3 again with 3 frames, and its LOD 1 models;
+ * - `pak2.pk3`: player `modelsonly`, its models without skins;
+ * - `pak3.pk3`: player `headless`, no head.md3;
+ * - `zz.pk3dir/`: `base`'s head skin again, naming `face.tga` (in the folder);
+ * - a loose `models/players/base/skin.tga`, red, over pak0's blue one.
+ */
+export function gameFolderFiles(): VFSFile[] {
+  const dir = 'models/players/base/';
+  const skin = (image: string) => encoder.encode(`box0,${dir}${image}\nbox1,${dir}${image}\n`);
+  const cfg = encoder.encode(
+    Array.from({ length: 25 }, (_, i) => (i < 6 ? '0 1 1 10' : '0 10 10 10')).join('\n'),
+  );
+  const pak0 = zipSync(
+    {
+      [`${dir}lower.md3`]: playerPart(PART_TAGS.lower, 10),
+      [`${dir}upper.md3`]: playerPart(PART_TAGS.upper),
+      [`${dir}head.md3`]: playerPart(PART_TAGS.head),
+      [`${dir}lower_default.skin`]: skin('skin.tga'),
+      [`${dir}upper_default.skin`]: skin('skin.tga'),
+      [`${dir}head_default.skin`]: skin('skin.tga'),
+      [`${dir}skin.tga`]: rleTGA(8, 8, [220, 40, 30]),
+      [`${dir}animation.cfg`]: cfg,
+    },
+    { level: 1 },
+  );
+  const pak1 = zipSync(
+    {
+      [`${dir}lower.md3`]: playerPart(PART_TAGS.lower, 3),
+      [`${dir}lower_1.md3`]: playerPart(PART_TAGS.lower, 3),
+      [`${dir}upper_1.md3`]: playerPart(PART_TAGS.upper),
+      [`${dir}head_1.md3`]: playerPart(PART_TAGS.head),
+    },
+    { level: 1 },
+  );
+  const parts = (name: string, which: string[]) =>
+    Object.fromEntries(
+      which.map((p) => [`models/players/${name}/${p}.md3`, playerPart(PART_TAGS[p] ?? [])]),
+    );
+  const pak2 = zipSync(parts('modelsonly', ['lower', 'upper', 'head']), { level: 1 });
+  const pak3 = zipSync(parts('headless', ['lower', 'upper']), { level: 1 });
+  return [
+    { path: 'baseq3/pak0.pk3', bytes: pak0 },
+    { path: 'baseq3/pak1.pk3', bytes: pak1 },
+    { path: 'baseq3/pak2.pk3', bytes: pak2 },
+    { path: 'baseq3/pak3.pk3', bytes: pak3 },
+    { path: `baseq3/zz.pk3dir/${dir}head_default.skin`, bytes: skin('face.tga') },
+    { path: `baseq3/zz.pk3dir/${dir}face.tga`, bytes: rleTGA(8, 8, [30, 200, 30]) },
+    { path: `baseq3/${dir}skin.tga`, bytes: rleTGA(8, 8, [30, 30, 220]) },
+  ];
+}

@@ -1,0 +1,68 @@
+/**
+ * Issue 15: a game folder as users keep it (packs, a patch, a .pk3dir, loose files), dropped
+ * whole: mounted as FS_AddGameDirectory mounts it, file by file, and its players shown with
+ * what they have.
+ */
+import { describe, expect, it } from 'vitest';
+import { mountPlayerFolders } from '../../src/app/drop.js';
+import { catalogue } from '../../src/formats/catalogue.js';
+import { VirtualFS } from '../../src/formats/vfs.js';
+import { ContentCache } from '../../src/three/content.js';
+import { loadPlayer } from '../../src/three/player.js';
+import { gameFolderFiles } from '../repro/fixtures.js';
+
+async function mounted(): Promise<VirtualFS> {
+  const vfs = new VirtualFS();
+  const result = await vfs.addFiles(mountPlayerFolders(gameFolderFiles()), 'baseq3');
+  expect(result.problems).toEqual([]);
+  return vfs;
+}
+
+describe('a dropped game folder', () => {
+  it('stacks its packs by name, its .pk3dir among them, and its loose files over all', async () => {
+    const vfs = await mounted();
+    const dir = 'models/players/base/';
+    expect(vfs.sourceOf(`${dir}upper.md3`)).toBe('baseq3/pak0.pk3');
+    expect(vfs.sourceOf(`${dir}lower.md3`)).toBe('baseq3/pak1.pk3'); // the patch
+    expect(vfs.sourceOf(`${dir}lower_1.md3`)).toBe('baseq3/pak1.pk3');
+    expect(vfs.sourceOf(`${dir}lower_default.skin`)).toBe('baseq3/pak0.pk3');
+    expect(vfs.sourceOf(`${dir}head_default.skin`)).toBe('baseq3/zz.pk3dir');
+    expect(vfs.sourceOf(`${dir}skin.tga`)).toBe('baseq3'); // the loose file
+    expect(vfs.has('baseq3/models/players/base/skin.tga')).toBe(false);
+  });
+
+  it('lists every player, and the folder without a head as no player, with the reason', async () => {
+    const cat = catalogue(await mounted());
+    expect(cat.players.map((p) => p.name)).toEqual(['base', 'modelsonly']);
+    expect(cat.players[0].lodLevels).toEqual([1]);
+    expect(cat.diagnostics.map((d) => [d.code, d.path])).toContainEqual([
+      'MISSING_PART',
+      'models/players/headless/',
+    ]);
+    expect(cat.models.map((m) => m.path)).toContain('models/players/headless/lower.md3');
+  });
+
+  it('shows the patched player: its 3-frame legs clamped under a 10-frame animation', async () => {
+    const player = await loadPlayer(new ContentCache(await mounted()), 'base');
+    expect(player.parts.lower.models[0].numFrames).toBe(3);
+    player.play('LEGS_RUN', 0);
+    for (const t of [0, 250, 950, 5000]) {
+      player.update(t);
+      const frame = player.lower.frame;
+      expect(frame).toBeGreaterThanOrEqual(0);
+      expect(frame).toBeLessThan(3); // frame 2 at most, blended towards itself
+    }
+    // The loose red skin.tga over pak0's blue one; the .pk3dir's head skin and its face.tga.
+    expect(player.lower.surfaces[0].look?.image).toBe('models/players/base/skin.tga');
+    const [r, g, b] = player.lower.surfaces[0].look?.color ?? [0, 0, 0];
+    expect(r).toBeGreaterThan(g + b); // red: the loose file, not pak0's blue one
+    expect(player.head.surfaces[0].look?.image).toBe('models/players/base/face.tga');
+    player.dispose();
+  });
+
+  it("draws the player without skins with its models' own shaders", async () => {
+    const player = await loadPlayer(new ContentCache(await mounted()), 'modelsonly');
+    expect(player.diagnostics.map((d) => d.code)).toContain('NO_SKIN_FILES');
+    player.dispose();
+  });
+});
