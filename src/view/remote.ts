@@ -256,6 +256,9 @@ async function md3FromURL(
   };
 }
 
+/** The skin variants looked for in a plain folder that has none of the one asked for. */
+const COMMON_SKINS: readonly string[] = ['default', 'red', 'blue'];
+
 /**
  * A player folder's files by the names the engine loads: the three parts, the skin's .skin
  * files, animation.cfg, and every image the skins and models name.
@@ -291,6 +294,30 @@ async function playerFiles(
     }),
   );
   const present = [lower, ...files.filter((f): f is { path: string; bytes: Uint8Array } => !!f)];
+  if (!present.some((f) => f.path.endsWith('.skin'))) {
+    // No file of the skin asked for. A plain folder lists nothing: look for the usual variants,
+    // so that a missing skin names the ones there are.
+    const others = await Promise.all(
+      COMMON_SKINS.filter((name) => name !== skin).map(async (name) => {
+        try {
+          await get(new URL(`lower_${name}.skin`, url).href);
+          return name;
+        } catch (error) {
+          if (!(error instanceof RemoteError)) throw error;
+          return undefined;
+        }
+      }),
+    );
+    const found = others.filter((n): n is string => n !== undefined);
+    if (found.length > 0) {
+      const player = mount.split('/').filter(Boolean).pop() ?? 'player';
+      throw new RemoteError(
+        'NOT_FOUND',
+        `player ${player} has no skin "${skin}": it has ${found.join(', ')} (of the variants a plain folder is asked for: ${COMMON_SKINS.join(', ')})`,
+        { file: url.href, missing: true },
+      );
+    }
+  }
   // The shaders the engine draws each part with: its skin's where it has one (a skin replaces
   // the model's own names, which are not asked for), else the model's own.
   const shaderNames: string[] = [];

@@ -103,6 +103,20 @@ describe('loadFromURL', () => {
     expect(requests.filter((r) => r.includes('/models/test/'))).toEqual([]);
   });
 
+  it('a skin the folder does not have names the ones it has', async () => {
+    const { fetch } = server(toonbotAt('/models/players/toonbot/'));
+    const error = await loadFromURL('/models/players/toonbot/', {
+      base: BASE,
+      fetch,
+      skin: 'purple',
+    }).catch((e: unknown) => e);
+    expect(error).toBeInstanceOf(RemoteError);
+    expect(error).toMatchObject({ code: 'NOT_FOUND' });
+    expect((error as RemoteError).message).toMatch(
+      /^http:\/\/example\.test\/models\/players\/toonbot\/: player toonbot has no skin "purple": it has default \(of the variants a plain folder is asked for: default, red, blue\)$/,
+    );
+  });
+
   it('mounts a folder outside models/ as models/players/NAME/ and finds images beside it', async () => {
     const { fetch } = server(toonbotAt('/assets/robot/'));
     const { source } = await loadFromURL('/assets/robot/', { base: BASE, fetch });
