@@ -730,8 +730,8 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
       if (name === undefined) continue;
       try {
         player.play(name as AnimationName, this.stage.time);
-      } catch {
-        console.warn(`md3-toon: ${name} ignored: ${player.name} has no such animation`);
+      } catch (error) {
+        console.warn(`md3-toon: ${name} ignored: ${messageOf(error)}`);
       }
     }
   }

@@ -206,7 +206,11 @@ export class MD3Player extends Object3D {
       !ANIMATION_NAMES.includes(name) ||
       (this.animationConfig && !this.animationConfig.byName[name])
     ) {
-      throw new RangeError(`MD3Player.play: no animation "${name}"`);
+      const cfg = this.animationConfig;
+      const has = cfg
+        ? `it has ${cfg.animations.map((a) => a.name).join(', ')}`
+        : 'it has no animation.cfg';
+      throw new RangeError(`player ${this.info.name} has no animation "${name}": ${has}`);
     }
     if (name.startsWith('LEGS_') || name.startsWith('BOTH_')) this.#legs = { name, start: time };
     if (name.startsWith('TORSO_') || name.startsWith('BOTH_')) this.#torso = { name, start: time };

@@ -19,6 +19,7 @@ import {
 import type { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { AnimationName } from '../formats/animation.js';
 import { type Catalogue, defaultPick } from '../formats/catalogue.js';
+import { messageOf } from '../formats/error.js';
 import type { MD3Model } from '../formats/md3/types.js';
 import type { ContentCache, ContentDiagnostic } from '../three/content.js';
 import { MD3Object, type MD3ObjectOptions } from '../three/md3-object.js';
@@ -316,8 +317,8 @@ export class Stage {
       if (name === undefined) continue;
       try {
         player.play(name as AnimationName, 0);
-      } catch {
-        console.warn(`md3-toon: ${name} ignored: ${player.name} has no such animation`);
+      } catch (error) {
+        console.warn(`md3-toon: ${name} ignored: ${messageOf(error)}`);
       }
     }
     return {

@@ -57,12 +57,21 @@ describe('a dropped game folder', () => {
     const [r, g, b] = player.lower.surfaces[0].look?.color ?? [0, 0, 0];
     expect(r).toBeGreaterThan(g + b); // red: the loose file, not pak0's blue one
     expect(player.head.surfaces[0].look?.image).toBe('models/players/base/face.tga');
+    const fly = 'LEGS_FLY' as Parameters<typeof player.play>[0];
+    expect(() => player.play(fly)).toThrow(
+      /^player base has no animation "LEGS_FLY": it has BOTH_DEATH1, BOTH_DEAD1, /,
+    );
     player.dispose();
   });
 
   it("draws the player without skins with its models' own shaders", async () => {
     const player = await loadPlayer(new ContentCache(await mounted()), 'modelsonly');
     expect(player.diagnostics.map((d) => d.code)).toContain('NO_SKIN_FILES');
+    // A name that is no animation says what there is: here, no animation.cfg at all.
+    const fly = 'LEGS_FLY' as Parameters<typeof player.play>[0];
+    expect(() => player.play(fly)).toThrow(
+      'player modelsonly has no animation "LEGS_FLY": it has no animation.cfg',
+    );
     player.dispose();
   });
 });
