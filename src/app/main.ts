@@ -13,6 +13,7 @@ import { positionsToYUp } from '../formats/md3/coords.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { ContentCache } from '../three/content.js';
+import { sourcesToTry } from '../view/first.js';
 import { fetchBytes, loadFromURL } from '../view/remote.js';
 import { budgetOf, type Settings } from '../view/settings.js';
 import { loadStrokes, strokeTexture } from '../view/strokes.js';
@@ -178,31 +179,12 @@ async function open(files: VFSFile[], label: string): Promise<void> {
   showCatalogue(content, label);
 }
 
-/** How many of a content's players and models the page tries before it gives up. */
-const FIRST_TRIES = 8;
-
 /**
- * The content's first player (by name) that loads, with the skin asked for where it has it,
- * else its default or first skin; else its first model that loads. What failed stays in the
- * status line only if nothing loads.
+ * The content's first player that loads (with a skin it has), else its first model: what
+ * failed stays in the status line only if nothing loads.
  */
 async function showFirst(content: ContentCache, label: string): Promise<boolean> {
-  const { players, models } = content.catalogue();
-  const candidates: Source[] = [
-    ...players.map((p): Source => {
-      const has = (name: string) => p.skins.some((s) => s.name === name);
-      const skin = has(params.skin) ? undefined : has('default') ? 'default' : p.skins[0]?.name;
-      return {
-        kind: 'content',
-        content,
-        label,
-        player: p.name,
-        ...(skin === undefined ? {} : { settings: { skin } }),
-      };
-    }),
-    ...models.map((m): Source => ({ kind: 'content', content, label, model: m.path })),
-  ];
-  for (const candidate of candidates.slice(0, FIRST_TRIES)) {
+  for (const candidate of sourcesToTry({ kind: 'content', content, label }, params.skin)) {
     if (await show(candidate, label)) return true;
   }
   return false;

@@ -17,6 +17,7 @@ import type { AnimationName } from '../formats/animation.js';
 import { MD3ToonError, type MD3ToonErrorCategory, messageOf } from '../formats/error.js';
 import type { ContentDiagnostic } from '../three/content.js';
 import { renderToBlob, type SnapshotOptions } from '../three/snapshot.js';
+import { sourcesToTry } from '../view/first.js';
 import {
   type Apply,
   budgetOf,
@@ -24,7 +25,7 @@ import {
   type SettingProperties,
   type Settings,
 } from '../view/settings.js';
-import { Stage } from '../view/stage.js';
+import { type Source, Stage } from '../view/stage.js';
 import { loadStrokes } from '../view/strokes.js';
 import {
   OBSERVED_ATTRIBUTES,
@@ -622,7 +623,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
       this.stage.params = this.#settings();
       this.#fitAspect();
       // From here the stage holds the content, and hands it back when it shows something else.
-      await this.stage.show({ ...source, release: lease.release });
+      await this.#showFirst({ ...source, release: lease.release }, src);
       owned = true;
       this.#leases.delete(lease);
       if (token !== this.#loadToken) {
@@ -734,6 +735,30 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
         console.warn(`md3-toon: ${name} ignored: ${messageOf(error)}`);
       }
     }
+  }
+
+  /**
+   * Shows `source`; when `src` names nothing inside its content (no `#path`), the content's
+   * first player or model that loads (as the page does: a pack's first player may lack what
+   * the others have).
+   * @throws the first failure, when nothing loads
+   */
+  async #showFirst(source: Source, src: string): Promise<void> {
+    if (source.kind !== 'content' || src.includes('#')) {
+      await this.stage.show(source);
+      return;
+    }
+    let first: unknown;
+    for (const candidate of sourcesToTry(source, this.#settings().skin)) {
+      try {
+        await this.stage.show(candidate);
+        return;
+      } catch (error) {
+        if (!(error instanceof MD3ToonError)) throw error;
+        first ??= error;
+      }
+    }
+    throw first;
   }
 
   #setProgress(fraction: number, src: string): void {

@@ -7,7 +7,7 @@ import { readFileSync } from 'node:fs';
 import { expect, type Page, test } from '@playwright/test';
 import { PNG } from 'pngjs';
 import { parseMD3 } from '../../src/formats/md3/read.js';
-import { manySurfacesMD3 } from '../repro/fixtures.js';
+import { manySurfacesMD3, partialPlayersPk3 } from '../repro/fixtures.js';
 import { OPENARENA_PK3 } from '../utils/openarena.js';
 import { count, decode, isBlue, isDark, isRed, type Picture, type RGB } from './pixels.js';
 
@@ -252,6 +252,22 @@ test.describe('md3-viewer', () => {
     await expect(page.locator('#big >> [part="error"]')).toBeHidden();
     // The boxes are drawn: their fallback colour and outline on the white background.
     const pic = await shot(page, 'big');
+    expect(count(pic, (c) => c[0] + c[1] + c[2] < 600)).toBeGreaterThan(200);
+  });
+
+  test('a pack whose first player is broken shows the next one that loads', async ({ page }) => {
+    const body = Buffer.from(partialPlayersPk3({ brokenFirst: true }));
+    await page.route('**/partial.pk3', (route) =>
+      route.fulfill({ body, contentType: 'application/octet-stream' }),
+    );
+    await page.goto(PAGE);
+    await addViewers(page, [{ id: 'pack', src: '/content/partial.pk3', background: '#ffffff' }]);
+    await waitForEvent(page, 'pack:load');
+    const events = await page.evaluate(() => window.events);
+    expect(events.some((e) => e.type === 'pack:error')).toBe(false);
+    const detail = events.find((e) => e.type === 'pack:load')?.detail as { label: string };
+    expect(detail.label).toBe('aaa (default)');
+    const pic = await shot(page, 'pack');
     expect(count(pic, (c) => c[0] + c[1] + c[2] < 600)).toBeGreaterThan(200);
   });
 

@@ -226,9 +226,10 @@ export function largestModelPk3(): Uint8Array {
 
 /**
  * Issue 15's partial packs: player `aaa` with its three models and no .skin file, `bbb` without
- * head.md3, and `ccc` with only a red skin (its texture a red TGA), no default one.
+ * head.md3, and `ccc` with only a red skin (its texture a red TGA), no default one; with
+ * `brokenFirst`, also `aa` (first by name) whose upper.md3 is cut short.
  */
-export function partialPlayersPk3(): Uint8Array {
+export function partialPlayersPk3(options: { brokenFirst?: boolean } = {}): Uint8Array {
   const part = (tags: string[]) => {
     const m = makeModel(1);
     const n = tags.length;
@@ -258,6 +259,14 @@ export function partialPlayersPk3(): Uint8Array {
     ...player('ccc', ['lower', 'upper', 'head']),
     'models/players/ccc/red.tga': rleTGA(8, 8, [30, 30, 220]),
   };
+  if (options.brokenFirst) {
+    // "aa" sorts first; its upper.md3 is cut short.
+    Object.assign(files, player('aa', ['lower', 'upper', 'head']));
+    files['models/players/aa/upper.md3'] = (files['models/players/aa/upper.md3'] ?? []).slice(
+      0,
+      150,
+    );
+  }
   for (const p of ['lower', 'upper', 'head']) {
     files[`models/players/ccc/${p}_red.skin`] = encoder.encode(
       'box0,models/players/ccc/red.tga\nbox1,models/players/ccc/red.tga\n',
