@@ -14,6 +14,7 @@
 import { Color, Spherical, Vector3, type WebGLRenderer } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { AnimationName } from '../formats/animation.js';
+import type { Catalogue } from '../formats/catalogue.js';
 import { MD3ToonError, type MD3ToonErrorCategory, messageOf } from '../formats/error.js';
 import type { ContentDiagnostic } from '../three/content.js';
 import { renderToBlob, type SnapshotOptions } from '../three/snapshot.js';
@@ -415,6 +416,16 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   /** The last error, until the next successful load (or context restore). */
   get error(): MD3ViewerErrorDetail | undefined {
     return this.#errorDetail;
+  }
+
+  /**
+   * What the loaded content holds (a pk3 or a folder): its players with their skins, its other
+   * models, and what the catalogue found wrong (`diagnostics`: a folder missing a part, a skin
+   * some parts lack); undefined for a lone `.md3` or before a load. A page builds its picker
+   * from it and sets `src` to `pack.pk3#models/players/NAME/` or `#path/to/model.md3`.
+   */
+  get catalogue(): Catalogue | undefined {
+    return this.stage.catalogue();
   }
 
   /** The player's animations (animation.cfg names), empty for a model. */

@@ -267,6 +267,21 @@ test.describe('md3-viewer', () => {
     expect(events.some((e) => e.type === 'pack:error')).toBe(false);
     const detail = events.find((e) => e.type === 'pack:load')?.detail as { label: string };
     expect(detail.label).toBe('aaa (default)');
+    // Its catalogue, for the page to build a picker from: every player, the folder without a
+    // head as a diagnostic, its models.
+    const cat = await page.evaluate(() => {
+      const c = document.querySelector<HTMLElementTagNameMap['md3-viewer']>('#pack')!.catalogue;
+      return (
+        c && {
+          players: c.players.map((p) => `${p.name}:${p.skins.map((s) => s.name).join('+')}`),
+          missing: c.diagnostics.filter((d) => d.code === 'MISSING_PART').map((d) => d.path),
+        }
+      );
+    });
+    expect(cat).toEqual({
+      players: ['aa:', 'aaa:', 'ccc:red'],
+      missing: ['models/players/bbb/'],
+    });
     const pic = await shot(page, 'pack');
     expect(count(pic, (c) => c[0] + c[1] + c[2] < 600)).toBeGreaterThan(200);
   });
