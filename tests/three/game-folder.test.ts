@@ -3,13 +3,18 @@
  * whole: mounted as FS_AddGameDirectory mounts it, file by file, and its players shown with
  * what they have.
  */
+import { zipSync } from 'fflate';
 import { describe, expect, it } from 'vitest';
 import { mountPlayerFolders } from '../../src/app/drop.js';
 import { catalogue } from '../../src/formats/catalogue.js';
+import { parseMD3 } from '../../src/formats/md3/read.js';
+import { writeMD3 } from '../../src/formats/md3/write.js';
+import { PK3Archive } from '../../src/formats/pk3.js';
 import { VirtualFS } from '../../src/formats/vfs.js';
 import { ContentCache } from '../../src/three/content.js';
 import { loadPlayer } from '../../src/three/player.js';
 import { gameFolderFiles } from '../repro/fixtures.js';
+import { readOpenArenaPk3 } from '../utils/openarena.js';
 
 async function mounted(): Promise<VirtualFS> {
   const vfs = new VirtualFS();
@@ -72,6 +77,49 @@ describe('a dropped game folder', () => {
     expect(() => player.play(fly)).toThrow(
       'player modelsonly has no animation "LEGS_FLY": it has no animation.cfg',
     );
+    player.dispose();
+  });
+});
+
+describe('the real players pack with a patch over it', () => {
+  it("takes the patch's model and the base pack's skins and textures", async () => {
+    const base = readOpenArenaPk3();
+    const real = PK3Archive.open(base);
+    const lower = parseMD3(real.read('models/players/sergei/lower.md3'));
+    // The patch: sergei's legs with their first 5 frames only.
+    lower.frames = lower.frames.slice(0, 5);
+    lower.tags = {
+      names: lower.tags.names,
+      origins: lower.tags.origins.slice(0, 5 * lower.tags.names.length * 3),
+      axes: lower.tags.axes.slice(0, 5 * lower.tags.names.length * 9),
+    };
+    for (const s of lower.surfaces) {
+      s.numFrames = 5;
+      s.positions = s.positions.slice(0, 5 * s.numVerts * 3);
+      s.normals = s.normals.slice(0, 5 * s.numVerts * 3);
+      s.packedNormals = s.packedNormals.slice(0, 5 * s.numVerts);
+    }
+    const patch = zipSync({ 'models/players/sergei/lower.md3': writeMD3(lower) }, { level: 1 });
+    const vfs = new VirtualFS();
+    await vfs.addFiles(
+      mountPlayerFolders([
+        { path: 'baseoa/pak2-players.pk3', bytes: base },
+        { path: 'baseoa/zz-patch.pk3', bytes: patch },
+      ]),
+      'baseoa',
+    );
+    expect(vfs.sourceOf('models/players/sergei/lower.md3')).toBe('baseoa/zz-patch.pk3');
+    expect(vfs.sourceOf('models/players/sergei/lower_default.skin')).toBe(
+      'baseoa/pak2-players.pk3',
+    );
+    const player = await loadPlayer(new ContentCache(vfs), 'sergei', {});
+    expect(player.parts.lower.models[0].numFrames).toBe(5);
+    player.play('LEGS_RUN', 0);
+    player.update(3000);
+    expect(player.lower.frame).toBeLessThan(5);
+    // Textured from the base pack.
+    const textured = player.lower.surfaces.filter((s) => s.look?.map !== undefined);
+    expect(textured.length).toBe(player.lower.surfaces.length);
     player.dispose();
   });
 });
