@@ -2,6 +2,7 @@
  * Files the user gives the page, by drag and drop (files, several files, whole folders) or the
  * file picker, as VirtualFS files read only when needed.
  */
+import { toGamePaths } from '../formats/mount.js';
 import type { VFSFile } from '../formats/vfs.js';
 
 /** Called while a big file (a pk3) is read: bytes read so far, of `total`. */
@@ -75,60 +76,11 @@ export async function filesFromDrop(transfer: DataTransfer): Promise<VFSFile[]> 
     }
   };
   for (const entry of entries) await walk(entry, '');
-  return mountPlayerFolders(out);
+  return toGamePaths(out);
 }
 
 /** The picker's files (with `webkitdirectory`, their relative paths). */
 export function filesFromList(list: FileList | null): VFSFile[] {
   const files = Array.from(list ?? []).map((f) => vfsFile(f.webkitRelativePath || f.name, f));
-  return mountPlayerFolders(files);
-}
-
-/** Folders at the top of a game folder: a dropped path from one of them on is a game path. */
-const GAME_FOLDERS = new Set([
-  'models',
-  'scripts',
-  'textures',
-  'gfx',
-  'sprites',
-  'icons',
-  'menu',
-  'maps',
-  'sound',
-  'music',
-  'env',
-  'levelshots',
-  'video',
-]);
-
-/**
- * Paths as the game sees them. A game folder (`baseq3/` with its pk3s, .pk3dir folders and loose
- * files) is mounted as the engine mounts it: its `.pk3` files and `.pk3dir` folders as they are
- * (the VirtualFS stacks them by name), and its loose files from their first game folder (models/,
- * scripts/, textures/, ...) on, so `baseq3/models/players/sarge/lower.md3` is
- * `models/players/sarge/lower.md3` over every pack. A dropped player folder (`sarge/lower.md3`,
- * or loose lower/upper/head.md3) goes under `models/players/NAME/`.
- */
-export function mountPlayerFolders(files: VFSFile[]): VFSFile[] {
-  return files.map((f) => {
-    const path = f.path.replace(/\\/g, '/');
-    const lower = path.toLowerCase();
-    const segments = lower.split('/');
-    // Inside a .pk3dir folder: the VirtualFS mounts the folder whole, as a pack.
-    if (segments.some((s, i) => i < segments.length - 1 && s.endsWith('.pk3dir'))) return f;
-    if (/\.pk3$/i.test(path)) return f;
-    const at = segments.findIndex((s, i) => i < segments.length - 1 && GAME_FOLDERS.has(s));
-    if (at >= 0) return { ...f, path: path.split('/').slice(at).join('/') };
-    const parts = path.split('/');
-    const isPart = /^(lower|upper|head)(_\d)?\.md3$|\.skin$|^animation\.cfg$/i;
-    if (parts.length === 2) return { ...f, path: `models/players/${parts[0]}/${parts[1]}` };
-    if (
-      parts.length === 1 &&
-      files.some((g) => /^lower\.md3$/i.test(g.path)) &&
-      (isPart.test(path) || /\.(tga|jpe?g|png)$/i.test(path))
-    ) {
-      return { ...f, path: `models/players/dropped/${path}` };
-    }
-    return f;
-  });
+  return toGamePaths(files);
 }

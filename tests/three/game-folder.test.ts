@@ -5,10 +5,10 @@
  */
 import { zipSync } from 'fflate';
 import { describe, expect, it } from 'vitest';
-import { mountPlayerFolders } from '../../src/app/drop.js';
 import { catalogue } from '../../src/formats/catalogue.js';
 import { parseMD3 } from '../../src/formats/md3/read.js';
 import { writeMD3 } from '../../src/formats/md3/write.js';
+import { toGamePaths } from '../../src/formats/mount.js';
 import { PK3Archive } from '../../src/formats/pk3.js';
 import { VirtualFS } from '../../src/formats/vfs.js';
 import { ContentCache } from '../../src/three/content.js';
@@ -18,7 +18,7 @@ import { readOpenArenaPk3 } from '../utils/openarena.js';
 
 async function mounted(): Promise<VirtualFS> {
   const vfs = new VirtualFS();
-  const result = await vfs.addFiles(mountPlayerFolders(gameFolderFiles()), 'baseq3');
+  const result = await vfs.addFiles(toGamePaths(gameFolderFiles()), 'baseq3');
   expect(result.problems).toEqual([]);
   return vfs;
 }
@@ -102,7 +102,7 @@ describe('the real players pack with a patch over it', () => {
     const patch = zipSync({ 'models/players/sergei/lower.md3': writeMD3(lower) }, { level: 1 });
     const vfs = new VirtualFS();
     await vfs.addFiles(
-      mountPlayerFolders([
+      toGamePaths([
         { path: 'baseoa/pak2-players.pk3', bytes: base },
         { path: 'baseoa/zz-patch.pk3', bytes: patch },
       ]),
