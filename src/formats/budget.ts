@@ -102,10 +102,11 @@ export class BudgetError extends MD3ToonError<BudgetErrorCode> {
 
 /** "256 MiB" for a byte count, "32 Mi pixels" for pixels, "8 Mi characters". */
 export function formatAmount(amount: number, unit: string): string {
-  const [value, suffix] =
-    amount >= MiB ? [amount / MiB, 'Mi '] : amount >= 1024 ? [amount / 1024, 'Ki '] : [amount, ''];
+  const [value, prefix] =
+    amount >= MiB ? [amount / MiB, 'Mi'] : amount >= 1024 ? [amount / 1024, 'Ki'] : [amount, ''];
   const text = Number.isInteger(value) ? String(value) : value.toFixed(1);
-  return unit === 'bytes' ? `${text} ${suffix}B` : `${text} ${suffix}${unit}`;
+  if (unit === 'bytes') return `${text} ${prefix}B`;
+  return prefix === '' ? `${text} ${unit}` : `${text} ${prefix} ${unit}`;
 }
 
 /**

@@ -111,7 +111,7 @@ describe('MD3 past the format maxima', () => {
       requested: 108 + Math.floor((64 * MiB - 108) / 56) * 56,
     });
     expect((big as BudgetError).message).toBe(
-      'models/hostile/frames.md3: 64.0 Mi B, over the limit of 32 Mi B for one file; the max-file setting raises it',
+      'models/hostile/frames.md3: 64.0 MiB, over the limit of 32 MiB for one file; the max-file setting raises it',
     );
     expect(vfs.stats.inflated).toBe(0);
     // With a larger file limit, the frame count refuses it.
@@ -197,7 +197,7 @@ describe('the inflated budget', () => {
     );
     expect(error).toBeInstanceOf(BudgetError);
     expect((error as BudgetError).message).toMatch(
-      /^models\/hostile\/frames\.md3: over the inflated budget: 2\.0 Mi B more would pass the limit of 1 Mi B; the max-inflated setting raises it$/,
+      /^models\/hostile\/frames\.md3: over the inflated budget: 2\.0 MiB more would pass the limit of 1 MiB; the max-inflated setting raises it$/,
     );
     expect(vfs.stats.inflated).toBe(0);
   });
