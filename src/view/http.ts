@@ -159,6 +159,7 @@ async function readBody(
   const encoded = (response.headers.get('content-encoding') ?? 'identity') !== 'identity';
   const total = Number.isFinite(length) && !encoded ? length : 0;
   if (budget && total > budget.left('download')) {
+    // Over the budget by its Content-Length: not a byte of the body is read.
     await response.body?.cancel();
     budget.charge('download', total, url);
   }
@@ -178,9 +179,9 @@ async function readBody(
       const next = await reader.read();
       if (next.done) break;
       if (budget && next.value.length > budget.left('download')) {
-        await reader.cancel();
+        // Past the budget: the download stops here, and the charge below says why.
         overBudget = true;
-        budget.charge('download', next.value.length, url);
+        await reader.cancel();
       }
       budget?.charge('download', next.value.length, url);
       chunks.push(next.value);
