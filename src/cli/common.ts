@@ -19,29 +19,45 @@ export const PROGRAM = 'md3-toon';
 /** A command-line mistake: reported with a hint, exit code 2. */
 export class UsageError extends Error {}
 
-/** Where a target's model(s) live. */
+/**
+ * Where a target's model(s) live: a file or folder, or a path inside an archive or a game
+ * folder (`archive` is then a .pk3 file or a folder).
+ */
 export type Target =
   { kind: 'file'; path: string } | { kind: 'member'; archive: string; member: string };
 
 /**
  * Splits `archive.pk3:member` only where the part before the colon ends in ".pk3" and is an
- * existing file, and only when the whole argument is not itself a file: so `C:\q3\pak0.pk3:x.md3`
- * and a file named `a:b.md3` both work. The leftmost such colon wins.
+ * existing file, or is an existing folder (`baseoa:models/players/sarge`), and only when the
+ * whole argument is not itself a file or folder: so `C:\q3\pak0.pk3:x.md3` and a file named
+ * `a:b.md3` both work. The leftmost such colon wins.
  *
  * @example
  * splitTarget('pak2.pk3:models/a.md3', (p) => p === 'pak2.pk3')
  * // { kind: 'member', archive: 'pak2.pk3', member: 'models/a.md3' }
  */
-export function splitTarget(arg: string, isFile: (path: string) => boolean): Target {
-  if (isFile(arg)) return { kind: 'file', path: arg };
+export function splitTarget(
+  arg: string,
+  isFile: (path: string) => boolean,
+  isFolder: (path: string) => boolean = () => false,
+): Target {
+  if (isFile(arg) || isFolder(arg)) return { kind: 'file', path: arg };
   for (let i = arg.indexOf(':'); i >= 0; i = arg.indexOf(':', i + 1)) {
     const archive = arg.slice(0, i);
-    if (/\.pk3$/i.test(archive) && isFile(archive)) {
+    if ((/\.pk3$/i.test(archive) && isFile(archive)) || (archive !== '' && isFolder(archive))) {
       const member = arg.slice(i + 1);
       return member === '' ? { kind: 'file', path: archive } : { kind: 'member', archive, member };
     }
   }
   return { kind: 'file', path: arg };
+}
+
+export function isFolderSync(path: string): boolean {
+  try {
+    return statSync(path).isDirectory();
+  } catch {
+    return false;
+  }
 }
 
 export function isFileSync(path: string): boolean {

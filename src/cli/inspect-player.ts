@@ -16,6 +16,11 @@ export interface PlayerSummary {
   /** Skin variants, `default` first; `complete` when all three parts have one. */
   skins: { name: string; complete: boolean; icon: string | null }[];
   lodLevels: number[];
+  /**
+   * Each file of the player's folder and the source it resolves to (the .pk3, .pk3dir or
+   * folder given, as mounted), in path order: with several packs stacked, which one won.
+   */
+  sources: Record<string, string>;
   /** animation.cfg's animations (frames after the legs' skip), or null without the file. */
   animations:
     | {
@@ -46,6 +51,9 @@ export function summarizePlayer(file: string, input: PlayerInput): PlayerSummary
     parts: { lower: part('lower'), upper: part('upper'), head: part('head') },
     skins: player.skins.map((s) => ({ name: s.name, complete: s.complete, icon: s.icon ?? null })),
     lodLevels: [...player.lodLevels],
+    sources: Object.fromEntries(
+      input.vfs.list(player.folder).map((path) => [path, input.vfs.sourceOf(path) ?? '']),
+    ),
     animations: animation
       ? animation.animations.map((a) => ({
           name: a.name,
@@ -69,5 +77,11 @@ export function formatPlayer(s: PlayerSummary): string {
     `  skins: ${s.skins.map((k) => (k.complete ? k.name : `${k.name} (incomplete)`)).join(', ')}`,
     `  animations: ${s.animations ? s.animations.length : 'none (no animation.cfg)'}`,
   ];
+  const bySource = new Map<string, string[]>();
+  for (const [path, source] of Object.entries(s.sources)) {
+    const name = path.startsWith(s.folder) ? path.slice(s.folder.length) : path;
+    bySource.set(source, [...(bySource.get(source) ?? []), name]);
+  }
+  for (const [source, names] of bySource) lines.push(`  from ${source}: ${names.join(' ')}`);
   return `${lines.map(printable).join('\n')}\n`;
 }

@@ -1,4 +1,3 @@
-import { stat } from 'node:fs/promises';
 import { parseArgs } from 'node:util';
 import { messageOf } from '../formats/error.js';
 import { diagnoseLODs, type MD3Diagnostic } from '../formats/md3/diagnostics.js';
@@ -12,6 +11,7 @@ import {
   EXIT_USAGE,
   isArchive,
   isFileSync,
+  isFolderSync,
   isParseArgsError,
   PROGRAM,
   printable,
@@ -20,7 +20,8 @@ import {
   UsageError,
   userMessage,
 } from './common.js';
-import { readPlayerInput } from './content-input.js';
+import { readPlayer } from './content-input.js';
+import { openStack, pickIn, type Stack } from './content-stack.js';
 import {
   formatSummary,
   formatSummaryJSON,
@@ -48,11 +49,18 @@ A target is one of:
   archive.pk3:path/in/archive.md3   one member (case-insensitive, "\\" equals "/")
   archive.pk3:models/players/NAME   a player: parts, skins, LODs, animations
   folder/models/players/NAME        the same from a folder
-A path that exists as a file is always taken whole, so names containing ":" work.
+  game-folder                       a game folder (baseoa/, a mod folder): every .md3 in it
+  game-folder:path/in/it.md3        one model of a game folder
+  game-folder:models/players/NAME   a player of a game folder, and the pack each file came from
+A game folder's .pk3 files and .pk3dir folders are mounted in name order, each later one over
+the earlier ones, and its loose files over all of them, as the game does.
+A path that exists as a file or folder is always taken whole, so names containing ":" work.
 
 Options for inspect:
   --json          one JSON document per model, one per line (JSON Lines)
   --vertices N    list the first N vertices of frame 0 of each surface (firstVertices)
+  --pak PACK      mount a .pk3, .pk3dir or game folder under each target's content;
+                  repeat it: later ones, and the target itself, override earlier ones
   --large-models  read models past the format's maxima (1024 frames, 32 surfaces, 4096
                   vertices, 8192 triangles), which are refused otherwise
   -h, --help      print this help
@@ -153,30 +161,57 @@ function inspectArchive(
   label: string,
   bytes: Uint8Array,
   options: InspectOptions,
-): void {
+): Promise<void> {
   const archive = attempt(report, label, () => PK3Archive.open(bytes));
-  if (archive === undefined) return;
-  const entries = archive
-    .list('.md3')
-    .sort((a, b) => (a.path < b.path ? -1 : a.path > b.path ? 1 : 0));
-  if (entries.length === 0) {
+  if (archive === undefined) return Promise.resolve();
+  const entries = archive.list('.md3');
+  const byPath = new Map(entries.map((e) => [e.path, e]));
+  return inspectModels(
+    report,
+    label,
+    entries.map((e) => e.path),
+    async (path) => archive.read(path),
+    (path) => `${label}:${byPath.get(path)?.name ?? path}`,
+    options,
+  );
+}
+
+/** Every model of `paths` (in path order), each with its LOD findings; errors reported as met. */
+async function inspectModels(
+  report: Reporter,
+  label: string,
+  unsorted: readonly string[],
+  read: (path: string) => Promise<Uint8Array>,
+  memberLabel: (path: string) => string,
+  options: InspectOptions,
+): Promise<void> {
+  const paths = [...unsorted].sort((a, b) => (a < b ? -1 : a > b ? 1 : 0));
+  if (paths.length === 0) {
     report.error(label, 'the archive holds no .md3 files');
     return;
   }
-  const byPath = new Map(entries.map((e) => [e.path, e]));
-  const memberLabel = (path: string) => `${label}:${byPath.get(path)?.name ?? path}`;
-  const parse = (path: string) =>
-    attempt(report, memberLabel(path), () =>
-      parseMD3(archive.read(path), { largeModels: options.largeModels }),
+  const parse = async (path: string) => {
+    let bytes: Uint8Array;
+    try {
+      bytes = await read(path);
+    } catch (error) {
+      const message = userMessage(error);
+      if (message === undefined) throw error;
+      report.error(memberLabel(path), message);
+      return undefined;
+    }
+    return attempt(report, memberLabel(path), () =>
+      parseMD3(bytes, { largeModels: options.largeModels }),
     );
+  };
 
   // Parse a group at a time so that at most one player part's models are in memory at once.
   const results = new Map<string, ModelSummary | undefined>();
-  for (const group of groupLODs(entries.map((e) => e.path))) {
-    const base = parse(group.base);
+  for (const group of groupLODs(paths)) {
+    const base = await parse(group.base);
     const lods: MD3Model[] = [];
     for (const path of group.lods) {
-      const lod = parse(path);
+      const lod = await parse(path);
       if (lod !== undefined) {
         lods.push(lod);
         results.set(path, summarizeModel(memberLabel(path), lod, options));
@@ -191,46 +226,102 @@ function inspectArchive(
     );
   }
   // Errors were reported as they happened; models come out in path order.
-  for (const entry of entries) {
-    const summary = results.get(entry.path);
+  for (const path of paths) {
+    const summary = results.get(path);
     if (summary !== undefined) report.model(summary);
   }
 }
 
-/** A player: `archive.pk3:models/players/NAME` or a folder. */
-async function inspectPlayer(
+/**
+ * A target over a stack: a game folder, a player folder, or any target with `--pak`s under it.
+ * Bare: a player folder's player, else every model of the stack; else the member it names.
+ */
+async function inspectStack(
   report: Reporter,
   arg: string,
-  source: { archive: string; member: string } | { folder: string },
+  base: string,
+  member: string,
+  paks: readonly string[],
   options: InspectOptions,
 ): Promise<void> {
+  let stack: Stack;
+  let pick: ReturnType<typeof pickIn> | undefined;
   try {
-    const input = await readPlayerInput(source, 'default', { largeModels: options.largeModels });
-    report.player(summarizePlayer(arg, input));
+    stack = await openStack([...paks, base], { largeModels: options.largeModels });
+    if (member !== '' || stack.folderPlayer !== undefined) pick = pickIn(stack, member);
   } catch (error) {
     report.error(arg, userMessage(error) ?? messageOf(error));
-  }
-}
-
-async function inspectTarget(report: Reporter, arg: string, options: InspectOptions) {
-  const target = splitTarget(arg, isFileSync);
-  const folder = await stat(target.kind === 'file' ? target.path : '').then(
-    (s) => s.isDirectory(),
-    () => false,
-  );
-  if (target.kind === 'file' && folder) {
-    await inspectPlayer(report, arg, { folder: target.path }, options);
     return;
   }
-  if (target.kind === 'member' && !/\.md3$/i.test(target.member)) {
-    await inspectPlayer(report, arg, target, options);
+  for (const problem of stack.problems) report.error(arg, problem);
+  const { vfs } = stack;
+  if (pick === undefined) {
+    await inspectModels(
+      report,
+      arg,
+      vfs.list().filter((p) => p.endsWith('.md3')),
+      (path) => vfs.read(path),
+      (path) => `${base}:${path}`,
+      options,
+    );
+    return;
+  }
+  if ('player' in pick) {
+    try {
+      const input = await readPlayer(stack, pick.player, 'default');
+      report.player(summarizePlayer(arg, input));
+    } catch (error) {
+      report.error(arg, userMessage(error) ?? messageOf(error));
+    }
+    return;
+  }
+  const path = pick.model;
+  const label = `${base}:${path}`;
+  let bytes: Uint8Array;
+  try {
+    bytes = await vfs.read(path);
+  } catch (error) {
+    report.error(label, userMessage(error) ?? messageOf(error));
+    return;
+  }
+  const model = attempt(report, label, () => parseMD3(bytes, { largeModels: options.largeModels }));
+  if (model === undefined) return;
+  const group = groupLODs(vfs.list().filter((p) => p.endsWith('.md3'))).find(
+    (g) => g.base === path,
+  );
+  const lods: MD3Model[] = [];
+  for (const lod of group?.lods ?? []) {
+    try {
+      lods.push(parseMD3(await vfs.read(lod), { largeModels: options.largeModels }));
+    } catch (error) {
+      if (userMessage(error) === undefined) throw error;
+    }
+  }
+  report.model(summarizeModel(label, model, options, lods.length ? diagnoseLODs(model, lods) : []));
+}
+
+async function inspectTarget(
+  report: Reporter,
+  arg: string,
+  options: InspectOptions,
+  paks: readonly string[],
+) {
+  const target = splitTarget(arg, isFileSync, isFolderSync);
+  const base = target.kind === 'file' ? target.path : target.archive;
+  const member = target.kind === 'member' ? target.member : '';
+  if (
+    paks.length > 0 ||
+    isFolderSync(base) ||
+    (target.kind === 'member' && !/\.md3$/i.test(target.member))
+  ) {
+    await inspectStack(report, arg, base, member, paks, options);
     return;
   }
   if (target.kind === 'file') {
     const bytes = await readInput(report, arg, target.path);
     if (bytes === undefined) return;
     if (isArchive(target.path, bytes)) {
-      inspectArchive(report, arg, bytes, options);
+      await inspectArchive(report, arg, bytes, options);
       return;
     }
     const model = attempt(report, arg, () => parseMD3(bytes, { largeModels: options.largeModels }));
@@ -287,7 +378,7 @@ async function inspect(args: string[], io: CLIIO): Promise<number> {
     largeModels: values['large-models'] === true,
   };
   const report = new Reporter(io, values.json === true);
-  for (const arg of positionals) await inspectTarget(report, arg, options);
+  for (const arg of positionals) await inspectTarget(report, arg, options, values.pak ?? []);
   return report.failed ? EXIT_INPUT : EXIT_OK;
 }
 
@@ -300,6 +391,7 @@ function parseInspectArgs(args: string[]) {
       json: { type: 'boolean' },
       vertices: { type: 'string' },
       'large-models': { type: 'boolean' },
+      pak: { type: 'string', multiple: true },
       help: { type: 'boolean', short: 'h' },
     },
   });

@@ -11,12 +11,8 @@ import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
 import { type Browser, chromium, errors, type Page } from 'playwright-core';
 import { PNG } from 'pngjs';
-import { type BudgetLimits, ContentBudget } from '../formats/budget.js';
-import { catalogue, defaultPick } from '../formats/catalogue.js';
 import { messageOf } from '../formats/error.js';
 import { parseMD3 } from '../formats/md3/read.js';
-import { normalizePK3Path, PK3Archive } from '../formats/pk3.js';
-import { VirtualFS } from '../formats/vfs.js';
 import {
   budgetOf,
   readSettings,
@@ -32,16 +28,17 @@ import {
   EXIT_OK,
   isArchive,
   isFileSync,
+  isFolderSync,
   isParseArgsError,
   PROGRAM,
   printable,
   readInputFile,
   splitTarget,
-  type Target,
   UsageError,
   userMessage,
 } from './common.js';
-import { readPlayerInput } from './content-input.js';
+import { readPlayer } from './content-input.js';
+import { neededFiles, openStack, pickIn, stackArchive } from './content-stack.js';
 
 /** The drawing settings the CLI takes, each a flag of the setting's name (and older names). */
 const CLI_SETTINGS = settingsFor('cli');
@@ -51,10 +48,17 @@ const SETTING_FLAGS = new Map<string, SettingKey>(
   CLI_SETTINGS.flatMap((k) => [SETTINGS[k].name, ...SETTINGS[k].flagAliases].map((f) => [f, k])),
 );
 
-export const RENDER_USAGE = `Usage: md3-toon render <model> --out file.png [options]
+export const RENDER_USAGE = `Usage: md3-toon render [--pak PACK]... <model> --out file.png [options]
   <model>: file.md3, archive.pk3:path.md3, or a player: archive.pk3:models/players/NAME
   or a models/players/NAME folder (legs, torso and head assembled on their tags);
-  a bare archive.pk3: its first player, else its first model (as the page shows it)
+  game-folder:path.md3 and game-folder:models/players/NAME from a game folder (baseoa/, a mod
+  folder: its .pk3 files and .pk3dir folders in name order, later over earlier, its loose
+  files over all of them, as the game mounts it);
+  a bare archive.pk3 or game folder: its first player, else its first model (as the page shows
+  it), said on stderr. A model's shaders and images are looked up in the same content.
+  --pak PACK                    a .pk3, .pk3dir or game folder mounted under <model>'s content;
+                                repeat it: each later one, and <model>'s own, overrides earlier
+  --width N --height N          image size in pixels (default 512 x 512)
   --width N --height N          image size in pixels (default 512 x 512)
 Drawing settings (the page's URL parameters and <md3-viewer>'s attributes of the same names):
 ${settingsHelp()}${wrap(`Older names still accepted: ${CLI_SETTINGS.flatMap((k) => SETTINGS[k].flagAliases.map((a) => `--${a} (--${SETTINGS[k].name})`)).join(', ')}.`, '', 0, 100).join('\n')}
@@ -221,14 +225,23 @@ export function serve(input: Input): Promise<{ server: Server; origin: string }>
 }
 
 /**
- * The page's `model` (and `player`) for the argument, and the files to serve. A pk3 member or
- * folder that is not an .md3 is a player.
+ * The page's `model` (and `player`) for the argument, the files to serve, and, for a bare pk3
+ * or folder, what was chosen in it. One .md3 is served alone; anything else is the stack of
+ * `paks` and the target, served as one archive the page picks the model or player from, so a
+ * model's shaders find their scripts and images as a player's do: a lone pk3 as it is, a stack
+ * or folder as a stored archive of the files the pick needs ({@link neededFiles}).
  */
 async function readInput(
   arg: string,
   values: Record<string, string | boolean | undefined>,
-): Promise<{ input: Input; query: Record<string, string> }> {
-  let target = splitTarget(arg, isFileSync);
+  paks: readonly string[],
+): Promise<{
+  input: Input;
+  query: Record<string, string>;
+  chose?: string;
+  problems: readonly string[];
+}> {
+  const target = splitTarget(arg, isFileSync, isFolderSync);
   // The budget the flags give (checked already by settingsQuery), for what is read here too.
   const budget = budgetOf(
     readSettings((name) => (typeof values[name] === 'string' ? values[name] : undefined), {
@@ -236,57 +249,62 @@ async function readInput(
       warn: () => {},
     }),
   );
-  // A bare archive: what the page and the element show first of it.
-  if (target.kind === 'file' && (await isArchiveFile(target.path))) {
-    target = await firstInArchive(target.path, budget);
-  }
   const skin = typeof values.skin === 'string' ? values.skin.toLowerCase() : 'default';
-  const asPlayer =
-    target.kind === 'member'
-      ? !/\.md3$/i.test(target.member)
-      : await stat(target.path).then(
-          (s) => s.isDirectory(),
-          () => false,
-        );
-  if (!asPlayer) {
+  const playerFlags = (what: string) => {
     for (const [flag, key] of SETTING_FLAGS) {
       if (values[flag] !== undefined && PLAYER_SETTINGS.has(key)) {
-        throw new UsageError(`render: --${flag} is for players; ${arg} is one .md3`);
+        throw new UsageError(`render: --${flag} is for players; ${what} is one .md3`);
       }
     }
-    const bytes = await readModel(target);
+  };
+  if (target.kind === 'file' && isFileSync(target.path) && !(await isArchiveFile(target.path))) {
+    if (paks.length > 0) {
+      throw new UsageError(`render: --pak stacks packs under a .pk3 or folder; ${arg} is one .md3`);
+    }
+    playerFlags(arg);
+    const bytes = await readInputFile(target.path);
     parseMD3(bytes, { file: arg, largeModels: budget.largeModels });
     return {
       input: new Map([['/__input/model.md3', async () => bytes]]),
       query: { model: '/__input/model.md3' },
+      problems: [],
     };
   }
-  const player = await readPlayerInput(
-    target.kind === 'member' ? target : { folder: target.path },
-    skin,
-    budget,
-  );
-  for (const [flag, key] of SETTING_FLAGS) {
-    if (!ANIMATION_SETTINGS.has(key)) continue;
-    const name = values[flag];
-    if (typeof name === 'string' && player.animation && !(name in player.animation.byName)) {
-      throw new Error(`--${flag} ${name}: player ${player.player.name} has no such animation`);
+  const base = target.kind === 'file' ? target.path : target.archive;
+  const stack = await openStack([...paks, base], budget);
+  const pick = pickIn(stack, target.kind === 'member' ? target.member : '');
+  const chose = !pick.chosen
+    ? undefined
+    : 'player' in pick
+      ? `rendering models/players/${pick.player} (its first player)`
+      : `rendering ${pick.model} (its first model; it has no players)`;
+  if ('model' in pick) {
+    playerFlags(pick.model);
+    parseMD3(await stack.vfs.read(pick.model), {
+      file: pick.model,
+      largeModels: budget.largeModels,
+    });
+  } else {
+    const player = await readPlayer(stack, pick.player, skin);
+    for (const [flag, key] of SETTING_FLAGS) {
+      if (!ANIMATION_SETTINGS.has(key)) continue;
+      const name = values[flag];
+      if (typeof name === 'string' && player.animation && !(name in player.animation.byName)) {
+        throw new Error(
+          `--${flag} ${name}: player ${player.player.name} has no such animation; it has ${player.animation.animations.map((a) => a.name).join(', ')}`,
+        );
+      }
     }
   }
-  const input: Input = new Map();
-  if (player.archive) {
-    const bytes = player.archive;
-    input.set('/__input/archive.pk3', async () => bytes);
-    return { input, query: { model: '/__input/archive.pk3', player: player.player.name } };
-  }
-  const { mount, files } = player.folder!;
-  const base = `/__input/${mount}`;
-  const list = JSON.stringify([...files.keys()]);
-  input.set(base, async () => list);
-  for (const [path, file] of files) {
-    input.set(base + path, () => readInputFile(file));
-  }
-  return { input, query: { model: base, player: player.player.name } };
+  const bytes = stack.single ?? (await stackArchive(stack, await neededFiles(stack, pick)));
+  const input: Input = new Map([['/__input/archive.pk3', async () => bytes]]);
+  const query: Record<string, string> =
+    'model' in pick
+      ? // The space ends the URL in no ".md3", which the page would fetch as a bare model;
+        // the page trims the name after "#".
+        { model: `/__input/archive.pk3#${pick.model} ` }
+      : { model: '/__input/archive.pk3', player: pick.player };
+  return { input, query, problems: stack.problems, ...(chose ? { chose } : {}) };
 }
 
 async function isFolder(path: string): Promise<boolean> {
@@ -307,31 +325,6 @@ async function isArchiveFile(path: string): Promise<boolean> {
     await file.close();
   }
   return isArchive(path, head);
-}
-
-/** The archive's member {@link defaultPick} chooses: its first player, else its first model. */
-async function firstInArchive(path: string, budget: BudgetLimits): Promise<Target> {
-  const vfs = new VirtualFS({ budget: new ContentBudget(budget) });
-  vfs.addPK3(await readInputFile(path), path);
-  const pick = defaultPick(catalogue(vfs));
-  if (pick === undefined) throw new Error('no MD3 models in it');
-  return {
-    kind: 'member',
-    archive: path,
-    member: 'player' in pick ? `models/players/${pick.player}` : pick.model,
-  };
-}
-
-async function readModel(target: Target): Promise<Uint8Array> {
-  if (target.kind === 'file') {
-    return readInputFile(target.path);
-  }
-  const archive = PK3Archive.open(await readInputFile(target.archive));
-  const entry = archive.get(target.member);
-  if (entry === undefined || entry.isDirectory) {
-    throw new Error(`no file "${normalizePK3Path(target.member)}" in the archive`);
-  }
-  return archive.read(entry);
 }
 
 /** Share of pixels that differ from the corner pixel (the background). */
@@ -359,6 +352,8 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     return EXIT_OK;
   }
   if (positionals.length !== 1) throw new UsageError('render: give exactly one model');
+  const { pak, ...flags } = values;
+  const paks = pak ?? [];
   if (!values.out) throw new UsageError('render: --out file.png is required');
   // The page would take its default for a bad value, with a warning: here it is an error.
   // --strokes names image files here: the page reads them where the CLI serves them.
@@ -367,7 +362,7 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     (file, i) => `/__input/strokes/${i}${extname(file.trim()).toLowerCase()}`,
   );
   const query = settingsQuery({
-    ...values,
+    ...flags,
     ...(strokeFiles.length > 0 ? { strokes: strokePaths.join(',') } : {}),
   });
   query.set('render', '1');
@@ -383,12 +378,14 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
 
   let served: Awaited<ReturnType<typeof readInput>>;
   try {
-    served = await readInput(input, values);
+    served = await readInput(input, flags, paks);
   } catch (error) {
     if (error instanceof UsageError) throw error;
     const message = userMessage(error) ?? messageOf(error);
     return fail(message);
   }
+  for (const problem of served.problems) io.stderr(`${PROGRAM}: ${printable(problem)}\n`);
+  if (served.chose) io.stderr(`${PROGRAM}: ${printable(input)}: ${printable(served.chose)}\n`);
   if (existsSync(values.out) && (await stat(values.out)).isDirectory()) {
     return fail(`--out ${values.out} is a folder: give a file name such as picture.png`);
   }
@@ -534,8 +531,10 @@ function parseRenderArgs(args: string[]) {
     strict: true,
     options: {
       ...Object.fromEntries(STRING_OPTIONS.map((name) => [name, { type: 'string' as const }])),
+      pak: { type: 'string', multiple: true },
       help: { type: 'boolean', short: 'h' },
     } as Record<(typeof STRING_OPTIONS)[number], { type: 'string' }> & {
+      pak: { type: 'string'; multiple: true };
       help: { type: 'boolean'; short: 'h' };
     },
   });

@@ -1,4 +1,4 @@
-import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { zipSync } from 'fflate';
@@ -49,6 +49,8 @@ function path(name: string): string {
 beforeAll(() => {
   dir = mkdtempSync(join(tmpdir(), 'md3-toon-cli-'));
   writeFileSync(path('box.md3'), bytes);
+  mkdirSync(path('no-player'));
+  writeFileSync(path('no-player/readme.txt'), 'nothing here\n');
   writeFileSync(path('truncated.md3'), bytes.subarray(0, bytes.length - 100));
   writeFileSync(path('bad-index.md3'), badTriangleBytes());
   writeFileSync(path('notes.txt'), 'not a model\n'.repeat(20));
@@ -159,7 +161,7 @@ describe('md3-toon inspect, bad input', () => {
     ['a file that is not an md3', 'notes.txt', /notes\.txt: header: ident is 6e 6f 74 20/],
     [
       'a folder that is no player',
-      '.',
+      'no-player',
       /no player ".*" \(models\/players\/NAME\/ with lower, upper and head\.md3\)/,
     ],
     ['a file named .pk3 that is no zip', 'garbage.pk3', /garbage\.pk3: pk3: /],

@@ -150,7 +150,9 @@ describe('md3-toon render', () => {
     expect(skin.stderr).toMatch(/has no skin "pink": default, blue, red/);
     const legs = await cli('render', target, '--out', join(dir, 'x.png'), '--legs', 'LEGS_FLY');
     expect(legs.code).toBe(1);
-    expect(legs.stderr).toMatch(/--legs LEGS_FLY: player sergei has no such animation/);
+    expect(legs.stderr).toMatch(
+      /--legs LEGS_FLY: player sergei has no such animation; it has BOTH_DEATH1, .*LEGS_RUN/,
+    );
     expect(existsSync(join(dir, 'x.png'))).toBe(false);
   });
 
@@ -205,7 +207,9 @@ describe('md3-toon render', () => {
       '--light-space',
       'view',
     );
-    expect(r.stderr).toBe('');
+    expect(r.stderr).toBe(
+      `md3-toon: ${OPENARENA_PK3}: rendering models/players/assassin (its first player)\n`,
+    );
     expect(r.code).toBe(0);
     const png = PNG.sync.read(readFileSync(out));
     let ink = 0;
