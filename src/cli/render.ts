@@ -296,13 +296,16 @@ async function readInput(
       }
     }
   }
-  const bytes = stack.single ?? (await stackArchive(stack, await neededFiles(stack, pick)));
+  // A model is served in an archive of its own files, where it is the first model the page
+  // picks (the page's model= takes no path inside a .pk3 to a .md3); a player is named.
+  const bytes =
+    stack.single !== undefined && 'player' in pick
+      ? stack.single
+      : await stackArchive(stack, await neededFiles(stack, pick));
   const input: Input = new Map([['/__input/archive.pk3', async () => bytes]]);
   const query: Record<string, string> =
     'model' in pick
-      ? // The space ends the URL in no ".md3", which the page would fetch as a bare model;
-        // the page trims the name after "#".
-        { model: `/__input/archive.pk3#${pick.model} ` }
+      ? { model: '/__input/archive.pk3' }
       : { model: '/__input/archive.pk3', player: pick.player };
   return { input, query, problems: stack.problems, ...(chose ? { chose } : {}) };
 }
@@ -411,6 +414,14 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   for (const [key, value] of Object.entries(served.query)) query.set(key, value);
   // A picture of a moment: players stand at time 0 unless --time says otherwise.
   if (served.query.player && !query.has('time')) query.set('time', '0');
+  // And a model from content at frame 0 unless --frame says, as a bare .md3 is.
+  if (
+    served.query.model === '/__input/archive.pk3' &&
+    !served.query.player &&
+    !query.has('frame')
+  ) {
+    query.set('frame', '0');
+  }
   const { server, origin } = await serve(served.input);
   try {
     let browser: Browser;

@@ -46,31 +46,31 @@ beforeAll(() => {
   mkdirSync(join(game, 'zz.pk3dir', 'models', 'players', 'toy'), { recursive: true });
   mkdirSync(join(game, 'models', 'players', 'toy'), { recursive: true });
   const skin = (lines: string) => text(lines);
-  // The base: a whole player in green (its skin maps a patch's surface box_z to red already).
+  // The base: a whole player in green (its skin maps a patch's surface boxz to red already).
   const base = zipSync({
-    [`${P}lower.md3`]: part(['tag_torso'], ['box_a'], 3),
-    [`${P}upper.md3`]: part(['tag_head', 'tag_weapon'], ['box_a']),
-    [`${P}head.md3`]: part([], ['box_a']),
-    [`${P}lower_default.skin`]: skin(`box_a,${P}green.tga\nbox_z,${P}red.tga\n`),
-    [`${P}upper_default.skin`]: skin(`box_a,${P}green.tga\n`),
-    [`${P}head_default.skin`]: skin(`box_a,${P}green.tga\n`),
-    [`${P}lower_blue.skin`]: skin(`box_a,${P}green.tga\n`),
-    [`${P}upper_blue.skin`]: skin(`box_a,${P}green.tga\n`),
-    [`${P}head_blue.skin`]: skin(`box_a,${P}green.tga\n`),
+    [`${P}lower.md3`]: part(['tag_torso'], ['boxa'], 3),
+    [`${P}upper.md3`]: part(['tag_head', 'tag_weapon'], ['boxa']),
+    [`${P}head.md3`]: part([], ['boxa']),
+    [`${P}lower_default.skin`]: skin(`boxa,${P}green.tga\nboxz,${P}red.tga\n`),
+    [`${P}upper_default.skin`]: skin(`boxa,${P}green.tga\n`),
+    [`${P}head_default.skin`]: skin(`boxa,${P}green.tga\n`),
+    [`${P}lower_blue.skin`]: skin(`boxa,${P}green.tga\n`),
+    [`${P}upper_blue.skin`]: skin(`boxa,${P}green.tga\n`),
+    [`${P}head_blue.skin`]: skin(`boxa,${P}green.tga\n`),
     [`${P}green.tga`]: GREEN,
     [`${P}red.tga`]: RED,
   });
-  // The patch: a new lower.md3 (fewer frames, a big surface box_z) and its LOD, no skins.
+  // The patch: a new lower.md3 (fewer frames, a big surface boxz) and its LOD, no skins.
   const patch = zipSync({
-    [`${P}lower.md3`]: part(['tag_torso'], ['box_z'], 1, 24),
-    [`${P}lower_1.md3`]: part(['tag_torso'], ['box_z'], 1, 24),
+    [`${P}lower.md3`]: part(['tag_torso'], ['boxz'], 1, 24),
+    [`${P}lower_1.md3`]: part(['tag_torso'], ['boxz'], 1, 24),
   });
   writeFileSync(join(dir, 'base.pk3'), base);
   writeFileSync(join(dir, 'patch.pk3'), patch);
   writeFileSync(join(game, 'pak0.pk3'), base);
   writeFileSync(join(game, 'pak1-patch.pk3'), patch);
-  writeFileSync(join(game, 'zz.pk3dir', ...`${P}head.md3`.split('/')), part([], ['box_a']));
-  writeFileSync(join(game, ...`${P}upper_default.skin`.split('/')), skin(`box_a,${P}green.tga\n`));
+  writeFileSync(join(game, 'zz.pk3dir', ...`${P}head.md3`.split('/')), part([], ['boxa']));
+  writeFileSync(join(game, ...`${P}upper_default.skin`.split('/')), skin(`boxa,${P}green.tga\n`));
   // A weapon whose shader script names a red texture, in a pack of its own.
   const W = 'models/weapons2/zap/';
   writeFileSync(
@@ -83,7 +83,9 @@ beforeAll(() => {
   );
 });
 
-afterAll(() => rmSync(dir, { recursive: true, force: true }));
+afterAll(() => {
+  if (!process.env.KEEP_STACK) rmSync(dir, { recursive: true, force: true });
+});
 
 const sourcesOf = (stdout: string) => (JSON.parse(stdout) as PlayerSummary).sources;
 
@@ -163,30 +165,32 @@ describe('md3-toon render, game folders (failing before any browser)', () => {
   });
 });
 
-/** Pixels of `png` that are clearly red, clearly green. */
-function colours(png: PNG): { red: number; green: number } {
+/** Pixels of `png` that are clearly red, clearly green, and any other than the background. */
+function colours(png: PNG): { red: number; green: number; model: number } {
   let red = 0;
   let green = 0;
+  let model = 0;
+  const bg = [png.data[0], png.data[1], png.data[2]];
   for (let i = 0; i < png.data.length; i += 4) {
     const [r, g, b] = [png.data[i], png.data[i + 1], png.data[i + 2]];
+    if (Math.abs(r - bg[0]) + Math.abs(g - bg[1]) + Math.abs(b - bg[2]) > 24) model++;
     if (r > 120 && r > g + 60 && r > b + 60) red++;
     if (g > 100 && g > r + 60 && g > b + 60) green++;
   }
-  return { red, green };
+  return { red, green, model };
 }
 
 describe('md3-toon render, game folders', () => {
-  // TODO: fails as committed (no red or green pixels counted in the picture): to investigate.
-  it.skip('draws the patched lower.md3 of a player, with the base pack skins', async () => {
+  it('draws the patched lower.md3 of a player, with the base pack skins', async () => {
     const file = join(dir, 'toy.png');
     const args = ['render', `${game}:models/players/toy`, '--out', file, '--color', 'texture'];
     const r = await runBin([...args, '--width', '128', '--height', '128']);
     expect(r.stderr).toBe('');
     expect(r.code).toBe(0);
     const { red, green } = colours(PNG.sync.read(readFileSync(file)));
-    // The patch's big box_z in the base skin's red, the upper part and head in green.
-    expect(red, `red ${red}, green ${green}, ${r.ms} ms`).toBeGreaterThan(500);
-    expect(green).toBeGreaterThan(20);
+    // The patch's big boxz (it hides the green upper part and head) in the base skin's red:
+    // only the patch has that surface, and only the base pack's skin colours it.
+    expect(red, `red ${red}, green ${green}, ${r.ms} ms`).toBeGreaterThan(2000);
   }, 120_000);
 
   it('draws a weapon with the texture its shader script names', async () => {
@@ -205,8 +209,9 @@ describe('md3-toon render, game folders', () => {
     ]);
     expect(r.stderr).toBe('');
     expect(r.code).toBe(0);
-    const { red } = colours(PNG.sync.read(readFileSync(file)));
-    // 284 of 128 x 128 pixels when written: the texture's red, not a neutral colour.
-    expect(red, `${r.ms} ms`).toBeGreaterThan(150);
+    const { red, model } = colours(PNG.sync.read(readFileSync(file)));
+    // The texture's red, not a neutral colour, on most of the model (the outline aside).
+    expect(red, `${red} of ${model}, ${r.ms} ms`).toBeGreaterThan(0.6 * model);
+    expect(model).toBeGreaterThan(1000);
   }, 120_000);
 });
