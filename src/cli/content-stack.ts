@@ -33,6 +33,19 @@ export interface Stack {
   folderPlayer?: string;
 }
 
+/** A folder's entries as files and folders, symbolic links followed (a dangling one left out). */
+async function entries(dir: string): Promise<{ name: string; isFile: boolean; isDir: boolean }[]> {
+  const list = await readdir(dir, { withFileTypes: true });
+  const out = await Promise.all(
+    list.map(async (e) => {
+      if (!e.isSymbolicLink()) return { name: e.name, isFile: e.isFile(), isDir: e.isDirectory() };
+      const target = await stat(join(dir, e.name)).catch(() => undefined);
+      return { name: e.name, isFile: !!target?.isFile(), isDir: !!target?.isDirectory() };
+    }),
+  );
+  return out.sort((a, b) => comparePaths(a.name, b.name));
+}
+
 /** Up to this many loose files are taken from one folder. */
 const MAX_FOLDER_FILES = 50_000;
 
@@ -41,11 +54,10 @@ const MAX_FOLDER_FILES = 50_000;
  * is a player folder (its lower.md3, upper.md3, head.md3 and skins).
  */
 export async function isGameFolder(path: string): Promise<boolean> {
-  const entries = await readdir(path, { withFileTypes: true });
-  return entries.some(
+  return (await entries(path)).some(
     (e) =>
-      (e.isFile() && /\.pk3$/i.test(e.name)) ||
-      (e.isDirectory() && (/\.pk3dir$/i.test(e.name) || e.name.toLowerCase() === 'models')),
+      (e.isFile && /\.pk3$/i.test(e.name)) ||
+      (e.isDir && (/\.pk3dir$/i.test(e.name) || e.name.toLowerCase() === 'models')),
   );
 }
 
@@ -54,14 +66,12 @@ async function walk(dir: string, skip: (rel: string, isDir: boolean) => boolean)
   const root = resolve(dir);
   const files: { path: string; file: string }[] = [];
   const visit = async (at: string): Promise<void> => {
-    const entries = await readdir(at, { withFileTypes: true });
-    entries.sort((a, b) => comparePaths(a.name, b.name));
-    for (const entry of entries) {
+    for (const entry of await entries(at)) {
       const full = join(at, entry.name);
       const rel = relative(root, full).split(sep).join('/');
-      if (entry.isDirectory()) {
+      if (entry.isDir) {
         if (!skip(rel, true)) await visit(full);
-      } else if (entry.isFile() && !skip(rel, false)) {
+      } else if (entry.isFile && !skip(rel, false)) {
         if (files.length >= MAX_FOLDER_FILES) {
           throw new Error(`${dir}: more than ${MAX_FOLDER_FILES} files`);
         }
@@ -106,18 +116,14 @@ export async function mountSource(
     await vfs.addFiles(asLoose(await walk(path, notContent), mount), path);
     return { labels: [path], player: mount.split('/').filter(Boolean).pop() ?? '' };
   }
-  const top = await readdir(path, { withFileTypes: true });
-  const packs = top
-    .filter(
-      (e) =>
-        (e.isFile() && /\.pk3$/i.test(e.name)) || (e.isDirectory() && /\.pk3dir$/i.test(e.name)),
-    )
-    .sort((a, b) => comparePaths(a.name, b.name));
+  const packs = (await entries(path)).filter(
+    (e) => (e.isFile && /\.pk3$/i.test(e.name)) || (e.isDir && /\.pk3dir$/i.test(e.name)),
+  );
   const labels: string[] = [];
   const problems: string[] = [];
   for (const pack of packs) {
     const at = join(path, pack.name);
-    if (!pack.isFile()) await vfs.addFiles(asLoose(await walk(at, notContent)), at);
+    if (!pack.isFile) await vfs.addFiles(asLoose(await walk(at, notContent)), at);
     else {
       try {
         vfs.addPK3(await readInputFile(at), at);

@@ -125,7 +125,12 @@ describe('md3-toon inspect on players', () => {
     const folder = cli('inspect', '--json', join(root, 'models', 'players', 'sergei'));
     expect(folder.stderr).toBe('');
     const fromFolder = JSON.parse(folder.stdout);
-    expect({ ...fromFolder, file: '' }).toEqual({ ...doc, file: '' });
+    // The same but where the files came from: the pack, or the folder.
+    expect({ ...fromFolder, file: '', sources: {} }).toEqual({ ...doc, file: '', sources: {} });
+    expect(Object.keys(fromFolder.sources)).toEqual(Object.keys(doc.sources));
+    expect(new Set(Object.values(doc.sources))).toEqual(new Set([OPENARENA_PK3]));
+    const folderPath = join(root, 'models', 'players', 'sergei');
+    expect(new Set(Object.values(fromFolder.sources))).toEqual(new Set([folderPath]));
   });
 
   it('names the players there are when the one asked for is missing', () => {

@@ -1,10 +1,24 @@
-import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import {
+  existsSync,
+  mkdirSync,
+  mkdtempSync,
+  readFileSync,
+  rmSync,
+  symlinkSync,
+  writeFileSync,
+} from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { zipSync } from 'fflate';
 import { PNG } from 'pngjs';
-import { afterAll, describe, expect, it } from 'vitest';
-import { runBin } from '../utils/cli.js';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { PlayerSummary } from '../../src/cli/inspect-player.js';
+import { parseMD3 } from '../../src/formats/md3/read.js';
+import { writeMD3 } from '../../src/formats/md3/write.js';
+import { PK3Archive } from '../../src/formats/pk3.js';
+import { rleTGA } from '../repro/fixtures.js';
+import { run, runBin } from '../utils/cli.js';
 import { OPENARENA_PK3, readOpenArenaPk3 } from '../utils/openarena.js';
 
 /** The real command, with its arguments as a list. */
@@ -238,4 +252,92 @@ describe('md3-toon render', () => {
     expect(r.code).toBe(2);
     expect(r.stderr).toMatch(/--out file\.png is required/);
   });
+});
+
+describe('md3-toon on a game folder: the real pack and a patch over it', () => {
+  const S = 'models/players/sergei/';
+  let game: string;
+  const setUp = () => {
+    game = join(dir, 'baseoa');
+    mkdirSync(game);
+    symlinkSync(OPENARENA_PK3, join(game, 'pak2-players.pk3'));
+    const pack = PK3Archive.open(readOpenArenaPk3());
+    // The patch: sergei's lower.md3 written anew with its first 200 frames (LEGS_TURN's are
+    // past them) as it and as its LOD 2, and his red skin's body texture in plain green.
+    const lower = parseMD3(pack.read(`${S}lower.md3`));
+    const patched = writeMD3({
+      ...lower,
+      frames: lower.frames.slice(0, 200),
+      surfaces: lower.surfaces.map((s) => ({
+        ...s,
+        numFrames: 200,
+        positions: s.positions.subarray(0, 200 * s.numVerts * 3),
+        normals: s.normals.subarray(0, 200 * s.numVerts * 3),
+        packedNormals: s.packedNormals.subarray(0, 200 * s.numVerts),
+      })),
+      tags: {
+        ...lower.tags,
+        origins: lower.tags.origins.subarray(0, 200 * lower.tags.names.length * 3),
+        axes: lower.tags.axes.subarray(0, 200 * lower.tags.names.length * 9),
+      },
+    });
+    writeFileSync(
+      join(game, 'zz-patch.pk3'),
+      zipSync(
+        {
+          [`${S}lower.md3`]: patched,
+          [`${S}lower_2.md3`]: patched,
+          [`${S}skinred.tga`]: rleTGA(16, 16, [40, 220, 40]),
+        },
+        { level: 0 },
+      ),
+    );
+  };
+
+  beforeAll(setUp);
+
+  it('says which pack each of the player files came from', async () => {
+    const r = await run('inspect', '--json', `${game}:models/players/sergei`);
+    expect(r.stderr).toBe('');
+    expect(r.code).toBe(0);
+    const summary = JSON.parse(r.stdout) as PlayerSummary;
+    const patch = join(game, 'zz-patch.pk3');
+    const base = join(game, 'pak2-players.pk3');
+    expect(summary.sources[`${S}lower.md3`]).toBe(patch);
+    expect(summary.sources[`${S}lower_2.md3`]).toBe(patch);
+    expect(summary.sources[`${S}skinred.tga`]).toBe(patch);
+    expect(summary.sources[`${S}upper.md3`]).toBe(base);
+    expect(summary.sources[`${S}lower_1.md3`]).toBe(base);
+    expect(summary.sources[`${S}animation.cfg`]).toBe(base);
+    expect(summary.parts.lower.frames).toBe(200);
+    expect(summary.parts.lower.lods).toEqual([`${S}lower_1.md3`, `${S}lower_2.md3`]);
+  });
+
+  it('renders the player with the patch over the pack', async () => {
+    const out = join(dir, 'sergei-patched.png');
+    const r = await cli(
+      'render',
+      `${game}:models/players/sergei`,
+      '--out',
+      out,
+      '--skin',
+      'red',
+      '--color',
+      'texture',
+      '--width',
+      '192',
+      '--height',
+      '192',
+    );
+    expect(r.stderr).toBe('');
+    expect(r.code).toBe(0);
+    const png = PNG.sync.read(readFileSync(out));
+    let green = 0;
+    for (let i = 0; i < png.data.length; i += 4) {
+      const [red, g, blue] = [png.data[i], png.data[i + 1], png.data[i + 2]];
+      if (g > 100 && g > red + 60 && g > blue + 60) green++;
+    }
+    // The patch's green body texture, where the pack's own red skin is red and brown.
+    expect(green, `${r.ms} ms`).toBeGreaterThan(500);
+  }, 120_000);
 });
