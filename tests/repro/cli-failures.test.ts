@@ -287,7 +287,8 @@ describe('the pk3 of issue 14', () => {
     writeFileSync(pk3, bytes);
     const r = await cli(['render', pk3, '--out', join(dir, 'evil.png')]);
     if (r.code === 0) {
-      expect(r.stderr).toBe('');
+      // A bare pk3: only the line that says what was chosen in it.
+      expect(r.stderr).toBe(`md3-toon: ${pk3}: rendering models/players/evil (its first player)\n`);
     } else {
       expectOneLine(r, /evil\.pk3: /);
     }
