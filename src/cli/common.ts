@@ -1,6 +1,6 @@
 /** What the commands share: where they write, exit codes, targets and one-line errors. */
 import { statSync } from 'node:fs';
-import { readFile, stat } from 'node:fs/promises';
+import { open, readFile, stat } from 'node:fs/promises';
 import { MD3ToonError } from '../formats/error.js';
 
 /** Where the CLI writes. Each call is a whole chunk of text, newlines included. */
@@ -121,6 +121,19 @@ export const MD3_MAGIC = [0x49, 0x44, 0x50, 0x33];
 export function isArchive(path: string, bytes: Uint8Array): boolean {
   if (startsWith(bytes, MD3_MAGIC)) return false;
   return /\.pk3$/i.test(path) || startsWith(bytes, ZIP_MAGIC);
+}
+
+/** {@link isArchive} of a file, from its first four bytes. */
+export async function isArchiveFile(path: string): Promise<boolean> {
+  if (!isFileSync(path)) return false;
+  const head = new Uint8Array(4);
+  const file = await open(path, 'r');
+  try {
+    await file.read(head, 0, 4, 0);
+  } finally {
+    await file.close();
+  }
+  return isArchive(path, head);
 }
 
 export function startsWith(bytes: Uint8Array, magic: readonly number[]): boolean {

@@ -46,8 +46,11 @@ async function entries(dir: string): Promise<{ name: string; isFile: boolean; is
   return out.sort((a, b) => comparePaths(a.name, b.name));
 }
 
-/** Up to this many loose files are taken from one folder. */
+/** Up to this many loose files are taken from a game folder (a player folder: 2000). */
 const MAX_FOLDER_FILES = 50_000;
+const MAX_PLAYER_FOLDER_FILES = 2000;
+/** Folders nested deeper than this are not entered (a symbolic link to a folder above, say). */
+const MAX_FOLDER_DEPTH = 32;
 
 /**
  * A game folder holds a `models/` folder, a `.pk3` file or a `.pk3dir` folder; any other folder
@@ -62,24 +65,28 @@ export async function isGameFolder(path: string): Promise<boolean> {
 }
 
 /** Every file below `dir`, as game paths (relative, "/") and disk paths. */
-async function walk(dir: string, skip: (rel: string, isDir: boolean) => boolean) {
+async function walk(
+  dir: string,
+  skip: (rel: string, isDir: boolean) => boolean,
+  max = MAX_FOLDER_FILES,
+) {
   const root = resolve(dir);
   const files: { path: string; file: string }[] = [];
-  const visit = async (at: string): Promise<void> => {
+  const visit = async (at: string, depth: number): Promise<void> => {
     for (const entry of await entries(at)) {
       const full = join(at, entry.name);
       const rel = relative(root, full).split(sep).join('/');
       if (entry.isDir) {
-        if (!skip(rel, true)) await visit(full);
+        if (!skip(rel, true) && depth < MAX_FOLDER_DEPTH) await visit(full, depth + 1);
       } else if (entry.isFile && !skip(rel, false)) {
-        if (files.length >= MAX_FOLDER_FILES) {
-          throw new Error(`${dir}: more than ${MAX_FOLDER_FILES} files`);
+        if (files.length >= max) {
+          throw new Error(`more than ${max} files in ${dir}: not a player or game folder`);
         }
         files.push({ path: rel, file: full });
       }
     }
   };
-  await visit(root);
+  await visit(root, 0);
   return files;
 }
 
@@ -113,7 +120,8 @@ export async function mountSource(
   }
   if (!(await isGameFolder(path))) {
     const mount = folderMount(resolve(path));
-    await vfs.addFiles(asLoose(await walk(path, notContent), mount), path);
+    const files = await walk(path, notContent, MAX_PLAYER_FOLDER_FILES);
+    await vfs.addFiles(asLoose(files, mount), path);
     return { labels: [path], player: mount.split('/').filter(Boolean).pop() ?? '' };
   }
   const packs = (await entries(path)).filter(

@@ -10,6 +10,7 @@ import {
   EXIT_OK,
   EXIT_USAGE,
   isArchive,
+  isArchiveFile,
   isFileSync,
   isFolderSync,
   isParseArgsError,
@@ -309,6 +310,14 @@ async function inspectTarget(
   const target = splitTarget(arg, isFileSync, isFolderSync);
   const base = target.kind === 'file' ? target.path : target.archive;
   const member = target.kind === 'member' ? target.member : '';
+  if (
+    paks.length > 0 &&
+    target.kind === 'file' &&
+    isFileSync(base) &&
+    !(await isArchiveFile(base))
+  ) {
+    throw new UsageError(`inspect: --pak stacks packs under a .pk3 or folder; ${arg} is one .md3`);
+  }
   if (
     paks.length > 0 ||
     isFolderSync(base) ||

@@ -4,7 +4,7 @@
  * with one line before any browser starts.
  */
 import { existsSync } from 'node:fs';
-import { open, readFile, stat, writeFile } from 'node:fs/promises';
+import { readFile, stat, writeFile } from 'node:fs/promises';
 import { createServer, type IncomingMessage, type Server, type ServerResponse } from 'node:http';
 import { dirname, extname, join, normalize, resolve, sep } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -26,7 +26,7 @@ import {
   type CLIIO,
   EXIT_INPUT,
   EXIT_OK,
-  isArchive,
+  isArchiveFile,
   isFileSync,
   isFolderSync,
   isParseArgsError,
@@ -58,7 +58,6 @@ export const RENDER_USAGE = `Usage: md3-toon render [--pak PACK]... <model> --ou
   it), said on stderr. A model's shaders and images are looked up in the same content.
   --pak PACK                    a .pk3, .pk3dir or game folder mounted under <model>'s content;
                                 repeat it: each later one, and <model>'s own, overrides earlier
-  --width N --height N          image size in pixels (default 512 x 512)
   --width N --height N          image size in pixels (default 512 x 512)
 Drawing settings (the page's URL parameters and <md3-viewer>'s attributes of the same names):
 ${settingsHelp()}${wrap(`Older names still accepted: ${CLI_SETTINGS.flatMap((k) => SETTINGS[k].flagAliases.map((a) => `--${a} (--${SETTINGS[k].name})`)).join(', ')}.`, '', 0, 100).join('\n')}
@@ -315,19 +314,6 @@ async function isFolder(path: string): Promise<boolean> {
     (s) => s.isDirectory(),
     () => false,
   );
-}
-
-/** {@link isArchive} of a file, from its first four bytes. */
-async function isArchiveFile(path: string): Promise<boolean> {
-  if (!isFileSync(path)) return false;
-  const head = new Uint8Array(4);
-  const file = await open(path, 'r');
-  try {
-    await file.read(head, 0, 4, 0);
-  } finally {
-    await file.close();
-  }
-  return isArchive(path, head);
 }
 
 /** Share of pixels that differ from the corner pixel (the background). */

@@ -280,6 +280,25 @@ describe('splitTarget', () => {
     expect(splitTarget('a:b.md3', files())).toEqual({ kind: 'file', path: 'a:b.md3' });
     expect(splitTarget('x.pk3:', files('x.pk3'))).toEqual({ kind: 'file', path: 'x.pk3' });
   });
+
+  it('splits at the colon after an existing folder, a game folder', () => {
+    const folders = files('C:\\oa\\baseoa', 'baseoa');
+    expect(splitTarget('baseoa:models/players/sarge', files(), folders)).toEqual({
+      kind: 'member',
+      archive: 'baseoa',
+      member: 'models/players/sarge',
+    });
+    expect(splitTarget('C:\\oa\\baseoa:models\\a.md3', files(), folders)).toEqual({
+      kind: 'member',
+      archive: 'C:\\oa\\baseoa',
+      member: 'models\\a.md3',
+    });
+    expect(splitTarget('baseoa', files(), folders)).toEqual({ kind: 'file', path: 'baseoa' });
+    expect(splitTarget('other:x.md3', files(), folders)).toEqual({
+      kind: 'file',
+      path: 'other:x.md3',
+    });
+  });
 });
 
 describe('groupLODs', () => {

@@ -132,6 +132,29 @@ describe('md3-toon inspect, game folders and --pak', () => {
     expect(alone.stderr).toMatch(/no player "toy"/);
   });
 
+  it('takes --pak under a pk3 or folder only, and names a --pak that is not there', async () => {
+    const md3 = join(dir, 'one.md3');
+    writeFileSync(md3, part([], ['boxa']));
+    const usage = await run('inspect', '--pak', join(dir, 'base.pk3'), md3);
+    expect(usage.code).toBe(2);
+    expect(usage.stderr).toMatch(/--pak stacks packs under a \.pk3 or folder/);
+    const missing = await run('inspect', '--pak', join(dir, 'nope.pk3'), join(dir, 'base.pk3'));
+    expect(missing.code).toBe(1);
+    expect(missing.stderr).toMatch(/--pak .*nope\.pk3: no such file/);
+  });
+
+  it('leaves out a pack of a game folder that does not open, saying so', async () => {
+    const broken = join(dir, 'broken-game');
+    mkdirSync(broken);
+    writeFileSync(join(broken, 'pak0.pk3'), readFileSync(join(dir, 'base.pk3')));
+    writeFileSync(join(broken, 'pak9.pk3'), 'no zip');
+    const r = await run('inspect', '--json', `${broken}:models/players/toy`);
+    expect(r.code).toBe(1);
+    expect(r.stderr.trim().split('\n')).toHaveLength(1);
+    expect(r.stderr).toMatch(/pak9\.pk3: left out: pk3: /);
+    expect(sourcesOf(r.stdout)[`${P}lower.md3`]).toBe(join(broken, 'pak0.pk3'));
+  });
+
   it('lists every model of a bare game folder, and one model of it by path', async () => {
     const all = await run('inspect', '--json', game);
     expect(all.code).toBe(0);
