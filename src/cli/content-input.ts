@@ -21,11 +21,17 @@ export interface PlayerInput {
 }
 
 /**
- * The player `name` of the stack, checked: it exists, has `skin`, its parts parse.
+ * The player `name` of the stack, checked: it exists, has `skin` (unless it has no skin files
+ * at all and `skin` is `default`: the page draws it with its models' own shaders, as the
+ * renderer does given no skin; or `skin` is undefined), its parts parse.
  *
  * @throws Error with a one-line message naming what is missing and what there is
  */
-export async function readPlayer(stack: Stack, name: string, skin: string): Promise<PlayerInput> {
+export async function readPlayer(
+  stack: Stack,
+  name: string,
+  skin: string | undefined,
+): Promise<PlayerInput> {
   const { vfs } = stack;
   const { players } = catalogue(vfs);
   const player = players.find((p) => p.name === name.toLowerCase());
@@ -34,7 +40,8 @@ export async function readPlayer(stack: Stack, name: string, skin: string): Prom
       `no player "${name}" (models/players/NAME/ with lower, upper and head.md3)${players.length ? `; there are ${players.map((p) => p.name).join(', ')}` : ''}`,
     );
   }
-  if (!player.skins.some((s) => s.name === skin)) {
+  const skinless = player.skins.length === 0 && skin === 'default';
+  if (skin !== undefined && !skinless && !player.skins.some((s) => s.name === skin)) {
     throw new Error(
       `player ${player.name} has no skin "${skin}": ${player.skins.map((s) => s.name).join(', ') || 'none'}`,
     );

@@ -52,15 +52,19 @@ const MAX_PLAYER_FOLDER_FILES = 2000;
 /** Folders nested deeper than this are not entered (a symbolic link to a folder above, say). */
 const MAX_FOLDER_DEPTH = 32;
 
+/** Folders whose presence makes a folder a game folder. */
+const GAME_SUBFOLDERS = new Set(['models', 'scripts', 'textures']);
+
 /**
- * A game folder holds a `models/` folder, a `.pk3` file or a `.pk3dir` folder; any other folder
- * is a player folder (its lower.md3, upper.md3, head.md3 and skins).
+ * A game folder holds a `.pk3` file, a `.pk3dir` folder or a `models/`, `scripts/` or
+ * `textures/` folder; any other folder is a player folder (its lower.md3, upper.md3, head.md3
+ * and skins).
  */
 export async function isGameFolder(path: string): Promise<boolean> {
   return (await entries(path)).some(
     (e) =>
       (e.isFile && /\.pk3$/i.test(e.name)) ||
-      (e.isDir && (/\.pk3dir$/i.test(e.name) || e.name.toLowerCase() === 'models')),
+      (e.isDir && (/\.pk3dir$/i.test(e.name) || GAME_SUBFOLDERS.has(e.name.toLowerCase()))),
   );
 }
 

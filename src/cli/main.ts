@@ -269,7 +269,7 @@ async function inspectStack(
   }
   if ('player' in pick) {
     try {
-      const input = await readPlayer(stack, pick.player, 'default');
+      const input = await readPlayer(stack, pick.player, undefined);
       report.player(summarizePlayer(arg, input));
     } catch (error) {
       report.error(arg, userMessage(error) ?? messageOf(error));

@@ -179,6 +179,32 @@ describe('md3-toon render, game folders (failing before any browser)', () => {
     expect(r.stderr).toMatch(/player toy has no skin "pink": default, blue/);
   });
 
+  it('takes a player with no skin files at all (the page draws its own shaders)', async () => {
+    const skinless = join(dir, 'skinless.pk3');
+    writeFileSync(
+      skinless,
+      zipSync({
+        [`${P}lower.md3`]: part(['tag_torso'], ['boxa']),
+        [`${P}upper.md3`]: part(['tag_head'], ['boxa']),
+        [`${P}head.md3`]: part([], ['boxa']),
+      }),
+    );
+    const inspected = await run('inspect', '--json', `${skinless}:models/players/toy`);
+    expect(inspected.code).toBe(0);
+    expect((JSON.parse(inspected.stdout) as PlayerSummary).skins).toEqual([]);
+    const r = await run('render', `${skinless}:models/players/toy`, '--out', out());
+    expect(r.stderr).toMatch(/cannot write --out .*: no folder/);
+    const red = await run(
+      'render',
+      `${skinless}:models/players/toy`,
+      '--out',
+      out(),
+      '--skin',
+      'red',
+    );
+    expect(red.stderr).toMatch(/player toy has no skin "red": none/);
+  });
+
   it('says what it chose in a bare game folder', async () => {
     const r = await run('render', game, '--out', out());
     expect(r.stderr).toContain(
