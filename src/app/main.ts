@@ -244,11 +244,12 @@ listenForKeys(viewer, (mode) => {
 });
 
 /**
- * `model=`: a .md3, a .pk3 or a folder listing on this site; or the sample's folder, with the
- * settings it asks for.
+ * `model=`: a .md3, a .pk3 (`x.pk3#path/in/archive.md3` a model of it) or a folder listing on
+ * this site; or the sample's folder, with the settings it asks for.
  */
 async function startFromURL(url: string, settings?: Partial<Settings>): Promise<void> {
-  if (/\.md3$/i.test(url)) {
+  // A bare model by the URL's path: what follows `#` names a file inside an archive.
+  if (/\.md3$/i.test(url.split('#')[0] ?? '')) {
     const budget = new ContentBudget(budgetOf(params));
     const bytes = await fetchBytes(url, { budget });
     budget.checkFile(bytes.length, url);

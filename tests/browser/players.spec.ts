@@ -146,3 +146,27 @@ test('a pk3 of models and no player, from the URL: its first model, as a drop sh
   ).toBeGreaterThan(2000);
   expect(count(pic, isDark), 'outline pixels').toBeGreaterThan(100);
 });
+
+test('model=x.pk3#path.md3 shows that model of the archive', async ({ page }) => {
+  const vfs = new VirtualFS();
+  vfs.addPK3(readFileSync(OPENARENA_PK3), 'pak2-players.pk3');
+  const head = await vfs.read('models/players/sergei/head.md3');
+  const upper = await vfs.read('models/players/sergei/upper.md3');
+  const body = Buffer.from(
+    zipSync({ 'models/mapobjects/statue/b.md3': head, 'models/mapobjects/statue/a.md3': upper }),
+  );
+  await page.route(
+    (url) => url.pathname === '/content/statues.pk3',
+    (route) => route.fulfill({ body, contentType: 'application/octet-stream' }),
+  );
+  await load(
+    page,
+    `model=${encodeURIComponent('/content/statues.pk3#models/mapobjects/statue/b.md3')}&frame=0`,
+  );
+  expect(await page.evaluate(() => window.md3toon?.viewer.shown?.label)).toBe(
+    'models/mapobjects/statue/b.md3',
+  );
+  expect(
+    count(decode(await page.locator('#view').screenshot()), (c) => !isBackground(c)),
+  ).toBeGreaterThan(500);
+});
