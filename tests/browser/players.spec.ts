@@ -120,10 +120,11 @@ test('major from the pk3, sketched with the outline; a bad player name is an err
   await expect(page.locator('#status')).toHaveText(/no player "sarge": the content has assassin/);
 });
 
-test('a pk3 of models and no player, from the URL: its first model, as a drop shows it', async ({
-  page,
-}) => {
-  // A pack of two of sergei's parts under another folder: no player, two models.
+/**
+ * Serves /content/statues.pk3: two of sergei's parts under another folder, so no player and
+ * two models (a.md3 his upper body, b.md3 his head).
+ */
+async function serveStatues(page: Page): Promise<void> {
   const vfs = new VirtualFS();
   vfs.addPK3(readFileSync(OPENARENA_PK3), 'pak2-players.pk3');
   const upper = await vfs.read('models/players/sergei/upper.md3');
@@ -135,6 +136,12 @@ test('a pk3 of models and no player, from the URL: its first model, as a drop sh
     (url) => url.pathname === '/content/statues.pk3',
     (route) => route.fulfill({ body, contentType: 'application/octet-stream' }),
   );
+}
+
+test('a pk3 of models and no player, from the URL: its first model, as a drop shows it', async ({
+  page,
+}) => {
+  await serveStatues(page);
   await load(page, 'model=/content/statues.pk3&frame=0');
   expect(await page.evaluate(() => window.md3toon?.viewer.shown?.label)).toBe(
     'models/mapobjects/statue/a.md3',
@@ -148,17 +155,7 @@ test('a pk3 of models and no player, from the URL: its first model, as a drop sh
 });
 
 test('model=x.pk3#path.md3 shows that model of the archive', async ({ page }) => {
-  const vfs = new VirtualFS();
-  vfs.addPK3(readFileSync(OPENARENA_PK3), 'pak2-players.pk3');
-  const head = await vfs.read('models/players/sergei/head.md3');
-  const upper = await vfs.read('models/players/sergei/upper.md3');
-  const body = Buffer.from(
-    zipSync({ 'models/mapobjects/statue/b.md3': head, 'models/mapobjects/statue/a.md3': upper }),
-  );
-  await page.route(
-    (url) => url.pathname === '/content/statues.pk3',
-    (route) => route.fulfill({ body, contentType: 'application/octet-stream' }),
-  );
+  await serveStatues(page);
   await load(
     page,
     `model=${encodeURIComponent('/content/statues.pk3#models/mapobjects/statue/b.md3')}&frame=0`,
