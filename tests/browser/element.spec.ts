@@ -284,6 +284,18 @@ test.describe('md3-viewer', () => {
     });
     const pic = await shot(page, 'pack');
     expect(count(pic, (c) => c[0] + c[1] + c[2] < 600)).toBeGreaterThan(200);
+    // A player of it by #path, with the only skin it has: its red texture on screen.
+    await page.evaluate(() => {
+      const el = document.querySelector<HTMLElementTagNameMap['md3-viewer']>('#pack')!;
+      el.skin = 'red';
+      el.src = '/content/partial.pk3#models/players/ccc/';
+    });
+    await page.waitForFunction(() =>
+      window.events.some(
+        (e) => e.type === 'pack:load' && (e.detail as { label: string }).label === 'ccc (red)',
+      ),
+    );
+    expect(count(await shot(page, 'pack'), isRed)).toBeGreaterThan(200);
   });
 
   test('attribute and property changes apply live', async ({ page }) => {

@@ -7,7 +7,7 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { expect, type Page, test } from '@playwright/test';
 import { PNG } from 'pngjs';
-import { partialPlayersPk3 } from '../repro/fixtures.js';
+import { gameFolderFiles, partialPlayersPk3 } from '../repro/fixtures.js';
 import { OPENARENA_PK3 } from '../utils/openarena.js';
 import { count, decode, isBackground, isDark, isRed, load, type Picture, tones } from './pixels.js';
 
@@ -178,6 +178,33 @@ test('a pack of partial players: every one listed, the incomplete marked, the fi
   await page.addStyleTag({ content: '[data-ui], .lil-gui { visibility: hidden !important; }' });
   // The red skin's texture on screen.
   expect(count(await canvas(page), isRed)).toBeGreaterThan(200);
+});
+
+test('a whole game folder dropped: its packs stacked, the patch and the loose texture win', async ({
+  page,
+}) => {
+  // baseq3/ with pak0 (player base, blue skin.tga), pak1 (a patch: base's legs again), more
+  // packs, a .pk3dir (base's head skin: a green face.tga) and a loose red skin.tga over all.
+  const files = Object.fromEntries(
+    gameFolderFiles().map((f) => [f.path, Buffer.from(f.bytes ?? new Uint8Array())]),
+  );
+  await load(page, '');
+  await drop(page, files);
+  await ready(page, /base \(default\): ready/);
+  const sources = await page.evaluate(() => {
+    const source = window.md3toon?.viewer.source;
+    const vfs = source?.kind === 'content' ? source.content.vfs : undefined;
+    return ['lower.md3', 'upper.md3', 'head_default.skin', 'skin.tga'].map((f) =>
+      vfs?.sourceOf(`models/players/base/${f}`),
+    );
+  });
+  // The loose files are the drop's own layer, labelled as the drop is.
+  expect(sources).toEqual(['baseq3/pak1.pk3', 'baseq3/pak0.pk3', 'baseq3/zz.pk3dir', '7 files']);
+  const pic = await canvas(page);
+  // The loose red skin.tga on legs and torso (not pak0's blue), the .pk3dir's green face.
+  expect(count(pic, isRed)).toBeGreaterThan(300);
+  expect(count(pic, ([r, g, b]) => g > 120 && g > r + 40 && g > b + 40)).toBeGreaterThan(30);
+  expect(count(pic, ([r, g, b]) => b > 150 && b > r + 60 && b > g + 60)).toBeLessThan(20);
 });
 
 test('save a PNG of the requested size, transparent when asked', async ({ page }) => {

@@ -275,13 +275,22 @@ export function partialPlayersPk3(options: { brokenFirst?: boolean } = {}): Uint
   return zipSync(files, { level: 1 });
 }
 
+/** Where each tag is (Z up): the parts stand one on the other, the weapon to the side. */
+const TAG_ORIGINS: Record<string, [number, number, number]> = {
+  tag_torso: [0, 0, 10],
+  tag_head: [0, 0, 10],
+  tag_weapon: [8, 0, 4],
+};
+
 /** A player part with these tags (identity axes) and `frames` frames, surfaces box0 and box1. */
 function playerPart(tags: string[], frames = 1): Uint8Array {
   const m = makeModel(frames);
   const n = tags.length;
   m.tags = {
     names: tags,
-    origins: new Float32Array(frames * n * 3),
+    origins: new Float32Array(frames * n * 3).map(
+      (_, i) => TAG_ORIGINS[tags[Math.floor(i / 3) % n] ?? '']?.[i % 3] ?? 0,
+    ),
     axes: new Float32Array(frames * n * 9).map((_, i) => ((i % 9) % 4 === 0 ? 1 : 0)),
   };
   m.surfaces.forEach((s, i) => {
