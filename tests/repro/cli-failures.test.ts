@@ -4,12 +4,21 @@
  * dist/ and dist-app/: `npm run build` first), so a stack trace from anywhere would show.
  */
 import { type ChildProcess, execFileSync } from 'node:child_process';
-import { cpSync, mkdirSync, mkdtempSync, rmSync, truncateSync, writeFileSync } from 'node:fs';
+import {
+  cpSync,
+  mkdirSync,
+  mkdtempSync,
+  readFileSync,
+  rmSync,
+  truncateSync,
+  writeFileSync,
+} from 'node:fs';
 import { request } from 'node:http';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
+import { PNG } from 'pngjs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { CHROMIUM_ARGS, CHROMIUM_PATH } from '../../src/cli/chromium.js';
 import { capture, serve } from '../../src/cli/render.js';
@@ -280,18 +289,24 @@ describe('the little server of render', () => {
 });
 
 describe('the pk3 of issue 14', () => {
-  it('renders a 200 kB pk3 whose skin is 2e8 newlines and a NUL, or fails in one line', async () => {
+  it('renders a 200 kB pk3 whose skin is 2e8 newlines and a NUL', async () => {
     const bytes = newlineSkinPk3();
     expect(bytes.length).toBeLessThan(250_000);
     const pk3 = join(dir, 'evil.pk3');
+    const png = join(dir, 'evil.png');
     writeFileSync(pk3, bytes);
-    const r = await cli(['render', pk3, '--out', join(dir, 'evil.png')]);
-    if (r.code === 0) {
-      // A bare pk3: only the line that says what was chosen in it.
-      expect(r.stderr).toBe(`md3-toon: ${pk3}: rendering models/players/evil (its first player)\n`);
-    } else {
-      expectOneLine(r, /evil\.pk3: /);
+    const r = await cli(['render', pk3, '--out', png]);
+    // The skin (200 MB) is over max-file: a diagnostic, and the player is drawn without it.
+    expect(r.code, r.stderr).toBe(0);
+    // A bare pk3: only the line that says what was chosen in it.
+    expect(r.stderr).toBe(`md3-toon: ${pk3}: rendering models/players/evil (its first player)\n`);
+    // The player is on it: pixels other than the corner's (the background).
+    const { data } = PNG.sync.read(readFileSync(png));
+    let drawn = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      if (data.readUInt32BE(i) !== data.readUInt32BE(0)) drawn++;
     }
+    expect(drawn).toBeGreaterThan(1000);
     expect(r.ms).toBeLessThan(90_000);
   }, 180_000);
 });
