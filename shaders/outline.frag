@@ -1,8 +1,76 @@
+// The capsule of outline.vert's segment: coverage from the distance to the segment, so the line
+// is lineWidth pixels from the edge with a one-pixel antialiased border, and segments meet in
+// round joins. Pencil style: a seeded stroke texture along the edge in model units, with a
+// wobble, the same from frame to frame.
 precision highp float;
+precision highp int;
 
 uniform vec3 lineColor;
+uniform float opacity;
+uniform int lineStyle; // 0 ink, 1 pencil
+uniform float seed;
+uniform float pencilScale; // stroke texture repeats per model unit
+// ID pass (the SVG export): the edge's number + idBase + 1 as 24-bit RGB, no blending.
+uniform bool idPass;
+uniform int idBase;
+
+flat in vec4 vSegment;
+flat in vec2 vRadius;
+flat in int vEdge;
+in float vAlong;
+flat in float vObjectLength;
+
+float outlineHash(vec2 p) {
+  return fract(sin(dot(p, vec2(127.1, 311.7)) + seed * 17.17) * 43758.5453);
+}
+
+// Smooth 1D value noise along the edge.
+float outlineNoise(float x, float row) {
+  float i = floor(x);
+  float f = x - i;
+  f = f * f * (3.0 - 2.0 * f);
+  return mix(outlineHash(vec2(i, row)), outlineHash(vec2(i + 1.0, row)), f);
+}
 
 void main() {
-  gl_FragColor = vec4(lineColor, 1.0);
+  vec2 p = gl_FragCoord.xy;
+  vec2 s0 = vSegment.xy;
+  vec2 s1 = vSegment.zw;
+  vec2 ab = s1 - s0;
+  float len2 = dot(ab, ab);
+  float t = len2 > 0.0 ? clamp(dot(p - s0, ab) / len2, 0.0, 1.0) : 0.0;
+  vec2 toward = p - (s0 + ab * t);
+  float radius = mix(vRadius.x, vRadius.y, t);
+  float distance_ = length(toward);
+  float coverage;
+  if (lineStyle == 1 && !idPass) {
+    // Three strokes side by side, each wobbling and fading on its own, grain across them.
+    vec2 n = len2 > 0.0 ? vec2(-ab.y, ab.x) / sqrt(len2) : vec2(0.0, 1.0);
+    float across = dot(toward, n) / max(radius, 0.5); // -1..1 inside the line
+    float u = vAlong * pencilScale + float(vEdge) * 7.31;
+    coverage = 0.0;
+    for (int k = 0; k < 3; k++) {
+      float row = float(k) + 1.0;
+      float centre = (float(k) - 1.0) * 0.45 + (outlineNoise(u * 0.7, row) - 0.5) * 0.5;
+      float width = 0.22 + 0.18 * outlineNoise(u * 1.3, row + 10.0);
+      float stroke = clamp((width - abs(across - centre)) * radius + 0.5, 0.0, 1.0);
+      float pressure = smoothstep(0.15, 0.6, outlineNoise(u * 0.45, row + 20.0));
+      coverage = max(coverage, stroke * mix(0.35, 1.0, pressure));
+    }
+    float grain = outlineHash(floor(vec2(u * 12.0, across * 4.0)));
+    coverage *= mix(0.7, 1.0, grain);
+    // Inside the capsule only (its round ends included).
+    coverage *= clamp(radius + 0.5 - distance_, 0.0, 1.0);
+  } else {
+    coverage = clamp(radius + 0.5 - distance_, 0.0, 1.0);
+  }
+  if (idPass) {
+    if (coverage < 0.5) discard;
+    int id = idBase + vEdge + 1;
+    gl_FragColor = vec4(float(id & 255), float((id >> 8) & 255), float((id >> 16) & 255), 255.0) / 255.0;
+    return;
+  }
+  if (coverage <= 0.0) discard;
+  gl_FragColor = vec4(lineColor, coverage * opacity);
   #include <colorspace_fragment>
 }

@@ -1,12 +1,14 @@
 import {
   BufferAttribute,
   BufferGeometry,
+  Color,
   type DataArrayTexture,
   IntType,
   Mesh,
   Object3D,
   type ShaderMaterial,
   Sphere,
+  SRGBColorSpace,
   type Texture,
   Vector3,
 } from 'three';
@@ -17,7 +19,7 @@ import { buildEdges } from '../geometry/edges.js';
 import { computeNormals } from '../geometry/normals.js';
 import { lerpTag, type TagOrientation } from '../geometry/tags.js';
 import { type Weld, weldSurface } from '../geometry/weld.js';
-import { buildRamp, type RampOptions, type RGB } from '../toon/ramp.js';
+import { buildRamp, darkestTone, type RampOptions, type RGB } from '../toon/ramp.js';
 import {
   type CelMaterialOptions,
   createCelMaterial,
@@ -25,7 +27,7 @@ import {
   type FrameUniforms,
 } from './cel-material.js';
 import { createFrameTexture, packFrames } from './frame-texture.js';
-import { createOutline, type OutlineMode, type OutlineOptions } from './outline.js';
+import { type DepthBounds, OutlineMesh, type OutlineMode, type OutlineOptions } from './outline.js';
 import { createRampTexture } from './ramp-texture.js';
 import { SketchCPUMesh } from './sketch-cpu.js';
 import {
@@ -69,7 +71,7 @@ export interface MD3ObjectOptions {
   /** `flat`: the report's single average colour; `texture`: the texture times the tone. */
   colorMode?: 'flat' | 'texture';
   light?: Pick<CelMaterialOptions, 'lightDirection' | 'lightSpace' | 'perFragment'>;
-  outline?: (Omit<OutlineOptions, 'mode'> & { mode?: OutlineMode | 'none' }) | undefined;
+  outline?: MD3OutlineOptions | undefined;
   /**
    * `file`: the normals stored in the file; `computed`: area-weighted face normals of every
    * frame over welded vertices (the founding report's way; smooth across UV seams).
@@ -80,6 +82,17 @@ export interface MD3ObjectOptions {
   /** Cel style: draw the normals as colours instead (a debug view). */
   debugNormals?: boolean;
   sketch?: SketchOptions;
+}
+
+/** The outline of each surface; `doubleSided` comes from the surface's look. */
+export interface MD3OutlineOptions extends Omit<OutlineOptions, 'mode' | 'doubleSided'> {
+  mode?: OutlineMode | 'none';
+  /**
+   * `color`: every line in `color`; `ramp`: each surface's line in the darkest tone of its own
+   * ramp times `rampFactor` (0 black, 1 the darkest tone itself).
+   */
+  colorFrom?: 'color' | 'ramp';
+  rampFactor?: number;
 }
 
 export const MD3_OBJECT_DEFAULTS = Object.freeze({
@@ -117,7 +130,7 @@ export class MD3SurfaceObject extends Object3D {
   readonly frame: FrameUniforms;
   /** The surface animated on the GPU: cel-shaded, or sketched per pixel. */
   readonly cel: Mesh<BufferGeometry, ShaderMaterial>;
-  readonly outline: Mesh | undefined;
+  readonly outline: OutlineMesh | undefined;
   /** What the surface is drawn with (texture, colour, shader), as options.look gave it. */
   readonly look: SurfaceLook | undefined;
   /** Sketch mode: the uniforms of its materials (thresholds, light, stroke texture). */
@@ -199,9 +212,23 @@ export class MD3SurfaceObject extends Object3D {
 
     if (outlined && weld) {
       const edges = buildEdges(surface, weld);
-      const outline = createOutline(surface, weld, edges, this.frame, geometry.boundingSphere!, {
-        ...options.outline,
+      const o = options.outline;
+      const outline = new OutlineMesh(surface, weld, edges, this.frame, geometry.boundingSphere!, {
+        ...o,
         mode,
+        doubleSided: this.look?.doubleSided ?? false,
+        ...(o?.colorFrom === 'ramp'
+          ? {
+              color: new Color().setRGB(
+                ...darkestTone(
+                  this.look?.color ?? options.fallbackColor ?? MD3_OBJECT_DEFAULTS.fallbackColor,
+                  options.ramp,
+                  o.rampFactor ?? 0.5,
+                ),
+                SRGBColorSpace,
+              ),
+            }
+          : {}),
       });
       // Its quad's corners are not the surface: bound it by the surface for culling and boxes.
       geometry.computeBoundingBox();
@@ -324,6 +351,8 @@ export class MD3Object extends Object3D {
     }
     this.surfaces = model.surfaces.map((s) => new MD3SurfaceObject(s, options, sketch));
     for (const s of this.surfaces) this.add(s);
+    const radius = Math.max(0, ...this.surfaces.map((s) => s.cel.geometry.boundingSphere!.radius));
+    this.setOutlineDepthBounds({ object: this, sphere: new Sphere(new Vector3(), radius) });
     model.tags.names.forEach((name) => {
       const tag = new Object3D();
       tag.name = name;
@@ -338,6 +367,11 @@ export class MD3Object extends Object3D {
 
   get numFrames(): number {
     return this.model.frames.length;
+  }
+
+  /** The bounds the outline's depth falloff runs over (default: this model's, every frame). */
+  setOutlineDepthBounds(bounds: DepthBounds): void {
+    for (const s of this.surfaces) if (s.outline) s.outline.depthBounds = bounds;
   }
 
   #frame = 0;

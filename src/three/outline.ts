@@ -1,15 +1,20 @@
 import {
   BufferAttribute,
   BufferGeometry,
+  type Camera,
   Color,
   type ColorRepresentation,
   DoubleSide,
   IntType,
   Mesh,
+  type Object3D,
+  type Scene,
   ShaderMaterial,
   type Sphere,
   Vector2,
+  Vector3,
   Vector4,
+  type WebGLRenderer,
 } from 'three';
 import fragmentShader from '../../shaders/outline.frag?raw';
 import vertexShader from '../../shaders/outline.vert?raw';
@@ -22,21 +27,75 @@ import { resolveIncludes } from './shader-chunks.js';
 /** `backface`: the founding report's method; `silhouette`: Lake et al.'s edge test. */
 export type OutlineMode = 'backface' | 'silhouette';
 
+/**
+ * The classes of edges an outline can ink:
+ * - `backface`: every edge of a back-facing triangle (the founding report; front faces then hide
+ *   all but the rim);
+ * - `silhouette`: an edge between a front-facing and a back-facing triangle;
+ * - `crease`: an edge whose triangles meet at more than the crease angle, one of them in front;
+ * - `boundary`: an edge with one triangle, the border of an open surface (a wing, a cape), when
+ *   its triangle faces the camera or the surface is drawn from both sides.
+ */
+export type EdgeClass = 'backface' | 'silhouette' | 'crease' | 'boundary';
+
+export const EDGE_CLASSES: readonly EdgeClass[] = ['backface', 'silhouette', 'crease', 'boundary'];
+
+/** The classes each mode inks unless told otherwise. */
+export const MODE_EDGES: Readonly<Record<OutlineMode, readonly EdgeClass[]>> = Object.freeze({
+  backface: ['backface', 'boundary'],
+  silhouette: ['silhouette', 'crease', 'boundary'],
+});
+
+/** `ink`: an even antialiased line; `pencil`: seeded strokes along each edge (sketch mode). */
+export type OutlineStyle = 'ink' | 'pencil';
+
 export interface OutlineOptions {
   mode?: OutlineMode;
-  /** Line width in CSS pixels: the same on screen at any resolution and pixel ratio. */
+  /** The edge classes inked (default: the mode's, {@link MODE_EDGES}). */
+  edges?: readonly EdgeClass[];
+  /** Line width in CSS pixels outside the silhouette: the same at any resolution and ratio. */
   width?: number;
   color?: ColorRepresentation;
   /** Silhouette mode also outlines edges whose faces meet at more than this (degrees). */
   creaseAngle?: number;
+  /** The surface is drawn from both sides (`cull none`): its border shows from behind too. */
+  doubleSided?: boolean;
+  /**
+   * Width at the near side of the model over width at its far side (1: even). The model's
+   * depth is {@link OutlineMesh.depthBounds}'s, in view space, each frame.
+   */
+  depthRatio?: number;
+  /** Edges shorter on screen than this many CSS pixels are drawn thinner (0: off). */
+  lengthTaper?: number;
+  style?: OutlineStyle;
+  /** Seed of the pencil's strokes, wobble and overshoot. */
+  seed?: number;
 }
 
-export const OUTLINE_DEFAULTS: Required<OutlineOptions> = Object.freeze({
-  mode: 'backface',
+export const OUTLINE_DEFAULTS = Object.freeze({
+  mode: 'backface' as OutlineMode,
   width: 3,
-  color: 0x000000,
+  color: 0x000000 as ColorRepresentation,
   creaseAngle: 60,
+  doubleSided: false,
+  depthRatio: 1,
+  lengthTaper: 0,
+  style: 'ink' as OutlineStyle,
+  seed: 1,
 });
+
+/** The `edgeClasses` bit of each class, as outline.vert reads them. */
+export function edgeClassBits(classes: readonly EdgeClass[]): number {
+  let bits = 0;
+  for (const c of classes) bits |= 1 << EDGE_CLASSES.indexOf(c);
+  return bits;
+}
+
+/** Where the model is, for the depth falloff: a sphere in `object`'s space. */
+export interface DepthBounds {
+  object: Object3D;
+  sphere: Sphere;
+}
 
 /** A unit quad: x along the edge (0 to 1), y across it (-1 to 1). */
 const QUAD_CORNERS = new Float32Array([0, -1, 0, 0, 1, 0, 1, -1, 0, 1, 1, 0]);
@@ -103,11 +162,115 @@ function perCorner(array: Int32Array | Float32Array, size: number, count: number
   return attribute;
 }
 
+/** The pencil's stroke texture repeats this many times per model unit. */
+const PENCIL_SCALE = 0.6;
+/** The pencil's lines run on past each end by up to this many line widths. */
+const PENCIL_OVERSHOOT = 1.5;
+
 /**
- * The outline of one surface: a quad per edge, drawn before the surface (lower
- * renderOrder) and pushed back a little in depth, so the surface's front faces hide every part
- * of a line but the rim without fighting it for the same depth.
+ * The outline of one surface: a capsule per edge, drawn after the surfaces with the depth test
+ * and pushed back a little in depth, so the surface's front faces hide every part of a line but
+ * the rim without fighting it for the same depth; blended, so its antialiased border lies on
+ * whatever is behind it.
  */
+export class OutlineMesh extends Mesh<BufferGeometry, ShaderMaterial> {
+  readonly surface: MD3Surface;
+  readonly weld: Weld;
+  readonly edges: EdgeList;
+  readonly options: Readonly<Required<Omit<OutlineOptions, 'edges'>>> & {
+    edges: readonly EdgeClass[];
+  };
+  /** The whole model's bounds, for the depth falloff (default: this surface's own). */
+  depthBounds: DepthBounds;
+
+  constructor(
+    surface: MD3Surface,
+    weld: Weld,
+    edges: EdgeList,
+    frame: FrameUniforms,
+    bounds: Sphere,
+    options: OutlineOptions = {},
+  ) {
+    const o = { ...OUTLINE_DEFAULTS, ...options };
+    const classes = options.edges ?? MODE_EDGES[o.mode];
+    const { vertices, winding } = outlineInstances(surface, weld, edges);
+    const crease = creaseEdges(edges, surface, 0, o.creaseAngle);
+    const geometry = new BufferGeometry();
+    const corners = new Float32Array(edges.count * 12);
+    const index = new Uint32Array(edges.count * 6);
+    for (let e = 0; e < edges.count; e++) {
+      corners.set(QUAD_CORNERS, e * 12);
+      for (let k = 0; k < 6; k++) index[e * 6 + k] = e * 4 + QUAD_INDEX[k];
+    }
+    geometry.setAttribute('position', new BufferAttribute(corners, 3));
+    geometry.setIndex(new BufferAttribute(index, 1));
+    geometry.setAttribute('edgeVertices', perCorner(vertices, 4, edges.count));
+    geometry.setAttribute('edgeWinding', perCorner(winding, 2, edges.count));
+    geometry.setAttribute('edgeCrease', perCorner(Float32Array.from(crease), 1, edges.count));
+    geometry.boundingSphere = bounds.clone();
+
+    const pencil = o.style === 'pencil';
+    const material = new ShaderMaterial({
+      name: `md3-toon outline (${classes.join(', ')})`,
+      uniforms: {
+        ...frame,
+        viewport: { value: new Vector4(0, 0, 1, 1) },
+        lineWidth: { value: o.width },
+        lineColor: { value: new Color(o.color) },
+        opacity: { value: 1 },
+        edgeClasses: { value: edgeClassBits(classes) },
+        doubleSided: { value: o.doubleSided },
+        depthRange: { value: new Vector2(0, 1) },
+        depthRatio: { value: o.depthRatio },
+        lengthTaper: { value: o.lengthTaper },
+        overshoot: { value: pencil ? PENCIL_OVERSHOOT : 0 },
+        lineStyle: { value: pencil ? 1 : 0 },
+        seed: { value: o.seed },
+        pencilScale: { value: PENCIL_SCALE },
+        idPass: { value: false },
+        idBase: { value: 0 },
+      },
+      vertexShader: resolveIncludes(vertexShader),
+      fragmentShader: resolveIncludes(fragmentShader),
+      side: DoubleSide,
+      transparent: true,
+      depthWrite: false,
+      polygonOffset: true,
+      polygonOffsetFactor: 1,
+      polygonOffsetUnits: 1,
+    });
+    super(geometry, material);
+    this.surface = surface;
+    this.weld = weld;
+    this.edges = edges;
+    this.options = Object.freeze({ ...o, edges: classes });
+    this.depthBounds = { object: this, sphere: bounds.clone() };
+    this.name = `${surface.name} outline`;
+    // After the surfaces, transparent ones included: the line's border blends over them.
+    this.renderOrder = 1;
+  }
+
+  override onBeforeRender = (renderer: WebGLRenderer, _scene: Scene, camera: Camera) => {
+    const u = this.material.uniforms;
+    const ratio = renderer.getPixelRatio();
+    // The viewport drawn into, in device pixels: the whole canvas, a render target, or one
+    // element's corner of the shared canvas.
+    renderer.getCurrentViewport(u.viewport.value as Vector4);
+    u.lineWidth.value = this.options.width * ratio;
+    u.lengthTaper.value = this.options.lengthTaper * ratio;
+    if (this.options.depthRatio !== 1) {
+      const { object, sphere } = this.depthBounds;
+      const centre = _centre.copy(sphere.center).applyMatrix4(object.matrixWorld);
+      centre.applyMatrix4(camera.matrixWorldInverse);
+      const radius = sphere.radius * object.matrixWorld.getMaxScaleOnAxis();
+      (u.depthRange.value as Vector2).set(-centre.z - radius, -centre.z + radius);
+    }
+  };
+}
+
+const _centre = new Vector3();
+
+/** The outline of one surface: `new OutlineMesh(...)` ({@link OutlineMesh}). */
 export function createOutline(
   surface: MD3Surface,
   weld: Weld,
@@ -115,50 +278,6 @@ export function createOutline(
   frame: FrameUniforms,
   bounds: Sphere,
   options: OutlineOptions = {},
-): Mesh<BufferGeometry, ShaderMaterial> {
-  const o = { ...OUTLINE_DEFAULTS, ...options };
-  const { vertices, winding } = outlineInstances(surface, weld, edges);
-  const crease = creaseEdges(edges, surface, 0, o.creaseAngle);
-  const geometry = new BufferGeometry();
-  const corners = new Float32Array(edges.count * 12);
-  const index = new Uint32Array(edges.count * 6);
-  for (let e = 0; e < edges.count; e++) {
-    corners.set(QUAD_CORNERS, e * 12);
-    for (let k = 0; k < 6; k++) index[e * 6 + k] = e * 4 + QUAD_INDEX[k];
-  }
-  geometry.setAttribute('position', new BufferAttribute(corners, 3));
-  geometry.setIndex(new BufferAttribute(index, 1));
-  geometry.setAttribute('edgeVertices', perCorner(vertices, 4, edges.count));
-  geometry.setAttribute('edgeWinding', perCorner(winding, 2, edges.count));
-  geometry.setAttribute('edgeCrease', perCorner(Float32Array.from(crease), 1, edges.count));
-  geometry.boundingSphere = bounds.clone();
-
-  const material = new ShaderMaterial({
-    name: `md3-toon outline (${o.mode})`,
-    defines: o.mode === 'silhouette' ? { OUTLINE_SILHOUETTE: '' } : {},
-    uniforms: {
-      ...frame,
-      resolution: { value: new Vector2(1, 1) },
-      lineWidth: { value: o.width },
-      lineColor: { value: new Color(o.color) },
-    },
-    vertexShader: resolveIncludes(vertexShader),
-    fragmentShader: resolveIncludes(fragmentShader),
-    side: DoubleSide,
-    polygonOffset: true,
-    polygonOffsetFactor: 1,
-    polygonOffsetUnits: 1,
-  });
-  const mesh = new Mesh(geometry, material);
-  mesh.name = `${surface.name} outline`;
-  mesh.renderOrder = -1;
-  const viewport = new Vector4();
-  mesh.onBeforeRender = (renderer) => {
-    // The viewport drawn into, in device pixels: the whole canvas, a render target, or one
-    // element's corner of the shared canvas.
-    renderer.getCurrentViewport(viewport);
-    material.uniforms.resolution.value.set(viewport.z, viewport.w);
-    material.uniforms.lineWidth.value = o.width * renderer.getPixelRatio();
-  };
-  return mesh;
+): OutlineMesh {
+  return new OutlineMesh(surface, weld, edges, frame, bounds, options);
 }

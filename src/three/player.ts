@@ -3,7 +3,7 @@
  * `tag_head`, tags interpolated between frames like the engine, legs and torso on their own
  * animation timelines from animation.cfg, LOD models chosen by hand or by screen size.
  */
-import { type AnimationClip, type Camera, LOD, Object3D, Vector3 } from 'three';
+import { type AnimationClip, Box3, type Camera, LOD, Object3D, Sphere, Vector3 } from 'three';
 import {
   ANIMATION_NAMES,
   type AnimationConfig,
@@ -183,6 +183,12 @@ export class MD3Player extends Object3D {
     this.torsoMount.add(parts.upper, this.headMount, this.weaponMount);
     this.headMount.add(parts.head);
     this.update(0);
+    // The outline's depth falloff runs over the whole player, not each part.
+    this.updateMatrixWorld(true);
+    const sphere = new Box3().setFromObject(this).getBoundingSphere(new Sphere());
+    for (const model of [...models.lower, ...models.upper, ...models.head]) {
+      model.setOutlineDepthBounds({ object: this, sphere });
+    }
   }
 
   /** The animation on the legs and on the torso. */

@@ -206,6 +206,27 @@ export function toneColor(color: RGB, tone: number, shadingFactor: number): RGB 
 }
 
 /**
+ * A line colour from `color`'s ramp: its darkest tone times `factor` in linear light
+ * (0 black, 1 the darkest tone itself), sRGB-encoded: an outline that belongs to its surface.
+ *
+ * @example
+ * darkestTone([0.8, 0.2, 0.2], { tones: 2, shadingFactor: 0.5 }, 0.5);
+ * @throws RangeError for bad options or a factor outside [0, 1].
+ */
+export function darkestTone(color: RGB, options: RampOptions = {}, factor = 1): RGB {
+  if (!(factor >= 0 && factor <= 1)) {
+    throw new RangeError(`ramp: line factor ${factor} is outside [0, 1]`);
+  }
+  const { tones, shadingFactor } = resolveRampOptions(options);
+  const dark = toneColor(color, tones - 1, shadingFactor);
+  return [
+    linearToSrgb(srgbToLinear(dark[0]) * factor),
+    linearToSrgb(srgbToLinear(dark[1]) * factor),
+    linearToSrgb(srgbToLinear(dark[2]) * factor),
+  ];
+}
+
+/**
  * The ramp as RGBA8 texels, sRGB-encoded, alpha 255: `size` texels, texel `i` covering
  * coordinates [i / size, (i + 1) / size) and holding the tone of its centre (i + 0.5) / size.
  * Upload it with an sRGB colour space and nearest filtering.

@@ -170,6 +170,34 @@ export function choice<const V extends readonly string[], F extends Faces = 'all
   });
 }
 
+/**
+ * Some of `choices`, written with commas (`backface,crease`), each at most once, or `auto`:
+ * what something else (a mode) picks.
+ */
+export function subset<const V extends readonly string[], F extends Faces = 'all'>(
+  choices: V,
+  meta: Meta<F>,
+): Setting<'auto' | readonly V[number][], F, 'string'> {
+  return setting(meta, {
+    default: 'auto' as 'auto' | readonly V[number][],
+    parse: (text) => {
+      const t = text.trim();
+      if (t === 'auto') return 'auto';
+      const parts = t.split(/\s*,\s*/);
+      const known = choices as readonly string[];
+      if (!parts.every((p) => known.includes(p)) || new Set(parts).size !== parts.length) {
+        return undefined;
+      }
+      // In the table's order: one value, one spelling.
+      return known.filter((c) => parts.includes(c)) as V[number][];
+    },
+    expected: `auto, or some of ${words(choices)} with commas`,
+    format: (v) => (v === 'auto' ? 'auto' : v.join(',')),
+    metavar: `auto|${choices.join(',')}`,
+    property: 'string',
+  });
+}
+
 export interface Range {
   min: number;
   max: number;

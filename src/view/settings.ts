@@ -29,6 +29,7 @@ import {
   parseList,
   type Setting,
   setting,
+  subset,
   type Vec3,
 } from './setting-kinds.js';
 
@@ -233,6 +234,43 @@ export const SETTINGS = {
     name: 'crease',
     expected: 'degrees in [0, 180]',
     doc: 'silhouette outline: an edge whose faces turn more than this is inked',
+  }),
+  /** The edge classes inked; `auto`: the outline mode's. */
+  outlineEdges: subset(['backface', 'silhouette', 'crease', 'boundary'] as const, {
+    name: 'outline-edges',
+    doc: 'edge classes inked: auto (backface: backface,boundary; silhouette: silhouette,crease,boundary) or a list',
+  }),
+  /** Width at the model's near side over its far side: 1 is even. */
+  outlineDepthRatio: numberIn({ min: 1, max: 16 }, 1, {
+    name: 'outline-depth-ratio',
+    expected: 'a number in [1, 16] (near width / far width)',
+    doc: 'outline: width at the near side of the model over the far side (1: even)',
+  }),
+  /** Edges shorter on screen than this (CSS px) are thinner; 0: off. */
+  outlineLengthTaper: numberIn({ min: 0, max: 512 }, 0, {
+    name: 'outline-length-taper',
+    expected: 'a number in [0, 512] (CSS pixels)',
+    doc: 'outline: edges shorter on screen than this many pixels are thinner, as inked (0: off)',
+  }),
+  /** One colour, or each surface's darkest ramp tone times `outline-ramp-factor`. */
+  outlineColorFrom: choice(['color', 'ramp'] as const, 'color', {
+    name: 'outline-color-from',
+    doc: "outline: outline-color, or each surface's darkest tone times outline-ramp-factor",
+  }),
+  /** With `outline-color-from=ramp`: 0 black, 1 the darkest tone itself. */
+  outlineRampFactor: numberIn({ min: 0, max: 1 }, 0.5, {
+    name: 'outline-ramp-factor',
+    doc: 'outline colour from the ramp: the darkest tone times this (0 black, 1 the tone)',
+  }),
+  /** `ink`: even antialiased lines; `pencil`: seeded strokes that stay on the model. */
+  outlineStyle: choice(['ink', 'pencil'] as const, 'ink', {
+    name: 'outline-style',
+    doc: 'outline: even ink, or pencil strokes with wobble and overshoot (for sketch mode)',
+  }),
+  /** Seed of the pencil outline's strokes. */
+  outlineSeed: numberIn({ min: 0, max: 65535, integer: true }, 1, {
+    name: 'outline-seed',
+    doc: "pencil outline: the strokes' seed",
   }),
   /** The file's normals or normals computed from the triangles. */
   normals: choice(['file', 'computed'] as const, 'file', {

@@ -157,6 +157,13 @@ export class Stage {
         width: p.outlineWidth,
         color: p.outlineColor,
         creaseAngle: p.crease,
+        ...(p.outlineEdges === 'auto' ? {} : { edges: p.outlineEdges }),
+        depthRatio: p.outlineDepthRatio,
+        lengthTaper: p.outlineLengthTaper,
+        colorFrom: p.outlineColorFrom,
+        rampFactor: p.outlineRampFactor,
+        style: p.outlineStyle,
+        seed: p.outlineSeed,
       },
       normals: p.normals,
     };
