@@ -16,6 +16,7 @@
  */
 
 export { CHAIN_DEFAULTS, type ChainOptions, chainSpans, type Polyline } from './polylines.js';
+export { polylinesToSVG, type SVGOptions } from './svg.js';
 
 /** Which side of its edge a span's visible ink lies on: +1 positive only, -1 negative only, 0 both. */
 export type Side = -1 | 0 | 1;
