@@ -5,7 +5,8 @@ import {
   type VisibleSpan,
   visibleSpans,
 } from '../../src/geometry/visible-lines.js';
-import { drawIdPicture, screenEdge } from '../utils/id-picture.js';
+import { drawIdPicture, idCoverage, screenEdge } from '../utils/id-picture.js';
+import { compareMasks, rasterPolylines } from '../utils/raster-polylines.js';
 
 const W = 160;
 const H = 120;
@@ -177,5 +178,39 @@ describe('visibleSpans', () => {
     });
     expect(visibleSpans(ids, W, H, edges).map((s) => s.edge)).toEqual([0, 1]);
     expect(visibleSpans(ids, W, H, edges, { minLength: 3 }).map((s) => s.edge)).toEqual([1]);
+  });
+
+  it('agrees, stroked, with the ID pass pixels of a scene with occlusion and silhouettes', () => {
+    // A square outlined on its outside only (a silhouette: positive side out, clockwise on
+    // screen), a crease across it on both sides, and a disc hiding part of both.
+    const edges = [
+      screenEdge(30, 20, 110, 20, 0, 1, { width: 3 }),
+      screenEdge(110, 20, 110, 100, 1, 2, { width: 3 }),
+      screenEdge(110, 100, 30, 100, 2, 3, { width: 3 }),
+      screenEdge(30, 100, 30, 20, 3, 0, { width: 3 }),
+      screenEdge(30, 60, 70, 40, 0 + 10, 11, { width: 2 }),
+      screenEdge(70, 40, 110, 60, 11, 12, { width: 2 }),
+    ];
+    const sides = [1, 1, 1, 1, 0, 0];
+    const hidden = (x: number, y: number) => (x + 0.5 - 110) ** 2 + (y + 0.5 - 100) ** 2 < 15 ** 2;
+    const ids = drawIdPicture(edges, W, H, { sides, hidden });
+    const spans = visibleSpans(ids, W, H, edges);
+    expect(spans.map((s) => s.side)).toEqual([1, 1, 1, 1, 0, 0]);
+    const lines = chainSpans(spans, edges);
+    // The square opens at the disc: one line round it; the crease's two edges make one more.
+    expect(lines).toHaveLength(2);
+    const stroked = rasterPolylines(lines, W, H);
+    const { both, onlyA, onlyB } = compareMasks(idCoverage(ids, W, H), stroked);
+    expect(both).toBeGreaterThan(1000);
+    // Off by pixel-centre rounding at the corners and the round caps at the cuts only.
+    expect(onlyA / both).toBeLessThan(0.01);
+    expect(onlyB / both).toBeLessThan(0.02);
+    // Nothing drawn under the disc beyond a cap's overhang.
+    for (let y = 0; y < H; y++) {
+      for (let x = 0; x < W; x++) {
+        if ((x + 0.5 - 110) ** 2 + (y + 0.5 - 100) ** 2 < 12 ** 2)
+          expect(stroked[y * W + x]).toBe(0);
+      }
+    }
   });
 });
