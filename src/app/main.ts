@@ -13,6 +13,7 @@ import { positionsToYUp } from '../formats/md3/coords.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { ContentCache } from '../three/content.js';
+import { renderOutlinePass } from '../three/outline-svg.js';
 import { sourcesToTry } from '../view/first.js';
 import { fetchBytes, loadFromURL } from '../view/remote.js';
 import { budgetOf, type Settings } from '../view/settings.js';
@@ -69,6 +70,7 @@ const panel = params.render
       {
         changed,
         save: () => void savePNG(),
+        saveSVG: () => saveSVG(),
         resetCamera: () => viewer.frame(),
         open: () => picker.click(),
       },
@@ -222,13 +224,23 @@ async function withProgress(files: VFSFile[]): Promise<VFSFile[]> {
 
 async function savePNG(): Promise<void> {
   const c = viewer.renderer.domElement;
-  const blob = await viewer.snapshot(c.width * save.scale, c.height * save.scale, save.transparent);
+  download(
+    await viewer.snapshot(c.width * save.scale, c.height * save.scale, save.transparent),
+    'png',
+  );
+}
+
+function saveSVG(): void {
+  download(new Blob([viewer.svg().svg], { type: 'image/svg+xml' }), 'svg');
+}
+
+function download(blob: Blob, extension: string): void {
   const link = document.createElement('a');
   link.href = URL.createObjectURL(blob);
   const name = (viewer.shown?.label ?? 'md3-toon')
     .replace(/[^\w.-]+/g, '_')
     .replace(/^_+|_+$/g, '');
-  link.download = `${name || 'md3-toon'}.png`;
+  link.download = `${name || 'md3-toon'}.${extension}`;
   link.click();
   setTimeout(() => URL.revokeObjectURL(link.href), 1000);
 }
@@ -344,6 +356,10 @@ declare global {
       /** The settings (after validation), live. */
       params: Settings;
       snapshot: Viewer['snapshot'];
+      /** The visible outline as SVG (see Viewer.svg). */
+      svg: Viewer['svg'];
+      /** The outline alone, drawn as on screen: RGBA rows bottom to top (tests, the CLI). */
+      outlinePixels: () => { base64: string; width: number; height: number };
     };
   }
 }
@@ -355,6 +371,15 @@ window.md3toon = {
   pause,
   params,
   snapshot: (w, h, t) => viewer.snapshot(w, h, t),
+  svg: (w, h) => viewer.svg(w, h),
+  outlinePixels: () => {
+    const pass = renderOutlinePass(viewer.renderer, viewer.scene, viewer.camera, 'lines');
+    let text = '';
+    for (let i = 0; i < pass.pixels.length; i += 0x8000) {
+      text += String.fromCharCode(...pass.pixels.subarray(i, i + 0x8000));
+    }
+    return { base64: btoa(text), width: pass.width, height: pass.height };
+  },
 };
 window.addEventListener('resize', () => viewer.render());
 void start();

@@ -4,6 +4,7 @@
  */
 import GUI from 'lil-gui';
 import { ANIMATION_NAMES } from '../formats/animation.js';
+import { MODE_EDGES } from '../three/outline.js';
 import { SETTINGS, type Vec3 } from '../view/settings.js';
 import type { Viewer } from './viewer.js';
 
@@ -11,6 +12,8 @@ export interface PanelActions {
   /** The settings changed: rebuild the model (`rebuild`) or only update the view. */
   changed(rebuild: boolean): void;
   save(): void;
+  /** The visible outline as an SVG file. */
+  saveSVG(): void;
   resetCamera(): void;
   open(): void;
 }
@@ -92,7 +95,14 @@ export function createPanel(
   sketch.add(p, 'debug', SETTINGS.debug.choices).name('Show buckets').onChange(rebuild);
 
   const outline = gui.addFolder('Outline');
-  outline.add(p, 'outline', SETTINGS.outline.choices).name('Outline').onChange(rebuild);
+  outline
+    .add(p, 'outline', SETTINGS.outline.choices)
+    .name('Outline')
+    .onChange(() => {
+      syncEdges();
+      for (const c of outline.controllers) c.updateDisplay();
+      rebuild();
+    });
   outline.add(p, 'outlineWidth', 0.5, 16, 0.5).name('Width (px)').onChange(rebuild);
   const lineColor = { value: hex(p.outlineColor) };
   outline
@@ -103,6 +113,33 @@ export function createPanel(
       rebuild();
     });
   outline.add(p, 'crease', 0, 180, 1).name('Crease angle').onChange(rebuild);
+  // Each edge class on or off; `auto` (the mode's) until one is changed.
+  const classes = SETTINGS.outlineEdges.choices;
+  const edgeFlags = Object.fromEntries(classes.map((c) => [c, false])) as Record<string, boolean>;
+  const syncEdges = () => {
+    const mode = p.outline === 'none' ? [] : MODE_EDGES[p.outline];
+    const on = p.outlineEdges === 'auto' ? mode : p.outlineEdges;
+    for (const c of classes) edgeFlags[c] = (on as readonly string[]).includes(c);
+  };
+  syncEdges();
+  for (const c of classes) {
+    outline
+      .add(edgeFlags, c)
+      .name(`Ink ${c} edges`)
+      .onChange(() => {
+        p.outlineEdges = classes.filter((k) => edgeFlags[k]) as typeof p.outlineEdges;
+        rebuild();
+      });
+  }
+  outline.add(p, 'outlineStyle', SETTINGS.outlineStyle.choices).name('Style').onChange(rebuild);
+  outline.add(p, 'outlineDepthRatio', 1, 8, 0.1).name('Near / far width').onChange(rebuild);
+  outline.add(p, 'outlineLengthTaper', 0, 64, 1).name('Short-edge taper (px)').onChange(rebuild);
+  outline
+    .add(p, 'outlineColorFrom', SETTINGS.outlineColorFrom.choices)
+    .name('Colour from')
+    .onChange(rebuild);
+  outline.add(p, 'outlineRampFactor', 0, 1, 0.05).name('Ramp factor').onChange(rebuild);
+  outline.add(p, 'outlineSeed', 0, 999, 1).name('Pencil seed').onChange(rebuild);
 
   const light = gui.addFolder('Light');
   const angles = toAngles(p.light);
@@ -192,6 +229,7 @@ export function createPanel(
   view.add(save, 'scale', [1, 2, 4]).name('PNG size ×');
   view.add(save, 'transparent').name('PNG transparent');
   view.add(actions, 'save').name('Save PNG');
+  view.add(actions, 'saveSVG').name('Save SVG (outline)');
 
   for (const folder of [cel, sketch, outline, light, animation, model, view]) folder.close();
   // On a phone the panel starts folded to its title bar, over the top of the view.

@@ -48,7 +48,7 @@ const SETTING_FLAGS = new Map<string, SettingKey>(
   CLI_SETTINGS.flatMap((k) => [SETTINGS[k].name, ...SETTINGS[k].flagAliases].map((f) => [f, k])),
 );
 
-export const RENDER_USAGE = `Usage: md3-toon render [--pak PACK]... <model> --out file.png [options]
+export const RENDER_USAGE = `Usage: md3-toon render [--pak PACK]... <model> --out file.png|file.svg [options]
   <model>: file.md3, archive.pk3:path.md3, or a player: archive.pk3:models/players/NAME
   or a models/players/NAME folder (legs, torso and head assembled on their tags);
   game-folder:path.md3 and game-folder:models/players/NAME from a game folder (baseoa/, a mod
@@ -58,6 +58,7 @@ export const RENDER_USAGE = `Usage: md3-toon render [--pak PACK]... <model> --ou
   it), said on stderr. A model's shaders and images are looked up in the same content.
   --pak PACK                    a .pk3, .pk3dir or game folder mounted under <model>'s content;
                                 repeat it: each later one, and <model>'s own, overrides earlier
+  --out FILE                    a .png picture, or a .svg of the outline's visible lines
   --width N --height N          image size in pixels (default 512 x 512)
 Drawing settings (the page's URL parameters and <md3-viewer>'s attributes of the same names):
 ${settingsHelp()}${wrap(`Older names still accepted: ${CLI_SETTINGS.flatMap((k) => SETTINGS[k].flagAliases.map((a) => `--${a} (--${SETTINGS[k].name})`)).join(', ')}.`, '', 0, 100).join('\n')}
@@ -429,10 +430,15 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
       } catch (error) {
         return fail(pageFailure(error, false));
       }
-      const shot = await capture(page, `${origin}/?${query}`);
+      const svg = /\.svg$/i.test(values.out);
+      const shot = await capture(page, `${origin}/?${query}`, svg ? 'svg' : 'png');
       if (typeof shot === 'string') return fail(shot);
-      if (coverage(PNG.sync.read(shot)) < 0.001) {
-        return fail('the rendered image is blank (nothing in view)');
+      if (svg ? !shot.includes('<path') : coverage(PNG.sync.read(shot)) < 0.001) {
+        return fail(
+          svg
+            ? 'no outline in view: the SVG would be empty (is --outline none?)'
+            : 'the rendered image is blank (nothing in view)',
+        );
       }
       try {
         await writeFile(values.out, shot);
@@ -462,6 +468,7 @@ const READY_TIMEOUT_MS = 120_000;
 export async function capture(
   page: Page,
   url: string,
+  kind: 'png' | 'svg' = 'png',
   timeout = READY_TIMEOUT_MS,
 ): Promise<Buffer | string> {
   let crashed = false;
@@ -482,6 +489,10 @@ export async function capture(
     await page.evaluate(
       () => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))),
     );
+    if (kind === 'svg') {
+      const text = await page.evaluate(() => window.md3toon?.svg().svg);
+      return text ? Buffer.from(text) : 'the page has no SVG export';
+    }
     return await page.locator('#view').screenshot();
   };
   const failed = async (error: unknown): Promise<string> => {

@@ -17,6 +17,7 @@ import type { AnimationName } from '../formats/animation.js';
 import type { Catalogue } from '../formats/catalogue.js';
 import { MD3ToonError, type MD3ToonErrorCategory, messageOf } from '../formats/error.js';
 import type { ContentDiagnostic } from '../three/content.js';
+import { outlineSVG } from '../three/outline-svg.js';
 import { renderToBlob, type SnapshotOptions } from '../three/snapshot.js';
 import { sourcesToTry } from '../view/first.js';
 import {
@@ -451,6 +452,22 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
       height: options.height ?? this.canvas.height,
       transparent: options.transparent ?? background === null,
     });
+  }
+
+  /**
+   * The outline's visible lines for the current view and frame as an SVG document (a string):
+   * one path per chain of edges, widths and colours as drawn, hidden parts left out; sized in
+   * CSS pixels like the element (default), or `width` x `height` device pixels.
+   */
+  toSVG(options: { width?: number; height?: number } = {}): string {
+    const shared = this.#shared;
+    if (!shared || shared.contextLost) throw new Error('md3-viewer: no WebGL context to draw with');
+    if (!this.stage.shown) throw new Error('md3-viewer: nothing loaded to draw the outline of');
+    return outlineSVG(shared.renderer, this.stage.scene, this.stage.camera, {
+      width: options.width ?? this.canvas.width,
+      height: options.height ?? this.canvas.height,
+      title: this.stage.shown.label,
+    }).svg;
   }
 
   /**

@@ -267,3 +267,92 @@ function sideOf(positive: number, negative: number, ratio: number): Side {
   if (negative >= ratio * total) return -1;
   return 0;
 }
+
+/**
+ * The ID picture with every inked pixel given to the nearest of the edges seen in it (by the
+ * distance from the pixel's centre to the segment), instead of to whichever line was drawn there
+ * last. Where lines meet at a vertex of the rim, an edge running into the model would
+ * otherwise own pixels of the rim with its round end, and its piece would be stroked on both
+ * sides of it, over the hidden inner side. Ties go to the lower edge number. Same layout as
+ * `ids` (RGBA, rows as `flipY` says); O(pixels × edges near each pixel).
+ */
+export function nearestEdgeIds(
+  ids: Uint8Array | Uint8ClampedArray,
+  width: number,
+  height: number,
+  edges: readonly ScreenEdge[],
+  options: Pick<VisibleSpanOptions, 'flipY'> = {},
+): Uint8Array {
+  const flipY = options.flipY ?? VISIBLE_SPAN_DEFAULTS.flipY;
+  const n = edges.length;
+  const seen = new Uint8Array(n);
+  let reach = 1;
+  for (let i = 0; i < width * height; i++) {
+    const id = ids[i * 4] | (ids[i * 4 + 1] << 8) | (ids[i * 4 + 2] << 16);
+    if (id > 0 && id <= n) {
+      seen[id - 1] = 1;
+      reach = Math.max(reach, edges[id - 1].width + 1);
+    }
+  }
+  // A grid of cells `reach` wide; each seen edge in every cell its box (grown by reach) meets.
+  const cell = Math.max(2, Math.ceil(reach));
+  const columns = Math.ceil(width / cell) + 1;
+  const rows = Math.ceil(height / cell) + 1;
+  const lists: number[][] = Array.from({ length: columns * rows }, () => []);
+  const clampCell = (v: number, count: number) => Math.min(count - 1, Math.max(0, v));
+  for (let e = 0; e < n; e++) {
+    if (!seen[e]) continue;
+    const { x0, y0, x1, y1 } = edges[e];
+    const cx0 = clampCell(Math.floor((Math.min(x0, x1) - reach) / cell), columns);
+    const cx1 = clampCell(Math.floor((Math.max(x0, x1) + reach) / cell), columns);
+    const cy0 = clampCell(Math.floor((Math.min(y0, y1) - reach) / cell), rows);
+    const cy1 = clampCell(Math.floor((Math.max(y0, y1) + reach) / cell), rows);
+    for (let cy = cy0; cy <= cy1; cy++) {
+      for (let cx = cx0; cx <= cx1; cx++) lists[cy * columns + cx].push(e);
+    }
+  }
+  const out = new Uint8Array(ids.length);
+  for (let row = 0; row < height; row++) {
+    const y = flipY ? height - 1 - row : row;
+    const py = y + 0.5;
+    for (let x = 0; x < width; x++) {
+      const i = (row * width + x) * 4;
+      const id = ids[i] | (ids[i + 1] << 8) | (ids[i + 2] << 16);
+      if (id === 0) continue;
+      const px = x + 0.5;
+      let best = id - 1;
+      let bestDistance = Number.POSITIVE_INFINITY;
+      const list =
+        lists[
+          clampCell(Math.floor(y / cell), rows) * columns + clampCell(Math.floor(x / cell), columns)
+        ];
+      for (const e of list) {
+        const d = distanceTo(edges[e], px, py);
+        if (
+          d >= 0 &&
+          d <= edges[e].width + 0.5 &&
+          (d < bestDistance - 1e-9 || (Math.abs(d - bestDistance) <= 1e-9 && e < best))
+        ) {
+          best = e;
+          bestDistance = d;
+        }
+      }
+      const v = best + 1;
+      out[i] = v & 255;
+      out[i + 1] = (v >> 8) & 255;
+      out[i + 2] = (v >> 16) & 255;
+      out[i + 3] = 255;
+    }
+  }
+  return out;
+}
+
+/** The distance from (px, py) to the edge's segment. */
+function distanceTo(edge: ScreenEdge, px: number, py: number): number {
+  const { x0, y0, x1, y1 } = edge;
+  const dx = x1 - x0;
+  const dy = y1 - y0;
+  const ll = dx * dx + dy * dy;
+  const t = ll > 0 ? Math.min(1, Math.max(0, ((px - x0) * dx + (py - y0) * dy) / ll)) : 0;
+  return Math.hypot(px - x0 - t * dx, py - y0 - t * dy);
+}

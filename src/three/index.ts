@@ -10,6 +10,7 @@ export * from './frame-texture.js';
 export * from './md3-loader.js';
 export * from './md3-object.js';
 export * from './outline.js';
+export * from './outline-svg.js';
 export * from './player.js';
 export * from './ramp-texture.js';
 export * from './sketch-cpu.js';

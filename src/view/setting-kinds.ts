@@ -195,6 +195,7 @@ export function subset<const V extends readonly string[], F extends Faces = 'all
     format: (v) => (v === 'auto' ? 'auto' : v.join(',')),
     metavar: `auto|${choices.join(',')}`,
     property: 'string',
+    choices,
   });
 }
 

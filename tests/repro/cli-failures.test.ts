@@ -211,7 +211,7 @@ describe('the browser going away', () => {
       const page = await browser.newPage();
       const loaded = page.waitForEvent('load');
       // A page that never becomes ready: capture() waits on it until the crash.
-      const shot = capture(page, 'data:text/html,<title>waiting</title>', 30_000);
+      const shot = capture(page, 'data:text/html,<title>waiting</title>', 'png', 30_000);
       await loaded;
       const cdp = await page.context().newCDPSession(page);
       cdp.send('Page.crash').catch(() => undefined);
