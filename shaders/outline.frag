@@ -40,7 +40,8 @@ void main() {
   float len2 = dot(ab, ab);
   float t = len2 > 0.0 ? clamp(dot(p - s0, ab) / len2, 0.0, 1.0) : 0.0;
   vec2 toward = p - (s0 + ab * t);
-  float radius = mix(vRadius.x, vRadius.y, t);
+  // A hairline is drawn 1.25 device pixels wide: thinner, a slanted line breaks between rows.
+  float radius = max(mix(vRadius.x, vRadius.y, t), 1.25);
   float distance_ = length(toward);
   float coverage;
   if (lineStyle == 1 && !idPass) {
