@@ -490,7 +490,10 @@ export async function capture(
       () => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))),
     );
     if (kind === 'svg') {
-      const text = await page.evaluate(() => window.md3toon?.svg().svg);
+      // The page's own hook (src/app/main.ts): what its Save SVG writes.
+      const text = await page.evaluate(
+        () => (window as unknown as { md3toon?: { svg(): { svg: string } } }).md3toon?.svg().svg,
+      );
       return text ? Buffer.from(text) : 'the page has no SVG export';
     }
     return await page.locator('#view').screenshot();

@@ -283,7 +283,7 @@ export function outlineSVG(
     }
   }
   const ids = nearestEdgeIds(pass.pixels, width, height, edges);
-  const spans = visibleSpans(ids, width, height, edges, { sideRatio: 0.7 }).filter((span) => {
+  const spans = visibleSpans(ids, width, height, edges, { sideRatio: 0.6 }).filter((span) => {
     // An edge that runs into the model from the rim shows only its round end there, on both
     // sides of it, over pixels its neighbours ink too: stroked, it would ink the hidden side.
     const e = edges[span.edge];

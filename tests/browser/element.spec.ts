@@ -567,7 +567,7 @@ test.describe('md3-viewer', () => {
     expect(Math.abs(s2.azimuth - s1.azimuth)).toBeGreaterThan(0.001);
   });
 
-  test('toBlob draws a PNG at the size asked; play(name) sets the animation', async ({ page }) => {
+  test('toBlob draws a PNG at the size asked, toSVG the outline; play(name) sets the animation', async ({ page }) => {
     await page.goto(PAGE);
     await addViewers(page, [{ src: TOONBOT, background: '#ffffff' }]);
     await waitForEvent(page, 'v0:load');
@@ -580,6 +580,23 @@ test.describe('md3-viewer', () => {
     const pic = decode(Buffer.from(png.bytes));
     expect([pic.width, pic.height]).toEqual([240, 320]);
     expectToonbot(pic, 200);
+    // toSVG: the outline's visible lines, sized like the element, chained into paths.
+    const svg = await page.evaluate(() => {
+      const el = document.querySelector<HTMLElementTagNameMap['md3-viewer']>('#v0')!;
+      const text = el.toSVG();
+      const doc = new DOMParser().parseFromString(text, 'image/svg+xml');
+      return {
+        ok: doc.querySelector('parsererror') === null,
+        width: doc.documentElement.getAttribute('width'),
+        height: doc.documentElement.getAttribute('height'),
+        paths: [...doc.querySelectorAll('path')].map((p) => p.getAttribute('d')?.length ?? 0),
+        css: [el.clientWidth, el.clientHeight],
+      };
+    });
+    expect(svg.ok).toBe(true);
+    expect([Number(svg.width), Number(svg.height)]).toEqual(svg.css);
+    expect(svg.paths.length).toBeGreaterThan(3);
+    expect(Math.max(...svg.paths)).toBeGreaterThan(40);
     await page.evaluate(() =>
       document.querySelector<HTMLElementTagNameMap['md3-viewer']>('#v0')!.play('LEGS_RUN'),
     );

@@ -157,6 +157,52 @@ describe('md3-toon render', () => {
     expect(dark).toBeGreaterThan(200);
   }, 120_000);
 
+  it('writes the outline of a player as SVG, its lines in the width and colour asked for', async () => {
+    const out = join(dir, 'sergei.svg');
+    const r = await cli(
+      'render',
+      `${OPENARENA_PK3}:models/players/sergei`,
+      '--out',
+      out,
+      '--width',
+      '256',
+      '--height',
+      '320',
+      '--outline-width',
+      '2',
+      '--outline-color',
+      '00ff00',
+    );
+    expect(r.stderr).toBe('');
+    expect(r.code).toBe(0);
+    expect(r.stdout).toContain('wrote');
+    const svg = readFileSync(out, 'utf8');
+    expect(svg.startsWith('<?xml')).toBe(true);
+    expect(svg).toContain('width="256" height="320" viewBox="0 0 256 320"');
+    expect(svg).toContain('stroke="#00ff00"');
+    const paths = svg.match(/<path d="M[^"]+"/g) ?? [];
+    expect(paths.length).toBeGreaterThan(10);
+    // Every point on the picture, and the player's lines spread over its height.
+    const ys = paths.flatMap((d) =>
+      [...d.matchAll(/[ML][\d.]+ ([\d.]+)/g)].map((m) => Number(m[1])),
+    );
+    expect(Math.min(...ys)).toBeGreaterThanOrEqual(0);
+    expect(Math.max(...ys)).toBeLessThanOrEqual(320);
+    expect(Math.max(...ys) - Math.min(...ys)).toBeGreaterThan(150);
+    // With the outline off there is nothing to write: one line, exit 1.
+    const none = await cli(
+      'render',
+      `${OPENARENA_PK3}:models/players/sergei`,
+      '--out',
+      join(dir, 'none.svg'),
+      '--outline',
+      'none',
+    );
+    expect(none.code).toBe(1);
+    expect(none.stderr).toMatch(/no outline in view/);
+    expect(existsSync(join(dir, 'none.svg'))).toBe(false);
+  }, 120_000);
+
   it('rejects a skin or animation the player does not have, naming those it has', async () => {
     const target = `${OPENARENA_PK3}:models/players/sergei`;
     const skin = await cli('render', target, '--out', join(dir, 'x.png'), '--skin', 'pink');
