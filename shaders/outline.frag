@@ -7,14 +7,15 @@ precision highp int;
 
 uniform vec3 lineColor;
 uniform float opacity;
-uniform int lineStyle; // 0 ink, 1 pencil
+// OUTLINE_PENCIL: pencil strokes; OUTLINE_ID: the ID pass of the SVG export, the edge's number
+// + idBase + 1 as 24-bit RGB, no blending. Defines, not uniforms: a CPU rasteriser (SwiftShader)
+// runs both sides of a branch on a uniform.
 uniform float seed;
 uniform float pencilScale; // stroke texture repeats per model unit
-// ID pass (the SVG export): the edge's number + idBase + 1 as 24-bit RGB, no blending.
-uniform bool idPass;
 uniform int idBase;
 
-flat in vec4 vSegment;
+in vec2 vLocal;
+flat in float vLength;
 flat in vec2 vRadius;
 flat in int vEdge;
 in float vAlong;
@@ -33,21 +34,17 @@ float outlineNoise(float x, float row) {
 }
 
 void main() {
-  vec2 p = gl_FragCoord.xy;
-  vec2 s0 = vSegment.xy;
-  vec2 s1 = vSegment.zw;
-  vec2 ab = s1 - s0;
-  float len2 = dot(ab, ab);
-  float t = len2 > 0.0 ? clamp(dot(p - s0, ab) / len2, 0.0, 1.0) : 0.0;
-  vec2 toward = p - (s0 + ab * t);
+  // The nearest point of the segment, and the distance to it.
+  float along = clamp(vLocal.x, 0.0, vLength);
+  float t = vLength > 0.0 ? along / vLength : 0.0;
   // A hairline is drawn 1.25 device pixels wide: thinner, a slanted line breaks between rows.
   float radius = max(mix(vRadius.x, vRadius.y, t), 1.25);
-  float distance_ = length(toward);
+  float distance_ = length(vec2(vLocal.x - along, vLocal.y));
   float coverage;
-  if (lineStyle == 1 && !idPass) {
+#if defined(OUTLINE_PENCIL) && !defined(OUTLINE_ID)
+  {
     // Three strokes side by side, each wobbling and fading on its own, grain across them.
-    vec2 n = len2 > 0.0 ? vec2(-ab.y, ab.x) / sqrt(len2) : vec2(0.0, 1.0);
-    float across = dot(toward, n) / max(radius, 0.5); // -1..1 inside the line
+    float across = vLocal.y / radius; // -1..1 inside the line
     float u = vAlong * pencilScale + float(vEdge) * 7.31;
     coverage = 0.0;
     for (int k = 0; k < 3; k++) {
@@ -62,16 +59,17 @@ void main() {
     coverage *= mix(0.7, 1.0, grain);
     // Inside the capsule only (its round ends included).
     coverage *= clamp(radius + 0.5 - distance_, 0.0, 1.0);
-  } else {
-    coverage = clamp(radius + 0.5 - distance_, 0.0, 1.0);
   }
-  if (idPass) {
-    if (coverage < 0.5) discard;
-    int id = idBase + vEdge + 1;
-    gl_FragColor = vec4(float(id & 255), float((id >> 8) & 255), float((id >> 16) & 255), 255.0) / 255.0;
-    return;
-  }
+#else
+  coverage = clamp(radius + 0.5 - distance_, 0.0, 1.0);
+#endif
+#ifdef OUTLINE_ID
+  if (coverage < 0.5) discard;
+  int id = idBase + vEdge + 1;
+  gl_FragColor = vec4(float(id & 255), float((id >> 8) & 255), float((id >> 16) & 255), 255.0) / 255.0;
+  return;
+#endif
   if (coverage <= 0.0) discard;
+  // lineColor is in the output's colour space already (OutlineMesh.onBeforeRender).
   gl_FragColor = vec4(lineColor, coverage * opacity);
-  #include <colorspace_fragment>
 }

@@ -11,7 +11,7 @@ precision highp isampler2D;
 #include <md3_frame_fetch>
 #include <md3_animate>
 
-uniform vec4 viewport;    // the viewport drawn into: x, y, width, height in device pixels
+uniform vec4 viewport;    // the viewport drawn into: x, y, width, height in device pixels (zw used)
 uniform float lineWidth;  // device pixels: how far the line reaches outside the silhouette
 // Which edge classes are inked, bits: 1 back-face edges, 2 silhouettes, 4 creases, 8 boundaries.
 uniform int edgeClasses;
@@ -31,8 +31,12 @@ in ivec4 edgeVertices;
 in vec2 edgeWinding;
 in float edgeCrease;  // 1 where the dihedral angle passes the crease threshold
 
-// The segment's ends in window pixels (gl_FragCoord's frame), and each end's radius.
-flat out vec4 vSegment;
+// Where the fragment is against the segment, in device pixels: x along it from its first end,
+// y across it. The quad's corners at one end share a w, so y is exact; x is off by the
+// perspective between the ends, a fraction of a pixel on a model (exact at the ends).
+out vec2 vLocal;
+// The segment's length in pixels, and each end's radius.
+flat out float vLength;
 flat out vec2 vRadius;
 flat out int vEdge;
 // Pencil: distance along the edge in model units (perspective-correct: strokes stay on the
@@ -98,23 +102,26 @@ void main() {
     r0 *= k;
     r1 *= k;
   }
+  float run0 = 0.0;
+  float run1 = 0.0;
+#ifdef OUTLINE_PENCIL
   // Pencil: the ends run on by a seeded amount, the same every frame.
-  float run0 = overshoot * lineWidth * md3Hash(float(edge) * 2.0);
-  float run1 = overshoot * lineWidth * md3Hash(float(edge) * 2.0 + 1.0);
-  vec2 e0 = s0 - along * run0;
-  vec2 e1 = s1 + along * run1;
-  vSegment = vec4(e0 + half_ + viewport.xy, e1 + half_ + viewport.xy);
+  run0 = overshoot * lineWidth * md3Hash(float(edge) * 2.0);
+  run1 = overshoot * lineWidth * md3Hash(float(edge) * 2.0 + 1.0);
+#endif
+  vLength = run0 + length_ + run1;
   vRadius = vec2(r0, r1);
   float objectLength = length(mb - ma);
   vObjectLength = objectLength;
 
-  // The quad: the segment lengthened by the larger radius at each end and as wide, plus a pixel
-  // of antialiasing on every side.
-  float reach = max(r0, r1) + 1.0;
+  // The quad: the segment lengthened by the larger radius at each end and as wide, plus the
+  // antialiased border (coverage ends half a pixel out; a hairline is 1.25 px, outline.frag).
+  float reach = max(max(r0, r1), 1.25) + 0.75;
   vec4 clip = corner.x < 0.5 ? c0 : c1;
   float ends = corner.x < 0.5 ? -(run0 + reach) : run1 + reach;
   vec2 offset = across * corner.y * reach + along * ends;
   clip.xy += offset / half_ * clip.w;
+  vLocal = vec2((corner.x < 0.5 ? 0.0 : length_) + ends + run0, corner.y * reach);
   // Along the edge in model units, extrapolated over the caps.
   float t = length_ > 0.0 ? (corner.x * length_ + ends) / length_ : corner.x;
   vAlong = t * objectLength;

@@ -115,13 +115,16 @@ export function renderOutlinePass(
         const u = material.uniforms;
         const overshoot = u.overshoot.value as number;
         const blending = material.blending;
-        u.idPass.value = true;
+        const defines = material.defines;
+        material.defines = { ...defines, OUTLINE_ID: '' };
+        material.needsUpdate = true;
         u.idBase.value = base;
         u.overshoot.value = 0;
         material.blending = NoBlending;
         base += mesh.edges.count;
         restore.push(() => {
-          u.idPass.value = false;
+          material.defines = defines;
+          material.needsUpdate = true;
           u.overshoot.value = overshoot;
           material.blending = blending;
         });
@@ -185,7 +188,7 @@ export function screenEdges(
   for (const mesh of meshes) {
     mesh.updateWorldMatrix(true, false);
     const { edges, weld, options } = mesh;
-    const color = (mesh.material.uniforms.lineColor.value as Color).getHex();
+    const color = mesh.color.getHex();
     const lineWidth = options.width * pixelRatio;
     _modelView.multiplyMatrices(camera.matrixWorldInverse, mesh.matrixWorld);
     // The depth falloff's range, as OutlineMesh.onBeforeRender finds it.

@@ -3,6 +3,7 @@ import {
   BufferGeometry,
   type Camera,
   Color,
+  ColorManagement,
   type ColorRepresentation,
   DoubleSide,
   IntType,
@@ -182,6 +183,8 @@ export class OutlineMesh extends Mesh<BufferGeometry, ShaderMaterial> {
   };
   /** The whole model's bounds, for the depth falloff (default: this surface's own). */
   depthBounds: DepthBounds;
+  /** The line's colour (linear, three.js's working space); drawn converted to the output's. */
+  readonly color: Color;
 
   constructor(
     surface: MD3Surface,
@@ -212,6 +215,7 @@ export class OutlineMesh extends Mesh<BufferGeometry, ShaderMaterial> {
     const pencil = o.style === 'pencil';
     const material = new ShaderMaterial({
       name: `md3-toon outline (${classes.join(', ')})`,
+      defines: pencil ? { OUTLINE_PENCIL: '' } : {},
       uniforms: {
         ...frame,
         viewport: { value: new Vector4(0, 0, 1, 1) },
@@ -224,10 +228,8 @@ export class OutlineMesh extends Mesh<BufferGeometry, ShaderMaterial> {
         depthRatio: { value: o.depthRatio },
         lengthTaper: { value: o.lengthTaper },
         overshoot: { value: pencil ? PENCIL_OVERSHOOT : 0 },
-        lineStyle: { value: pencil ? 1 : 0 },
         seed: { value: o.seed },
         pencilScale: { value: PENCIL_SCALE },
-        idPass: { value: false },
         idBase: { value: 0 },
       },
       vertexShader: resolveIncludes(vertexShader),
@@ -245,6 +247,7 @@ export class OutlineMesh extends Mesh<BufferGeometry, ShaderMaterial> {
     this.edges = edges;
     this.options = Object.freeze({ ...o, edges: classes });
     this.depthBounds = { object: this, sphere: bounds.clone() };
+    this.color = new Color(o.color);
     this.name = `${surface.name} outline`;
     // After the surfaces, transparent ones included: the line's border blends over them.
     this.renderOrder = 1;
@@ -257,6 +260,17 @@ export class OutlineMesh extends Mesh<BufferGeometry, ShaderMaterial> {
     // element's corner of the shared canvas.
     renderer.getCurrentViewport(u.viewport.value as Vector4);
     u.lineWidth.value = this.options.width * ratio;
+    // The colour as three.js's colorspace_fragment would write it, once here instead of per
+    // pixel: to the canvas in its output space, to a render target in the working space.
+    const target = renderer.getRenderTarget();
+    const xr = (target as { isXRRenderTarget?: boolean } | null)?.isXRRenderTarget === true;
+    const space =
+      target === null
+        ? renderer.outputColorSpace
+        : xr
+          ? target.texture.colorSpace
+          : ColorManagement.workingColorSpace;
+    ColorManagement.workingToColorSpace((u.lineColor.value as Color).copy(this.color), space);
     u.lengthTaper.value = this.options.lengthTaper * ratio;
     if (this.options.depthRatio !== 1) {
       const { object, sphere } = this.depthBounds;

@@ -567,7 +567,9 @@ test.describe('md3-viewer', () => {
     expect(Math.abs(s2.azimuth - s1.azimuth)).toBeGreaterThan(0.001);
   });
 
-  test('toBlob draws a PNG at the size asked, toSVG the outline; play(name) sets the animation', async ({ page }) => {
+  test('toBlob draws a PNG at the size asked, toSVG the outline; play(name) sets the animation', async ({
+    page,
+  }) => {
     await page.goto(PAGE);
     await addViewers(page, [{ src: TOONBOT, background: '#ffffff' }]);
     await waitForEvent(page, 'v0:load');
