@@ -1,6 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import {
   chainSpans,
+  nearestEdgeIds,
   type ScreenEdge,
   type VisibleSpan,
   visibleSpans,
@@ -212,5 +213,36 @@ describe('visibleSpans', () => {
           expect(stroked[y * W + x]).toBe(0);
       }
     }
+  });
+});
+
+describe('nearestEdgeIds', () => {
+  it("gives the rim back to the rim's edge where a line into the model drew its round end over it", () => {
+    // A rim along y = 40 (visible above it only) and an edge from its middle down into the model,
+    // drawn last: its round end takes rim pixels above y = 40.
+    const rim = screenEdge(20, 40, 140, 40, 0, 1, { width: 3 });
+    const spoke = screenEdge(80, 40, 80, 100, 2, 3, { width: 3 });
+    const edges = [rim, spoke];
+    const hidden = (_x: number, y: number) => y + 0.5 > 40; // the model's front faces hide y > 40
+    const ids = drawIdPicture(edges, W, H, { hidden });
+    const spokePixels = (picture: Uint8Array) => {
+      let n = 0;
+      for (let i = 0; i < W * H; i++) if (picture[i * 4] === 2) n++;
+      return n;
+    };
+    expect(spokePixels(ids)).toBeGreaterThan(5);
+    const nearest = nearestEdgeIds(ids, W, H, edges);
+    // Every pixel is still inked, now by the rim (nearer: the spoke's end is a point).
+    expect(idCoverage(nearest, W, H)).toEqual(idCoverage(ids, W, H));
+    expect(spokePixels(nearest)).toBe(0);
+    // So the rim is one piece on one side, and the spoke has nothing to stroke.
+    const spans = visibleSpans(nearest, W, H, edges);
+    expect(spans).toEqual([{ edge: 0, t0: 0, t1: 1, side: 1 }]);
+  });
+
+  it('keeps pixels of lines that are nearest themselves', () => {
+    const edges = [screenEdge(10, 20, 150, 20, 0, 1), screenEdge(10, 80, 150, 80, 2, 3)];
+    const ids = drawIdPicture(edges, W, H);
+    expect(nearestEdgeIds(ids, W, H, edges)).toEqual(ids);
   });
 });

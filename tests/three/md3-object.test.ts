@@ -1,5 +1,8 @@
+import { Color, SRGBColorSpace } from 'three';
 import { describe, expect, it } from 'vitest';
 import { MD3Object } from '../../src/three/md3-object.js';
+import { edgeClassBits, MODE_EDGES } from '../../src/three/outline.js';
+import { darkestTone } from '../../src/toon/ramp.js';
 import { makeModel } from '../utils/md3-fixtures.js';
 
 describe('MD3Object tags', () => {
@@ -26,6 +29,71 @@ describe('MD3Object tags', () => {
     expect(named.map((c) => Math.round(c.matrix.elements[14]))).toEqual([0, 20]);
     object.setFrame(1, 1, 0);
     expect(tagB.matrix.elements[14]).toBeCloseTo(40);
+    object.dispose();
+  });
+});
+
+describe('MD3Object outlines', () => {
+  const outlines = (object: MD3Object) =>
+    object.surfaces.map((s) => s.outline).filter((o) => o !== undefined);
+
+  it('inks the classes of the mode, or those asked for, as edgeClasses bits', () => {
+    const model = makeModel(2);
+    const backface = new MD3Object(model, { outline: { mode: 'backface' } });
+    const silhouette = new MD3Object(model, { outline: { mode: 'silhouette' } });
+    const chosen = new MD3Object(model, { outline: { mode: 'backface', edges: ['crease'] } });
+    const bits = (o: MD3Object) => outlines(o).map((m) => m.material.uniforms.edgeClasses.value);
+    expect(outlines(backface).length).toBe(model.surfaces.length);
+    expect(outlines(backface)[0].options.edges).toEqual(MODE_EDGES.backface);
+    expect(bits(backface)[0]).toBe(edgeClassBits(['backface', 'boundary']));
+    expect(bits(backface)[0]).toBe(1 | 8);
+    expect(bits(silhouette)[0]).toBe(2 | 4 | 8);
+    expect(bits(chosen)[0]).toBe(4);
+    for (const o of [backface, silhouette, chosen]) o.dispose();
+  });
+
+  it('draws pencil lines with their own shader code, ink lines without it', () => {
+    const model = makeModel(2);
+    const ink = new MD3Object(model, {});
+    const pencil = new MD3Object(model, { outline: { style: 'pencil', seed: 9 } });
+    expect(outlines(ink)[0].material.defines).toEqual({});
+    expect(outlines(pencil)[0].material.defines).toEqual({ OUTLINE_PENCIL: '' });
+    expect(outlines(pencil)[0].material.uniforms.seed.value).toBe(9);
+    expect(outlines(pencil)[0].material.uniforms.overshoot.value).toBeGreaterThan(0);
+    expect(outlines(ink)[0].material.uniforms.overshoot.value).toBe(0);
+    ink.dispose();
+    pencil.dispose();
+  });
+
+  it("colours each surface's line from its ramp: the darkest tone times the factor", () => {
+    const model = makeModel(2);
+    const red: [number, number, number] = [0.8, 0.2, 0.1];
+    const object = new MD3Object(model, {
+      look: () => ({ color: red }),
+      ramp: { tones: 2, shadingFactor: 0.5 },
+      outline: { colorFrom: 'ramp', rampFactor: 0.5 },
+    });
+    const expected = new Color().setRGB(
+      ...darkestTone(red, { tones: 2, shadingFactor: 0.5 }, 0.5),
+      SRGBColorSpace,
+    );
+    const line = outlines(object)[0].color;
+    expect(line.r).toBeCloseTo(expected.r, 6);
+    expect(line.g).toBeCloseTo(expected.g, 6);
+    expect(line.b).toBeCloseTo(expected.b, 6);
+    // Darker than the lit colour, and not black.
+    expect(line.getHex()).not.toBe(0);
+    expect(line.r).toBeLessThan(new Color().setRGB(...red, SRGBColorSpace).r);
+    object.dispose();
+  });
+
+  it('runs the depth falloff over the whole model, every surface on one bounds', () => {
+    const model = makeModel(2);
+    const object = new MD3Object(model, { outline: { depthRatio: 3 } });
+    const bounds = outlines(object).map((o) => o.depthBounds);
+    expect(bounds[0].object).toBe(object);
+    for (const b of bounds) expect(b).toBe(bounds[0]);
+    expect(bounds[0].sphere.radius).toBeGreaterThan(0);
     object.dispose();
   });
 });

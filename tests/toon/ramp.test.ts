@@ -5,6 +5,7 @@ import {
   AVERAGE_COLOR_DEFAULTS,
   averageColor,
   buildRamp,
+  darkestTone,
   linearToSrgb,
   RAMP_DEFAULTS,
   type RampOptions,
@@ -221,5 +222,22 @@ describe('createRampTexture', () => {
     expect(texture.version).toBe(version + 1);
     expect(texture.image.data).toEqual(red);
     expect(() => updateRampTexture(texture, buildRamp([1, 0, 0], { size: 8 }))).toThrow(RangeError);
+  });
+});
+
+describe('darkestTone', () => {
+  it("is the ramp's darkest tone times the factor in linear light", () => {
+    const color: [number, number, number] = [0.8, 0.4, 0.2];
+    const options = { tones: 3, shadingFactor: 0.5 };
+    const dark = toneColor(color, 2, 0.5);
+    expect(darkestTone(color, options, 1)).toEqual(dark);
+    const half = darkestTone(color, options, 0.5);
+    half.forEach((c, i) => expect(srgbToLinear(c)).toBeCloseTo(srgbToLinear(dark[i]) * 0.5, 9));
+    expect(darkestTone(color, options, 0)).toEqual([0, 0, 0]);
+  });
+
+  it('refuses a factor outside [0, 1]', () => {
+    expect(() => darkestTone([1, 1, 1], {}, 1.5)).toThrow(/factor 1.5/);
+    expect(() => darkestTone([1, 1, 1], {}, Number.NaN)).toThrow(RangeError);
   });
 });

@@ -249,3 +249,23 @@ describe('serializeSettings', () => {
     expect(parse('outline-width=2&width=6').params.outlineWidth).toBe(2);
   });
 });
+
+describe('outline-edges', () => {
+  it('reads auto or a list of edge classes, in the table order, each once', () => {
+    expect(parse('?outline-edges=auto').params.outlineEdges).toBe('auto');
+    expect(parse('?outline-edges=boundary,backface').params.outlineEdges).toEqual([
+      'backface',
+      'boundary',
+    ]);
+    expect(parse('?outline-edges=crease').params.outlineEdges).toEqual(['crease']);
+    expect(SETTINGS.outlineEdges.format(['silhouette', 'boundary'])).toBe('silhouette,boundary');
+  });
+
+  it('warns of an unknown class or one named twice, and keeps auto', () => {
+    for (const bad of ['edges', 'crease,crease', 'backface,,crease', '']) {
+      const { params, warnings } = parse(`?outline-edges=${bad}`);
+      expect(params.outlineEdges, bad).toBe('auto');
+      expect(warnings.join(' '), bad).toMatch(/outline-edges/);
+    }
+  });
+});
