@@ -29,10 +29,11 @@ test('outline width is in CSS pixels: twice the device pixels at pixel ratio 2',
     expect(errors).toEqual([]);
     await context.close();
   }
-  // Seen: 4 and 8 device pixels (the visible rim is a little over the 3 px asked for where
-  // back faces run up to the silhouette at a slant).
+  // The visible rim is the width asked for outside the silhouette: 3 and 6 device pixels (a
+  // pixel more where the torso's rim runs at a slant across the scan line).
+  console.log(`rim runs ${runs}`);
   expect(runs[0], `rim runs ${runs}`).toBeGreaterThanOrEqual(2);
-  expect(runs[0]).toBeLessThanOrEqual(5);
+  expect(runs[0]).toBeLessThanOrEqual(4);
   expect(Math.abs(runs[1] - 2 * runs[0]), `rim runs ${runs} (device pixels)`).toBeLessThanOrEqual(
     1.5,
   );
