@@ -30,7 +30,7 @@ import {
   type ScreenEdge,
   visibleSpans,
 } from '../geometry/visible-lines.js';
-import { OutlineMesh } from './outline.js';
+import { depthRange, OutlineMesh } from './outline.js';
 import { MAX_SNAPSHOT_SIZE } from './snapshot.js';
 
 export interface OutlinePassOptions {
@@ -195,13 +195,10 @@ export function screenEdges(
     let near = 0;
     let far = 1;
     if (options.depthRatio !== 1) {
-      const { object, sphere } = mesh.depthBounds;
-      object.updateWorldMatrix(true, false);
-      const centre = _a.copy(sphere.center).applyMatrix4(object.matrixWorld);
-      centre.applyMatrix4(camera.matrixWorldInverse);
-      const radius = sphere.radius * object.matrixWorld.getMaxScaleOnAxis();
-      near = -centre.z - radius;
-      far = -centre.z + radius;
+      mesh.depthBounds.object.updateWorldMatrix(true, false);
+      const range = depthRange(mesh.depthBounds, camera);
+      near = range.x;
+      far = range.y;
     }
     const falloff = (depth: number) =>
       options.depthRatio === 1

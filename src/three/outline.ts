@@ -273,16 +273,24 @@ export class OutlineMesh extends Mesh<BufferGeometry, ShaderMaterial> {
     ColorManagement.workingToColorSpace((u.lineColor.value as Color).copy(this.color), space);
     u.lengthTaper.value = this.options.lengthTaper * ratio;
     if (this.options.depthRatio !== 1) {
-      const { object, sphere } = this.depthBounds;
-      const centre = _centre.copy(sphere.center).applyMatrix4(object.matrixWorld);
-      centre.applyMatrix4(camera.matrixWorldInverse);
-      const radius = sphere.radius * object.matrixWorld.getMaxScaleOnAxis();
-      (u.depthRange.value as Vector2).set(-centre.z - radius, -centre.z + radius);
+      depthRange(this.depthBounds, camera, u.depthRange.value as Vector2);
     }
   };
 }
 
 const _centre = new Vector3();
+
+/**
+ * The view depths (distances along the view axis) of the near and far sides of `bounds` from
+ * `camera`, as the depth falloff runs over them; its object's world matrix as last updated.
+ */
+export function depthRange(bounds: DepthBounds, camera: Camera, out = new Vector2()): Vector2 {
+  const { object, sphere } = bounds;
+  const centre = _centre.copy(sphere.center).applyMatrix4(object.matrixWorld);
+  centre.applyMatrix4(camera.matrixWorldInverse);
+  const radius = sphere.radius * object.matrixWorld.getMaxScaleOnAxis();
+  return out.set(-centre.z - radius, -centre.z + radius);
+}
 
 /** The outline of one surface: `new OutlineMesh(...)` ({@link OutlineMesh}). */
 export function createOutline(

@@ -232,7 +232,9 @@ describe('darkestTone', () => {
     const dark = toneColor(color, 2, 0.5);
     expect(darkestTone(color, options, 1)).toEqual(dark);
     const half = darkestTone(color, options, 0.5);
-    half.forEach((c, i) => expect(srgbToLinear(c)).toBeCloseTo(srgbToLinear(dark[i]) * 0.5, 9));
+    for (const [i, c] of half.entries()) {
+      expect(srgbToLinear(c)).toBeCloseTo(srgbToLinear(dark[i]) * 0.5, 9);
+    }
     expect(darkestTone(color, options, 0)).toEqual([0, 0, 0]);
   });
 
