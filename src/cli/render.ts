@@ -9,8 +9,7 @@ import { createServer, type IncomingMessage, type Server, type ServerResponse } 
 import { dirname, extname, join, normalize, resolve, sep } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
-import { type Browser, chromium, errors, type Page } from 'playwright-core';
-import { PNG } from 'pngjs';
+import type { Browser, Page } from 'playwright-core';
 import { messageOf } from '../formats/error.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import {
@@ -318,14 +317,49 @@ async function isFolder(path: string): Promise<boolean> {
 }
 
 /** Share of pixels that differ from the corner pixel (the background). */
-function coverage(png: PNG): number {
-  const d = png.data;
-  let differ = 0;
-  for (let i = 0; i < d.length; i += 4) {
-    if (Math.abs(d[i] - d[0]) + Math.abs(d[i + 1] - d[1]) + Math.abs(d[i + 2] - d[2]) > 24)
-      differ++;
+/**
+ * The share of a screenshot's pixels that differ from its first (the background), found by the
+ * page itself: the browser decodes the PNG, so the command needs no PNG package.
+ */
+async function coverage(page: Page, png: Buffer): Promise<number> {
+  return page.evaluate(async (base64) => {
+    const bytes = Uint8Array.from(atob(base64), (c) => c.charCodeAt(0));
+    const bitmap = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
+    const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+    const context = canvas.getContext('2d');
+    if (!context) return 1;
+    context.drawImage(bitmap, 0, 0);
+    const d = context.getImageData(0, 0, bitmap.width, bitmap.height).data;
+    let differ = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (Math.abs(d[i] - d[0]) + Math.abs(d[i + 1] - d[1]) + Math.abs(d[i + 2] - d[2]) > 24) {
+        differ++;
+      }
+    }
+    return differ / (bitmap.width * bitmap.height);
+  }, png.toString('base64'));
+}
+
+/** What `render` says when Playwright's core is not installed: the one line to install it. */
+export const NO_PLAYWRIGHT =
+  "md3-toon render drives Chromium with Playwright's core, which is not installed: npm install playwright-core";
+
+/**
+ * Playwright's core (an optional peer: a web app using the library does not need it), or the
+ * line saying how to install it.
+ */
+export async function loadPlaywright(
+  load: () => Promise<typeof import('playwright-core')> = () => import('playwright-core'),
+): Promise<typeof import('playwright-core') | string> {
+  try {
+    return await load();
+  } catch (error) {
+    const code = (error as { code?: unknown }).code;
+    if (code === 'ERR_MODULE_NOT_FOUND' || /Cannot find (module|package)/.test(messageOf(error))) {
+      return NO_PLAYWRIGHT;
+    }
+    throw error;
   }
-  return differ / (png.width * png.height);
 }
 
 export async function render(args: string[], io: CLIIO): Promise<number> {
@@ -409,11 +443,13 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   ) {
     query.set('frame', '0');
   }
+  const playwright = await loadPlaywright();
+  if (typeof playwright === 'string') return fail(playwright);
   const { server, origin } = await serve(served.input);
   try {
     let browser: Browser;
     try {
-      browser = await chromium.launch({ executablePath, args: [...CHROMIUM_ARGS] });
+      browser = await playwright.chromium.launch({ executablePath, args: [...CHROMIUM_ARGS] });
     } catch (error) {
       return fail(`Chromium (${executablePath}) did not start (${launchFailure(error)})`);
     }
@@ -433,7 +469,7 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
       const svg = /\.svg$/i.test(values.out);
       const shot = await capture(page, `${origin}/?${query}`, svg ? 'svg' : 'png');
       if (typeof shot === 'string') return fail(shot);
-      if (svg ? !shot.includes('<path') : coverage(PNG.sync.read(shot)) < 0.001) {
+      if (svg ? !shot.includes('<path') : (await coverage(page, shot)) < 0.001) {
         return fail(
           svg
             ? 'no outline in view: the SVG would be empty (is --outline none?)'
@@ -510,7 +546,7 @@ export async function capture(
 function pageFailure(error: unknown, crashed: boolean, timeout?: number): string {
   const detail = firstLine(error);
   if (crashed || /\bcrash/i.test(detail)) return `the page crashed (${detail})`;
-  if (timeout !== undefined && error instanceof errors.TimeoutError) {
+  if (timeout !== undefined && error instanceof Error && error.name === 'TimeoutError') {
     return `the page was not ready within ${timeout / 1000} s (${detail})`;
   }
   if (/\bclosed\b|\bdisconnected\b/i.test(detail)) return `the browser closed (${detail})`;

@@ -315,7 +315,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
         this.#maybeLoad();
         return;
       case 'animation-speed':
-        this.stage.speed = parseSpeed(value);
+        this.stage.speed = parseSpeed(value, this.#warn);
         break;
       case 'paused':
         this.#applyMotion();
@@ -334,7 +334,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
         break;
       case 'background':
         {
-          const color = parseBackground(value);
+          const color = parseBackground(value, this.#warn);
           this.stage.scene.background = color === undefined ? null : new Color(color);
         }
         break;
@@ -441,13 +441,21 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
    * A picture of the view (PNG unless `type` says), drawn again at `width` x `height` (default:
    * the canvas's size in device pixels).
    */
-  async toBlob(options: SnapshotOptions = {}): Promise<Blob> {
+  async toBlob(
+    options: SnapshotOptions & { mimeType?: string; qualityArgument?: number } = {},
+  ): Promise<Blob> {
     const shared = this.#shared;
     if (!shared || shared.contextLost) throw new Error('md3-viewer: no WebGL context to draw with');
     if (!this.stage.shown) throw new Error('md3-viewer: nothing loaded to take a picture of');
     const background = this.stage.scene.background;
+    // model-viewer's names too: mimeType and qualityArgument.
+    const { mimeType, qualityArgument, ...rest } = options;
+    const type = rest.type ?? mimeType;
+    const quality = rest.quality ?? qualityArgument;
     return renderToBlob(shared.renderer, this.stage.scene, this.stage.camera, {
-      ...options,
+      ...rest,
+      ...(type === undefined ? {} : { type }),
+      ...(quality === undefined ? {} : { quality }),
       width: options.width ?? this.canvas.width,
       height: options.height ?? this.canvas.height,
       transparent: options.transparent ?? background === null,
@@ -586,8 +594,17 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
 
   // ---- loading -----------------------------------------------------------------------------
 
+  /** Warnings already given: each attribute value is warned of once, however often it is read. */
+  readonly #warned = new Set<string>();
+
+  readonly #warn = (message: string): void => {
+    if (this.#warned.has(message)) return;
+    this.#warned.add(message);
+    console.warn(message);
+  };
+
   #settings(): Settings {
-    return settingsFromAttributes((name) => this.getAttribute(name));
+    return settingsFromAttributes((name) => this.getAttribute(name), this.#warn);
   }
 
   /** Starts loading `src` if it changed (and, with loading="lazy", once near the viewport). */
@@ -632,7 +649,12 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   async #load(src: string): Promise<void> {
     const token = ++this.#loadToken;
     this.#loadingSrc = src;
-    this.#setProgress(0, src);
+    // Progress 0 in a microtask: a listener added just after the element went into the page
+    // (in the same script) hears that the load began, even one that fails at once (a 404).
+    this.#progress.hidden = false;
+    queueMicrotask(() => {
+      if (token === this.#loadToken) this.#setProgress(0, src);
+    });
     let lease: Lease | undefined;
     let owned = false;
     try {
@@ -831,7 +853,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
 
   /** camera-orbit over the framing that {@link Stage.frame} chose. */
   #applyOrbit(): void {
-    const orbit = parseCameraOrbit(this.getAttribute('camera-orbit'));
+    const orbit = parseCameraOrbit(this.getAttribute('camera-orbit'), this.#warn);
     if (orbit.azimuth === undefined && orbit.polar === undefined && orbit.radius === undefined) {
       return;
     }

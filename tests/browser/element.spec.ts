@@ -372,6 +372,13 @@ test.describe('md3-viewer', () => {
     });
     await page.evaluate(() => document.querySelector('#v0')!.setAttribute('outline-width', 'wide'));
     await expect.poll(() => warnings.join('\n')).toContain('outline-width="wide" ignored');
+    // Once, however often the settings are read again (each rebuild, a skin, a tone change).
+    await page.evaluate(() => document.querySelector('#v0')!.setAttribute('tones', '3'));
+    await settled(page, 'v0');
+    await page.evaluate(() => document.querySelector('#v0')!.setAttribute('skin', 'default'));
+    await settled(page, 'v0');
+    const wide = warnings.filter((w) => w.includes('outline-width="wide" ignored'));
+    expect(wide, warnings.join('\n')).toHaveLength(1);
 
     // No src: nothing shown.
     await page.evaluate(() => document.querySelector('#v0')!.removeAttribute('src'));
@@ -576,9 +583,16 @@ test.describe('md3-viewer', () => {
     const png = await page.evaluate(async () => {
       const el = document.querySelector<HTMLElementTagNameMap['md3-viewer']>('#v0')!;
       const blob = await el.toBlob({ width: 240, height: 320 });
-      return { type: blob.type, bytes: [...new Uint8Array(await blob.arrayBuffer())] };
+      // model-viewer's option names are understood too.
+      const jpeg = await el.toBlob({ mimeType: 'image/jpeg', qualityArgument: 0.5 });
+      return {
+        type: blob.type,
+        jpeg: jpeg.type,
+        bytes: [...new Uint8Array(await blob.arrayBuffer())],
+      };
     });
     expect(png.type).toBe('image/png');
+    expect(png.jpeg).toBe('image/jpeg');
     const pic = decode(Buffer.from(png.bytes));
     expect([pic.width, pic.height]).toEqual([240, 320]);
     expectToonbot(pic, 200);
@@ -608,6 +622,30 @@ test.describe('md3-viewer', () => {
         () => document.querySelector<HTMLElementTagNameMap['md3-viewer']>('#v0')!.animations,
       ),
     ).toContain('TORSO_GESTURE');
+  });
+
+  test('a 404 src gives progress 0 then error NOT_FOUND, to listeners added after it went in', async ({
+    page,
+  }) => {
+    await page.goto(PAGE);
+    const seen = await page.evaluate(
+      () =>
+        new Promise<{ type: string; detail: unknown }[]>((done) => {
+          const el = document.createElement('md3-viewer');
+          el.setAttribute('src', '/no/such/model.md3');
+          document.querySelector('#grid')!.append(el);
+          const events: { type: string; detail: unknown }[] = [];
+          el.addEventListener('progress', (e) =>
+            events.push({ type: 'progress', detail: e.detail }),
+          );
+          el.addEventListener('error', (e) => {
+            events.push({ type: 'error', detail: { code: e.detail.code } });
+            done(events);
+          });
+        }),
+    );
+    expect(seen[0]).toMatchObject({ type: 'progress', detail: { progress: 0 } });
+    expect(seen.at(-1)).toEqual({ type: 'error', detail: { code: 'NOT_FOUND' } });
   });
 
   test('a pk3 src with #player shows that player from the archive', async ({ page }) => {
