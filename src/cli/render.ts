@@ -342,7 +342,7 @@ async function coverage(page: Page, png: Buffer): Promise<number> {
 
 /** What `render` says when Playwright's core is not installed: the one line to install it. */
 export const NO_PLAYWRIGHT =
-  "md3-toon render drives Chromium with Playwright's core, which is not installed: npm install playwright-core";
+  "Playwright's core, which render drives Chromium with, is not installed: npm install playwright-core";
 
 /**
  * Playwright's core (an optional peer: a web app using the library does not need it), or the

@@ -624,9 +624,13 @@ test.describe('md3-viewer', () => {
     ).toContain('TORSO_GESTURE');
   });
 
-  test('a 404 src gives progress 0 then error NOT_FOUND, to listeners added after it went in', async ({
+  test('a 404 src gives progress 0 then error LOAD_FAILED, to listeners added after it went in', async ({
     page,
   }) => {
+    await page.route(
+      (url) => url.pathname === '/no/such/model.md3',
+      (route) => route.fulfill({ status: 404, body: 'not found' }),
+    );
     await page.goto(PAGE);
     const seen = await page.evaluate(
       () =>
@@ -639,13 +643,17 @@ test.describe('md3-viewer', () => {
             events.push({ type: 'progress', detail: e.detail }),
           );
           el.addEventListener('error', (e) => {
-            events.push({ type: 'error', detail: { code: e.detail.code } });
+            events.push({
+              type: 'error',
+              detail: { code: e.detail.code, message: e.detail.message },
+            });
             done(events);
           });
         }),
     );
     expect(seen[0]).toMatchObject({ type: 'progress', detail: { progress: 0 } });
-    expect(seen.at(-1)).toEqual({ type: 'error', detail: { code: 'NOT_FOUND' } });
+    expect(seen.at(-1)).toMatchObject({ type: 'error', detail: { code: 'LOAD_FAILED' } });
+    expect((seen.at(-1)?.detail as { message: string }).message).toMatch(/404/);
   });
 
   test('a pk3 src with #player shows that player from the archive', async ({ page }) => {

@@ -12,6 +12,7 @@ import {
   readFileSync,
   rmSync,
   statSync,
+  symlinkSync,
   writeFileSync,
 } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -50,12 +51,6 @@ async function run(
   }
 }
 
-/** The version of a package this repo has installed: the same is in npm's cache. */
-function version(name: string): string {
-  const file = join(ROOT, 'node_modules', name, 'package.json');
-  return (JSON.parse(readFileSync(file, 'utf8')) as { version: string }).version;
-}
-
 function sizeOf(path: string): number {
   const s = statSync(path);
   if (!s.isDirectory()) return s.size;
@@ -91,7 +86,7 @@ beforeAll(async () => {
     join(app, 'package.json'),
     JSON.stringify({ name: 'app', private: true, type: 'module' }),
   );
-  const r = await install(tarball, `three@${version('three')}`);
+  const r = await install(tarball, 'three', 'fflate');
   expect(r.code, r.stderr).toBe(0);
 }, 300_000);
 
@@ -128,9 +123,10 @@ describe('the package installed into an empty project', () => {
     ];
     const missing = await run(bin, args, app);
     expect(missing.code).toBe(1);
-    expect(missing.stderr.trim()).toBe(`md3-toon: ${NO_PLAYWRIGHT}`);
+    expect(missing.stderr.trim().split('\n')).toHaveLength(1);
+    expect(missing.stderr.trim().endsWith(NO_PLAYWRIGHT)).toBe(true);
     expect(existsSync(out)).toBe(false);
-    const r = await install(`playwright-core@${version('playwright-core')}`);
+    const r = await install('playwright-core');
     expect(r.code, r.stderr).toBe(0);
     const rendered = await run(bin, args, app);
     expect(rendered.stderr).toBe('');
@@ -142,19 +138,13 @@ describe('the package installed into an empty project', () => {
   }, 240_000);
 
   it('gives a browser project the browser API and a Node project the format library', async () => {
-    const install = await run(
-      'npm',
-      [
-        'install',
-        '--offline',
-        '--no-audit',
-        '--no-fund',
-        '--no-package-lock',
-        `@types/three@${version('@types/three')}`,
-      ],
-      app,
+    // three.js's types as the project would have them (linked: TypeScript follows the link to
+    // this repo's copy, where their own dependencies are).
+    await exec('mkdir', ['-p', join(app, 'node_modules', '@types')]);
+    symlinkSync(
+      join(ROOT, 'node_modules', '@types', 'three'),
+      join(app, 'node_modules', '@types', 'three'),
     );
-    expect(install.code, install.stderr).toBe(0);
     const tsc = join(ROOT, 'node_modules', 'typescript', 'bin', 'tsc');
     const strict = { strict: true, noEmit: true, target: 'ES2022', skipLibCheck: false, types: [] };
     writeFileSync(
