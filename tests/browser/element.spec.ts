@@ -652,8 +652,9 @@ test.describe('md3-viewer', () => {
         }),
     );
     expect(seen[0]).toMatchObject({ type: 'progress', detail: { progress: 0 } });
-    expect(seen.at(-1)).toMatchObject({ type: 'error', detail: { code: 'LOAD_FAILED' } });
-    expect((seen.at(-1)?.detail as { message: string }).message).toMatch(/404/);
+    const last = seen[seen.length - 1];
+    expect(last).toMatchObject({ type: 'error', detail: { code: 'LOAD_FAILED' } });
+    expect((last.detail as { message: string }).message).toMatch(/404/);
   });
 
   test('a pk3 src with #player shows that player from the archive', async ({ page }) => {
