@@ -39,6 +39,14 @@ export const VIEW_ATTRIBUTES = {
   cameraControls: { name: 'camera-controls', property: 'boolean' },
   /** `azimuth polar radius`, e.g. `30deg 75deg 120%` (auto). */
   cameraOrbit: { name: 'camera-orbit', property: 'string' },
+  /** The camera's vertical field of view, e.g. `30deg` (40deg, as the page's). */
+  fieldOfView: { name: 'field-of-view', property: 'string' },
+  /** Auto-rotation speed, e.g. `90deg` a second (12deg: 30 s a turn). */
+  rotationPerSecond: { name: 'rotation-per-second', property: 'string' },
+  /** With camera-controls: no zooming (wheel, pinch, `+`/`-`). */
+  disableZoom: { name: 'disable-zoom', property: 'boolean' },
+  /** With camera-controls: no panning (right-drag). */
+  disablePan: { name: 'disable-pan', property: 'boolean' },
   /** Hex colour or `transparent` (default). */
   background: { name: 'background', property: 'string' },
   /** The accessible label (role img). */
@@ -164,6 +172,51 @@ export function parseCameraOrbit(
     radius = { value: Number(m[1]), unit: m[2] === '%' ? 'percent' : 'units' };
   }
   return { azimuth, polar, radius };
+}
+
+/** An angle as model-viewer writes one: `30deg`, `0.5rad` or a bare number of degrees; radians. */
+export function parseAngle(text: string): number | undefined {
+  const m = /^([+-]?(?:\d+\.?\d*|\.\d+))(deg|rad)?$/.exec(text.trim());
+  if (!m) return undefined;
+  const n = Number(m[1]);
+  return m[2] === 'rad' ? n : (n * Math.PI) / 180;
+}
+
+/**
+ * `field-of-view`: an angle in (0, 180) degrees, or `auto`/absent (undefined: the default).
+ * Anything else warns and gives undefined.
+ */
+export function parseFieldOfView(
+  text: string | null,
+  warn: Warn = (m) => console.warn(m),
+): number | undefined {
+  if (text === null || text.trim() === '' || text.trim() === 'auto') return undefined;
+  const m = /^(\d+\.?\d*|\.\d+)(deg|rad)?$/.exec(text.trim());
+  // Degrees as written (no round trip through radians): 30deg is 30.
+  const degrees = !m ? Number.NaN : m[2] === 'rad' ? (Number(m[1]) * 180) / Math.PI : Number(m[1]);
+  if (!(degrees > 0 && degrees < 180)) {
+    warn(
+      `md3-toon: field-of-view=${JSON.stringify(text)} ignored: expected an angle in (0, 180) degrees, such as "30deg"`,
+    );
+    return undefined;
+  }
+  return degrees;
+}
+
+/** `rotation-per-second`: degrees a second (12 when absent or invalid, with a warning). */
+export function parseRotationPerSecond(
+  text: string | null,
+  warn: Warn = (m) => console.warn(m),
+): number {
+  if (text === null || text.trim() === '' || text.trim() === 'auto') return 12;
+  const radians = parseAngle(text);
+  if (radians === undefined || Math.abs(radians) > 8 * Math.PI) {
+    warn(
+      `md3-toon: rotation-per-second=${JSON.stringify(text)} ignored: expected an angle a second up to 1440deg, such as "30deg"`,
+    );
+    return 12;
+  }
+  return (radians * 180) / Math.PI;
 }
 
 /** `loading`: `eager` (default) or `lazy` (fetch only near the viewport). */

@@ -33,7 +33,9 @@ import {
   OBSERVED_ATTRIBUTES,
   parseBackground,
   parseCameraOrbit,
+  parseFieldOfView,
   parseLoading,
+  parseRotationPerSecond,
   parseSpeed,
   REFLECTED_PROPERTIES,
   SETTING_BY_ATTRIBUTE,
@@ -92,6 +94,8 @@ export interface MD3ViewerEventMap {
   progress: CustomEvent<MD3ViewerProgressDetail>;
   load: CustomEvent<MD3ViewerLoadDetail>;
   error: CustomEvent<MD3ViewerErrorDetail>;
+  /** The camera moved: by the user (a drag, the wheel, keys) or by auto-rotation. */
+  'camera-change': CustomEvent<{ source: 'user-interaction' | 'automatic' }>;
 }
 
 /** The `error` event's code for each category of the library's errors. */
@@ -184,6 +188,8 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   readonly #progress: HTMLElement;
   readonly #error: HTMLElement;
   readonly #controls: OrbitControls;
+  #defaultFov = 45;
+  #interacting = false;
   #shared: SharedRenderer | undefined;
   #connected = false;
   #dirty = true;
@@ -236,7 +242,19 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     this.stage = new Stage(this.#settings());
     this.#controls = new OrbitControls(this.stage.camera);
     this.#controls.enableDamping = true;
-    this.#controls.addEventListener('change', () => this.#invalidate());
+    this.#defaultFov = this.stage.camera.fov;
+    this.#controls.addEventListener('change', () => {
+      this.#invalidate();
+      // model-viewer's camera-change: who moved it, the user or the auto-rotation.
+      const source = this.#interacting ? 'user-interaction' : 'automatic';
+      this.dispatchEvent(new CustomEvent('camera-change', { detail: { source } }));
+    });
+    this.#controls.addEventListener('start', () => {
+      this.#interacting = true;
+    });
+    this.#controls.addEventListener('end', () => {
+      this.#interacting = false;
+    });
     this.stage.controls = this.#controls;
     this.addEventListener('keydown', this.#onKey);
   }
@@ -324,7 +342,18 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
         this.#applyMotion();
         break;
       case 'camera-controls':
+      case 'disable-zoom':
+      case 'disable-pan':
         this.#applyCameraControls();
+        break;
+      case 'field-of-view':
+        this.stage.camera.fov = parseFieldOfView(value, this.#warn) ?? this.#defaultFov;
+        this.stage.camera.updateProjectionMatrix();
+        this.#invalidate();
+        break;
+      case 'rotation-per-second':
+        // OrbitControls turns autoRotateSpeed * 6 degrees a second.
+        this.#controls.autoRotateSpeed = parseRotationPerSecond(value, this.#warn) / 6;
         break;
       case 'camera-orbit':
         if (this.stage.shown) {
@@ -427,6 +456,36 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
    */
   get catalogue(): Catalogue | undefined {
     return this.stage.catalogue();
+  }
+
+  /**
+   * Where the camera is around the model's centre, as model-viewer gives it: `theta` (azimuth)
+   * and `phi` (polar) in radians, `radius` in model units; `toString()` writes a `camera-orbit`
+   * value. Follows drags and auto-rotation (the `camera-orbit` attribute is what was asked).
+   */
+  getCameraOrbit(): { theta: number; phi: number; radius: number; toString(): string } {
+    const offset = this.stage.camera.position.clone().sub(this.#controls.target);
+    const radius = offset.length();
+    const theta = Math.atan2(offset.x, offset.z);
+    const phi = radius > 0 ? Math.acos(Math.min(1, Math.max(-1, offset.y / radius))) : 0;
+    const deg = (r: number) => `${+((r * 180) / Math.PI).toFixed(4)}deg`;
+    return {
+      theta,
+      phi,
+      radius,
+      toString: () => `${deg(theta)} ${deg(phi)} ${+radius.toFixed(4)}m`,
+    };
+  }
+
+  /** The player's skins that are complete (every part has one), empty for a model. */
+  get availableSkins(): string[] {
+    const player = this.stage.shown?.player;
+    return player ? player.info.skins.filter((s) => s.complete).map((s) => s.name) : [];
+  }
+
+  /** The player's animations, as {@link animations} (model-viewer's name). */
+  get availableAnimations(): string[] {
+    return this.animations;
   }
 
   /** The player's animations (animation.cfg names), empty for a model. */
@@ -883,6 +942,8 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   }
 
   #applyCameraControls(): void {
+    this.#controls.enableZoom = !this.hasAttribute('disable-zoom');
+    this.#controls.enablePan = !this.hasAttribute('disable-pan');
     const on = this.hasAttribute('camera-controls');
     if (on && this.#controls.domElement === null) {
       this.#controls.connect(this.canvas);
@@ -929,10 +990,12 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
       case '+':
       case '=':
       case 'PageUp':
+        if (this.hasAttribute('disable-zoom')) return;
         s.radius /= KEY_ZOOM;
         break;
       case '-':
       case 'PageDown':
+        if (this.hasAttribute('disable-zoom')) return;
         s.radius *= KEY_ZOOM;
         break;
       case 'Home':
@@ -947,7 +1010,9 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     e.preventDefault();
     camera.position.setFromSpherical(s).add(target);
     camera.lookAt(target);
+    this.#interacting = true;
     this.#controls.update();
+    this.#interacting = false;
     this.#invalidate();
   };
 }

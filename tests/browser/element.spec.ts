@@ -624,6 +624,116 @@ test.describe('md3-viewer', () => {
     ).toContain('TORSO_GESTURE');
   });
 
+  test("model-viewer's camera: field-of-view, disable-zoom, rotation-per-second, camera-change, getCameraOrbit; skins and animations", async ({
+    page,
+  }) => {
+    test.setTimeout(90_000);
+    const warnings: string[] = [];
+    page.on('console', (m) => {
+      if (m.type() === 'warning') warnings.push(m.text());
+    });
+    await page.goto(PAGE);
+    await addViewers(page, [
+      {
+        src: TOONBOT,
+        'camera-controls': '',
+        'field-of-view': '30deg',
+        'disable-zoom': '',
+        paused: '',
+        background: '#ffffff',
+      },
+    ]);
+    await waitForEvent(page, 'v0:load');
+    await settled(page, 'v0');
+    type Orbit = { theta: number; phi: number; radius: number; text: string };
+    const orbit = () =>
+      page.evaluate(() => {
+        const el = document.querySelector<HTMLElementTagNameMap['md3-viewer']>('#v0')!;
+        const o = el.getCameraOrbit();
+        return { theta: o.theta, phi: o.phi, radius: o.radius, text: o.toString() };
+      }) as Promise<Orbit>;
+    const el = (f: string) =>
+      page.evaluate(
+        (body) =>
+          new Function('el', body)(
+            document.querySelector<HTMLElementTagNameMap['md3-viewer']>('#v0')!,
+          ) as unknown,
+        f,
+      );
+    expect(await el('return el.stage.camera.fov')).toBe(30);
+    // A folder URL knows the skins it could find (a server lists no folder: default, red and
+    // blue are asked for); a pk3 lists them all.
+    expect(await el('return el.availableSkins')).toEqual(['default']);
+    expect(await el('return el.availableAnimations')).toContain('TORSO_GESTURE');
+    const ink = (pic: Picture) => count(pic, (c) => !near(c, [255, 255, 255]));
+    const narrow = ink(await shot(page, 'v0'));
+    // A wider field of view from the same place: the model is smaller.
+    await el("el.setAttribute('field-of-view', '60deg')");
+    await settled(page, 'v0');
+    expect(await el('return el.stage.camera.fov')).toBe(60);
+    const wide = ink(await shot(page, 'v0'));
+    expect(wide, `model pixels at 60deg ${wide}, at 30deg ${narrow}`).toBeLessThan(narrow * 0.6);
+
+    const start = await orbit();
+    expect(start.text).toMatch(/^-?[\d.]+deg [\d.]+deg [\d.]+m$/);
+    await page.evaluate(() => {
+      window.events = [];
+      document.querySelector('#v0')!.addEventListener('camera-change', (e) => {
+        window.events.push({
+          type: 'camera-change',
+          detail: (e as CustomEvent).detail,
+          frames: 0,
+          painted: 0,
+        });
+      });
+    });
+    // The wheel does nothing with disable-zoom; a drag turns the camera, as the user's doing.
+    const box = (await page.locator('#v0').boundingBox())!;
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    await page.mouse.wheel(0, -400);
+    await page.waitForTimeout(300);
+    expect((await orbit()).radius).toBeCloseTo(start.radius, 3);
+    await page.mouse.down();
+    await page.mouse.move(box.x + box.width / 2 + 60, box.y + box.height / 2, { steps: 6 });
+    await page.mouse.up();
+    await page.waitForTimeout(300);
+    const dragged = await orbit();
+    expect(Math.abs(dragged.theta - start.theta)).toBeGreaterThan(0.2);
+    const sources = await page.evaluate(() =>
+      window.events.map((e) => (e.detail as { source: string }).source),
+    );
+    expect(sources.length).toBeGreaterThan(0);
+    expect(sources).toContain('user-interaction');
+    // Zoom again once allowed.
+    await el("el.removeAttribute('disable-zoom')");
+    await page.mouse.wheel(0, -400);
+    await page.waitForTimeout(500);
+    expect((await orbit()).radius).toBeLessThan(dragged.radius * 0.98);
+
+    // Auto-rotation at 180deg a second: the camera turns by itself, and says so.
+    await page.evaluate(() => {
+      window.events = [];
+    });
+    await el(
+      "el.setAttribute('rotation-per-second', '180deg'); el.setAttribute('auto-rotate', '')",
+    );
+    const before = await orbit();
+    await page.waitForTimeout(1000);
+    const after = await orbit();
+    const turned = Math.abs(
+      Math.atan2(Math.sin(after.theta - before.theta), Math.cos(after.theta - before.theta)),
+    );
+    expect(turned, `turned ${turned} rad in a second`).toBeGreaterThan(0.5);
+    expect(
+      await page.evaluate(() => window.events.map((e) => (e.detail as { source: string }).source)),
+    ).toContain('automatic');
+    // A bad value: one warning, the default kept.
+    await el("el.setAttribute('field-of-view', 'wide')");
+    await settled(page, 'v0');
+    expect(await el('return el.stage.camera.fov')).toBe(40);
+    expect(warnings.filter((w) => w.includes('field-of-view="wide"'))).toHaveLength(1);
+  });
+
   test('a 404 src gives progress 0 then error LOAD_FAILED, to listeners added after it went in', async ({
     page,
   }) => {

@@ -3,7 +3,9 @@ import {
   OBSERVED_ATTRIBUTES,
   parseBackground,
   parseCameraOrbit,
+  parseFieldOfView,
   parseLoading,
+  parseRotationPerSecond,
   parseSpeed,
   settingsFromAttributes,
 } from '../../src/element/attributes.js';
@@ -156,5 +158,36 @@ describe('element attribute values', () => {
     expect(parseLoading('LAZY')).toBe('lazy');
     expect(parseLoading(null)).toBe('eager');
     expect(parseLoading('soon')).toBe('eager');
+  });
+});
+
+describe("model-viewer's camera attributes", () => {
+  it('reads field-of-view as an angle in (0, 180) degrees, else warns and keeps the default', () => {
+    const warnings: string[] = [];
+    const warn = (m: string) => warnings.push(m);
+    expect(parseFieldOfView('30deg', warn)).toBe(30);
+    expect(parseFieldOfView('45', warn)).toBe(45);
+    expect(parseFieldOfView('0.5rad', warn)).toBeCloseTo(28.6479, 3);
+    expect(parseFieldOfView('auto', warn)).toBeUndefined();
+    expect(parseFieldOfView(null, warn)).toBeUndefined();
+    expect(warnings).toEqual([]);
+    for (const bad of ['0deg', '180deg', 'wide', '-10deg']) {
+      expect(parseFieldOfView(bad, warn), bad).toBeUndefined();
+    }
+    expect(warnings).toHaveLength(4);
+    expect(warnings[2]).toMatch(/field-of-view="wide" ignored/);
+  });
+
+  it('reads rotation-per-second in degrees a second (12 by default)', () => {
+    const warnings: string[] = [];
+    const warn = (m: string) => warnings.push(m);
+    expect(parseRotationPerSecond(null, warn)).toBe(12);
+    expect(parseRotationPerSecond('90deg', warn)).toBeCloseTo(90, 9);
+    expect(parseRotationPerSecond('-30', warn)).toBeCloseTo(-30, 9);
+    expect(parseRotationPerSecond(`${Math.PI}rad`, warn)).toBeCloseTo(180, 9);
+    expect(warnings).toEqual([]);
+    expect(parseRotationPerSecond('fast', warn)).toBe(12);
+    expect(parseRotationPerSecond('2000deg', warn)).toBe(12);
+    expect(warnings).toHaveLength(2);
   });
 });
