@@ -6,7 +6,6 @@ precision highp float;
 precision highp int;
 
 uniform vec3 lineColor;
-uniform float opacity;
 // OUTLINE_PENCIL: pencil strokes; OUTLINE_ID: the ID pass of the SVG export, the edge's number
 // + idBase + 1 as 24-bit RGB, no blending. Defines, not uniforms: a CPU rasteriser (SwiftShader)
 // runs both sides of a branch on a uniform.
@@ -19,7 +18,6 @@ flat in float vLength;
 flat in vec2 vRadius;
 flat in int vEdge;
 in float vAlong;
-flat in float vObjectLength;
 
 float outlineHash(vec2 p) {
   return fract(sin(dot(p, vec2(127.1, 311.7)) + seed * 17.17) * 43758.5453);
@@ -71,5 +69,5 @@ void main() {
 #endif
   if (coverage <= 0.0) discard;
   // lineColor is in the output's colour space already (OutlineMesh.onBeforeRender).
-  gl_FragColor = vec4(lineColor, coverage * opacity);
+  gl_FragColor = vec4(lineColor, coverage);
 }

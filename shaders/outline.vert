@@ -40,9 +40,8 @@ flat out float vLength;
 flat out vec2 vRadius;
 flat out int vEdge;
 // Pencil: distance along the edge in model units (perspective-correct: strokes stay on the
-// model), and the edge's length in model units.
+// model).
 out float vAlong;
-flat out float vObjectLength;
 
 float md3Hash(float n) {
   return fract(sin(n * 12.9898 + seed * 78.233) * 43758.5453);
@@ -112,7 +111,6 @@ void main() {
   vLength = run0 + length_ + run1;
   vRadius = vec2(r0, r1);
   float objectLength = length(mb - ma);
-  vObjectLength = objectLength;
 
   // The quad: the segment lengthened by the larger radius at each end and as wide, plus the
   // antialiased border (coverage ends half a pixel out; a hairline is 1.25 px, outline.frag).

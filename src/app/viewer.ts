@@ -4,7 +4,7 @@
  */
 import { type Box3, Color, WebGLRenderer } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { type OutlineSVG, outlineSVG } from '../three/outline-svg.js';
+import type { OutlineSVG } from '../three/outline-svg.js';
 import { renderToBlob } from '../three/snapshot.js';
 import type { Settings } from '../view/settings.js';
 import { Stage } from '../view/stage.js';
@@ -78,10 +78,6 @@ export class Viewer extends Stage {
   /** The visible outline of the view as SVG, at the canvas's size (or `width` x `height`). */
   svg(width?: number, height?: number): OutlineSVG {
     const canvas = this.renderer.domElement;
-    return outlineSVG(this.renderer, this.scene, this.camera, {
-      width: width ?? canvas.width,
-      height: height ?? canvas.height,
-      title: this.shown?.label ?? 'md3-toon',
-    });
+    return this.outlineSVG(this.renderer, width ?? canvas.width, height ?? canvas.height);
   }
 }

@@ -17,7 +17,6 @@ import type { AnimationName } from '../formats/animation.js';
 import type { Catalogue } from '../formats/catalogue.js';
 import { MD3ToonError, type MD3ToonErrorCategory, messageOf } from '../formats/error.js';
 import type { ContentDiagnostic } from '../three/content.js';
-import { outlineSVG } from '../three/outline-svg.js';
 import { renderToBlob, type SnapshotOptions } from '../three/snapshot.js';
 import { sourcesToTry } from '../view/first.js';
 import {
@@ -530,11 +529,11 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     const shared = this.#shared;
     if (!shared || shared.contextLost) throw new Error('md3-viewer: no WebGL context to draw with');
     if (!this.stage.shown) throw new Error('md3-viewer: nothing loaded to draw the outline of');
-    return outlineSVG(shared.renderer, this.stage.scene, this.stage.camera, {
-      width: options.width ?? this.canvas.width,
-      height: options.height ?? this.canvas.height,
-      title: this.stage.shown.label,
-    }).svg;
+    return this.stage.outlineSVG(
+      shared.renderer,
+      options.width ?? this.canvas.width,
+      options.height ?? this.canvas.height,
+    ).svg;
   }
 
   /**

@@ -150,6 +150,9 @@ export class MD3SurfaceObject extends Object3D {
     this.#sketch = sketch;
     this.#lightSpace = options.light?.lightSpace ?? 'world';
     this.look = options.look?.(surface);
+    // The surface's flat colour: the texture's average, or a clear one when it has none.
+    const flatColor =
+      this.look?.color ?? options.fallbackColor ?? MD3_OBJECT_DEFAULTS.fallbackColor;
     const computed = (options.normals ?? MD3_OBJECT_DEFAULTS.normals) === 'computed';
     const mode = options.outline?.mode ?? 'backface';
     const blended = this.look?.transparency === 'blend' && !sketch;
@@ -177,11 +180,10 @@ export class MD3SurfaceObject extends Object3D {
       });
     } else {
       const look = this.look;
-      const color = look?.color ?? options.fallbackColor ?? MD3_OBJECT_DEFAULTS.fallbackColor;
       const textured =
         (options.colorMode ?? MD3_OBJECT_DEFAULTS.colorMode) === 'texture' && look?.map;
       const ramp = createRampTexture(
-        buildRamp(textured ? [1, 1, 1] : color, options.ramp),
+        buildRamp(textured ? [1, 1, 1] : flatColor, options.ramp),
         options.ramp?.size ?? 256,
       );
       material = createCelMaterial(this.frame, {
@@ -220,11 +222,7 @@ export class MD3SurfaceObject extends Object3D {
         ...(o?.colorFrom === 'ramp'
           ? {
               color: new Color().setRGB(
-                ...darkestTone(
-                  this.look?.color ?? options.fallbackColor ?? MD3_OBJECT_DEFAULTS.fallbackColor,
-                  options.ramp,
-                  o.rampFactor ?? 0.5,
-                ),
+                ...darkestTone(flatColor, options.ramp, o.rampFactor ?? 0.5),
                 SRGBColorSpace,
               ),
             }

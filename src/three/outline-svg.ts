@@ -16,7 +16,6 @@ import {
   Mesh,
   NoBlending,
   type Object3D,
-  type PerspectiveCamera,
   type Scene,
   Vector3,
   type WebGLRenderer,
@@ -31,7 +30,7 @@ import {
   visibleSpans,
 } from '../geometry/visible-lines.js';
 import { depthRange, OutlineMesh } from './outline.js';
-import { MAX_SNAPSHOT_SIZE } from './snapshot.js';
+import { pictureSize, withAspect } from './snapshot.js';
 
 export interface OutlinePassOptions {
   /** Size in device pixels (default: the renderer's drawing buffer). */
@@ -51,21 +50,6 @@ export function outlineMeshes(root: Object3D): OutlineMesh[] {
   return found;
 }
 
-function sizeOf(renderer: WebGLRenderer, options: OutlinePassOptions): [number, number] {
-  const canvas = renderer.domElement;
-  const w = Math.round(options.width ?? canvas.width);
-  const h = Math.round(options.height ?? canvas.height);
-  for (const [name, v] of [
-    ['width', w],
-    ['height', h],
-  ] as const) {
-    if (!(v >= 1 && v <= MAX_SNAPSHOT_SIZE)) {
-      throw new RangeError(`outline: ${name} ${v} is not in 1..${MAX_SNAPSHOT_SIZE}`);
-    }
-  }
-  return [w, h];
-}
-
 /**
  * Draws the outline alone into an offscreen `width` x `height` target and reads it back (RGBA
  * bytes, rows bottom to top as WebGL gives them): the surfaces write depth only, so lines are
@@ -81,23 +65,22 @@ export function renderOutlinePass(
   kind: OutlinePassKind,
   options: OutlinePassOptions = {},
 ): { pixels: Uint8Array; width: number; height: number; meshes: OutlineMesh[] } {
-  const [w, h] = sizeOf(renderer, options);
+  const canvas = renderer.domElement;
+  const [w, h] = pictureSize(
+    options.width ?? canvas.width,
+    options.height ?? canvas.height,
+    'outline',
+  );
   const meshes = outlineMeshes(scene);
   const target = new WebGLRenderTarget(w, h);
   const background = scene.background;
   const previousTarget = renderer.getRenderTarget();
   const clearColor = renderer.getClearColor(new Color());
   const clearAlpha = renderer.getClearAlpha();
-  const perspective = 'isPerspectiveCamera' in camera ? (camera as PerspectiveCamera) : undefined;
-  const aspect = perspective?.aspect;
   const hidden: Material[] = [];
   const restore: (() => void)[] = [];
   try {
     scene.background = null;
-    if (perspective) {
-      perspective.aspect = w / h;
-      perspective.updateProjectionMatrix();
-    }
     // Every other material writes depth only.
     scene.traverse((o) => {
       if (!(o instanceof Mesh) || o instanceof OutlineMesh) return;
@@ -134,7 +117,7 @@ export function renderOutlinePass(
     renderer.setRenderTarget(target);
     renderer.setClearColor(0x000000, 0);
     renderer.clear();
-    renderer.render(scene, camera);
+    withAspect(camera, w / h, () => renderer.render(scene, camera));
     const pixels = new Uint8Array(w * h * 4);
     renderer.readRenderTargetPixels(target, 0, 0, w, h, pixels);
     return { pixels, width: w, height: h, meshes };
@@ -144,10 +127,6 @@ export function renderOutlinePass(
     renderer.setRenderTarget(previousTarget);
     renderer.setClearColor(clearColor, clearAlpha);
     scene.background = background;
-    if (perspective && aspect !== undefined) {
-      perspective.aspect = aspect;
-      perspective.updateProjectionMatrix();
-    }
     target.dispose();
   }
 }
@@ -267,21 +246,9 @@ export function outlineSVG(
   const pass = renderOutlinePass(renderer, scene, camera, 'ids', options);
   const { width, height } = pass;
   const ratio = options.pixelRatio ?? renderer.getPixelRatio();
-  const perspective = 'isPerspectiveCamera' in camera ? (camera as PerspectiveCamera) : undefined;
-  const aspect = perspective?.aspect;
-  let edges: ScreenEdge[];
-  try {
-    if (perspective) {
-      perspective.aspect = width / height;
-      perspective.updateProjectionMatrix();
-    }
-    edges = screenEdges(pass.meshes, camera, width, height, ratio);
-  } finally {
-    if (perspective && aspect !== undefined) {
-      perspective.aspect = aspect;
-      perspective.updateProjectionMatrix();
-    }
-  }
+  const edges = withAspect(camera, width / height, () =>
+    screenEdges(pass.meshes, camera, width, height, ratio),
+  );
   const ids = nearestEdgeIds(pass.pixels, width, height, edges);
   const spans = visibleSpans(ids, width, height, edges, { sideRatio: 0.6 }).filter((span) => {
     // An edge that runs into the model from the rim shows only its round end there, on both

@@ -221,7 +221,6 @@ export class OutlineMesh extends Mesh<BufferGeometry, ShaderMaterial> {
         viewport: { value: new Vector4(0, 0, 1, 1) },
         lineWidth: { value: o.width },
         lineColor: { value: new Color(o.color) },
-        opacity: { value: 1 },
         edgeClasses: { value: edgeClassBits(classes) },
         doubleSided: { value: o.doubleSided },
         depthRange: { value: new Vector2(0, 1) },

@@ -27,6 +27,45 @@ export interface SnapshotOptions {
 export const MAX_SNAPSHOT_SIZE = 8192;
 
 /**
+ * `width` x `height` rounded to whole pixels, for an offscreen picture.
+ * @throws RangeError (`what: width 0 is not in 1..8192`) for a side outside 1..8192
+ */
+export function pictureSize(width: number, height: number, what: string): [number, number] {
+  const w = Math.round(width);
+  const h = Math.round(height);
+  for (const [name, v] of [
+    ['width', w],
+    ['height', h],
+  ] as const) {
+    if (!(v >= 1 && v <= MAX_SNAPSHOT_SIZE)) {
+      throw new RangeError(`${what}: ${name} ${v} is not in 1..${MAX_SNAPSHOT_SIZE}`);
+    }
+  }
+  return [w, h];
+}
+
+/**
+ * Runs `body` with a perspective `camera`'s aspect set to `aspect` (its projection updated),
+ * then puts the camera's own back; any other camera runs `body` as it is.
+ */
+export function withAspect<T>(camera: Camera, aspect: number, body: () => T): T {
+  const perspective = 'isPerspectiveCamera' in camera ? (camera as PerspectiveCamera) : undefined;
+  const own = perspective?.aspect;
+  try {
+    if (perspective) {
+      perspective.aspect = aspect;
+      perspective.updateProjectionMatrix();
+    }
+    return body();
+  } finally {
+    if (perspective && own !== undefined) {
+      perspective.aspect = own;
+      perspective.updateProjectionMatrix();
+    }
+  }
+}
+
+/**
  * Draws `scene` from `camera` into a `width` x `height` multisampled target and encodes it.
  * The camera's aspect is the picture's while it draws, then restored, as are the renderer's
  * target and clear colour and the scene's background.
@@ -39,16 +78,7 @@ export async function renderToBlob(
   camera: PerspectiveCamera | Camera,
   options: SnapshotOptions & { width: number; height: number },
 ): Promise<Blob> {
-  const w = Math.round(options.width);
-  const h = Math.round(options.height);
-  for (const [name, v] of [
-    ['width', w],
-    ['height', h],
-  ] as const) {
-    if (!(v >= 1 && v <= MAX_SNAPSHOT_SIZE)) {
-      throw new RangeError(`snapshot: ${name} ${v} is not in 1..${MAX_SNAPSHOT_SIZE}`);
-    }
-  }
+  const [w, h] = pictureSize(options.width, options.height, 'snapshot');
   const transparent = options.transparent ?? false;
   const target = new WebGLRenderTarget(w, h, { samples: 4, colorSpace: SRGBColorSpace });
   const background = scene.background;

@@ -15,6 +15,7 @@ import {
   PerspectiveCamera,
   Scene,
   Vector3,
+  type WebGLRenderer,
 } from 'three';
 import type { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { AnimationName } from '../formats/animation.js';
@@ -23,6 +24,7 @@ import { messageOf } from '../formats/error.js';
 import type { MD3Model } from '../formats/md3/types.js';
 import type { ContentCache, ContentDiagnostic } from '../three/content.js';
 import { MD3Object, type MD3ObjectOptions } from '../three/md3-object.js';
+import { type OutlineSVG, outlineSVG } from '../three/outline-svg.js';
 import { loadModel, loadPlayer, type MD3Player } from '../three/player.js';
 import { createDefaultSketchTexture } from '../three/sketch-texture.js';
 import { SETTING_DEFAULTS, type Settings } from './settings.js';
@@ -364,6 +366,19 @@ export class Stage {
       else o.frame = (this.time / 100) % Math.max(1, o.numFrames - 1);
       snap(o);
     }
+  }
+
+  /**
+   * The outline's visible lines as drawn by `renderer` (the page's, or the element's shared
+   * one), `width` x `height` device pixels, as SVG: what *Save SVG*, `toSVG()` and
+   * `render --out x.svg` write.
+   */
+  outlineSVG(renderer: WebGLRenderer, width: number, height: number): OutlineSVG {
+    return outlineSVG(renderer, this.scene, this.camera, {
+      width,
+      height,
+      title: this.shown?.label ?? 'md3-toon',
+    });
   }
 
   /**
