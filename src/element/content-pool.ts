@@ -62,6 +62,8 @@ export class ContentPool {
         settled: false,
         loading: loadFromURL(archive ? url.href : src, {
           skin: options.skin,
+          // A pack read by ranges fetches ahead what this first element shows.
+          ...(archive ? { readAhead: inside } : {}),
           signal: abort.signal,
           ...(options.budget ? { budget: options.budget } : {}),
           onProgress: (fraction) => {

@@ -87,6 +87,26 @@ interface EntryMeta {
   readonly flags: number;
 }
 
+/** Bytes of an archive from offset `base` on. */
+interface Window {
+  readonly bytes: Uint8Array;
+  readonly view: DataView;
+  readonly base: number;
+}
+
+function windowOf(bytes: Uint8Array, base: number): Window {
+  return { bytes, view: new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength), base };
+}
+
+function tailWindow(tail: Uint8Array, archiveSize: number): Window {
+  if (!Number.isSafeInteger(archiveSize) || archiveSize < tail.length) {
+    throw new RangeError(
+      `pk3: archiveSize ${archiveSize} must be a whole number of bytes, at least the tail's ${tail.length}`,
+    );
+  }
+  return windowOf(tail, archiveSize - tail.length);
+}
+
 /**
  * A PK3 archive opened over a byte buffer, which it keeps and never copies or modifies.
  *
@@ -98,25 +118,25 @@ interface EntryMeta {
 export class PK3Archive {
   /** Files and directories in central directory order, duplicates included. */
   readonly entries: readonly PK3Entry[];
-  readonly #bytes: Uint8Array;
-  readonly #view: DataView;
+  /** The archive's bytes held: all of them, or (opened by {@link openTail}) its tail. */
+  readonly #window: Window;
   readonly #limits: Required<PK3Options>;
   readonly #centralOffset: number;
   readonly #byPath: Map<string, PK3Entry>;
   readonly #meta: Map<PK3Entry, EntryMeta>;
+  /** Every entry's local header offset and the central directory's, sorted (for spans). */
+  #starts: Float64Array | undefined;
   #bytesInflated = 0;
   readonly #failed = new Map<PK3Entry, PK3Error>();
 
   private constructor(
-    bytes: Uint8Array,
-    view: DataView,
+    window: Window,
     limits: Required<PK3Options>,
     centralOffset: number,
     entries: PK3Entry[],
     meta: Map<PK3Entry, EntryMeta>,
   ) {
-    this.#bytes = bytes;
-    this.#view = view;
+    this.#window = window;
     this.#limits = limits;
     this.#centralOffset = centralOffset;
     this.entries = Object.freeze(entries);
@@ -131,18 +151,87 @@ export class PK3Archive {
    * non-negative number.
    */
   static open(bytes: Uint8Array, options: PK3Options = {}): PK3Archive {
+    return PK3Archive.#open(windowOf(bytes, 0), options);
+  }
+
+  /**
+   * Where the central directory of an archive of `archiveSize` bytes starts, from its last
+   * `tail.length` bytes (at least the EOCD record): what a reader by HTTP range must fetch from
+   * to {@link openTail} it.
+   *
+   * @throws {@link PK3Error} when the tail holds no valid EOCD record
+   */
+  static directoryStart(tail: Uint8Array, archiveSize: number, options: PK3Options = {}): number {
+    const window = tailWindow(tail, archiveSize);
+    const eocd = findEocd(tail, window.view);
+    return readEocd(window.view, eocd, resolveLimits(options).maxEntries, window.base).offset;
+  }
+
+  /**
+   * Opens an archive of `archiveSize` bytes from its tail, the central directory included (see
+   * {@link directoryStart}), as a reader by HTTP range does: the entries are listed at once, and
+   * each is read with the bytes of its {@link span}, fetched by the caller, given to
+   * {@link read}. Checks as {@link open} does.
+   *
+   * @throws {@link PK3Error} `TRUNCATED` when the tail starts after the central directory
+   */
+  static openTail(tail: Uint8Array, archiveSize: number, options: PK3Options = {}): PK3Archive {
+    return PK3Archive.#open(tailWindow(tail, archiveSize), options);
+  }
+
+  static #open(window: Window, options: PK3Options): PK3Archive {
     const limits = resolveLimits(options);
-    const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+    const { bytes, view, base } = window;
     const eocd = findEocd(bytes, view);
-    const dir = readEocd(view, eocd, limits.maxEntries);
+    const dir = readEocd(view, eocd, limits.maxEntries, base);
+    if (dir.offset < base) {
+      throw new PK3Error(
+        'TRUNCATED',
+        `the central directory starts at offset ${hex(dir.offset)}, before the bytes read (from ${hex(base)})`,
+        { offset: dir.offset },
+      );
+    }
     const entries: PK3Entry[] = [];
     const meta = new Map<PK3Entry, EntryMeta>();
-    for (const header of readCentralDirectory(bytes, view, dir)) {
+    for (const header of readCentralDirectory(bytes, view, dir, base)) {
       const entry = toEntry(header);
       entries.push(entry);
       meta.set(entry, { flags: header.flags });
     }
-    return new PK3Archive(bytes, view, limits, dir.offset, entries, meta);
+    return new PK3Archive(window, limits, dir.offset, entries, meta);
+  }
+
+  /** True when only the archive's tail is held ({@link openTail}): reads need their spans. */
+  get partial(): boolean {
+    return this.#window.base > 0;
+  }
+
+  /**
+   * The byte range `[start, end)` of the archive that holds an entry's local header and data:
+   * from its local header to the next one (or to the central directory). A reader by range
+   * fetches it and gives it to {@link read}.
+   */
+  span(pathOrEntry: string | PK3Entry): { start: number; end: number } {
+    const entry = this.#resolve(pathOrEntry);
+    if (this.#starts === undefined) {
+      const starts = new Float64Array(this.entries.length + 1);
+      this.entries.forEach((e, i) => {
+        starts[i] = e.localHeaderOffset;
+      });
+      starts[this.entries.length] = this.#centralOffset;
+      this.#starts = starts.sort();
+    }
+    const starts = this.#starts;
+    const start = entry.localHeaderOffset;
+    // The first start past this one (entries may share an offset only in a hostile archive).
+    let lo = 0;
+    let hi = starts.length - 1;
+    while (lo < hi) {
+      const mid = (lo + hi) >> 1;
+      if (starts[mid] <= start) lo = mid + 1;
+      else hi = mid;
+    }
+    return { start, end: Math.max(start, starts[lo]) };
   }
 
   /**
@@ -184,22 +273,25 @@ export class PK3Archive {
 
   /**
    * Inflates an entry now and returns its bytes in a new buffer, after checking its local header,
-   * its length against the declared size and its CRC-32.
+   * its length against the declared size and its CRC-32. An archive opened by {@link openTail}
+   * reads from `span`, the bytes of the entry's {@link span} (`TRUNCATED` without them).
    */
-  read(pathOrEntry: string | PK3Entry): Uint8Array {
+  read(pathOrEntry: string | PK3Entry, span?: Uint8Array): Uint8Array {
     const entry = this.#resolve(pathOrEntry);
     // An entry's bytes never change: one that failed fails again, at no cost the second time.
     const failed = this.#failed.get(entry);
     if (failed !== undefined) throw failed;
+    const window = span === undefined ? this.#window : windowOf(span, entry.localHeaderOffset);
     let inflating = false;
     try {
-      const data = this.#extract(entry, () => {
+      const data = this.#extract(entry, window, () => {
         inflating = true;
       });
       this.#bytesInflated += data.length;
       return data;
     } catch (error) {
-      if (error instanceof PK3Error && error.code !== 'TOTAL_LIMIT') {
+      // Past the limit, or bytes not given (a span): the entry itself may be sound.
+      if (error instanceof PK3Error && error.code !== 'TOTAL_LIMIT' && error.code !== 'TRUNCATED') {
         this.#failed.set(entry, error);
         // A stream inflated and then refused (corrupt, too long, a bad CRC) cost its work too.
         if (inflating) this.#bytesInflated += entry.size;
@@ -235,7 +327,7 @@ export class PK3Archive {
     return entry;
   }
 
-  #extract(entry: PK3Entry, inflating: () => void): Uint8Array {
+  #extract(entry: PK3Entry, window: Window, inflating: () => void): Uint8Array {
     const { flags } = this.#meta.get(entry)!;
     const at = entry.localHeaderOffset;
     const fail = (code: PK3ErrorCode, message: string, offset = at): PK3Error =>
@@ -277,8 +369,11 @@ export class PK3Archive {
       );
     }
 
-    const start = this.#checkLocalHeader(entry, flags, fail, where);
-    const data = this.#bytes.subarray(start, start + entry.compressedSize);
+    const start = this.#checkLocalHeader(entry, flags, window, fail, where);
+    const data = window.bytes.subarray(
+      start - window.base,
+      start - window.base + entry.compressedSize,
+    );
     inflating();
     let out: Uint8Array;
     if (entry.method === METHOD_STORED) {
@@ -312,12 +407,17 @@ export class PK3Archive {
   #checkLocalHeader(
     entry: PK3Entry,
     centralFlags: number,
+    window: Window,
     fail: (code: PK3ErrorCode, message: string, offset?: number) => PK3Error,
     where: string,
   ): number {
-    const view = this.#view;
-    const at = entry.localHeaderOffset;
-    // open() checked that the header and data fit before the central directory.
+    const { view, base } = window;
+    const at = entry.localHeaderOffset - base;
+    // open() checked that the header and data fit before the central directory; a span or a
+    // tail may not hold them.
+    if (at < 0 || at + LOCAL_HEADER_SIZE > window.bytes.length) {
+      throw fail('TRUNCATED', `the local header is not among the bytes read ${where}`);
+    }
     if (view.getUint32(at, true) !== LOCAL_SIGNATURE) {
       throw fail('BAD_LOCAL_HEADER', `no local header signature ${where}`);
     }
@@ -343,13 +443,13 @@ export class PK3Archive {
           throw fail(
             'BAD_LOCAL_HEADER',
             `local header says ${label} ${local}, central directory says ${central} ${where}`,
-            at + field,
+            base + at + field,
           );
         }
       }
     }
     const start =
-      at +
+      entry.localHeaderOffset +
       LOCAL_HEADER_SIZE +
       view.getUint16(at + LOCAL.nameLength, true) +
       view.getUint16(at + LOCAL.extraLength, true);
@@ -359,6 +459,9 @@ export class PK3Archive {
         `${entry.compressedSize} bytes of data from offset ${hex(start)} run into the central ` +
           `directory at ${hex(this.#centralOffset)} ${where}`,
       );
+    }
+    if (start + entry.compressedSize > base + window.bytes.length) {
+      throw fail('TRUNCATED', `the entry's data is not among the bytes read ${where}`);
     }
     return start;
   }

@@ -120,8 +120,19 @@ export interface FileLookup {
   has(path: string): boolean;
 }
 
+/**
+ * Reads the bytes `[start, end)` of an archive that is not held whole (an HTTP range request,
+ * say); may give more than asked only when it starts at `start`.
+ */
+export type RangeReader = (start: number, end: number) => Promise<Uint8Array>;
+
 type Item =
-  | { readonly kind: 'entry'; readonly archive: PK3Archive; readonly entry: PK3Entry }
+  | {
+      readonly kind: 'entry';
+      readonly archive: PK3Archive;
+      readonly entry: PK3Entry;
+      readonly readRange?: RangeReader | undefined;
+    }
   | { readonly kind: 'file'; readonly file: VFSFile };
 
 /** One layer of the search path: an archive, a .pk3dir folder, or a batch's loose files. */
@@ -190,6 +201,19 @@ export class VirtualFS implements FileLookup {
   addPK3(bytes: Uint8Array, label = 'archive.pk3', options?: PK3Options): void {
     const archive = openPK3(bytes, options);
     this.#batches.push({ mounts: [archiveMount(archive, label)] });
+    this.#index = undefined;
+    this.#generation++;
+  }
+
+  /**
+   * Mounts an archive opened from its tail ({@link PK3Archive.openTail}, by a reader that
+   * fetches HTTP ranges) over everything added so far: each entry read fetches only its
+   * {@link PK3Archive.span} with `readRange`, after the budget allows it.
+   *
+   * @param label - what {@link sourceOf} reports for its files
+   */
+  addPartialPK3(archive: PK3Archive, readRange: RangeReader, label = 'archive.pk3'): void {
+    this.#batches.push({ mounts: [archiveMount(archive, label, readRange)] });
     this.#index = undefined;
     this.#generation++;
   }
@@ -296,7 +320,14 @@ export class VirtualFS implements FileLookup {
     if (item.archive.failure(item.entry) === undefined) {
       this.budget.charge('inflated', item.entry.size, path);
     }
-    const data = item.archive.read(item.entry);
+    const { archive, entry, readRange } = item;
+    let data: Uint8Array;
+    if (readRange !== undefined && archive.partial && archive.failure(entry) === undefined) {
+      const { start, end } = archive.span(entry);
+      data = archive.read(entry, await readRange(start, end));
+    } else {
+      data = archive.read(entry);
+    }
     this.#inflated++;
     this.#bytesInflated += data.length;
     return data;
@@ -416,11 +447,13 @@ function classify(files: Iterable<VFSFile>): {
   return { loose, layers, count };
 }
 
-function archiveMount(archive: PK3Archive, label: string): Mount {
+function archiveMount(archive: PK3Archive, label: string, readRange?: RangeReader): Mount {
   return {
     label,
     items: new Map(
-      archive.list().map((entry) => [entry.path, { kind: 'entry', archive, entry }] as const),
+      archive
+        .list()
+        .map((entry) => [entry.path, { kind: 'entry', archive, entry, readRange }] as const),
     ),
   };
 }

@@ -113,43 +113,53 @@ export function findEocd(bytes: Uint8Array, view: DataView): number {
   throw new PK3Error('NOT_ZIP', 'not a zip archive: no end-of-central-directory record');
 }
 
-export function readEocd(view: DataView, eocd: number, maxEntries: number): CentralDirectory {
+/**
+ * Reads and checks the EOCD record at `eocd` in `view`, which holds the archive's bytes from
+ * offset `base` on (0: the whole archive; more: only its tail, read by range).
+ */
+export function readEocd(
+  view: DataView,
+  eocd: number,
+  maxEntries: number,
+  base = 0,
+): CentralDirectory {
   const u16 = (field: number): number => view.getUint16(eocd + field, true);
   const u32 = (field: number): number => view.getUint32(eocd + field, true);
   const count = u16(EOCD.entries);
   const size = u32(EOCD.centralSize);
   const offset = u32(EOCD.centralOffset);
-  const at = ` (end-of-central-directory record at offset ${hex(eocd)})`;
+  const record = base + eocd;
+  const at = ` (end-of-central-directory record at offset ${hex(record)})`;
   const hasLocator =
     eocd >= ZIP64_LOCATOR_SIZE &&
     view.getUint32(eocd - ZIP64_LOCATOR_SIZE, true) === ZIP64_LOCATOR_SIGNATURE;
   if (hasLocator || size === ZIP64_MARKER_32 || offset === ZIP64_MARKER_32) {
-    throw new PK3Error('ZIP64', `zip64 not supported${at}`, { offset: eocd });
+    throw new PK3Error('ZIP64', `zip64 not supported${at}`, { offset: record });
   }
   if (u16(EOCD.disk) !== 0 || u16(EOCD.centralDisk) !== 0 || u16(EOCD.entriesOnDisk) !== count) {
     throw new PK3Error('BAD_CENTRAL_DIRECTORY', `multi-disk archives are not supported${at}`, {
-      offset: eocd,
+      offset: record,
     });
   }
   if (count > maxEntries) {
     throw new PK3Error(
       'TOO_MANY_ENTRIES',
       `${count} entries, over the maxEntries limit of ${maxEntries}${at}`,
-      { offset: eocd },
+      { offset: record },
     );
   }
-  if (offset + size > eocd) {
+  if (offset + size > record) {
     throw new PK3Error(
       'BAD_CENTRAL_DIRECTORY',
       `central directory (${size} bytes at offset ${hex(offset)}) runs past the end record${at}`,
-      { offset: eocd },
+      { offset: record },
     );
   }
   if (count * CENTRAL_HEADER_SIZE > size) {
     throw new PK3Error(
       'BAD_CENTRAL_DIRECTORY',
       `${count} entries cannot fit in a central directory of ${size} bytes${at}`,
-      { offset: eocd },
+      { offset: record },
     );
   }
   return { offset, size, count };
@@ -159,20 +169,22 @@ const utf8 = new TextDecoder('utf-8');
 
 /**
  * Reads and checks the `dir.count` headers of the central directory, which must fill it exactly,
- * each with its local header and data lying before it.
+ * each with its local header and data lying before it. `bytes` (and `view`) hold the archive from
+ * offset `base` on, the central directory included.
  */
 export function readCentralDirectory(
   bytes: Uint8Array,
   view: DataView,
   dir: CentralDirectory,
+  base = 0,
 ): CentralHeader[] {
-  const end = dir.offset + dir.size;
+  const end = dir.offset - base + dir.size;
   const headers: CentralHeader[] = [];
-  let pos = dir.offset;
+  let pos = dir.offset - base;
   for (let i = 0; i < dir.count; i++) {
     const bad = (message: string, code: PK3ErrorCode = 'BAD_CENTRAL_DIRECTORY'): PK3Error =>
-      new PK3Error(code, `central directory entry #${i} at offset ${hex(pos)}: ${message}`, {
-        offset: pos,
+      new PK3Error(code, `central directory entry #${i} at offset ${hex(base + pos)}: ${message}`, {
+        offset: base + pos,
       });
     if (pos + CENTRAL_HEADER_SIZE > end) throw bad('runs past the end of the central directory');
     if (view.getUint32(pos, true) !== CENTRAL_SIGNATURE) throw bad('no header signature');
@@ -222,8 +234,8 @@ export function readCentralDirectory(
   if (pos !== end) {
     throw new PK3Error(
       'BAD_CENTRAL_DIRECTORY',
-      `${dir.count} entries end at offset ${hex(pos)}, but the central directory ends at ${hex(end)}`,
-      { offset: pos },
+      `${dir.count} entries end at offset ${hex(base + pos)}, but the central directory ends at ${hex(base + end)}`,
+      { offset: base + pos },
     );
   }
   return headers;

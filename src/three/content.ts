@@ -181,7 +181,7 @@ export class ContentCache {
           return;
         }
         const material = surfaceMaterial(library, shader);
-        const path = material.imageCandidates.find((p) => this.vfs.has(p));
+        const path = this.#imageOf(material);
         if (path === undefined) {
           diagnostics.push({
             code: 'MISSING_IMAGE',
@@ -203,6 +203,26 @@ export class ContentCache {
       }),
     );
     return looks;
+  }
+
+  /**
+   * The image files {@link looks} would read for these surfaces (those that exist), without
+   * reading them: what a reader by ranges fetches ahead.
+   */
+  async imagePaths(surfaces: readonly MD3Surface[], skin: Skin | undefined): Promise<string[]> {
+    const library = await this.shaders();
+    const paths = new Set<string>();
+    for (const surface of surfaces) {
+      const shader = resolveSurfaceShader(skin, surface.name, surface.shaders[0]?.name);
+      const path =
+        shader === undefined ? undefined : this.#imageOf(surfaceMaterial(library, shader));
+      if (path !== undefined) paths.add(path);
+    }
+    return [...paths];
+  }
+
+  #imageOf(material: SurfaceMaterial): string | undefined {
+    return material.imageCandidates.find((p) => this.vfs.has(p));
   }
 
   /** Frees every texture made (the players using them must be disposed, or not drawn again). */

@@ -98,27 +98,89 @@ export class Progress {
  * @throws RemoteError `HTTP` for an error status or a failed request; BudgetError past the
  *   budget; the signal's reason when aborted
  */
-export async function fetchBytes(
-  url: string,
-  options: {
-    signal?: AbortSignal;
-    onBytes?: (done: number, total: number) => void;
-    fetch?: typeof fetch;
-    budget?: ContentBudget;
-  } = {},
-): Promise<Uint8Array> {
+export async function fetchBytes(url: string, options: FetchOptions = {}): Promise<Uint8Array> {
   const response = await request(url, options);
   return readBody(url, response, options.onBytes, options.budget);
+}
+
+/** What {@link fetchBytes} and {@link fetchRange} are given. */
+export interface FetchOptions {
+  signal?: AbortSignal;
+  onBytes?: (done: number, total: number) => void;
+  fetch?: typeof fetch;
+  budget?: ContentBudget;
+}
+
+/**
+ * The bytes `[start, end)` of `url` by an HTTP range request (`Range: bytes=start-(end-1)`, the
+ * form browsers send cross-origin without a preflight). `partial` is true when the server
+ * answered with that range (206); a server that ignores ranges answers 200 with the whole body,
+ * which is returned as it is (`partial` false). `total` is the file's size: from Content-Range
+ * (undefined where a cross-origin server does not expose it), or the whole body's length.
+ * Counted against `budget` as {@link fetchBytes}.
+ * @throws RemoteError `HTTP` for an error status, a failed request, or a 206 answer whose length
+ *   is not the range's (short only where the file ends)
+ */
+export async function fetchRange(
+  url: string,
+  start: number,
+  end: number,
+  options: FetchOptions = {},
+): Promise<{ bytes: Uint8Array; partial: boolean; total: number | undefined }> {
+  const response = await request(url, options, { range: `bytes=${start}-${end - 1}` });
+  const partial = response.status === 206;
+  // "bytes 0-99/1234": readable same-origin, or cross-origin where the server exposes it.
+  const total = /\/(\d+)\s*$/.exec(response.headers.get('content-range') ?? '')?.[1];
+  const size = total === undefined ? undefined : Number(total);
+  const bytes = await readBody(url, response, options.onBytes, options.budget);
+  const expected = Math.min(end, size ?? end) - start;
+  if (partial && bytes.length !== expected) {
+    throw new RemoteError(
+      'HTTP',
+      `asked for bytes ${start}-${end - 1}, the server answered ${bytes.length} bytes`,
+      { file: url, status: 206 },
+    );
+  }
+  return { bytes, partial, total: partial ? size : bytes.length };
+}
+
+/**
+ * The length of `url`'s body by a HEAD request, when the server gives it uncompressed; undefined
+ * when it does not say or the request fails (a server without HEAD).
+ * @throws the signal's reason when aborted
+ */
+export async function contentLength(
+  url: string,
+  options: { signal?: AbortSignal; fetch?: typeof fetch } = {},
+): Promise<number | undefined> {
+  let response: Response;
+  try {
+    response = await (options.fetch ?? fetch)(url, {
+      method: 'HEAD',
+      ...(options.signal ? { signal: options.signal } : {}),
+    });
+  } catch {
+    if (options.signal?.aborted) throw options.signal.reason;
+    return undefined;
+  }
+  await response.body?.cancel();
+  const encoding = response.headers.get('content-encoding') ?? 'identity';
+  const length = Number(response.headers.get('content-length') ?? Number.NaN);
+  return response.ok && encoding === 'identity' && Number.isSafeInteger(length)
+    ? length
+    : undefined;
 }
 
 async function request(
   url: string,
   options: { signal?: AbortSignal; fetch?: typeof fetch },
+  headers?: Record<string, string>,
 ): Promise<Response> {
   let response: Response;
   try {
     response = await (options.fetch ?? fetch)(url, {
       ...(options.signal ? { signal: options.signal } : {}),
+      ...(headers ? { headers } : {}),
     });
   } catch (error) {
     if (options.signal?.aborted) throw options.signal.reason;

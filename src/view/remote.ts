@@ -21,6 +21,7 @@ import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { decodeLatin1 } from '../formats/zip.js';
 import { ContentCache } from '../three/content.js';
 import { fetchBytes, Progress, RemoteError } from './http.js';
+import { mountRemotePK3, type RangedPK3 } from './ranged-pk3.js';
 import type { Source } from './stage.js';
 
 export {
@@ -51,6 +52,16 @@ export interface RemoteOptions {
    * counts against `download`, and the content's VirtualFS and ContentCache keep counting.
    */
   budget?: Partial<BudgetLimits>;
+  /**
+   * A `.pk3` URL: `true` (default) reads it by HTTP ranges where the server allows them (its
+   * directory, then only the files read); `false` reads it whole.
+   */
+  ranges?: boolean;
+  /**
+   * A `.pk3` read by ranges: the part after `#` whose files to fetch ahead (default: the URL's
+   * own), for a caller that picks in the archive later.
+   */
+  readAhead?: string;
 }
 
 /** What a URL gave: a source for {@link Stage.show}, and the player or model it names. */
@@ -117,8 +128,22 @@ export async function loadFromURL(
   let result: RemoteContent;
   if (/\.pk3$/i.test(pathname)) {
     const vfs = new VirtualFS({ budget });
-    vfs.addPK3(await get(url.href), pathname.slice(pathname.lastIndexOf('/') + 1));
-    result = { source: pickInArchive(new ContentCache(vfs), src, inside) };
+    const ranged = await mountRemotePK3(
+      vfs,
+      url.href,
+      pathname.slice(pathname.lastIndexOf('/') + 1),
+      {
+        ...(options.signal ? { signal: options.signal } : {}),
+        ...(options.fetch ? { fetch: options.fetch } : {}),
+        ...(options.ranges === undefined ? {} : { ranges: options.ranges }),
+        budget,
+        track: (key) => progress.track(key),
+      },
+      () => get(url.href),
+    );
+    const source = pickInArchive(new ContentCache(vfs), src, inside);
+    if (ranged) await fetchAhead(ranged, source, src, options.readAhead, options.skin ?? 'default');
+    result = { source };
   } else if (/\.md3$/i.test(pathname)) {
     result = await md3FromURL(url, pathname, get, budget);
   } else if (pathname.endsWith('/')) {
@@ -130,6 +155,64 @@ export async function loadFromURL(
   }
   progress.finish();
   return result;
+}
+
+/**
+ * Fetches ahead, from an archive read by ranges, what showing a pick reads: its models, skin,
+ * animation.cfg and the shader scripts, then the images they name (found as the loader finds
+ * them). For `other`, the part after `#` that a caller will pick instead (when the archive has
+ * it). Faults are left for the loader to report.
+ */
+async function fetchAhead(
+  ranged: RangedPK3,
+  source: RemoteContent['source'],
+  src: string,
+  other: string | undefined,
+  skinName: string,
+): Promise<void> {
+  let pick = source;
+  if (other !== undefined) {
+    try {
+      pick = pickInArchive(source.content, src, other);
+    } catch (error) {
+      if (!(error instanceof RemoteError)) throw error;
+    }
+  }
+  const { content } = pick;
+  const vfs = content.vfs;
+  const scripts = vfs.list('scripts/').filter((p) => p.endsWith('.shader'));
+  const parts: { model: string; skin?: string | undefined }[] = [];
+  const files: string[] = [];
+  if (pick.player !== undefined) {
+    const info = content.catalogue().players.find((p) => p.name === pick.player);
+    if (info === undefined) return;
+    const variant = info.skins.find((s) => s.name === skinName);
+    for (const part of PLAYER_PARTS) {
+      parts.push({ model: info.parts[part].path, skin: variant?.files[part] });
+    }
+    if (info.animationCfg !== undefined) files.push(info.animationCfg);
+  } else if (pick.model !== undefined) {
+    parts.push({ model: pick.model });
+  }
+  await ranged.prefetch([
+    ...parts.flatMap((p) => (p.skin === undefined ? [p.model] : [p.model, p.skin])),
+    ...files,
+    ...scripts,
+  ]);
+  const images = await Promise.all(
+    parts.map(async (part) => {
+      try {
+        const model = parseMD3(await vfs.read(part.model), { file: part.model });
+        const skin =
+          part.skin === undefined ? undefined : parseSkin(await vfs.readText(part.skin), part.skin);
+        return await content.imagePaths(model.surfaces, skin);
+      } catch (error) {
+        if (!(error instanceof MD3ToonError)) throw error;
+        return [];
+      }
+    }),
+  );
+  await ranged.prefetch(images.flat());
 }
 
 /**
