@@ -12,10 +12,11 @@
 import { type BudgetLimits, ContentBudget } from '../formats/budget.js';
 import { defaultPick, PLAYER_PARTS, resolveSurfaceShader } from '../formats/catalogue.js';
 import { MD3ToonError } from '../formats/error.js';
+import { below, type GameRequest, gameRoot, imageRequests } from '../formats/game-url.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
 import { folderMount } from '../formats/mount.js';
-import { imageCandidates, isLoadableQ3Path, normalizeQ3Path } from '../formats/shader-path.js';
+import { normalizeQ3Path } from '../formats/shader-path.js';
 import { parseSkin, type Skin } from '../formats/skin.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { decodeLatin1 } from '../formats/zip.js';
@@ -247,13 +248,6 @@ export function pickInArchive(
 
 type Get = (url: string) => Promise<Uint8Array>;
 
-/** The game folder above the URL's `models/`, when it has one. */
-function gameRoot(url: URL, pathname: string): URL | undefined {
-  const at = pathname.toLowerCase().lastIndexOf('/models/');
-  if (at < 0) return undefined;
-  return new URL(pathname.slice(0, at + 1), url);
-}
-
 /**
  * Fetches the image each shader name is found as (its own extension, then the others the
  * engine tries), from the game folder or else beside `folder`, and returns them as VFS files
@@ -265,22 +259,16 @@ async function fetchImages(
   folder: URL,
   get: Get,
 ): Promise<VFSFile[]> {
-  const unique = new Map<string, string>();
+  const unique = new Map<string, GameRequest[]>();
   for (const name of names) {
-    const written = name.replaceAll('\\', '/').replace(/^\//, '');
-    if (isFetchableGamePath(written)) unique.set(normalizeQ3Path(written), written);
+    const requests = imageRequests(name, root, folder);
+    if (requests.length > 0) unique.set(normalizeQ3Path(name), requests);
   }
   const found = await Promise.all(
-    [...unique.values()].map(async (written) => {
-      const candidates = imageCandidates(written).filter((c) => /\.(tga|jpe?g|png)$/i.test(c));
-      for (const candidate of candidates) {
-        // The name as written (servers are case-sensitive), with the candidate's extension.
-        const stem = written.replace(/\.[^./]*$/, '');
-        const file = `${stem}${candidate.slice(candidate.lastIndexOf('.'))}`;
-        const u = root ? below(root, file) : below(folder, file.slice(file.lastIndexOf('/') + 1));
-        if (u === undefined) return undefined;
+    [...unique.values()].map(async (requests) => {
+      for (const { path, url } of requests) {
         try {
-          return { path: normalizeQ3Path(file), bytes: await get(u) };
+          return { path, bytes: await get(url) };
         } catch (error) {
           // An image that cannot be had is left out (the surface shows its fallback, and the
           // loader says so); only an abort stops the load.
@@ -292,26 +280,6 @@ async function fetchImages(
     }),
   );
   return found.filter((f): f is { path: string; bytes: Uint8Array } => f !== undefined);
-}
-
-/**
- * True for a name from a file (a shader or a skin's path, "/" for "\\", one leading slash
- * dropped) that could name a file of the content: a game path, never a URL. Not when the engine
- * would refuse it (`..`, `::`) or find nothing (a drive letter or other `:`, an empty segment such
- * as a second leading slash); not with a `%` (no escapes: the name is the file's own).
- */
-function isFetchableGamePath(path: string): boolean {
-  if (path === '' || !isLoadableQ3Path(path) || /[:%?#]/.test(path)) return false;
-  for (let i = 0; i < path.length; i++) if (path.charCodeAt(i) < 0x20) return false;
-  return !path.split('/').some((segment) => segment === '' || segment === '.');
-}
-
-/** The URL of a game path below `base`, its segments escaped; undefined if it is not below. */
-function below(base: URL, path: string): string | undefined {
-  const url = new URL(path.split('/').map(encodeURIComponent).join('/'), base);
-  return url.origin === base.origin && url.pathname.startsWith(base.pathname)
-    ? url.href
-    : undefined;
 }
 
 async function md3FromURL(
