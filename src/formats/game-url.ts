@@ -4,7 +4,7 @@
  * that folder is the part of the model's URL above its `models/`, or, for a model with no
  * `models/` in its URL, the model's own folder (where the image is looked for by file name).
  */
-import { imageCandidates, isLoadableQ3Path, normalizeQ3Path } from './shader-path.js';
+import { imageCandidates, isLoadableQ3Path } from './shader-path.js';
 
 /** The game folder above the URL's `models/`, when it has one (`pathname`: decoded). */
 export function gameRoot(url: URL, pathname = decodeURIComponent(url.pathname)): URL | undefined {
@@ -33,29 +33,28 @@ export function below(base: URL, path: string): string | undefined {
     : undefined;
 }
 
-/** One file to ask a server for: its game path, and its URL. */
-export interface GameRequest {
-  readonly path: string;
-  readonly url: string;
-}
-
 /**
- * The URLs to try, in the engine's order, for the image a shader name (as written in a file)
+ * The files to try, in the engine's order, for the image a shader name (as written in a file)
  * names: its own extension, then the others the engine tries (tga, jpg, png), each with the
- * name's own case (servers are case-sensitive); from `root` (the game folder) when given, else
- * by file name in `folder`. Empty for a name that is no fetchable game path.
+ * name's own case (servers are case-sensitive), as paths from the game folder. Empty for a name
+ * that is no fetchable game path.
  */
-export function imageRequests(name: string, root: URL | undefined, folder: URL): GameRequest[] {
+export function imageFiles(name: string): string[] {
   const written = name.replaceAll('\\', '/').replace(/^\//, '');
   if (!isFetchableGamePath(written)) return [];
   const stem = written.replace(/\.[^./]*$/, '');
-  const requests: GameRequest[] = [];
-  for (const candidate of imageCandidates(written)) {
-    if (!/\.(tga|jpe?g|png)$/i.test(candidate)) continue;
-    const file = `${stem}${candidate.slice(candidate.lastIndexOf('.'))}`;
-    const url = root ? below(root, file) : below(folder, file.slice(file.lastIndexOf('/') + 1));
-    if (url === undefined) return requests;
-    requests.push({ path: normalizeQ3Path(file), url });
-  }
-  return requests;
+  return imageCandidates(written)
+    .filter((candidate) => /\.(tga|jpe?g|png)$/i.test(candidate))
+    .map((candidate) => `${stem}${candidate.slice(candidate.lastIndexOf('.'))}`);
+}
+
+/**
+ * A game path as a URL string: below `root` (the game folder: a URL, or a loader's path) when
+ * given, else its file name in `folder`; each segment escaped.
+ */
+export function gameFileURL(file: string, root: string | undefined, folder: string): string {
+  const escaped = (path: string) => path.split('/').map(encodeURIComponent).join('/');
+  return root === undefined
+    ? folder + escaped(file.slice(file.lastIndexOf('/') + 1))
+    : root + escaped(file);
 }

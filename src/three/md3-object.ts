@@ -414,6 +414,11 @@ export class MD3Object extends Object3D {
     return this.surfaces[0]?.sketchMethod;
   }
 
+  /** Disposes `resource` with this object (the textures a loader made for it, say). */
+  own(resource: { dispose(): void }): void {
+    this.#owned.push(resource);
+  }
+
   override dispose(): void {
     for (const s of this.surfaces) s.dispose();
     for (const o of this.#owned) o.dispose();

@@ -12,7 +12,7 @@
 import { type BudgetLimits, ContentBudget } from '../formats/budget.js';
 import { defaultPick, PLAYER_PARTS, resolveSurfaceShader } from '../formats/catalogue.js';
 import { MD3ToonError } from '../formats/error.js';
-import { below, type GameRequest, gameRoot, imageRequests } from '../formats/game-url.js';
+import { below, gameRoot, imageFiles } from '../formats/game-url.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
 import { folderMount } from '../formats/mount.js';
@@ -259,9 +259,14 @@ async function fetchImages(
   folder: URL,
   get: Get,
 ): Promise<VFSFile[]> {
-  const unique = new Map<string, GameRequest[]>();
+  const unique = new Map<string, { path: string; url: string }[]>();
   for (const name of names) {
-    const requests = imageRequests(name, root, folder);
+    const requests: { path: string; url: string }[] = [];
+    for (const file of imageFiles(name)) {
+      const url = root ? below(root, file) : below(folder, file.slice(file.lastIndexOf('/') + 1));
+      if (url === undefined) break;
+      requests.push({ path: normalizeQ3Path(file), url });
+    }
     if (requests.length > 0) unique.set(normalizeQ3Path(name), requests);
   }
   const found = await Promise.all(

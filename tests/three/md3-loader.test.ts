@@ -1,4 +1,4 @@
-import { readFileSync } from 'node:fs';
+import { readdirSync, readFileSync } from 'node:fs';
 import { createServer, type IncomingHttpHeaders, type Server } from 'node:http';
 import type { AddressInfo } from 'node:net';
 import { LoadingManager } from 'three';
@@ -8,8 +8,10 @@ import { MD3Loader } from '../../src/three/md3-loader.js';
 import type { MD3Object } from '../../src/three/md3-object.js';
 import { caught } from '../utils/errors.js';
 
-const LOWER = readFileSync('public/models/players/toonbot/lower.md3');
+const DIR = 'public/models/players/toonbot/';
+const LOWER = readFileSync(`${DIR}lower.md3`);
 const BROKEN = LOWER.subarray(0, 200);
+const TOONBOT = Object.fromEntries(readdirSync(DIR).map((f) => [f, readFileSync(DIR + f)]));
 
 /**
  * Node 20 has fetch and streams but no ProgressEvent, which three's FileLoader makes for every
@@ -36,8 +38,13 @@ const requests: { url: string; headers: IncomingHttpHeaders }[] = [];
 beforeAll(async () => {
   if (typeof ProgressEvent === 'undefined') vi.stubGlobal('ProgressEvent', NodeProgressEvent);
   const files: Record<string, Buffer> = {
-    '/toonbot/lower.md3': LOWER,
+    // Beside the model (a URL without models/), and in a game folder.
+    ...Object.fromEntries(Object.entries(TOONBOT).map(([f, b]) => [`/toonbot/${f}`, b])),
+    ...Object.fromEntries(
+      Object.entries(TOONBOT).map(([f, b]) => [`/q3/models/players/toonbot/${f}`, b]),
+    ),
     '/toonbot/broken.md3': BROKEN,
+    '/bare/lower.md3': LOWER,
   };
   server = createServer((req, res) => {
     requests.push({ url: req.url ?? '', headers: req.headers });
@@ -118,7 +125,11 @@ describe('MD3Loader.parse', () => {
 describe('MD3Loader.load', () => {
   it('loadAsync resolves a name through setURLModifier, reporting progress to both', async () => {
     const url = `${base}toonbot/lower.md3`;
-    const { manager, events, done } = recordingManager({ 'dropped/lower.md3': url });
+    const { manager, events, done } = recordingManager({
+      'dropped/lower.md3': url,
+      'dropped/legs.tga': `${base}toonbot/legs.tga`,
+      'dropped/hips.tga': `${base}toonbot/hips.tga`,
+    });
     const progress: [number, number, boolean][] = [];
     const object = await new MD3Loader(manager)
       .setPath('dropped/')
@@ -128,7 +139,15 @@ describe('MD3Loader.load', () => {
     expect(progress.length).toBeGreaterThan(0);
     expect(progress.at(-1)).toEqual([LOWER.byteLength, LOWER.byteLength, true]);
     await done;
-    expect(events).toEqual([`start ${url}`, `progress ${url} 1/1`, 'load']);
+    // The model is an item until its textures are in (FileLoader's and the loader's own).
+    expect(events).toEqual([
+      `start ${url}`,
+      `progress ${url} 1/4`,
+      `progress ${base}toonbot/legs.tga 2/4`,
+      `progress ${base}toonbot/hips.tga 3/4`,
+      `progress ${url} 4/4`,
+      'load',
+    ]);
   });
 
   it('sends the request headers', async () => {
@@ -159,7 +178,14 @@ describe('MD3Loader.load', () => {
     expect(md3.message).toMatch(/^broken\.md3: /);
     expect(md3.offset).toBeGreaterThanOrEqual(0);
     await done;
-    expect(events).toEqual([`start ${url}`, `error ${url}`, `progress ${url} 1/1`, 'load']);
+    // One URL for the manager: FileLoader's item and the loader's own (held for the textures).
+    expect(events).toEqual([
+      `start ${url}`,
+      `error ${url}`,
+      `progress ${url} 1/2`,
+      `progress ${url} 2/2`,
+      'load',
+    ]);
   });
 
   it('reports a missing file as FileLoader does, once', async () => {
@@ -171,5 +197,107 @@ describe('MD3Loader.load', () => {
     expect(error).not.toBeInstanceOf(MD3Error);
     expect((error as Error).message).toContain('404');
     expect(events.filter((e) => e.startsWith('error'))).toEqual([`error ${url}`]);
+  });
+});
+
+/** The texture of each surface, by name: its image's width, or null. */
+function textures(object: MD3Object): Record<string, number | null> {
+  return Object.fromEntries(
+    object.surfaces.map((s) => {
+      const image = s.look?.map?.image as { width: number } | undefined;
+      return [s.name, image?.width ?? null];
+    }),
+  );
+}
+
+describe('MD3Loader textures', () => {
+  it('finds the image of each surface from the game folder above models/, as the engine names it', async () => {
+    const from = requests.length;
+    const object = await new MD3Loader().loadAsync(`${base}q3/models/players/toonbot/lower.md3`);
+    expect(textures(object)).toEqual({ l_legs: 32, l_hips: 32 });
+    expect(object.surfaces[0].look?.image).toBe('models/players/toonbot/legs.tga');
+    // The colour is the texture's average, not the magenta fallback.
+    expect(object.surfaces[0].look?.color).not.toEqual([1, 0, 1]);
+    expect(object.userData.diagnostics).toEqual([]);
+    expect(
+      requests
+        .slice(from)
+        .map((r) => r.url)
+        .sort(),
+    ).toEqual([
+      '/q3/models/players/toonbot/hips.tga',
+      '/q3/models/players/toonbot/legs.tga',
+      '/q3/models/players/toonbot/lower.md3',
+    ]);
+    object.dispose();
+  });
+
+  it('looks beside the model by file name when its URL has no models/, and reads a skin', async () => {
+    const from = requests.length;
+    const object = await new MD3Loader()
+      .setPath(`${base}toonbot/`)
+      .setSkin('default')
+      .loadAsync('lower.md3');
+    expect(textures(object)).toEqual({ l_legs: 32, l_hips: 32 });
+    expect(requests.slice(from).map((r) => r.url)).toContain('/toonbot/lower_default.skin');
+    object.dispose();
+    const green = await new MD3Loader()
+      .setSkin('lower_green.skin')
+      .loadAsync(`${base}toonbot/lower.md3`);
+    expect(textures(green)).toEqual({ l_legs: 32, l_hips: 32 });
+    green.dispose();
+  });
+
+  it('leaves a surface whose image is nowhere its fallback colour, says why, and tells the manager nothing', async () => {
+    const { manager, events, done } = recordingManager({});
+    const warn = vi.spyOn(console, 'warn').mockImplementation(() => undefined);
+    const object = await new MD3Loader(manager).setSkin('blue').loadAsync(`${base}bare/lower.md3`);
+    await done;
+    expect(warn).toHaveBeenCalledTimes(1);
+    warn.mockRestore();
+    expect(textures(object)).toEqual({ l_legs: null, l_hips: null });
+    expect(object.surfaces[0].look).toBeUndefined();
+    const diagnostics = object.userData.diagnostics as { code: string; message: string }[];
+    expect(diagnostics.map((d) => d.code).sort()).toEqual([
+      'MISSING_IMAGE',
+      'MISSING_IMAGE',
+      'MISSING_SKIN',
+    ]);
+    expect(diagnostics.find((d) => d.code === 'MISSING_SKIN')?.message).toContain(
+      'bare/lower_blue.skin',
+    );
+    // Each of tga, jpg, jpeg, png was asked for, each a miss: no error for the manager.
+    expect(events.filter((e) => e.startsWith('error'))).toEqual([]);
+    expect(events.filter((e) => e.includes('legs.'))).toHaveLength(4);
+    object.dispose();
+  });
+
+  it('setTextures(false) and an own look ask for nothing but the model; parse() is untextured', async () => {
+    const from = requests.length;
+    const plain = await new MD3Loader().setTextures(false).loadAsync(`${base}toonbot/lower.md3`);
+    expect(textures(plain)).toEqual({ l_legs: null, l_hips: null });
+    expect(requests.length - from).toBe(1);
+    plain.dispose();
+    expect(textures(new MD3Loader().parse(LOWER))).toEqual({ l_legs: null, l_hips: null });
+    const parsed = await new MD3Loader().parseAsync(LOWER, `${base}toonbot/lower.md3`);
+    expect(textures(parsed)).toEqual({ l_legs: 32, l_hips: 32 });
+    parsed.dispose();
+  });
+
+  it('disposes its textures with the object, and abort() stops the texture requests', async () => {
+    const object = await new MD3Loader().loadAsync(`${base}toonbot/lower.md3`);
+    const map = object.surfaces[0].look?.map;
+    expect(map).toBeTruthy();
+    const disposed = vi.fn();
+    map?.addEventListener('dispose', disposed);
+    object.dispose();
+    await Promise.resolve();
+    await Promise.resolve();
+    expect(disposed).toHaveBeenCalledTimes(1);
+
+    const loader = new MD3Loader();
+    const pending = loader.loadAsync(`${base}toonbot/lower.md3`);
+    loader.abort();
+    await expect(pending).rejects.toThrow();
   });
 });
