@@ -22,5 +22,10 @@ export {
 export { SharedRenderer, sharedRenderer } from './element/shared-renderer.js';
 export * from './index.js';
 export * from './three/index.js';
+export {
+  ContentLoader,
+  type ContentLoadOptions,
+  type LoadedContent,
+} from './view/content-loader.js';
 export { fetchBytes, loadFromURL, RemoteError, type RemoteErrorCode } from './view/remote.js';
 export { type Source, Stage } from './view/stage.js';

@@ -56,37 +56,49 @@ export class RemoteError extends MD3ToonError<RemoteErrorCode> {
   }
 }
 
+/** Bytes read so far over every request of a load, and the bytes expected of them so far. */
+export interface ByteProgress {
+  readonly loaded: number;
+  readonly total: number;
+}
+
 /** Sums byte counts over several requests into one never-decreasing fraction. */
 export class Progress {
   readonly #files = new Map<string, { done: number; total: number }>();
-  readonly #report: ((fraction: number) => void) | undefined;
+  readonly #report: ((fraction: number, bytes: ByteProgress) => void) | undefined;
   #last = 0;
 
-  constructor(report: ((fraction: number) => void) | undefined) {
+  constructor(report: ((fraction: number, bytes: ByteProgress) => void) | undefined) {
     this.#report = report;
   }
 
   track(url: string): (done: number, total: number) => void {
     return (done, total) => {
       this.#files.set(url, { done, total: Math.max(done, total) });
-      let d = 0;
-      let t = 0;
-      for (const f of this.#files.values()) {
-        d += f.done;
-        t += f.total;
-      }
+      const { loaded, total: t } = this.#bytes();
       // Short of 1 until everything is read: more requests may follow.
-      const fraction = Math.min(0.99, t > 0 ? d / t : 0);
+      const fraction = Math.min(0.99, t > 0 ? loaded / t : 0);
       if (fraction > this.#last) {
         this.#last = fraction;
-        this.#report?.(fraction);
+        this.#report?.(fraction, { loaded, total: t });
       }
     };
   }
 
   finish(): void {
     this.#last = 1;
-    this.#report?.(1);
+    const { loaded } = this.#bytes();
+    this.#report?.(1, { loaded, total: loaded });
+  }
+
+  #bytes(): ByteProgress {
+    let loaded = 0;
+    let total = 0;
+    for (const f of this.#files.values()) {
+      loaded += f.done;
+      total += f.total;
+    }
+    return { loaded, total };
   }
 }
 

@@ -21,7 +21,7 @@ import { parseSkin, type Skin } from '../formats/skin.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { decodeLatin1 } from '../formats/zip.js';
 import { ContentCache } from '../three/content.js';
-import { fetchBytes, Progress, RemoteError } from './http.js';
+import { type ByteProgress, fetchBytes, Progress, RemoteError } from './http.js';
 import { mountRemotePK3, type RangedPK3 } from './ranged-pk3.js';
 import type { Source } from './stage.js';
 
@@ -38,8 +38,12 @@ export interface RemoteOptions {
   /** The player skin variant a folder URL reads (default `default`). */
   skin?: string;
   signal?: AbortSignal;
-  /** Called with the fraction of the bytes read so far, 0..1, never decreasing. */
-  onProgress?: (fraction: number) => void;
+  /**
+   * Called with the fraction of the bytes read so far, 0..1, never decreasing, and the bytes
+   * read and expected so far over every request (more requests may follow until the fraction
+   * is 1).
+   */
+  onProgress?: (fraction: number, bytes: ByteProgress) => void;
   /** Fetches (default: the global fetch). */
   fetch?: typeof fetch;
   /**
