@@ -1,37 +1,53 @@
 import { defineConfig } from 'vite';
 
 /**
+ * The bundler entries of the package: each a module of its own, with three.js and fflate left
+ * to the user's bundler (peer dependency and dependency).
+ */
+const MODULE_ENTRIES = {
+  browser: 'src/browser.ts',
+  index: 'src/index.ts',
+  'three/index': 'src/three/index.ts',
+  'element/index': 'src/element/index.ts',
+};
+
+/**
  * The library's browser builds, into dist/ beside the format library that tsc compiles there:
  *
  * - `vite build -c vite.lib.config.ts --mode element`: dist/md3-viewer.js, one ES module with
  *   three.js bundled in that defines `<md3-viewer>` when imported (a plain `<script
  *   type="module">`, no bundler);
- * - `vite build -c vite.lib.config.ts --mode browser`: dist/browser.js, everything for bundler
- *   users (formats, renderer, element class) with three.js left to them (a peer dependency).
+ * - `vite build -c vite.lib.config.ts --mode browser`: dist/web/, the bundler entries (everything,
+ *   the format library, the three.js layer, the element class) as ES modules that keep the
+ *   source's module boundaries (one file per source file, GLSL inlined), so that a bundler drops
+ *   every module an app does not use: nothing in them runs on import (package.json
+ *   `sideEffects`).
  */
 export default defineConfig(({ mode }) => {
   const element = mode === 'element';
   return {
     publicDir: false,
     build: {
-      outDir: 'dist',
-      emptyOutDir: false,
+      outDir: element ? 'dist' : 'dist/web',
+      emptyOutDir: !element,
       target: 'es2022',
       sourcemap: true,
       // three.js is most of the standalone module: about 700 kB minified.
       chunkSizeWarningLimit: 1000,
       minify: element ? 'oxc' : false,
       lib: {
-        entry: element ? 'src/element/define.ts' : 'src/browser.ts',
+        entry: element ? 'src/element/define.ts' : MODULE_ENTRIES,
         formats: ['es'],
-        fileName: () => (element ? 'md3-viewer.js' : 'browser.js'),
+        fileName: () => (element ? 'md3-viewer.js' : '[name].js'),
       },
-      rollupOptions: {
-        external: element ? [] : [/^three($|\/)/],
-        // Vite keeps the whitespace of ES libraries (for their users' bundlers); the standalone
-        // module is the end product, so it is minified whole.
-        ...(element ? { output: { minify: true } } : {}),
-      },
+      rolldownOptions: element
+        ? // Vite keeps the whitespace of ES libraries (for their users' bundlers); the standalone
+          // module is the end product, so it is minified whole.
+          { output: { minify: true } }
+        : {
+            external: [/^three($|\/)/, /^fflate($|\/)/],
+            output: { preserveModules: true, preserveModulesRoot: 'src' },
+          },
     },
   };
 });
