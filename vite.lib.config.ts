@@ -1,4 +1,5 @@
 import { defineConfig } from 'vite';
+import { glslMinify } from './scripts/glsl-minify.js';
 
 /**
  * The bundler entries of the package: each a module of its own, with three.js and fflate left
@@ -27,6 +28,7 @@ export default defineConfig(({ mode }) => {
   const element = mode === 'element';
   return {
     publicDir: false,
+    plugins: [glslMinify()],
     build: {
       outDir: element ? 'dist' : 'dist/web',
       emptyOutDir: !element,
@@ -43,7 +45,7 @@ export default defineConfig(({ mode }) => {
       rolldownOptions: element
         ? // Vite keeps the whitespace of ES libraries (for their users' bundlers); the standalone
           // module is the end product, so it is minified whole.
-          { output: { minify: true } }
+          { output: { minify: true, comments: { legal: true, annotation: false, jsdoc: false } } }
         : {
             external: [/^three($|\/)/, /^fflate($|\/)/],
             output: { preserveModules: true, preserveModulesRoot: 'src' },
