@@ -4,10 +4,9 @@
  * web app gets (no browser automation), and the types a browser project and a Node project see
  * for `import ... from 'md3-toon'`.
  */
-import { execFile } from 'node:child_process';
 import {
   existsSync,
-  mkdtempSync,
+  mkdirSync,
   readdirSync,
   readFileSync,
   rmSync,
@@ -15,41 +14,11 @@ import {
   symlinkSync,
   writeFileSync,
 } from 'node:fs';
-import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { promisify } from 'node:util';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { NO_PLAYWRIGHT } from '../../src/cli/render.js';
 import { OPENARENA_PK3, readOpenArenaPk3 } from '../utils/openarena.js';
-
-const ROOT = fileURLToPath(new URL('../..', import.meta.url));
-const exec = promisify(execFile);
-
-interface Result {
-  code: number;
-  stdout: string;
-  stderr: string;
-}
-
-async function run(
-  command: string,
-  args: string[],
-  cwd: string,
-  timeout = 180_000,
-): Promise<Result> {
-  try {
-    const { stdout, stderr } = await exec(command, args, { cwd, timeout, maxBuffer: 1 << 26 });
-    return { code: 0, stdout, stderr };
-  } catch (error) {
-    const e = error as { code?: number; stdout?: string; stderr?: string };
-    return {
-      code: typeof e.code === 'number' ? e.code : 1,
-      stdout: e.stdout ?? '',
-      stderr: e.stderr ?? '',
-    };
-  }
-}
+import { install as installIn, installPacked, ROOT, run } from './packed.js';
 
 function sizeOf(path: string): number {
   const s = statSync(path);
@@ -57,40 +26,20 @@ function sizeOf(path: string): number {
   return readdirSync(path).reduce((sum, name) => sum + sizeOf(join(path, name)), 0);
 }
 
-const dir = mkdtempSync(join(tmpdir(), 'md3-toon-install-'));
-const app = join(dir, 'app');
-const bin = join(app, 'node_modules', '.bin', 'md3-toon');
-let tarball = '';
-
-/** `npm install --offline` in the app folder: from npm's cache, as a machine without a registry. */
-function install(...specs: string[]): Promise<Result> {
-  return run(
-    'npm',
-    ['install', '--offline', '--no-audit', '--no-fund', '--no-package-lock', ...specs],
-    app,
-  );
-}
+let dir = '';
+let app = '';
+let bin = '';
+const install = (...specs: string[]) => installIn(app, ...specs);
 
 beforeAll(async () => {
   readOpenArenaPk3(); // fails, never skips, without the package
-  expect(existsSync(join(ROOT, 'dist', 'index.js')), 'the build (npm run build)').toBe(true);
-  const pack = await run(
-    'npm',
-    ['pack', '--ignore-scripts', '--silent', '--pack-destination', dir],
-    ROOT,
-  );
-  expect(pack.code, pack.stderr).toBe(0);
-  tarball = join(dir, pack.stdout.trim().split('\n').pop()!);
-  await exec('mkdir', ['-p', app]);
-  writeFileSync(
-    join(app, 'package.json'),
-    JSON.stringify({ name: 'app', private: true, type: 'module' }),
-  );
-  const r = await install(tarball, 'three', 'fflate');
-  expect(r.code, r.stderr).toBe(0);
+  ({ dir, app } = await installPacked('md3-toon-install-'));
+  bin = join(app, 'node_modules', '.bin', 'md3-toon');
 }, 300_000);
 
-afterAll(() => rmSync(dir, { recursive: true, force: true }));
+afterAll(() => {
+  if (dir) rmSync(dir, { recursive: true, force: true });
+});
 
 describe('the package installed into an empty project', () => {
   it('brings a web app md3-toon, three and fflate only: no browser automation, no PNG package', () => {
@@ -140,7 +89,7 @@ describe('the package installed into an empty project', () => {
   it('gives a browser project the browser API and a Node project the format library', async () => {
     // three.js's types as the project would have them (linked: TypeScript follows the link to
     // this repo's copy, where their own dependencies are).
-    await exec('mkdir', ['-p', join(app, 'node_modules', '@types')]);
+    mkdirSync(join(app, 'node_modules', '@types'), { recursive: true });
     symlinkSync(
       join(ROOT, 'node_modules', '@types', 'three'),
       join(app, 'node_modules', '@types', 'three'),
@@ -159,6 +108,21 @@ describe('the package installed into an empty project', () => {
         '',
       ].join('\n'),
     );
+    // The entries of each layer, for bundlers that keep only what an app uses.
+    writeFileSync(
+      join(app, 'entries.ts'),
+      [
+        "import { parseMD3 } from 'md3-toon/formats';",
+        "import { createCelMaterial, MD3Loader, type MD3Object } from 'md3-toon/three';",
+        "import { defineMD3Viewer, MD3ViewerElement } from 'md3-toon/element';",
+        'export const parse: typeof parseMD3 = parseMD3;',
+        'export const model: Promise<MD3Object> = new MD3Loader().loadAsync("lower.md3");',
+        'export const cel: typeof createCelMaterial = createCelMaterial;',
+        'export const define: (name?: string) => void = defineMD3Viewer;',
+        'export const element: typeof HTMLElement = MD3ViewerElement;',
+        '',
+      ].join('\n'),
+    );
     writeFileSync(
       join(app, 'tsconfig.web.json'),
       JSON.stringify({
@@ -168,7 +132,7 @@ describe('the package installed into an empty project', () => {
           moduleResolution: 'Bundler',
           lib: ['ES2022', 'DOM', 'DOM.Iterable'],
         },
-        files: ['web.ts'],
+        files: ['web.ts', 'entries.ts'],
       }),
     );
     const web = await run('node', [tsc, '-p', 'tsconfig.web.json'], app);
@@ -212,10 +176,10 @@ describe('the package installed into an empty project', () => {
       [
         '--input-type=module',
         '-e',
-        "const m = await import('md3-toon'); console.log(typeof m.parseMD3, typeof m.loadPlayer);",
+        "const m = await import('md3-toon'); const f = await import('md3-toon/formats'); console.log(typeof m.parseMD3, typeof m.loadPlayer, f.parseMD3 === m.parseMD3);",
       ],
       app,
     );
-    expect(runtime.stdout.trim()).toBe('function undefined');
+    expect(runtime.stdout.trim()).toBe('function undefined true');
   }, 240_000);
 });
