@@ -44,8 +44,12 @@ export default defineConfig(({ mode }) => {
       },
       rolldownOptions: element
         ? // Vite keeps the whitespace of ES libraries (for their users' bundlers); the standalone
-          // module is the end product, so it is minified whole.
-          { output: { minify: true, comments: { legal: true, annotation: false, jsdoc: false } } }
+          // module is the end product, so it is minified whole, with every imported constant
+          // inlined and no comments but licences.
+          {
+            optimization: { inlineConst: { mode: 'all', pass: 2 } },
+            output: { minify: true, comments: { legal: true, annotation: false, jsdoc: false } },
+          }
         : {
             external: [/^three($|\/)/, /^fflate($|\/)/],
             output: { preserveModules: true, preserveModulesRoot: 'src' },
