@@ -20,7 +20,7 @@ import {
 } from '../tests/repro/fixtures.js';
 
 /** The built library, as an installed package gives it (npm run build first). */
-const DIST = new URL('../dist/browser.js', import.meta.url).href;
+const DIST = new URL('../dist/web/browser.js', import.meta.url).href;
 const {
   BudgetError,
   ContentBudget,
