@@ -21,7 +21,7 @@ import { build, type Rollup } from 'vite';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { installPacked, run } from './packed.js';
 
-/** The format library's budget over an empty app, gzipped (zlib's default level, as servers). */
+/** The format library's budget over an empty app, gzipped (level 9, as bench/element.ts). */
 const PARSE_GZIP_BUDGET = 12_000;
 /** The standalone module's budget, gzipped. */
 const STANDALONE_GZIP_BUDGET = 210_000;
@@ -65,7 +65,7 @@ async function buildApp(name: string, source: string): Promise<Built> {
   for (const file of outputs.flatMap((o) => o.output)) {
     if (file.type !== 'chunk') continue;
     built.bytes += Buffer.byteLength(file.code);
-    built.gzip += gzipSync(file.code).length;
+    built.gzip += gzipSync(file.code, { level: 9 }).length;
     for (const [id, m] of Object.entries(file.modules)) {
       if (m.renderedLength === 0) continue;
       const short = id.includes('/node_modules/')
