@@ -23,8 +23,11 @@ import { installPacked, run } from './packed.js';
 
 /** The format library's budget over an empty app, gzipped (level 9, as bench/element.ts). */
 const PARSE_GZIP_BUDGET = 12_000;
-/** The standalone module's budget, gzipped. */
-const STANDALONE_GZIP_BUDGET = 210_000;
+/**
+ * The standalone module's budget, gzipped: what it weighs now with a little room (205.7 kB).
+ * Issue 17 asks for 200 kB, which takes sketch mode out of the module (about 11.7 kB of it).
+ */
+const STANDALONE_GZIP_BUDGET = 207_000;
 /** three.js exports a cel model brings that the baseline lacks: MD3Loader fetches with FileLoader. */
 const MODEL_THREE_EXTRAS = ['Cache', 'FileLoader'];
 /** The bundler entries, which define nothing: each layer's, and everything (`md3-toon/browser`). */
