@@ -176,8 +176,10 @@ export class MD3Loader extends Loader<MD3Object> {
       return new MD3Object(model, this.#options);
     }
     const diagnostics: ContentDiagnostic[] = [];
-    const at = file.search(/(^|\/)models\//i);
-    const root = this.resourcePath || (at < 0 ? undefined : file.slice(0, at === 0 ? 0 : at + 1));
+    const models = /(^|\/)models\//i.exec(file);
+    const root =
+      this.resourcePath ||
+      (models === null ? undefined : file.slice(0, models.index + models[1].length));
     const folder = LoaderUtils.extractUrlBase(file);
     const skin = await this.#readSkin(model, file, folder, signal, diagnostics);
     const names = new Set<string>();
