@@ -6,6 +6,7 @@
  */
 import { createServer, type Server } from 'node:http';
 import type { AddressInfo } from 'node:net';
+import { zipSync } from 'fflate';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { VirtualFS } from '../../src/formats/vfs.js';
 import { ContentCache } from '../../src/three/content.js';
@@ -16,6 +17,18 @@ import { loadFromURL } from '../../src/view/remote.js';
 import { readOpenArenaPk3 } from '../utils/openarena.js';
 
 const PK3 = readOpenArenaPk3();
+/** A pack over the ranged size that is quick to read whole: sergei's folder and some noise. */
+const SMALL = (() => {
+  const whole = new VirtualFS();
+  whole.addPK3(PK3, 'pak2-players.pk3');
+  const noise = new Uint8Array(RANGED_MIN_SIZE);
+  for (let i = 0, x = 1; i < noise.length; i++) {
+    x = (Math.imul(x, 1664525) + 1013904223) >>> 0;
+    noise[i] = x >>> 24;
+  }
+  return { whole, noise };
+})();
+let small: Uint8Array;
 let server: Server;
 let base: string;
 /** Bytes of bodies written, and the requests, since the last reset. */
@@ -23,6 +36,11 @@ let sent = 0;
 let requests: string[] = [];
 
 beforeAll(async () => {
+  const files: Record<string, Uint8Array> = { 'noise.bin': SMALL.noise };
+  for (const path of SMALL.whole.list('models/players/sergei/')) {
+    files[path] = await SMALL.whole.read(path);
+  }
+  small = zipSync(files);
   server = createServer((req, res) => {
     const path = req.url ?? '';
     requests.push(`${req.method} ${path} ${req.headers.range ?? ''}`.trim());
@@ -56,7 +74,17 @@ beforeAll(async () => {
       });
     } else if (path === '/short/pak2-players.pk3' && range) {
       write(206, PK3.subarray(Number(range[1]), Number(range[2])));
-    } else if (/^\/(ranges|short|plain)\/pak2-players\.pk3$/.test(path)) {
+    } else if (path === '/plain/small.pk3' || path === '/ranges/small.pk3') {
+      if (range && path.startsWith('/ranges/')) {
+        const start = Number(range[1]);
+        const end = Math.min(Number(range[2]) + 1, small.length);
+        write(206, small.subarray(start, end), {
+          'content-range': `bytes ${start}-${end - 1}/${small.length}`,
+        });
+      } else {
+        write(200, small);
+      }
+    } else if (/^\/(ranges|short)\/pak2-players\.pk3$/.test(path)) {
       write(200, PK3);
     } else {
       res.writeHead(404).end();
@@ -116,14 +144,20 @@ describe('a .pk3 URL by ranges', () => {
 
   it('reads the pack whole from a server that ignores ranges, or when told to', async () => {
     reset();
-    const { source } = await loadFromURL(`${base}plain/pak2-players.pk3#sergei`);
+    expect(small.length).toBeGreaterThan(RANGED_MIN_SIZE);
+    const { source } = await loadFromURL(`${base}plain/small.pk3#sergei`);
     expect(source.player).toBe('sergei');
     // The range request for the head is answered with the whole file, which is read as it is.
-    expect(requests).toEqual(['GET /plain/pak2-players.pk3 bytes=0-65535']);
-    expect(sent).toBe(PK3.length);
+    expect(requests).toEqual(['GET /plain/small.pk3 bytes=0-65535']);
+    expect(sent).toBe(small.length);
     reset();
-    await loadFromURL(`${base}ranges/pak2-players.pk3#sergei`, { ranges: false });
-    expect(requests).toEqual(['GET /ranges/pak2-players.pk3']);
+    await loadFromURL(`${base}ranges/small.pk3#sergei`, { ranges: false });
+    expect(requests).toEqual(['GET /ranges/small.pk3']);
+    // The same server, with ranges: the noise is never read.
+    reset();
+    await loadFromURL(`${base}ranges/small.pk3#sergei`);
+    expect(requests.length).toBeGreaterThan(2);
+    expect(sent).toBeLessThan(small.length - SMALL.noise.length / 2);
   });
 
   it('says so when a server answers a range with other bytes', async () => {
