@@ -180,7 +180,8 @@ export class MD3Loader extends Loader<MD3Object> {
     const root =
       this.resourcePath ||
       (models === null ? undefined : file.slice(0, models.index + models[1].length));
-    const folder = LoaderUtils.extractUrlBase(file);
+    // LoaderUtils.extractUrlBase, without its './' for a bare name: '' + name is the same URL.
+    const folder = file.slice(0, file.lastIndexOf('/') + 1);
     const skin = await this.#readSkin(model, file, folder, signal, diagnostics);
     const names = new Set<string>();
     for (const surface of model.surfaces) {
