@@ -51,8 +51,25 @@ export const VIEW_ATTRIBUTES = {
   background: { name: 'background', property: 'string' },
   /** The accessible label (role img). */
   alt: { name: 'alt', property: 'string' },
-  /** `eager` (default) or `lazy`. */
+  /** `auto` or `eager` (default: load at once) or `lazy` (load once near the viewport). */
   loading: { name: 'loading', property: 'string' },
+  /** Image URL shown until the model is drawn (and, with `reveal="manual"`, dismissed). */
+  poster: { name: 'poster', property: 'string' },
+  /** `auto` (default): the poster goes once the model is drawn; `manual`: on dismissPoster(). */
+  reveal: { name: 'reveal', property: 'string' },
+  /** The orbit centre, `X Y Z` in model units (`m`, `cm`, `mm`), each may be `auto`. */
+  cameraTarget: { name: 'camera-target', property: 'string' },
+  /** The camera's lower limits, `theta phi radius` as camera-orbit (auto: -∞ 22.5deg, inside none). */
+  minCameraOrbit: { name: 'min-camera-orbit', property: 'string' },
+  /** The camera's upper limits, `theta phi radius` as camera-orbit (auto: ∞ 157.5deg 100%). */
+  maxCameraOrbit: { name: 'max-camera-orbit', property: 'string' },
+  /** Milliseconds without interaction before auto-rotation starts or resumes (3000). */
+  autoRotateDelay: { name: 'auto-rotate-delay', property: 'number' },
+  /**
+   * The animations to play, e.g. `BOTH_DEATH1` or `LEGS_RUN TORSO_ATTACK`: each on its part,
+   * over legs-animation and torso-animation.
+   */
+  animationName: { name: 'animation-name', property: 'string' },
 } as const satisfies Record<string, { name: string; property: PropertyKind }>;
 
 /** The element's properties for its own attributes. */
@@ -219,7 +236,158 @@ export function parseRotationPerSecond(
   return (radians * 180) / Math.PI;
 }
 
-/** `loading`: `eager` (default) or `lazy` (fetch only near the viewport). */
-export function parseLoading(text: string | null): 'eager' | 'lazy' {
-  return text?.trim().toLowerCase() === 'lazy' ? 'lazy' : 'eager';
+/**
+ * `loading`: `auto` (the default) and `eager` load at once, `lazy` once the element is near the
+ * viewport. (model-viewer's `auto` waits like `lazy`; here it keeps loading at once, as before.)
+ */
+export function parseLoading(
+  text: string | null,
+  warn: Warn = (m) => console.warn(m),
+): 'eager' | 'lazy' {
+  const v = text?.trim().toLowerCase() ?? 'auto';
+  if (v === 'lazy') return 'lazy';
+  if (v !== 'auto' && v !== 'eager' && v !== '') {
+    warn(`md3-toon: loading=${JSON.stringify(text)} ignored: expected auto, eager or lazy`);
+  }
+  return 'eager';
+}
+
+/** `reveal`: `auto` (the default: the poster goes once the model is drawn) or `manual`. */
+export function parseReveal(
+  text: string | null,
+  warn: Warn = (m) => console.warn(m),
+): 'auto' | 'manual' {
+  const v = text?.trim().toLowerCase() ?? 'auto';
+  if (v === 'manual') return 'manual';
+  if (v !== 'auto' && v !== '') {
+    warn(`md3-toon: reveal=${JSON.stringify(text)} ignored: expected auto or manual`);
+  }
+  return 'auto';
+}
+
+/** A length as model-viewer writes one: `1.5m`, `20cm`, `5mm` or a bare number (model units). */
+export function parseLength(text: string): number | undefined {
+  const m = /^([+-]?(?:\d+\.?\d*|\.\d+))(m|cm|mm)?$/.exec(text.trim());
+  if (!m) return undefined;
+  return Number(m[1]) * (m[2] === 'cm' ? 0.01 : m[2] === 'mm' ? 0.001 : 1);
+}
+
+/** `camera-target`: the orbit centre per axis (world axes, Y up); undefined: the model's centre. */
+export interface CameraTarget {
+  x: number | undefined;
+  y: number | undefined;
+  z: number | undefined;
+}
+
+/**
+ * `camera-target="X Y Z"`, each a length (`m`, `cm`, `mm`, bare: model units) or `auto` (that
+ * axis of the bounding box's centre); `auto` or absent for all three. Warns and gives all-auto
+ * for anything else.
+ */
+export function parseCameraTarget(
+  text: string | null,
+  warn: Warn = (m) => console.warn(m),
+): CameraTarget {
+  const none: CameraTarget = { x: undefined, y: undefined, z: undefined };
+  if (text === null || text.trim() === '' || text.trim() === 'auto') return none;
+  const parts = text.trim().split(/\s+/);
+  const values = parts.map((p) => (p === 'auto' ? undefined : (parseLength(p) ?? null)));
+  if (parts.length > 3 || values.includes(null)) {
+    warn(
+      `md3-toon: camera-target=${JSON.stringify(text)} ignored: expected "X Y Z" lengths or auto, such as "0m 20m auto"`,
+    );
+    return none;
+  }
+  const [x, y, z] = values as (number | undefined)[];
+  return { x, y, z };
+}
+
+/**
+ * `min-camera-orbit` / `max-camera-orbit`: `theta phi radius` as camera-orbit writes them, each
+ * `auto` (undefined here: the default limit) or missing.
+ */
+export interface OrbitLimit {
+  theta: number | undefined;
+  phi: number | undefined;
+  radius: { value: number; unit: 'percent' | 'units' } | undefined;
+}
+
+/** The radius of an orbit: `120%` of the framing distance, or a length. */
+function parseRadius(text: string): OrbitLimit['radius'] | null {
+  const percent = /^(\d+\.?\d*|\.\d+)%$/.exec(text);
+  if (percent) return { value: Number(percent[1]), unit: 'percent' };
+  const length = parseLength(text);
+  return length === undefined || length < 0 ? null : { value: length, unit: 'units' };
+}
+
+export function parseOrbitLimit(
+  name: 'min-camera-orbit' | 'max-camera-orbit',
+  text: string | null,
+  warn: Warn = (m) => console.warn(m),
+): OrbitLimit {
+  const none: OrbitLimit = { theta: undefined, phi: undefined, radius: undefined };
+  if (text === null || text.trim() === '' || text.trim() === 'auto') return none;
+  const parts = text.trim().split(/\s+/);
+  const angle = (t: string | undefined) =>
+    t === undefined || t === 'auto' ? undefined : (parseAngle(t) ?? null);
+  const theta = angle(parts[0]);
+  const phi = angle(parts[1]);
+  const radius = parts[2] === undefined || parts[2] === 'auto' ? undefined : parseRadius(parts[2]);
+  if (parts.length > 3 || theta === null || phi === null || radius === null) {
+    warn(
+      `md3-toon: ${name}=${JSON.stringify(text)} ignored: expected "theta phi radius", each an angle, a length or % of the framing, or auto, such as "-90deg 45deg 50%"`,
+    );
+    return none;
+  }
+  return { theta, phi, radius };
+}
+
+/** model-viewer's default `auto-rotate-delay`, ms. */
+export const AUTO_ROTATE_DELAY = 3000;
+
+/** `auto-rotate-delay`: milliseconds, 0 or more (3000 when absent or invalid, with a warning). */
+export function parseAutoRotateDelay(
+  text: string | null,
+  warn: Warn = (m) => console.warn(m),
+): number {
+  if (text === null || text.trim() === '') return AUTO_ROTATE_DELAY;
+  const n = Number(text.trim());
+  if (!Number.isFinite(n) || n < 0) {
+    warn(
+      `md3-toon: auto-rotate-delay=${JSON.stringify(text)} ignored: expected milliseconds, 0 or more`,
+    );
+    return AUTO_ROTATE_DELAY;
+  }
+  return n;
+}
+
+/** What `animation-name` asks of each part (undefined: that part's own setting). */
+export interface AnimationParts {
+  legs: string | undefined;
+  torso: string | undefined;
+}
+
+/**
+ * `animation-name`: one or two animation.cfg names, space or comma separated: `LEGS_*` on the
+ * legs, `TORSO_*` on the torso, `BOTH_*` on both (a later name wins for its part). Warns and
+ * gives neither for anything else; whether the player has them is checked when played.
+ */
+export function parseAnimationName(
+  text: string | null,
+  warn: Warn = (m) => console.warn(m),
+): AnimationParts {
+  const parts: AnimationParts = { legs: undefined, torso: undefined };
+  if (text === null || text.trim() === '') return parts;
+  const names = text.trim().split(/[\s,]+/);
+  if (names.length > 2 || names.some((n) => !/^(BOTH|LEGS|TORSO)_[A-Z0-9]+$/.test(n))) {
+    warn(
+      `md3-toon: animation-name=${JSON.stringify(text)} ignored: expected one or two animation names such as "LEGS_RUN TORSO_ATTACK"`,
+    );
+    return parts;
+  }
+  for (const name of names) {
+    if (!name.startsWith('TORSO_')) parts.legs = name;
+    if (!name.startsWith('LEGS_')) parts.torso = name;
+  }
+  return parts;
 }

@@ -1,10 +1,16 @@
 import { describe, expect, it } from 'vitest';
 import {
   OBSERVED_ATTRIBUTES,
+  parseAnimationName,
+  parseAutoRotateDelay,
   parseBackground,
   parseCameraOrbit,
+  parseCameraTarget,
   parseFieldOfView,
+  parseLength,
   parseLoading,
+  parseOrbitLimit,
+  parseReveal,
   parseRotationPerSecond,
   parseSpeed,
   settingsFromAttributes,
@@ -157,7 +163,45 @@ describe('element attribute values', () => {
     expect(parseLoading('lazy')).toBe('lazy');
     expect(parseLoading('LAZY')).toBe('lazy');
     expect(parseLoading(null)).toBe('eager');
-    expect(parseLoading('soon')).toBe('eager');
+    expect(parseLoading('auto')).toBe('eager');
+    expect(warnings).toHaveLength(2);
+    expect(parseLoading('soon', (m) => warnings.push(m))).toBe('eager');
+    expect(warnings[2]).toMatch(/loading="soon" ignored/);
+  });
+
+  it('reveal: auto unless manual, a warning for anything else', () => {
+    const warnings: string[] = [];
+    const warn = (m: string) => warnings.push(m);
+    expect(parseReveal(null, warn)).toBe('auto');
+    expect(parseReveal('manual', warn)).toBe('manual');
+    expect(parseReveal('Manual', warn)).toBe('manual');
+    expect(parseReveal('auto', warn)).toBe('auto');
+    expect(warnings).toEqual([]);
+    expect(parseReveal('interaction', warn)).toBe('auto');
+    expect(warnings).toHaveLength(1);
+  });
+
+  it('animation-name: a part for each name, BOTH_ on both, else warns and names none', () => {
+    const warnings: string[] = [];
+    const warn = (m: string) => warnings.push(m);
+    expect(parseAnimationName(null, warn)).toEqual({ legs: undefined, torso: undefined });
+    expect(parseAnimationName('TORSO_ATTACK', warn)).toEqual({
+      legs: undefined,
+      torso: 'TORSO_ATTACK',
+    });
+    expect(parseAnimationName('LEGS_RUN, TORSO_GESTURE', warn)).toEqual({
+      legs: 'LEGS_RUN',
+      torso: 'TORSO_GESTURE',
+    });
+    expect(parseAnimationName('BOTH_DEATH1', warn)).toEqual({
+      legs: 'BOTH_DEATH1',
+      torso: 'BOTH_DEATH1',
+    });
+    expect(warnings).toEqual([]);
+    expect(parseAnimationName('run', warn)).toEqual({ legs: undefined, torso: undefined });
+    expect(parseAnimationName('LEGS_RUN LEGS_WALK TORSO_STAND', warn).legs).toBeUndefined();
+    expect(warnings).toHaveLength(2);
+    expect(warnings[0]).toMatch(/animation-name="run" ignored/);
   });
 });
 
@@ -188,6 +232,66 @@ describe("model-viewer's camera attributes", () => {
     expect(warnings).toEqual([]);
     expect(parseRotationPerSecond('fast', warn)).toBe(12);
     expect(parseRotationPerSecond('2000deg', warn)).toBe(12);
+    expect(warnings).toHaveLength(2);
+  });
+});
+
+describe("model-viewer's camera-target, limits and auto-rotate-delay", () => {
+  it('reads lengths in m, cm, mm or bare model units', () => {
+    expect(parseLength('1.5m')).toBe(1.5);
+    expect(parseLength('20cm')).toBeCloseTo(0.2, 12);
+    expect(parseLength('-5mm')).toBeCloseTo(-0.005, 12);
+    expect(parseLength('12')).toBe(12);
+    expect(parseLength('12px')).toBeUndefined();
+  });
+
+  it('reads camera-target per axis, auto for the model centre', () => {
+    const warnings: string[] = [];
+    const warn = (m: string) => warnings.push(m);
+    expect(parseCameraTarget(null, warn)).toEqual({ x: undefined, y: undefined, z: undefined });
+    expect(parseCameraTarget('auto', warn)).toEqual({ x: undefined, y: undefined, z: undefined });
+    expect(parseCameraTarget('10m auto -50cm', warn)).toEqual({ x: 10, y: undefined, z: -0.5 });
+    expect(parseCameraTarget('1 2', warn)).toEqual({ x: 1, y: 2, z: undefined });
+    expect(warnings).toEqual([]);
+    expect(parseCameraTarget('left', warn)).toEqual({ x: undefined, y: undefined, z: undefined });
+    expect(parseCameraTarget('1 2 3 4', warn).x).toBeUndefined();
+    expect(warnings).toHaveLength(2);
+    expect(warnings[0]).toMatch(/camera-target="left" ignored/);
+  });
+
+  it('reads min/max-camera-orbit terms: angles, % of the framing or lengths, auto', () => {
+    const warnings: string[] = [];
+    const warn = (m: string) => warnings.push(m);
+    expect(parseOrbitLimit('max-camera-orbit', 'auto', warn)).toEqual({
+      theta: undefined,
+      phi: undefined,
+      radius: undefined,
+    });
+    const max = parseOrbitLimit('max-camera-orbit', '30deg auto 150%', warn);
+    expect(max.theta).toBeCloseTo(30 * DEG, 12);
+    expect(max.phi).toBeUndefined();
+    expect(max.radius).toEqual({ value: 150, unit: 'percent' });
+    const min = parseOrbitLimit('min-camera-orbit', '-1rad 10 40cm', warn);
+    expect(min.theta).toBe(-1);
+    expect(min.phi).toBeCloseTo(10 * DEG, 12);
+    expect(min.radius?.value).toBeCloseTo(0.4, 12);
+    expect(parseOrbitLimit('min-camera-orbit', 'auto 45deg', warn).phi).toBeCloseTo(45 * DEG, 12);
+    expect(warnings).toEqual([]);
+    expect(parseOrbitLimit('min-camera-orbit', 'Infinity', warn).theta).toBeUndefined();
+    expect(parseOrbitLimit('max-camera-orbit', '0 0 -1m', warn).radius).toBeUndefined();
+    expect(warnings).toHaveLength(2);
+    expect(warnings[1]).toMatch(/^md3-toon: max-camera-orbit="0 0 -1m" ignored/);
+  });
+
+  it('reads auto-rotate-delay in ms, 3000 by default as model-viewer', () => {
+    const warnings: string[] = [];
+    const warn = (m: string) => warnings.push(m);
+    expect(parseAutoRotateDelay(null, warn)).toBe(3000);
+    expect(parseAutoRotateDelay('0', warn)).toBe(0);
+    expect(parseAutoRotateDelay('250', warn)).toBe(250);
+    expect(warnings).toEqual([]);
+    expect(parseAutoRotateDelay('-5', warn)).toBe(3000);
+    expect(parseAutoRotateDelay('soon', warn)).toBe(3000);
     expect(warnings).toHaveLength(2);
   });
 });
