@@ -9,14 +9,15 @@
  * Each element has its own scene ({@link Stage}, the viewer page's) and canvas; one WebGL
  * context draws them all ({@link SharedRenderer}). Every attribute is also a property and
  * applies live. Events: `progress` (detail.progress 0..1), `load` (after the first frame is on
- * screen), `error` (detail.code and detail.message).
+ * screen), `error` (detail.code and detail.message), and model-viewer's `camera-change`,
+ * `poster-dismissed`, `play`, `pause`, `finished`. The features live one to a file, as
+ * model-viewer's mixins: camera.ts, animation.ts, poster.ts, style.ts, events.ts.
  */
-import { Color, Spherical, Vector3, type WebGLRenderer } from 'three';
+import { Color, type WebGLRenderer } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { AnimationName } from '../formats/animation.js';
 import type { Catalogue } from '../formats/catalogue.js';
-import { MD3ToonError, type MD3ToonErrorCategory, messageOf } from '../formats/error.js';
-import type { ContentDiagnostic } from '../three/content.js';
+import { MD3ToonError, messageOf } from '../formats/error.js';
 import { renderToBlob, type SnapshotOptions } from '../three/snapshot.js';
 import { sourcesToTry } from '../view/first.js';
 import {
@@ -28,12 +29,18 @@ import {
 } from '../view/settings.js';
 import { type Source, Stage } from '../view/stage.js';
 import { loadStrokes } from '../view/strokes.js';
+import { ElementAnimation, type PlayOptions } from './animation.js';
 import {
   OBSERVED_ATTRIBUTES,
+  parseAnimationName,
+  parseAutoRotateDelay,
   parseBackground,
   parseCameraOrbit,
+  parseCameraTarget,
   parseFieldOfView,
   parseLoading,
+  parseOrbitLimit,
+  parseReveal,
   parseRotationPerSecond,
   parseSpeed,
   REFLECTED_PROPERTIES,
@@ -41,126 +48,36 @@ import {
   settingsFromAttributes,
   type ViewProperties,
 } from './attributes.js';
+import {
+  type CameraRequest,
+  ElementCamera,
+  type SphericalPosition,
+  type Vector3D,
+} from './camera.js';
 import { contentPool, type Lease } from './content-pool.js';
+import {
+  errorCode,
+  type MD3ViewerErrorCode,
+  type MD3ViewerErrorDetail,
+  type MD3ViewerEventMap,
+  type MD3ViewerLoadDetail,
+} from './events.js';
+import { Poster } from './poster.js';
 import { type SharedRenderer, type SharedView, sharedRenderer } from './shared-renderer.js';
+import { adoptStyle } from './style.js';
 
-/** Stable codes of the `error` event. */
-export type MD3ViewerErrorCode =
-  /** The file could not be fetched: a network error or an error status; or `src` is no URL. */
-  | 'LOAD_FAILED'
-  /** A file was fetched but does not parse (MD3, pk3, skin, animation.cfg, image). */
-  | 'PARSE_ERROR'
-  /** The content holds no such player, skin or model. */
-  | 'NOT_FOUND'
-  /**
-   * Over a limit: one of the content's budgets (`max-download` and the others), an MD3 past the
-   * format's maxima without `large-models`, an image or archive entry over its size limit.
-   */
-  | 'TOO_LARGE'
-  /** The shared WebGL context was lost; the element draws again when it is restored. */
-  | 'CONTEXT_LOST'
-  /** The browser gives no WebGL2 context. */
-  | 'NO_WEBGL';
-
-export interface MD3ViewerErrorDetail {
-  code: MD3ViewerErrorCode;
-  /** The library's message, naming the file and what is wrong. */
-  message: string;
-  /** The `src` being loaded ('' for context errors). */
-  src: string;
-  /** What was thrown. */
-  error: unknown;
-}
-
-export interface MD3ViewerProgressDetail {
-  /** Fraction of the bytes read, 0..1 (1 once everything is read, before `load`). */
-  progress: number;
-  src: string;
-}
-
-export interface MD3ViewerLoadDetail {
-  src: string;
-  /** What is shown, e.g. `sergei (default)`. */
-  label: string;
-  surfaces: number;
-  triangles: number;
-  /** What the loader noticed (missing textures and the like); the model still shows. */
-  diagnostics: readonly ContentDiagnostic[];
-}
-
-/** The element's own events, for `addEventListener` types. */
-export interface MD3ViewerEventMap {
-  progress: CustomEvent<MD3ViewerProgressDetail>;
-  load: CustomEvent<MD3ViewerLoadDetail>;
-  error: CustomEvent<MD3ViewerErrorDetail>;
-  /** The camera moved: by the user (a drag, the wheel, keys) or by auto-rotation. */
-  'camera-change': CustomEvent<{ source: 'user-interaction' | 'automatic' }>;
-}
-
-/** The `error` event's code for each category of the library's errors. */
-const CATEGORY_CODES: Readonly<Record<MD3ToonErrorCategory, MD3ViewerErrorCode>> = Object.freeze({
-  parse: 'PARSE_ERROR',
-  unsupported: 'PARSE_ERROR',
-  limit: 'TOO_LARGE',
-  'not-found': 'NOT_FOUND',
-  io: 'LOAD_FAILED',
-  input: 'LOAD_FAILED',
-});
-
-/** The error code for what loading threw: by its category, LOAD_FAILED for anything else. */
-export function errorCode(error: unknown): MD3ViewerErrorCode {
-  return error instanceof MD3ToonError ? CATEGORY_CODES[error.category] : 'LOAD_FAILED';
-}
-
-const STYLE = `
-:host { display: inline-block; position: relative; width: 300px; height: 150px;
-  overflow: hidden; contain: layout paint; vertical-align: middle; outline-offset: 2px; }
-:host([hidden]) { display: none; }
-canvas { display: block; width: 100%; height: 100%; touch-action: var(--md3-viewer-touch-action, auto); }
-:host([camera-controls]) canvas { touch-action: none; cursor: grab; }
-[part~="progress"] { position: absolute; left: 0; right: 0; bottom: 0;
-  height: var(--md3-viewer-progress-height, 3px);
-  background: var(--md3-viewer-progress-track, rgb(0 0 0 / 0.2)); pointer-events: none; }
-[part~="progress-bar"] { height: 100%; width: calc(var(--md3-progress, 0) * 100%);
-  background: var(--md3-viewer-progress-color, #4c8dff); }
-[part~="error"] { position: absolute; left: 0; right: 0; bottom: 0; margin: 0;
-  padding: var(--md3-viewer-error-padding, 0.4em 0.6em);
-  font: var(--md3-viewer-error-font, 12px/1.3 system-ui, sans-serif);
-  color: var(--md3-viewer-error-color, #fff);
-  background: var(--md3-viewer-error-background, rgb(150 24 24 / 0.88));
-  overflow-wrap: anywhere; max-height: 100%; overflow: auto; }
-[hidden] { display: none !important; }
-`;
+export type { PlayOptions } from './animation.js';
+export type { SphericalPosition, Vector3D } from './camera.js';
+export {
+  errorCode,
+  type MD3ViewerErrorCode,
+  type MD3ViewerErrorDetail,
+  type MD3ViewerEventMap,
+  type MD3ViewerLoadDetail,
+  type MD3ViewerProgressDetail,
+} from './events.js';
 
 const BaseElement = (globalThis.HTMLElement ?? class {}) as typeof HTMLElement;
-
-/** One constructed stylesheet for every element's shadow root (made on first use). */
-let sheet: CSSStyleSheet | undefined;
-
-/**
- * The element's style in its shadow root as a constructed stylesheet, which a
- * Content-Security-Policy of `style-src 'self'` allows (a `<style>` element it blocks); a
- * `<style>` only where the browser cannot construct stylesheets.
- */
-function adoptStyle(shadow: ShadowRoot): void {
-  if (typeof CSSStyleSheet === 'function' && 'adoptedStyleSheets' in shadow) {
-    try {
-      sheet ??= new CSSStyleSheet();
-      if (sheet.cssRules.length === 0) sheet.replaceSync(STYLE);
-      shadow.adoptedStyleSheets = [sheet];
-      return;
-    } catch {
-      // No constructable stylesheets: the <style> below.
-    }
-  }
-  const style = document.createElement('style');
-  style.textContent = STYLE;
-  shadow.append(style);
-}
-
-/** Degrees a key press turns the camera; zoom factor of one press. */
-const KEY_TURN = (10 * Math.PI) / 180;
-const KEY_ZOOM = 1.15;
 
 /**
  * Every attribute is a property too (defined below, on the prototype): strings as written,
@@ -187,6 +104,11 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   readonly #progress: HTMLElement;
   readonly #error: HTMLElement;
   readonly #controls: OrbitControls;
+  readonly #camera: ElementCamera;
+  readonly #animation: ElementAnimation;
+  readonly #poster: Poster;
+  /** dismissPoster() was called before the model was drawn: it goes when it is. */
+  #dismissAsked = false;
   #defaultFov = 45;
   #interacting = false;
   #shared: SharedRenderer | undefined;
@@ -237,15 +159,19 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     this.#error.setAttribute('part', 'error');
     this.#error.setAttribute('role', 'alert');
     this.#error.hidden = true;
-    shadow.append(this.canvas, this.#progress, this.#error);
+    this.#poster = new Poster(this.canvas, this.#progress);
+    shadow.append(this.canvas, this.#poster.container, this.#poster.progressSlot, this.#error);
     this.stage = new Stage(this.#settings());
+    this.#animation = new ElementAnimation(this.stage);
     this.#controls = new OrbitControls(this.stage.camera);
+    this.#camera = new ElementCamera(this.stage, this.#controls);
     this.#controls.enableDamping = true;
     this.#defaultFov = this.stage.camera.fov;
     this.#controls.addEventListener('change', () => {
       this.#invalidate();
       // model-viewer's camera-change: who moved it, the user or the auto-rotation.
       const source = this.#interacting ? 'user-interaction' : 'automatic';
+      if (this.#interacting) this.#camera.interacted();
       this.dispatchEvent(new CustomEvent('camera-change', { detail: { source } }));
     });
     this.#controls.addEventListener('start', () => {
@@ -269,6 +195,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     this.#motionQuery = window.matchMedia?.('(prefers-reduced-motion: reduce)');
     this.#motionHeld = this.#motionQuery?.matches ?? false;
     this.#motionQuery?.addEventListener('change', this.#onMotion);
+    this.#camera.interacted();
     this.#applyMotion();
     this.#resize = new ResizeObserver((entries) => {
       for (const e of entries) {
@@ -329,15 +256,28 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     switch (name) {
       case 'src':
       case 'loading':
+      case 'reveal':
         this.#maybeLoad();
+        return;
+      case 'poster':
+        this.#poster.setImage(value);
+        return;
+      case 'animation-name':
+        this.stage.params = this.#settings();
+        this.#playSettings();
+        break;
+      case 'auto-rotate-delay':
+        this.#camera.autoRotateDelay = parseAutoRotateDelay(value, this.#warn);
         return;
       case 'animation-speed':
         this.stage.speed = parseSpeed(value, this.#warn);
         break;
       case 'paused':
         this.#applyMotion();
+        this.dispatchEvent(new CustomEvent(value === null ? 'play' : 'pause', { detail: null }));
         break;
       case 'auto-rotate':
+        this.#camera.interacted();
         this.#applyMotion();
         break;
       case 'camera-controls':
@@ -351,13 +291,17 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
         this.#invalidate();
         break;
       case 'rotation-per-second':
-        // OrbitControls turns autoRotateSpeed * 6 degrees a second.
-        this.#controls.autoRotateSpeed = parseRotationPerSecond(value, this.#warn) / 6;
+        this.#camera.rotationPerSecond = parseRotationPerSecond(value, this.#warn);
         break;
       case 'camera-orbit':
+      case 'camera-target':
+        if (this.stage.shown) this.#camera.reset(this.#cameraRequest());
+        break;
+      case 'min-camera-orbit':
+      case 'max-camera-orbit':
         if (this.stage.shown) {
-          this.stage.frame();
-          this.#applyOrbit();
+          const { min, max } = this.#cameraRequest();
+          this.#camera.limits(min, max);
         }
         break;
       case 'background':
@@ -458,22 +402,36 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   }
 
   /**
-   * Where the camera is around the model's centre, as model-viewer gives it: `theta` (azimuth)
-   * and `phi` (polar) in radians, `radius` in model units; `toString()` writes a `camera-orbit`
+   * Where the camera is around its target, as model-viewer gives it: `theta` (azimuth) and
+   * `phi` (polar) in radians, `radius` in model units; `toString()` writes a `camera-orbit`
    * value. Follows drags and auto-rotation (the `camera-orbit` attribute is what was asked).
    */
-  getCameraOrbit(): { theta: number; phi: number; radius: number; toString(): string } {
-    const offset = this.stage.camera.position.clone().sub(this.#controls.target);
-    const radius = offset.length();
-    const theta = Math.atan2(offset.x, offset.z);
-    const phi = radius > 0 ? Math.acos(Math.min(1, Math.max(-1, offset.y / radius))) : 0;
-    const deg = (r: number) => `${+((r * 180) / Math.PI).toFixed(4)}deg`;
-    return {
-      theta,
-      phi,
-      radius,
-      toString: () => `${deg(theta)} ${deg(phi)} ${+radius.toFixed(4)}m`,
-    };
+  getCameraOrbit(): SphericalPosition {
+    return this.#camera.orbit();
+  }
+
+  /** The point the camera orbits (world axes, Y up); `toString()` writes a `camera-target`. */
+  getCameraTarget(): Vector3D {
+    return this.#camera.target();
+  }
+
+  /**
+   * Seconds into the animations shown (a player's legs and torso start together); setting it
+   * poses them there, playing or paused.
+   */
+  get currentTime(): number {
+    return this.#animation.currentTime;
+  }
+
+  set currentTime(seconds: number) {
+    this.#animation.currentTime = seconds;
+    this.#applyMotion();
+    this.#invalidate();
+  }
+
+  /** Seconds of the longer of the legs' and torso's animations, one pass; 0 before a load. */
+  get duration(): number {
+    return this.#animation.duration;
   }
 
   /** The player's skins that are complete (every part has one), empty for a model. */
@@ -537,22 +495,27 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   }
 
   /**
-   * Plays an animation (`LEGS_RUN`, `TORSO_ATTACK`, `BOTH_DEATH1`), or resumes if none is given;
-   * also lifts a pause that `prefers-reduced-motion` made.
+   * Plays, as model-viewer's `play()`: with `{ repetitions }`, the animations named start
+   * again and `finished` comes after that many passes; with a name (`LEGS_RUN`, `TORSO_ATTACK`,
+   * `BOTH_DEATH1`), that animation on its part (setting legs-animation or torso-animation);
+   * with neither, it resumes. Also lifts a pause that `prefers-reduced-motion` made.
    * @throws RangeError for a name the player has no animation for
    */
-  play(name?: string): void {
-    if (name !== undefined) {
+  play(what?: string | PlayOptions): void {
+    if (typeof what === 'string') {
       const player = this.stage.shown?.player;
-      if (player) player.play(name as AnimationName, this.stage.time);
-      if (name.startsWith('LEGS_') || name.startsWith('BOTH_'))
-        this.setAttribute('legs-animation', name);
-      if (name.startsWith('TORSO_') || name.startsWith('BOTH_')) {
-        this.setAttribute('torso-animation', name);
+      if (player) player.play(what as AnimationName, this.stage.time);
+      if (what.startsWith('LEGS_') || what.startsWith('BOTH_'))
+        this.setAttribute('legs-animation', what);
+      if (what.startsWith('TORSO_') || what.startsWith('BOTH_')) {
+        this.setAttribute('torso-animation', what);
       }
+    } else if (what !== undefined || this.#animation.finished) {
+      this.#playSettings(what);
     }
     this.#motionHeld = false;
-    this.removeAttribute('paused');
+    if (this.hasAttribute('paused')) this.removeAttribute('paused');
+    else this.dispatchEvent(new CustomEvent('play', { detail: null }));
     this.#applyMotion();
     this.#invalidate();
   }
@@ -560,6 +523,29 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   /** Stops the animation (and auto-rotation) where it is: sets `paused`. */
   pause(): void {
     this.setAttribute('paused', '');
+  }
+
+  /**
+   * Takes the poster down (model-viewer's): at once if the model is drawn, else when it is;
+   * with `reveal="manual"` the only way; a `lazy` element loads now.
+   */
+  dismissPoster(): void {
+    if (this.#framesDrawn > 0 && this.stage.shown) this.#hidePoster();
+    else {
+      this.#dismissAsked = true;
+      this.#maybeLoad();
+    }
+  }
+
+  /** Puts the poster up again, over the model, until dismissPoster(). */
+  showPoster(): void {
+    this.#poster.show();
+  }
+
+  #hidePoster(): void {
+    this.#dismissAsked = false;
+    if (this.#poster.hide())
+      this.dispatchEvent(new CustomEvent('poster-dismissed', { detail: null }));
   }
 
   override addEventListener<K extends keyof MD3ViewerEventMap>(
@@ -610,6 +596,12 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     }
     const animating = this.stage.playing && this.stage.speed > 0 && this.#hasAnimation();
     this.stage.update(now);
+    if (this.#animation.tick()) {
+      this.#applyMotion();
+      this.stage.update(now);
+      this.dispatchEvent(new CustomEvent('finished', { detail: null }));
+    }
+    this.#camera.tick(now);
     const moved = this.#controls.update(dt / 1000);
     return this.#dirty || animating || moved;
   }
@@ -630,6 +622,9 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     if (pending) {
       this.#pendingLoad = undefined;
       this.#progress.hidden = true;
+      if (this.#dismissAsked || parseReveal(this.getAttribute('reveal'), this.#warn) === 'auto') {
+        this.#hidePoster();
+      }
       this.dispatchEvent(new CustomEvent('load', { detail: pending }));
     }
   }
@@ -674,7 +669,8 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
       return;
     }
     if (src === this.#loadedSrc || src === this.#loadingSrc) return;
-    if (parseLoading(this.getAttribute('loading')) === 'lazy' && !this.#nearViewport) return;
+    const lazy = parseLoading(this.getAttribute('loading'), this.#warn) === 'lazy';
+    if (lazy && !this.#nearViewport && !this.#dismissAsked) return;
     if (this.#strokesFreed) {
       this.#strokesFreed = false;
       if (this.hasAttribute('strokes')) this.#loadStrokes(false);
@@ -738,7 +734,8 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
         if (!this.#connected) this.stage.dispose();
         return;
       }
-      this.#applyOrbit();
+      this.#playSettings();
+      this.#camera.reset(this.#cameraRequest());
       this.#loadedSrc = src;
       this.#loadingSrc = undefined;
       this.#clearError();
@@ -830,19 +827,33 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     if (rebuild) this.#queueRebuild();
   }
 
-  /** legs-animation and torso-animation on the shown player. */
-  #playSettings(): void {
-    const player = this.stage.shown?.player;
-    if (!player) return;
+  /**
+   * The animations asked for (animation-name over legs-animation and torso-animation), started
+   * together from the beginning.
+   */
+  #playSettings(options?: PlayOptions): void {
+    if (!this.stage.shown) return;
     const settings = this.stage.settings();
-    for (const name of [settings.legsAnimation, settings.torsoAnimation]) {
-      if (name === undefined) continue;
-      try {
-        player.play(name as AnimationName, this.stage.time);
-      } catch (error) {
-        console.warn(`md3-toon: ${name} ignored: ${messageOf(error)}`);
-      }
-    }
+    const named = parseAnimationName(this.getAttribute('animation-name'), this.#warn);
+    this.#animation.restart(
+      named.legs ?? settings.legsAnimation,
+      named.torso ?? settings.torsoAnimation,
+      options,
+      this.#warn,
+    );
+    this.#applyMotion();
+    this.#invalidate();
+  }
+
+  /** The camera's attributes, read. */
+  #cameraRequest(): CameraRequest {
+    const get = (name: string) => this.getAttribute(name);
+    return {
+      target: parseCameraTarget(get('camera-target'), this.#warn),
+      orbit: parseCameraOrbit(get('camera-orbit'), this.#warn),
+      min: parseOrbitLimit('min-camera-orbit', get('min-camera-orbit'), this.#warn),
+      max: parseOrbitLimit('max-camera-orbit', get('max-camera-orbit'), this.#warn),
+    };
   }
 
   /**
@@ -909,31 +920,6 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     return shown.objects.some((o) => o.numFrames > 1);
   }
 
-  /** camera-orbit over the framing that {@link Stage.frame} chose. */
-  #applyOrbit(): void {
-    const orbit = parseCameraOrbit(this.getAttribute('camera-orbit'), this.#warn);
-    if (orbit.azimuth === undefined && orbit.polar === undefined && orbit.radius === undefined) {
-      return;
-    }
-    const camera = this.stage.camera;
-    const target = this.stage.target;
-    const s = new Spherical().setFromVector3(new Vector3().subVectors(camera.position, target));
-    if (orbit.azimuth !== undefined) s.theta = orbit.azimuth;
-    if (orbit.polar !== undefined) s.phi = Math.min(Math.PI - 1e-3, Math.max(1e-3, orbit.polar));
-    if (orbit.radius) {
-      s.radius =
-        orbit.radius.unit === 'percent'
-          ? (this.stage.framedDistance * orbit.radius.value) / 100
-          : orbit.radius.value;
-      camera.near = Math.min(camera.near, s.radius / 100);
-      camera.far = Math.max(camera.far, s.radius * 10);
-      camera.updateProjectionMatrix();
-    }
-    camera.position.setFromSpherical(s).add(target);
-    camera.lookAt(target);
-    this.#controls.update();
-  }
-
   #applyAlt(): void {
     const alt = this.getAttribute('alt');
     const label = alt ?? (this.stage.shown ? `3D model: ${this.stage.shown.label}` : '3D model');
@@ -956,8 +942,8 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   /** paused, auto-rotate and prefers-reduced-motion. */
   #applyMotion(): void {
     const held = this.#motionHeld;
-    this.stage.playing = !this.hasAttribute('paused') && !held;
-    this.#controls.autoRotate = this.hasAttribute('auto-rotate') && !held;
+    this.stage.playing = !this.hasAttribute('paused') && !held && !this.#animation.finished;
+    this.#camera.autoRotate = this.hasAttribute('auto-rotate') && !held;
   }
 
   readonly #onMotion = (e: MediaQueryListEvent): void => {
@@ -969,49 +955,15 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   /** Keyboard orbit when focused: arrows turn, +/- zoom, Home frames the model again. */
   readonly #onKey = (e: KeyboardEvent): void => {
     if (!this.hasAttribute('camera-controls') || !this.stage.shown) return;
-    const camera = this.stage.camera;
-    const target = this.#controls.target;
-    const offset = new Vector3().subVectors(camera.position, target);
-    const s = new Spherical().setFromVector3(offset);
-    switch (e.key) {
-      case 'ArrowLeft':
-        s.theta -= KEY_TURN;
-        break;
-      case 'ArrowRight':
-        s.theta += KEY_TURN;
-        break;
-      case 'ArrowUp':
-        s.phi = Math.max(0.05, s.phi - KEY_TURN);
-        break;
-      case 'ArrowDown':
-        s.phi = Math.min(Math.PI - 0.05, s.phi + KEY_TURN);
-        break;
-      case '+':
-      case '=':
-      case 'PageUp':
-        if (this.hasAttribute('disable-zoom')) return;
-        s.radius /= KEY_ZOOM;
-        break;
-      case '-':
-      case 'PageDown':
-        if (this.hasAttribute('disable-zoom')) return;
-        s.radius *= KEY_ZOOM;
-        break;
-      case 'Home':
-        this.stage.frame();
-        this.#applyOrbit();
-        this.#invalidate();
-        e.preventDefault();
-        return;
-      default:
-        return;
+    if (e.key === 'Home') {
+      this.#camera.reset(this.#cameraRequest());
+    } else {
+      if (!this.#camera.key(e.key, !this.hasAttribute('disable-zoom'))) return;
+      this.#interacting = true;
+      this.#controls.update();
+      this.#interacting = false;
     }
     e.preventDefault();
-    camera.position.setFromSpherical(s).add(target);
-    camera.lookAt(target);
-    this.#interacting = true;
-    this.#controls.update();
-    this.#interacting = false;
     this.#invalidate();
   };
 }

@@ -550,7 +550,7 @@ test.describe('md3-viewer', () => {
   test('prefers-reduced-motion holds animation and auto-rotate until play()', async ({ page }) => {
     await page.emulateMedia({ reducedMotion: 'reduce' });
     await page.goto(PAGE);
-    await addViewers(page, [{ src: TOONBOT, 'auto-rotate': '' }]);
+    await addViewers(page, [{ src: TOONBOT, 'auto-rotate': '', 'auto-rotate-delay': '0' }]);
     await waitForEvent(page, 'v0:load');
     const state = () =>
       page.evaluate(() => {
@@ -715,7 +715,7 @@ test.describe('md3-viewer', () => {
       window.events = [];
     });
     await el(
-      "el.setAttribute('rotation-per-second', '180deg'); el.setAttribute('auto-rotate', '')",
+      "el.setAttribute('rotation-per-second', '180deg'); el.setAttribute('auto-rotate-delay', '0'); el.setAttribute('auto-rotate', '')",
     );
     const before = await orbit();
     await page.waitForTimeout(1000);
