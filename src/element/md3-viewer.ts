@@ -254,9 +254,19 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   attributeChangedCallback(name: string, old: string | null, value: string | null): void {
     if (old === value) return;
     switch (name) {
+      case 'reveal':
+        // Turned to auto over a drawn model: the poster goes now.
+        if (
+          this.#framesDrawn > 0 &&
+          this.stage.shown &&
+          parseReveal(value, this.#warn) === 'auto'
+        ) {
+          this.#hidePoster();
+        }
+        this.#maybeLoad();
+        return;
       case 'src':
       case 'loading':
-      case 'reveal':
         this.#maybeLoad();
         return;
       case 'poster':
@@ -692,6 +702,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   #clear(): void {
     this.#stopLoading();
     this.#progress.hidden = true;
+    this.#poster.show();
     this.#clearError();
     this.#strokesToken++;
     this.#strokesFreed = true;
