@@ -17,18 +17,10 @@ import { Color, type WebGLRenderer } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { AnimationName } from '../formats/animation.js';
 import type { Catalogue } from '../formats/catalogue.js';
-import { MD3ToonError, messageOf } from '../formats/error.js';
+import { messageOf } from '../formats/error.js';
 import { renderToBlob, type SnapshotOptions } from '../three/snapshot.js';
-import { sourcesToTry } from '../view/first.js';
-import {
-  type Apply,
-  budgetOf,
-  SETTINGS,
-  type SettingProperties,
-  type Settings,
-} from '../view/settings.js';
-import { type Source, Stage } from '../view/stage.js';
-import { loadStrokes } from '../view/strokes.js';
+import { type Apply, SETTINGS, type SettingProperties, type Settings } from '../view/settings.js';
+import { Stage } from '../view/stage.js';
 import { ElementAnimation, type PlayOptions } from './animation.js';
 import {
   OBSERVED_ATTRIBUTES,
@@ -54,14 +46,13 @@ import {
   type SphericalPosition,
   type Vector3D,
 } from './camera.js';
-import { contentPool, type Lease } from './content-pool.js';
-import {
-  errorCode,
-  type MD3ViewerErrorCode,
-  type MD3ViewerErrorDetail,
-  type MD3ViewerEventMap,
-  type MD3ViewerLoadDetail,
+import type {
+  MD3ViewerErrorCode,
+  MD3ViewerErrorDetail,
+  MD3ViewerEventMap,
+  MD3ViewerLoadDetail,
 } from './events.js';
+import { ElementLoader, type LoadingHost } from './loading.js';
 import { Poster } from './poster.js';
 import { type SharedRenderer, type SharedView, sharedRenderer } from './shared-renderer.js';
 import { adoptStyle } from './style.js';
@@ -117,22 +108,9 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   #last = 0;
   #size = { width: 0, height: 0 };
   #framesDrawn = 0;
-  /** Bumped by each load: a slower earlier load does not land over a later one. */
-  #loadToken = 0;
-  /** Content asked for and not yet shown: handed back if the element goes first. */
-  readonly #leases = new Set<Lease>();
-  #loadedSrc: string | undefined;
-  #loadingSrc: string | undefined;
+  readonly #loader: ElementLoader;
+  /** The `load` event due once the model is drawn. */
   #pendingLoad: MD3ViewerLoadDetail | undefined;
-  #rebuildQueued = false;
-  /** Bumped by each change of `strokes`: a slower earlier load does not land over a later one. */
-  #strokesToken = 0;
-  /** The stroke images were freed with the GPU resources: loaded again with the next src. */
-  #strokesFreed = false;
-  /** The stroke images asked for last (settled, never rejected): a load shows with them. */
-  #strokesLoading: Promise<void> = Promise.resolve();
-  /** The load or rebuild under way (settled, never rejected). */
-  #work: Promise<unknown> = Promise.resolve();
   #drawWaiters: (() => void)[] = [];
   #errorDetail: MD3ViewerErrorDetail | undefined;
   #motionHeld = false;
@@ -165,6 +143,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     this.#animation = new ElementAnimation(this.stage);
     this.#controls = new OrbitControls(this.stage.camera);
     this.#camera = new ElementCamera(this.stage, this.#controls);
+    this.#loader = new ElementLoader(this.#loadingHost());
     this.#controls.enableDamping = true;
     this.#defaultFov = this.stage.camera.fov;
     this.#controls.addEventListener('change', () => {
@@ -207,7 +186,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     this.#near = new IntersectionObserver(
       (entries) => {
         this.#nearViewport = entries.some((e) => e.isIntersecting);
-        if (this.#nearViewport) this.#maybeLoad();
+        if (this.#nearViewport) this.#loader.maybeLoad();
       },
       { rootMargin: '200px' },
     );
@@ -219,7 +198,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
       this.#fail('NO_WEBGL', '', `md3-viewer: no WebGL2 (${messageOf(error)})`, error);
       return;
     }
-    this.#maybeLoad();
+    this.#loader.maybeLoad();
   }
 
   disconnectedCallback(): void {
@@ -233,7 +212,8 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   #teardown(): void {
     if (!this.#connected) return;
     this.#connected = false;
-    this.#stopLoading();
+    this.#loader.stop();
+    this.#pendingLoad = undefined;
     this.#shared?.remove(this, this);
     this.#shared = undefined;
     const waiters = this.#drawWaiters;
@@ -246,8 +226,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
       this.#controls.disconnect();
       this.#controls.domElement = null;
     }
-    this.#strokesToken++;
-    this.#strokesFreed = true;
+    this.#loader.freeStrokes();
     this.stage.dispose();
   }
 
@@ -263,11 +242,11 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
         ) {
           this.#hidePoster();
         }
-        this.#maybeLoad();
+        this.#loader.maybeLoad();
         return;
       case 'src':
       case 'loading':
-        this.#maybeLoad();
+        this.#loader.maybeLoad();
         return;
       case 'poster':
         this.#poster.setImage(value);
@@ -284,7 +263,10 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
         break;
       case 'paused':
         this.#applyMotion();
-        this.dispatchEvent(new CustomEvent(value === null ? 'play' : 'pause', { detail: null }));
+        // Not for the markup's own `paused` as the element upgrades.
+        if (this.#connected) {
+          this.dispatchEvent(new CustomEvent(value === null ? 'play' : 'pause', { detail: null }));
+        }
         break;
       case 'auto-rotate':
         this.#camera.interacted();
@@ -337,7 +319,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   #applySetting(apply: Apply): void {
     switch (apply) {
       case 'skin':
-        this.#changeSkin();
+        this.#loader.changeSkin();
         return;
       case 'light':
         this.stage.params = this.#settings();
@@ -348,19 +330,17 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
         this.#playSettings();
         break;
       case 'strokes':
-        this.#loadStrokes();
+        this.#loader.loadStrokes();
         return;
       case 'view':
         break;
       case 'rebuild':
       case 'load':
-        this.#queueRebuild();
+        this.#loader.queueRebuild();
         return;
       case 'content':
         // Read again under the new budget: what it refused may load now.
-        this.#loadedSrc = undefined;
-        this.#loadingSrc = undefined;
-        this.#maybeLoad();
+        this.#loader.reload();
         return;
     }
     this.#invalidate();
@@ -378,7 +358,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
    * (an off-screen element draws once for it). Failures are `error` events, not rejections.
    */
   get updateComplete(): Promise<void> {
-    return this.#work.then(
+    return this.#loader.work.then(
       () =>
         new Promise<void>((resolve) => {
           if (!this.stage.shown || !this.#shared || this.#shared.contextLost) {
@@ -543,7 +523,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     if (this.#framesDrawn > 0 && this.stage.shown) this.#hidePoster();
     else {
       this.#dismissAsked = true;
-      this.#maybeLoad();
+      this.#loader.maybeLoad();
     }
   }
 
@@ -670,172 +650,49 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     return settingsFromAttributes((name) => this.getAttribute(name), this.#warn);
   }
 
-  /** Starts loading `src` if it changed (and, with loading="lazy", once near the viewport). */
-  #maybeLoad(): void {
-    if (!this.#connected || !this.#shared) return;
-    const src = this.getAttribute('src')?.trim() ?? '';
-    if (src === '') {
-      if (this.#loadedSrc !== undefined || this.#loadingSrc !== undefined) this.#clear();
-      return;
-    }
-    if (src === this.#loadedSrc || src === this.#loadingSrc) return;
-    const lazy = parseLoading(this.getAttribute('loading'), this.#warn) === 'lazy';
-    if (lazy && !this.#nearViewport && !this.#dismissAsked) return;
-    if (this.#strokesFreed) {
-      this.#strokesFreed = false;
-      if (this.hasAttribute('strokes')) this.#loadStrokes(false);
-    }
-    this.#work = this.#load(src);
-  }
-
-  /** Forgets the load under way and what was loaded (a later one starts afresh). */
-  #stopLoading(): void {
-    for (const lease of this.#leases) lease.release();
-    this.#leases.clear();
-    this.#loadToken++;
-    this.#loadedSrc = undefined;
-    this.#loadingSrc = undefined;
-    this.#pendingLoad = undefined;
-  }
-
-  /** No src: nothing shown, nothing loading, the GPU resources freed. */
-  #clear(): void {
-    this.#stopLoading();
-    this.#progress.hidden = true;
-    this.#poster.show();
-    this.#clearError();
-    this.#strokesToken++;
-    this.#strokesFreed = true;
-    this.stage.dispose();
-    this.canvas.getContext('2d')?.clearRect(0, 0, this.canvas.width, this.canvas.height);
-    this.#applyAlt();
-  }
-
-  async #load(src: string): Promise<void> {
-    const token = ++this.#loadToken;
-    this.#loadingSrc = src;
-    // Progress 0 in a microtask: a listener added just after the element went into the page
-    // (in the same script) hears that the load began, even one that fails at once (a 404).
-    this.#progress.hidden = false;
-    queueMicrotask(() => {
-      if (token === this.#loadToken) this.#setProgress(0, src);
-    });
-    let lease: Lease | undefined;
-    let owned = false;
-    try {
-      lease = contentPool.acquire(src, {
-        skin: this.#settings().skin,
-        budget: budgetOf(this.#settings()),
-        onProgress: (fraction) => {
-          if (token === this.#loadToken) this.#setProgress(fraction, src);
-        },
-      });
-      this.#leases.add(lease);
-      const { source } = await lease.content;
-      if (token !== this.#loadToken) return;
-      await this.#strokesLoading;
-      if (token !== this.#loadToken) return;
-      this.stage.params = this.#settings();
-      this.#fitAspect();
-      // From here the stage holds the content, and hands it back when it shows something else.
-      await this.#showFirst({ ...source, release: lease.release }, src);
-      owned = true;
-      this.#leases.delete(lease);
-      if (token !== this.#loadToken) {
-        if (!this.#connected) this.stage.dispose();
-        return;
-      }
-      this.#playSettings();
-      this.#camera.reset(this.#cameraRequest());
-      this.#loadedSrc = src;
-      this.#loadingSrc = undefined;
-      this.#clearError();
-      const info = this.stage.info();
-      this.#pendingLoad = {
-        src,
-        label: this.stage.shown?.label ?? src,
-        surfaces: info.surfaces,
-        triangles: info.triangles,
-        diagnostics: this.stage.shown?.diagnostics ?? [],
-      };
-      if (!this.hasAttribute('alt')) this.#applyAlt();
-      this.#invalidate();
-    } catch (error) {
-      if (token !== this.#loadToken) return;
-      this.#loadingSrc = undefined;
-      // The previous model (if any) stays; asking for the same src again retries.
-      this.#loadedSrc = undefined;
-      this.#progress.hidden = true;
-      this.#fail(errorCode(error), src, messageOf(error), error);
-    } finally {
-      if (lease && !owned) {
-        lease.release();
-        this.#leases.delete(lease);
-      }
-    }
-  }
-
-  #changeSkin(): void {
-    const source = this.stage.source;
-    const skin = this.#settings().skin;
-    if (source?.kind === 'content' && source.player !== undefined) {
-      const folder = `models/players/${source.player}/`;
-      const byName = /\/(?:[?#].*)?$/.test(this.#loadedSrc ?? '');
-      if (!byName || source.content.vfs.has(`${folder}lower_${skin}.skin`)) {
-        // An archive (or a listed folder) has every skin it has: rebuild (a missing one is a
-        // NOT_FOUND error, and the skin shown stays).
-        this.#queueRebuild();
-        return;
-      }
-      // A folder read file by file has only the skin it was read for: read it again.
-      this.#loadedSrc = undefined;
-      this.#maybeLoad();
-    }
-  }
-
-  /** One rebuild for all the attributes changed in this task (after any load under way). */
-  #queueRebuild(): void {
-    if (this.#rebuildQueued) return;
-    this.#rebuildQueued = true;
-    this.#work = this.#work.then(async () => {
-      this.#rebuildQueued = false;
-      this.stage.params = this.#settings();
-      if (!this.stage.shown) return;
-      try {
-        await this.stage.rebuild();
-        this.#playSettings();
-        this.#invalidate();
-      } catch (error) {
-        this.#fail(errorCode(error), this.#loadedSrc ?? '', messageOf(error), error);
-      }
-    });
-  }
-
-  /**
-   * `strokes`: the images loaded (in the work queue, so updateComplete waits for them) and made
-   * the stroke texture, then a rebuild; none, or ones that fail, give the generated strokes back.
-   */
-  #loadStrokes(rebuild = true): void {
-    const list = this.#settings().strokes;
-    const token = ++this.#strokesToken;
-    const loading = (async () => {
-      try {
-        const texture = list ? await loadStrokes(list) : undefined;
-        if (token !== this.#strokesToken) {
-          texture?.dispose();
+  /** What the loader asks of the element (see {@link LoadingHost}). */
+  #loadingHost(): LoadingHost {
+    return {
+      stage: this.stage,
+      ready: () => this.#connected && this.#shared !== undefined,
+      deferred: () =>
+        parseLoading(this.getAttribute('loading'), this.#warn) === 'lazy' &&
+        !this.#nearViewport &&
+        !this.#dismissAsked,
+      attribute: (name) => this.getAttribute(name),
+      settings: () => this.#settings(),
+      started: () => {
+        this.#progress.hidden = false;
+      },
+      progress: (fraction, src) => {
+        if (fraction === undefined) {
+          this.#progress.hidden = true;
           return;
         }
-        if (texture && list) this.stage.setStrokes(texture, list.length);
-        else this.stage.clearStrokes();
-      } catch (error) {
-        if (token !== this.#strokesToken) return;
-        this.stage.clearStrokes();
-        this.#fail(errorCode(error), this.#loadedSrc ?? '', messageOf(error), error);
-      }
-    })();
-    this.#strokesLoading = loading;
-    this.#work = Promise.all([this.#work, loading]);
-    if (rebuild) this.#queueRebuild();
+        this.#progress.hidden = false;
+        this.#progress.style.setProperty('--md3-progress', String(fraction));
+        this.dispatchEvent(new CustomEvent('progress', { detail: { progress: fraction, src } }));
+      },
+      fail: (code, src, message, error) => this.#fail(code, src, message, error),
+      beforeShow: () => this.#fitAspect(),
+      shown: (detail) => {
+        this.#playSettings();
+        this.#camera.reset(this.#cameraRequest());
+        this.#clearError();
+        this.#pendingLoad = detail;
+        if (!this.hasAttribute('alt')) this.#applyAlt();
+        this.#invalidate();
+      },
+      rebuilt: () => this.#playSettings(),
+      cleared: () => {
+        this.#pendingLoad = undefined;
+        this.#progress.hidden = true;
+        this.#poster.show();
+        this.#clearError();
+        this.canvas.getContext('2d')?.clearRect(0, 0, this.canvas.width, this.canvas.height);
+        this.#applyAlt();
+      },
+    };
   }
 
   /**
@@ -865,36 +722,6 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
       min: parseOrbitLimit('min-camera-orbit', get('min-camera-orbit'), this.#warn),
       max: parseOrbitLimit('max-camera-orbit', get('max-camera-orbit'), this.#warn),
     };
-  }
-
-  /**
-   * Shows `source`; when `src` names nothing inside its content (no `#path`), the content's
-   * first player or model that loads (as the page does: a pack's first player may lack what
-   * the others have).
-   * @throws the first failure, when nothing loads
-   */
-  async #showFirst(source: Source, src: string): Promise<void> {
-    if (source.kind !== 'content' || src.includes('#')) {
-      await this.stage.show(source);
-      return;
-    }
-    let first: unknown;
-    for (const candidate of sourcesToTry(source, this.#settings().skin)) {
-      try {
-        await this.stage.show(candidate);
-        return;
-      } catch (error) {
-        if (!(error instanceof MD3ToonError)) throw error;
-        first ??= error;
-      }
-    }
-    throw first;
-  }
-
-  #setProgress(fraction: number, src: string): void {
-    this.#progress.hidden = false;
-    this.#progress.style.setProperty('--md3-progress', String(fraction));
-    this.dispatchEvent(new CustomEvent('progress', { detail: { progress: fraction, src } }));
   }
 
   #fail(code: MD3ViewerErrorCode, src: string, message: string, error: unknown): void {
