@@ -50,7 +50,7 @@ export class ElementAnimation {
 
   /**
    * Starts the legs and the torso animations (`legs`, `torso`; undefined: the player's default)
-   * together at the stage's time, `named` being the ones asked for by name.
+   * together at the stage's time; this play ends where the ones given end (see the file's doc).
    */
   restart(
     legs: string | undefined,
@@ -74,6 +74,7 @@ export class ElementAnimation {
     }
     this.#start = stage.time;
     const named: Animation[] = [];
+    const defaults: Animation[] = [];
     const cfg = player.animationConfig;
     for (const [name, fallback] of [
       [legs, DEFAULT_LEGS],
@@ -88,10 +89,10 @@ export class ElementAnimation {
         continue;
       }
       const anim = cfg?.byName[which];
-      if (anim && name !== undefined) named.push(anim);
+      if (anim) (name === undefined ? defaults : named).push(anim);
     }
-    // Nothing named: the defaults, which loop.
-    const ends = named.map((a) => endOf(a, repetitions));
+    // Nothing named: the defaults count for a finite play({ repetitions }).
+    const ends = (named.length > 0 ? named : defaults).map((a) => endOf(a, repetitions));
     this.#end = ends.length === 0 ? Number.POSITIVE_INFINITY : Math.max(...ends);
   }
 

@@ -283,8 +283,9 @@ test.describe('md3-viewer as model-viewer', () => {
     await waitFor(page, 'finished', 10_000);
     expect(await time()).toBeCloseTo(0.2, 3);
     expect(await on<boolean>(page, 'return el.stage.playing')).toBe(false);
-    // play() after the end plays it again from the start.
-    await on(page, 'el.play()');
-    expect(await time()).toBeLessThan(0.1);
+    // play() after the end plays it again from the start, to its end again.
+    expect(await on<number>(page, 'el.play(); return el.currentTime')).toBe(0);
+    await page.waitForFunction(() => window.mvEvents.filter((e) => e === 'finished').length === 2);
+    expect(await time()).toBeCloseTo(0.2, 3);
   });
 });
