@@ -31,7 +31,7 @@ export const VIEW_ATTRIBUTES = {
   src: { name: 'src', property: 'string' },
   /** Animation speed, [0, 16] (1). */
   animationSpeed: { name: 'animation-speed', property: 'number' },
-  /** Animation and auto-rotation stopped. */
+  /** The animation stopped where it is (auto-rotation goes on, as in model-viewer). */
   paused: { name: 'paused', property: 'boolean' },
   /** The camera turns around the model. */
   autoRotate: { name: 'auto-rotate', property: 'boolean' },

@@ -510,7 +510,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     this.#invalidate();
   }
 
-  /** Stops the animation (and auto-rotation) where it is: sets `paused`. */
+  /** Stops the animation where it is (auto-rotation goes on): sets `paused`. */
   pause(): void {
     this.setAttribute('paused', '');
   }
