@@ -419,6 +419,15 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     this.#invalidate();
   }
 
+  /** model-viewer's name for `animation-speed`: how fast the clock runs (1: as authored). */
+  get timeScale(): number {
+    return this.stage.speed;
+  }
+
+  set timeScale(scale: number) {
+    this.setAttribute('animation-speed', String(scale));
+  }
+
   /** Seconds of the longer of the legs' and torso's animations, one pass; 0 before a load. */
   get duration(): number {
     return this.#animation.duration;

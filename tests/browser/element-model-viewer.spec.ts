@@ -246,6 +246,13 @@ test.describe('md3-viewer as model-viewer', () => {
     const p0 = await time();
     await page.waitForTimeout(400);
     expect(await time(), 'and stops when paused').toBe(p0);
+    // timeScale is animation-speed.
+    expect(
+      await on(
+        page,
+        "el.timeScale = 0.5; const r = [el.getAttribute('animation-speed'), el.stage.speed]; el.timeScale = 1; return r",
+      ),
+    ).toEqual(['0.5', 0.5]);
     // Two moments of the run, paused: two pictures.
     await on(page, 'el.currentTime = 0');
     await settled(page);
