@@ -219,10 +219,10 @@ export function createPanel(
     });
   view.add(viewer.controls, 'autoRotate').name('Auto-rotate');
   view
-    .add(viewer.camera, 'fov', 10, 100, 1)
+    .add(p, 'fieldOfView', 10, 100, 1)
     .name('Field of view')
     .onChange(() => {
-      viewer.camera.updateProjectionMatrix();
+      viewer.applyView();
       redraw();
     });
   view.add(actions, 'resetCamera').name('Reset camera (R)');

@@ -29,6 +29,10 @@ export class Viewer extends Stage {
 
   /** Settings that need no rebuild: background, field of view. */
   applyView(): void {
+    if (this.camera.fov !== this.params.fieldOfView) {
+      this.camera.fov = this.params.fieldOfView;
+      this.camera.updateProjectionMatrix();
+    }
     const background = new Color(this.params.background);
     this.scene.background = background;
     document.body.style.background = `#${this.params.background.toString(16).padStart(6, '0')}`;

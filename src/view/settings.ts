@@ -292,6 +292,14 @@ export const SETTINGS = {
       doc: "a fixed frame of a model, or of a player's legs and torso; fractions blend towards the next (default: animated; CLI 0 for a model)",
     },
   ),
+  /** Vertical field of view of the camera, in degrees. */
+  fieldOfView: numberIn({ min: 1, max: 179 }, 40, {
+    name: 'field-of-view',
+    faces: 'url+cli',
+    apply: 'view',
+    expected: 'degrees from 1 to 179, such as 30',
+    doc: "the camera's vertical field of view in degrees (<md3-viewer> has model-viewer's field-of-view attribute: 30deg, auto)",
+  }),
   /** Background colour, 0xrrggbb. */
   background: color(0x20242c, {
     name: 'background',

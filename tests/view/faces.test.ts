@@ -52,6 +52,7 @@ const EXAMPLES: Record<SettingKey, string> = {
   normals: 'computed',
   color: 'texture',
   frame: '2.5',
+  fieldOfView: '30',
   background: 'ffffff',
   model: '/pak2.pk3',
   player: 'sergei',
