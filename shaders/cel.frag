@@ -2,6 +2,7 @@ precision highp float;
 
 uniform sampler2D ramp;
 uniform vec3 lightDirection;
+#include <md3_scene_pars_fragment>
 #ifdef USE_TEXTURE
 uniform sampler2D map;
 #endif
@@ -24,12 +25,15 @@ void main() {
 #else
   float shade = vShade;
 #endif
+  // In a shadow of the scene: the darkest tone, as facing away from the light.
+  if (md3Lit() < 0.5) shade = 0.0;
   // The ramp covers dot in [0, 1]; facing away from the light reads its first texel.
   vec3 tone = texture(ramp, vec2(clamp(shade, 0.0, 1.0), 0.5)).rgb;
 #ifdef USE_TEXTURE
   // The ramp is then a grey scale: the texture's own colours, darkened per tone.
   tone *= texture(map, vUv).rgb;
 #endif
+  tone *= lightColor;
   float alpha = 1.0;
 #if defined(ALPHA_TEST) || defined(ALPHA_FROM_MAP)
   alpha = texture(alphaMap, vUv).a;
@@ -42,5 +46,5 @@ void main() {
   tone = normalize(vNormal) * 0.5 + 0.5;
 #endif
   gl_FragColor = vec4(tone, alpha);
-  #include <colorspace_fragment>
+#include <md3_scene_fragment>
 }

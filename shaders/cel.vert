@@ -7,6 +7,7 @@ precision highp isampler2D;
 
 #include <md3_frame_fetch>
 #include <md3_animate>
+#include <md3_scene_pars_vertex>
 
 uniform vec3 lightDirection; // towards the light, world space (or view space with LIGHT_VIEW)
 
@@ -31,5 +32,7 @@ void main() {
   vShade = dot(n, normalize(lightDirection));
 #endif
   vUv = uv;
-  gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);
+  vec4 mvPosition = modelViewMatrix * vec4(position, 1.0);
+  gl_Position = projectionMatrix * mvPosition;
+#include <md3_scene_vertex>
 }

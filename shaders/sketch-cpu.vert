@@ -10,6 +10,8 @@ precision highp sampler2D;
 
 uniform sampler2D sketchVertices;
 
+#include <md3_scene_pars_vertex>
+
 out vec2 vUv;
 out float vShade;
 out vec3 vObject;
@@ -25,5 +27,8 @@ void main() {
   vShade = a.w;
   vUv = b.xy;
   vObject = a.xyz;
-  gl_Position = projectionMatrix * modelViewMatrix * vec4(a.xyz, 1.0);
+  vec3 position = a.xyz;
+  vec4 mvPosition = modelViewMatrix * vec4(position, 1.0);
+  gl_Position = projectionMatrix * mvPosition;
+#include <md3_scene_vertex>
 }

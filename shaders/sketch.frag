@@ -17,6 +17,7 @@ uniform float sketchBlend;
 #ifdef SKETCH_CPU
 uniform int sketchBucket;
 #endif
+#include <md3_scene_pars_fragment>
 
 in vec2 vUv;
 in float vShade;
@@ -56,6 +57,11 @@ void main() {
 #else
   int k = sketchBucketOf(s);
 #endif
+  // In a shadow of the scene: the darkest bucket.
+  if (md3Lit() < 0.5) {
+    k = 0;
+    s = -1.0;
+  }
   vec2 st = sketchCoord();
   vec3 color = sketchStroke(st, k);
 #ifdef SKETCH_BLEND
@@ -81,6 +87,6 @@ void main() {
     vec3(0.5, 0.0, 1.0));
   color = palette[k];
 #endif
-  gl_FragColor = vec4(color, 1.0);
-  #include <colorspace_fragment>
+  gl_FragColor = vec4(color * lightColor, 1.0);
+#include <md3_scene_fragment>
 }

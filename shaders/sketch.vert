@@ -9,6 +9,7 @@ precision highp isampler2D;
 #include <md3_frame_fetch>
 #include <md3_animate>
 #include <md3_sketch_light>
+#include <md3_scene_pars_vertex>
 
 in int md3Rep;
 
@@ -21,5 +22,7 @@ void main() {
   vShade = sketchShade(md3AnimatedNormal(md3Rep));
   vUv = uv;
   vObject = position;
-  gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);
+  vec4 mvPosition = modelViewMatrix * vec4(position, 1.0);
+  gl_Position = projectionMatrix * mvPosition;
+#include <md3_scene_vertex>
 }

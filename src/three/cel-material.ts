@@ -3,6 +3,7 @@ import {
   type Blending,
   type BlendingDstFactor,
   type BlendingSrcFactor,
+  Color,
   CustomBlending,
   type DataTexture,
   DoubleSide,
@@ -24,6 +25,7 @@ import {
 } from 'three';
 import fragmentShader from '../../shaders/cel.frag?raw';
 import vertexShader from '../../shaders/cel.vert?raw';
+import { applySceneOptions, type SceneOptions, sceneUniforms } from './scene-link.js';
 import { resolveIncludes } from './shader-chunks.js';
 
 /** Uniforms every material of one surface shares: updating them once animates them all. */
@@ -66,6 +68,8 @@ export interface CelMaterialOptions {
     blendFunc?: readonly [string, string];
     doubleSided?: boolean;
   };
+  /** The user's scene: fog, tone mapping, receiving shadows (the light is read by the object). */
+  scene?: Pick<SceneOptions, 'fog' | 'toneMapped' | 'receiveShadow'>;
 }
 
 const GL_FACTORS: Record<string, BlendingSrcFactor | BlendingDstFactor> = {
@@ -132,6 +136,7 @@ export function createCelMaterial(
     name: 'md3-toon cel',
     defines,
     uniforms: {
+      ...sceneUniforms(options.scene),
       ...frame,
       ramp: { value: options.ramp },
       map: { value: options.map ?? null },
@@ -140,10 +145,12 @@ export function createCelMaterial(
       lightDirection: {
         value: (options.lightDirection ?? new Vector3(0.4, 0.8, 0.6)).clone().normalize(),
       },
+      lightColor: { value: new Color(1, 1, 1) },
     },
     vertexShader: resolveIncludes(vertexShader),
     fragmentShader: resolveIncludes(fragmentShader),
   });
+  applySceneOptions(material, options.scene);
   if (look?.doubleSided) material.side = DoubleSide;
   if (blended) {
     material.transparent = true;

@@ -13,6 +13,8 @@ export * from './outline.js';
 export * from './outline-svg.js';
 export * from './player.js';
 export * from './ramp-texture.js';
+export * from './scene-link.js';
+export * from './shadow-materials.js';
 export * from './sketch-cpu.js';
 export * from './sketch-material.js';
 export * from './sketch-texture.js';

@@ -1,6 +1,7 @@
 import {
   BufferAttribute,
   BufferGeometry,
+  type Camera,
   Color,
   type DataArrayTexture,
   IntType,
@@ -11,6 +12,7 @@ import {
   SRGBColorSpace,
   type Texture,
   Vector3,
+  type WebGLRenderer,
 } from 'three';
 import { indicesToCCW, positionsToYUp, stToUV, tagMatrixYUp } from '../formats/md3/coords.js';
 import { encodeNormal } from '../formats/md3/normals.js';
@@ -29,6 +31,13 @@ import {
 import { createFrameTexture, packFrames } from './frame-texture.js';
 import { type DepthBounds, OutlineMesh, type OutlineMode, type OutlineOptions } from './outline.js';
 import { createRampTexture } from './ramp-texture.js';
+import {
+  SCENE_DEFAULTS,
+  SceneLight,
+  type SceneLightUniforms,
+  type SceneOptions,
+} from './scene-link.js';
+import { createShadowMaterials } from './shadow-materials.js';
 import { SketchCPUMesh } from './sketch-cpu.js';
 import {
   createSketchMaterial,
@@ -82,6 +91,8 @@ export interface MD3ObjectOptions {
   /** Cel style: draw the normals as colours instead (a debug view). */
   debugNormals?: boolean;
   sketch?: SketchOptions;
+  /** How the object takes part in the user's scene: its light, fog, tone mapping, shadows. */
+  scene?: SceneOptions;
 }
 
 /** The outline of each surface; `doubleSided` comes from the surface's look. */
@@ -121,6 +132,12 @@ interface SurfaceSketch {
   strokes: DataArrayTexture;
 }
 
+/** The options {@link MD3Object.setStyle} rebuilds materials from; the rest stay as built. */
+export type MD3StyleOptions = Pick<
+  MD3ObjectOptions,
+  'ramp' | 'colorMode' | 'light' | 'debugNormals' | 'sketch' | 'scene'
+>;
+
 /**
  * One surface: its GPU-animated mesh (cel or sketch material), in sketch mode the CPU-cut mesh
  * too, and the outline, animated together by shared uniforms.
@@ -128,37 +145,40 @@ interface SurfaceSketch {
 export class MD3SurfaceObject extends Object3D {
   readonly surface: MD3Surface;
   readonly frame: FrameUniforms;
-  /** The surface animated on the GPU: cel-shaded, or sketched per pixel. */
+  /**
+   * The surface animated on the GPU: cel-shaded, or sketched per pixel. Its material changes
+   * with {@link setStyle}; its depth and distance materials draw the animated shape into
+   * shadow maps.
+   */
   readonly cel: Mesh<BufferGeometry, ShaderMaterial>;
-  readonly outline: OutlineMesh | undefined;
+  outline: OutlineMesh | undefined;
   /** What the surface is drawn with (texture, colour, shader), as options.look gave it. */
   readonly look: SurfaceLook | undefined;
   /** Sketch mode: the uniforms of its materials (thresholds, light, stroke texture). */
-  readonly sketchUniforms: SketchUniforms | undefined;
+  sketchUniforms: SketchUniforms | undefined;
   readonly #owned: { dispose(): void }[] = [];
-  readonly #sketch: SurfaceSketch | undefined;
+  /** What the current style made: its material and ramp. */
+  #styled: { dispose(): void }[] = [];
+  #options: MD3ObjectOptions;
+  #sketch: SurfaceSketch | undefined;
   #sketchCPU: SketchCPUMesh | undefined;
   #sketchMethod: SketchMethod = 'gpu';
   #weld: Weld | undefined;
-  #shaded: MD3Surface;
-  #lightSpace: 'world' | 'view';
+  readonly #shaded: MD3Surface;
+  #lightSpace: 'world' | 'view' = 'world';
+  #sceneLight: SceneLight | undefined;
+  /** The uniforms the scene's light is read into: the cel material's, or the sketch's. */
+  #lightUniforms: SceneLightUniforms | undefined;
 
   constructor(surface: MD3Surface, options: MD3ObjectOptions, sketch?: SurfaceSketch) {
     super();
     this.name = surface.name;
     this.surface = surface;
-    this.#sketch = sketch;
-    this.#lightSpace = options.light?.lightSpace ?? 'world';
+    this.#options = options;
     this.look = options.look?.(surface);
-    // The surface's flat colour: the texture's average, or a clear one when it has none.
-    const flatColor =
-      this.look?.color ?? options.fallbackColor ?? MD3_OBJECT_DEFAULTS.fallbackColor;
     const computed = (options.normals ?? MD3_OBJECT_DEFAULTS.normals) === 'computed';
-    const mode = options.outline?.mode ?? 'backface';
-    const blended = this.look?.transparency === 'blend' && !sketch;
-    const outlined = mode !== 'none' && surface.indices.length > 0 && !blended;
     // Welding is needed for computed normals, the outline's edge list and the sketch's cut.
-    const weld = computed || outlined || sketch ? weldSurface(surface) : undefined;
+    const weld = computed || this.#outlined(sketch) || sketch ? weldSurface(surface) : undefined;
     this.#weld = weld;
     this.#shaded = computed && weld ? withComputedNormals(surface, weld) : surface;
     const packed = packFrames(this.#shaded);
@@ -166,24 +186,73 @@ export class MD3SurfaceObject extends Object3D {
     this.frame = createFrameUniforms(frames, surface.numVerts);
     const geometry = surfaceGeometry(surface);
     this.#owned.push(frames, geometry);
+    this.cel = new Mesh(geometry, this.#material(options, sketch, geometry));
+    this.cel.name = surface.name;
+    const shadow = createShadowMaterials(this.frame);
+    this.cel.customDepthMaterial = shadow.depth;
+    this.cel.customDistanceMaterial = shadow.distance;
+    this.#owned.push(shadow.depth, shadow.distance);
+    this.cel.castShadow = options.scene?.castShadow ?? SCENE_DEFAULTS.castShadow;
+    this.cel.receiveShadow = options.scene?.receiveShadow ?? SCENE_DEFAULTS.receiveShadow;
+    this.cel.onBeforeRender = (renderer, scene, camera) =>
+      this.#beforeRender(renderer, scene, camera);
+    this.add(this.cel);
+    if (sketch) this.sketchMethod = sketch.options.method;
+    this.#updateOutline();
+  }
+
+  /** Whether the surface is outlined with these options (a blended cel surface is not). */
+  #outlined(sketch: SurfaceSketch | undefined): boolean {
+    const mode = this.#options.outline?.mode ?? 'backface';
+    const blended = this.look?.transparency === 'blend' && !sketch;
+    return mode !== 'none' && this.surface.indices.length > 0 && !blended;
+  }
+
+  #welded(): Weld {
+    this.#weld ??= weldSurface(this.surface);
+    return this.#weld;
+  }
+
+  /** The surface's flat colour: the texture's average, or a clear one when it has none. */
+  #flatColor(): RGB {
+    return this.look?.color ?? this.#options.fallbackColor ?? MD3_OBJECT_DEFAULTS.fallbackColor;
+  }
+
+  /** The material of a style (sketch when `sketch` is given), and what it owns. */
+  #material(
+    options: MD3ObjectOptions,
+    sketch: SurfaceSketch | undefined,
+    geometry: BufferGeometry,
+  ): ShaderMaterial {
+    const scene = options.scene;
+    const which = scene?.light ?? SCENE_DEFAULTS.light;
+    this.#sceneLight = which === 'own' ? undefined : new SceneLight(which);
+    this.#lightSpace = options.light?.lightSpace ?? 'world';
+    const sceneMaterial = scene ? { scene } : {};
     let material: ShaderMaterial;
-    if (sketch && weld) {
+    if (sketch) {
       this.sketchUniforms = createSketchUniforms(
         sketch.strokes,
         sketch.options,
         options.light?.lightDirection,
       );
-      geometry.setAttribute('md3Rep', representativeAttribute(weld));
+      if (!geometry.getAttribute('md3Rep')) {
+        geometry.setAttribute('md3Rep', representativeAttribute(this.#welded()));
+      }
       material = createSketchMaterial(this.frame, this.sketchUniforms, {
         sketch: sketch.options,
         lightSpace: this.#lightSpace,
+        ...sceneMaterial,
       });
+      this.#lightUniforms = this.sketchUniforms;
+      this.#styled = [material];
     } else {
+      this.sketchUniforms = undefined;
       const look = this.look;
       const textured =
         (options.colorMode ?? MD3_OBJECT_DEFAULTS.colorMode) === 'texture' && look?.map;
       const ramp = createRampTexture(
-        buildRamp(textured ? [1, 1, 1] : flatColor, options.ramp),
+        buildRamp(textured ? [1, 1, 1] : this.#flatColor(), options.ramp),
         options.ramp?.size ?? 256,
       );
       material = createCelMaterial(this.frame, {
@@ -192,41 +261,45 @@ export class MD3SurfaceObject extends Object3D {
         ...options.light,
         ...(look ? { look } : {}),
         ...(options.debugNormals ? { debugNormals: true } : {}),
+        ...sceneMaterial,
       });
-      this.#owned.push(ramp);
+      this.#lightUniforms = material.uniforms as unknown as SceneLightUniforms;
+      this.#styled = [material, ramp];
     }
-    this.cel = new Mesh(geometry, material);
-    this.cel.name = surface.name;
-    this.add(this.cel);
-    this.#owned.push(material);
-    if (sketch) {
-      const uniforms = this.sketchUniforms!;
-      const size = sketch.strokes.image.width;
-      this.cel.onBeforeRender = (renderer) => {
-        uniforms.sketchFrequency.value = sketchFrequency(
-          sketch.options,
-          size,
-          renderer.getPixelRatio(),
-        );
-      };
-      this.sketchMethod = sketch.options.method;
-    }
+    this.#sketch = sketch;
+    return material;
+  }
 
-    if (outlined && weld) {
+  /** The scene's light into the uniforms, and the stroke size for the renderer's pixels. */
+  #beforeRender(renderer: WebGLRenderer, scene: Object3D, camera: Camera): void {
+    if (this.#sceneLight && this.#lightUniforms) {
+      this.#sceneLight.read(scene, camera, this.#lightSpace, this.#lightUniforms);
+    }
+    const sketch = this.#sketch;
+    if (sketch && this.sketchUniforms) {
+      this.sketchUniforms.sketchFrequency.value = sketchFrequency(
+        sketch.options,
+        sketch.strokes.image.width,
+        renderer.getPixelRatio(),
+      );
+    }
+  }
+
+  /** The outline made when the style wants one and has none, hidden when it wants none. */
+  #updateOutline(): void {
+    const wanted = this.#outlined(this.#sketch);
+    const o = this.#options.outline;
+    const mode = o?.mode ?? 'backface';
+    if (wanted && mode !== 'none' && !this.outline) {
+      const surface = this.surface;
+      const weld = this.#welded();
       const edges = buildEdges(surface, weld);
-      const o = options.outline;
+      const geometry = this.cel.geometry;
       const outline = new OutlineMesh(surface, weld, edges, this.frame, geometry.boundingSphere!, {
         ...o,
         mode,
         doubleSided: this.look?.doubleSided ?? false,
-        ...(o?.colorFrom === 'ramp'
-          ? {
-              color: new Color().setRGB(
-                ...darkestTone(flatColor, options.ramp, o.rampFactor ?? 0.5),
-                SRGBColorSpace,
-              ),
-            }
-          : {}),
+        ...(o?.colorFrom === 'ramp' ? { color: this.#rampLineColor() } : {}),
       });
       // Its quad's corners are not the surface: bound it by the surface for culling and boxes.
       geometry.computeBoundingBox();
@@ -234,7 +307,47 @@ export class MD3SurfaceObject extends Object3D {
       this.outline = outline;
       this.add(outline);
       this.#owned.push(outline.geometry, outline.material);
+    } else if (this.outline && o?.colorFrom === 'ramp') {
+      this.outline.color.copy(this.#rampLineColor());
     }
+    if (this.outline) this.outline.visible = wanted;
+  }
+
+  /** The line colour `colorFrom: 'ramp'` gives: the darkest tone of the surface's ramp. */
+  #rampLineColor(): Color {
+    const o = this.#options.outline;
+    return new Color().setRGB(
+      ...darkestTone(this.#flatColor(), this.#options.ramp, o?.rampFactor ?? 0.5),
+      SRGBColorSpace,
+    );
+  }
+
+  /** `sketch` or `cel`, as last built. */
+  get style(): 'cel' | 'sketch' {
+    return this.#sketch ? 'sketch' : 'cel';
+  }
+
+  /**
+   * Rebuilds the surface's materials for another style or look (see {@link MD3Object.setStyle}),
+   * keeping its frame texture, geometry and outline; the old materials are disposed.
+   */
+  setStyle(options: MD3StyleOptions, sketch?: SurfaceSketch): void {
+    this.#options = { ...this.#options, ...options };
+    for (const o of this.#styled) o.dispose();
+    if (this.#sketchCPU) {
+      this.#sketchCPU.removeFromParent();
+      this.#sketchCPU.dispose();
+      this.#sketchCPU = undefined;
+    }
+    this.cel.material = this.#material(this.#options, sketch, this.cel.geometry);
+    this.cel.visible = true;
+    if (options.scene) {
+      this.cel.castShadow = options.scene.castShadow ?? SCENE_DEFAULTS.castShadow;
+      this.cel.receiveShadow = options.scene.receiveShadow ?? SCENE_DEFAULTS.receiveShadow;
+    }
+    this.#sketchMethod = 'gpu';
+    if (sketch) this.sketchMethod = sketch.options.method;
+    this.#updateOutline();
   }
 
   /** Sketch mode: `cpu` draws the exactly cut mesh, `gpu` picks buckets per pixel. */
@@ -244,20 +357,30 @@ export class MD3SurfaceObject extends Object3D {
 
   set sketchMethod(method: SketchMethod | undefined) {
     const sketch = this.#sketch;
-    if (!sketch || !this.#weld || method === undefined) return;
+    if (!sketch || method === undefined) return;
     if (method === 'cpu' && !this.#sketchCPU && this.surface.indices.length > 0) {
-      this.#sketchCPU = new SketchCPUMesh(
+      const scene = this.#options.scene;
+      const cpu = new SketchCPUMesh(
         this.#shaded,
-        this.#weld,
+        this.#welded(),
         this.frame,
         this.sketchUniforms!,
         sketch.options,
         this.#lightSpace,
         this.cel.geometry.boundingSphere!,
+        scene,
       );
       if (!this.cel.geometry.boundingBox) this.cel.geometry.computeBoundingBox();
-      this.#sketchCPU.geometry.boundingBox = this.cel.geometry.boundingBox!.clone();
-      this.add(this.#sketchCPU);
+      cpu.geometry.boundingBox = this.cel.geometry.boundingBox!.clone();
+      cpu.receiveShadow = this.cel.receiveShadow;
+      // The scene's light is read before the cut (the GPU mesh, hidden, reads none).
+      const cut = cpu.onBeforeRender.bind(cpu);
+      cpu.onBeforeRender = (renderer: WebGLRenderer, scene: Object3D, camera: Camera) => {
+        this.#beforeRender(renderer, scene, camera);
+        cut(renderer, scene, camera);
+      };
+      this.#sketchCPU = cpu;
+      this.add(cpu);
     }
     this.#sketchMethod = method;
     this.cel.visible = method === 'gpu';
@@ -278,6 +401,7 @@ export class MD3SurfaceObject extends Object3D {
 
   override dispose(): void {
     for (const o of this.#owned) o.dispose();
+    for (const o of this.#styled) o.dispose();
     this.#sketchCPU?.dispose();
   }
 }
@@ -326,27 +450,16 @@ export class MD3Object extends Object3D {
   readonly #tagObjects: Object3D[] = [];
   readonly #tag: TagOrientation = { origin: new Float32Array(3), axis: new Float32Array(9) };
   readonly #matrix = new Float32Array(16);
-  readonly #owned: { dispose(): void }[] = [];
+  /** The generated stroke texture, when the sketch options gave none. */
+  #strokes: DataArrayTexture | undefined;
+  #options: MD3ObjectOptions;
 
   constructor(model: MD3Model, options: MD3ObjectOptions = {}) {
     super();
     this.name = model.name;
     this.model = model;
-    let sketch: SurfaceSketch | undefined;
-    if ((options.style ?? MD3_OBJECT_DEFAULTS.style) === 'sketch') {
-      const resolved = resolveSketchOptions(options.sketch);
-      let strokes = options.sketch?.strokes;
-      if (!strokes) {
-        strokes = createDefaultSketchTexture({ buckets: resolved.buckets });
-        this.#owned.push(strokes);
-      }
-      if (strokes.image.depth < resolved.buckets) {
-        throw new Error(
-          `md3-toon sketch: ${resolved.buckets} buckets but ${strokes.image.depth} stroke textures`,
-        );
-      }
-      sketch = { options: resolved, strokes };
-    }
+    this.#options = options;
+    const sketch = this.#sketchOf(options);
     this.surfaces = model.surfaces.map((s) => new MD3SurfaceObject(s, options, sketch));
     for (const s of this.surfaces) this.add(s);
     const radius = Math.max(0, ...this.surfaces.map((s) => s.cel.geometry.boundingSphere!.radius));
@@ -361,6 +474,56 @@ export class MD3Object extends Object3D {
       this.add(tag);
     });
     this.setFrame(0, 0, 0);
+  }
+
+  /** The sketch options resolved and their stroke texture (generated when none is given). */
+  #sketchOf(options: MD3ObjectOptions): SurfaceSketch | undefined {
+    if ((options.style ?? MD3_OBJECT_DEFAULTS.style) !== 'sketch') return undefined;
+    const resolved = resolveSketchOptions(options.sketch);
+    let strokes = options.sketch?.strokes;
+    if (!strokes) {
+      if (!this.#strokes || this.#strokes.image.depth < resolved.buckets) {
+        this.#strokes?.dispose();
+        this.#strokes = createDefaultSketchTexture({ buckets: resolved.buckets });
+      }
+      strokes = this.#strokes;
+    }
+    if (strokes.image.depth < resolved.buckets) {
+      throw new Error(
+        `md3-toon sketch: ${resolved.buckets} buckets but ${strokes.image.depth} stroke textures`,
+      );
+    }
+    return { options: resolved, strokes };
+  }
+
+  /** `cel` or `sketch`, as last built. */
+  get style(): 'cel' | 'sketch' {
+    return this.#sketchOf(this.#options) ? 'sketch' : 'cel';
+  }
+
+  /**
+   * Switches to another style, and other material options, without reloading: each surface's
+   * materials are rebuilt from what is loaded (frame textures, geometry and outlines are kept)
+   * and the old ones disposed. Options not given keep their values; `normals`, `outline` and
+   * `look` stay as built.
+   *
+   * @example
+   * object.setStyle('sketch', { sketch: { buckets: 3, method: 'gpu' } });
+   */
+  setStyle(style: 'cel' | 'sketch', options: MD3StyleOptions = {}): void {
+    const next: MD3ObjectOptions = { ...this.#options, ...options, style };
+    const sketch = this.#sketchOf(next);
+    this.#options = next;
+    const { ramp, colorMode, light, debugNormals, scene } = next;
+    const styleOptions: MD3StyleOptions = {
+      ...(ramp ? { ramp } : {}),
+      ...(colorMode ? { colorMode } : {}),
+      ...(light ? { light } : {}),
+      debugNormals: debugNormals ?? false,
+      ...(next.sketch ? { sketch: next.sketch } : {}),
+      ...(scene ? { scene } : {}),
+    };
+    for (const s of this.surfaces) s.setStyle(styleOptions, sketch);
   }
 
   get numFrames(): number {
@@ -416,6 +579,6 @@ export class MD3Object extends Object3D {
 
   override dispose(): void {
     for (const s of this.surfaces) s.dispose();
-    for (const o of this.#owned) o.dispose();
+    this.#strokes?.dispose();
   }
 }

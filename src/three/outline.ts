@@ -250,6 +250,10 @@ export class OutlineMesh extends Mesh<BufferGeometry, ShaderMaterial> {
     this.name = `${surface.name} outline`;
     // After the surfaces, transparent ones included: the line's border blends over them.
     this.renderOrder = 1;
+    // Its quads are no surface: never in a shadow map, whatever a traverse sets.
+    for (const flag of ['castShadow', 'receiveShadow'] as const) {
+      Object.defineProperty(this, flag, { get: () => false, set: () => {} });
+    }
   }
 
   override onBeforeRender = (renderer: WebGLRenderer, _scene: Scene, camera: Camera) => {

@@ -32,7 +32,7 @@ import type { VirtualFS } from '../formats/vfs.js';
 import { tagIndex } from '../geometry/tags.js';
 import { createAnimationClips } from './clips.js';
 import type { ContentCache, ContentDiagnostic } from './content.js';
-import { MD3Object, type MD3ObjectOptions } from './md3-object.js';
+import { MD3Object, type MD3ObjectOptions, type MD3StyleOptions } from './md3-object.js';
 
 /** Stable codes of {@link PlayerError}: match on these, not on messages. */
 export type PlayerErrorCode =
@@ -280,6 +280,16 @@ export class MD3Player extends Object3D {
   clips(part: 'lower' | 'upper'): AnimationClip[] {
     if (!this.animationConfig) return [];
     return createAnimationClips(this.animationConfig, part, this.parts[part].models[0].numFrames);
+  }
+
+  /**
+   * Switches every part (every LOD level, and what is attached to its tags) to another style
+   * without reloading: see {@link MD3Object.setStyle}.
+   */
+  setStyle(style: 'cel' | 'sketch', options: MD3StyleOptions = {}): void {
+    this.traverse((o) => {
+      if (o instanceof MD3Object) o.setStyle(style, options);
+    });
   }
 
   /** Every part's LOD level 0 MD3Object, for AnimationMixer targets and inspection. */

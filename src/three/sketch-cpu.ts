@@ -8,6 +8,7 @@ import {
   Matrix4,
   Mesh,
   NearestFilter,
+  type Object3D,
   RGBAFormat,
   type ShaderMaterial,
   type Sphere,
@@ -25,6 +26,7 @@ import {
 } from '../geometry/subdivide/index.js';
 import type { Weld } from '../geometry/weld.js';
 import type { FrameUniforms } from './cel-material.js';
+import type { SceneOptions } from './scene-link.js';
 import {
   createSketchMaterial,
   type ResolvedSketchOptions,
@@ -77,6 +79,7 @@ export class SketchCPUMesh extends Mesh<BufferGeometry, ShaderMaterial[]> {
     sketch: ResolvedSketchOptions,
     lightSpace: 'world' | 'view',
     bounds: Sphere,
+    scene?: Pick<SceneOptions, 'fog' | 'toneMapped' | 'receiveShadow'>,
   ) {
     // three.js winding, as the GPU variant's geometry: cut triangles keep their input's.
     const topology = buildSubdivisionTopology(
@@ -102,7 +105,12 @@ export class SketchCPUMesh extends Mesh<BufferGeometry, ShaderMaterial[]> {
     const materials = [];
     for (let k = 0; k < sketch.buckets; k++) {
       materials.push(
-        createSketchMaterial(frame, uniforms, { sketch, lightSpace, cpu: { vertices, bucket: k } }),
+        createSketchMaterial(frame, uniforms, {
+          sketch,
+          lightSpace,
+          cpu: { vertices, bucket: k },
+          ...(scene ? { scene } : {}),
+        }),
       );
     }
     super(geometry, materials);
@@ -124,7 +132,7 @@ export class SketchCPUMesh extends Mesh<BufferGeometry, ShaderMaterial[]> {
     buffers.uvs.set(stToUV(surface.st));
   }
 
-  override onBeforeRender(renderer: WebGLRenderer, _scene: unknown, camera: Camera): void {
+  override onBeforeRender(renderer: WebGLRenderer, _scene: Object3D, camera: Camera): void {
     const u = this.#uniforms;
     u.sketchFrequency.value = sketchFrequency(
       this.#sketch,

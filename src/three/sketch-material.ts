@@ -1,9 +1,10 @@
-import { type DataArrayTexture, type DataTexture, ShaderMaterial, Vector3 } from 'three';
+import { Color, type DataArrayTexture, type DataTexture, ShaderMaterial, Vector3 } from 'three';
 import fragmentShader from '../../shaders/sketch.frag?raw';
 import gpuVertexShader from '../../shaders/sketch.vert?raw';
 import cpuVertexShader from '../../shaders/sketch-cpu.vert?raw';
 import { defaultThresholds, MAX_BUCKETS } from '../toon/buckets.js';
 import type { CelMaterialOptions, FrameUniforms } from './cel-material.js';
+import { applySceneOptions, type SceneOptions, sceneUniforms } from './scene-link.js';
 import { resolveIncludes } from './shader-chunks.js';
 
 /** `cpu`: the founding report's exact subdivision; `gpu`: the bucket picked per pixel. */
@@ -100,6 +101,8 @@ export interface SketchUniforms {
   sketchFrequency: { value: number };
   sketchBlend: { value: number };
   lightDirection: { value: Vector3 };
+  /** The scene light's colour times intensity (white by default): multiplies the strokes. */
+  lightColor: { value: Color };
 }
 
 export function createSketchUniforms(
@@ -118,6 +121,7 @@ export function createSketchUniforms(
     sketchFrequency: { value: sketchFrequency(sketch, strokes.image.width, 1) },
     sketchBlend: { value: sketch.blend },
     lightDirection: { value: lightDirection.clone().normalize() },
+    lightColor: { value: new Color(1, 1, 1) },
   };
 }
 
@@ -142,6 +146,8 @@ export interface SketchMaterialOptions {
   lightSpace?: CelMaterialOptions['lightSpace'];
   /** CPU variant: the cut mesh's vertex texture, and the bucket this material draws. */
   cpu?: { vertices: DataTexture; bucket: number };
+  /** The user's scene: fog, tone mapping, receiving shadows (see SceneOptions). */
+  scene?: Pick<SceneOptions, 'fog' | 'toneMapped' | 'receiveShadow'>;
 }
 
 /**
@@ -161,17 +167,20 @@ export function createSketchMaterial(
   if (options.sketch.debugBuckets) defines.SKETCH_DEBUG_BUCKETS = '';
   const cpu = options.cpu;
   if (cpu) defines.SKETCH_CPU = '';
-  return new ShaderMaterial({
+  const material = new ShaderMaterial({
     name: cpu ? `md3-toon sketch (cpu, bucket ${cpu.bucket})` : 'md3-toon sketch (gpu)',
     defines,
     uniforms: cpu
       ? {
+          ...sceneUniforms(options.scene),
           ...uniforms,
           sketchVertices: { value: cpu.vertices },
           sketchBucket: { value: cpu.bucket },
         }
-      : { ...frame, ...uniforms },
+      : { ...sceneUniforms(options.scene), ...frame, ...uniforms },
     vertexShader: resolveIncludes(cpu ? cpuVertexShader : gpuVertexShader),
     fragmentShader: resolveIncludes(fragmentShader),
   });
+  applySceneOptions(material, options.scene);
+  return material;
 }

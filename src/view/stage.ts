@@ -58,6 +58,18 @@ interface Shown {
   weapon?: MD3Object;
   diagnostics: ContentDiagnostic[];
   label: string;
+  /** The settings it was built with that a restyle cannot change (see {@link buildKey}). */
+  key: string;
+}
+
+/**
+ * What only a new build can change: the geometry's normals, the outline's edges, the skin, the
+ * LOD and the animations started. Settings outside it (mode, tones, light, strokes) restyle
+ * what is shown in place.
+ */
+function buildKey(p: Settings, options: Omit<MD3ObjectOptions, 'look'>): string {
+  const { outline, normals } = options;
+  return JSON.stringify([outline, normals, p.skin, p.lod, p.legsAnimation, p.torsoAnimation]);
 }
 
 /** A content source's textures freed, or handed back to whoever shares it. */
@@ -222,9 +234,37 @@ export class Stage {
     }
   }
 
-  /** Rebuilds what is shown for new settings (a failure keeps the old build). */
+  /**
+   * Shows what is shown with new settings (a failure keeps the old build): in place when only
+   * its materials change (mode, cel or sketch, tones, strokes, light: {@link restyle}), else
+   * built again from the source.
+   */
   async rebuild(): Promise<void> {
-    if (this.source) this.#swap(await this.#build(this.source));
+    if (!this.source) return;
+    if (this.restyle()) return;
+    this.#swap(await this.#build(this.source));
+  }
+
+  /**
+   * Rebuilds the materials of what is shown for the current settings, keeping the loaded
+   * objects (MD3Object.setStyle): cel and sketch switch without reloading.
+   *
+   * @returns false, changing nothing, when the settings need a new build (another skin, LOD,
+   * outline or normals).
+   */
+  restyle(): boolean {
+    const shown = this.shown;
+    if (!shown) return false;
+    const p = this.settings();
+    const options = this.objectOptions(p);
+    if (buildKey(p, options) !== shown.key) return false;
+    const { style, ramp, colorMode, light, debugNormals, sketch, scene } = options;
+    const styleOptions = { ramp, colorMode, light, debugNormals: debugNormals ?? false };
+    const extra = { ...(sketch ? { sketch } : {}), ...(scene ? { scene } : {}) };
+    const targets = shown.player ? [shown.player] : shown.objects;
+    for (const o of targets) o.setStyle(style ?? 'cel', { ...styleOptions, ...extra });
+    this.applyDebug();
+    return true;
   }
 
   #swap(next: Shown): void {
@@ -301,9 +341,10 @@ export class Stage {
   async #build(source: Source): Promise<Shown> {
     const p = this.settings(source);
     const options = this.objectOptions(p);
+    const key = buildKey(p, options);
     if (source.kind === 'model') {
       const object = new MD3Object(source.model, { ...options, fallbackColor: BARE_COLOR });
-      return { root: object, objects: [object], diagnostics: [], label: source.label };
+      return { root: object, objects: [object], diagnostics: [], label: source.label, key };
     }
     const pick =
       source.model !== undefined
@@ -314,7 +355,7 @@ export class Stage {
     if (pick === undefined) throw new Error(`${source.label}: no MD3 models in it`);
     if ('model' in pick) {
       const { object, diagnostics } = await loadModel(source.content, pick.model, options);
-      return { root: object, objects: [object], diagnostics, label: pick.model };
+      return { root: object, objects: [object], diagnostics, label: pick.model, key };
     }
     const which = pick.player;
     const player = await loadPlayer(source.content, which, {
@@ -336,6 +377,7 @@ export class Stage {
       player,
       diagnostics: [...player.diagnostics],
       label: `${player.name} (${player.skin})`,
+      key,
     };
   }
 
