@@ -97,3 +97,39 @@ describe('MD3Object outlines', () => {
     object.dispose();
   });
 });
+
+describe('MD3Object.setStyle', () => {
+  it('switches cel and sketch in place: same geometry, frame texture and outline, old materials disposed', () => {
+    const object = new MD3Object(makeModel(2));
+    const surface = object.surfaces[0];
+    const { geometry } = surface.cel;
+    const frames = surface.frame.md3Frames.value;
+    const outline = surface.outline;
+    const cel = surface.cel.material;
+    let disposed = 0;
+    cel.addEventListener('dispose', () => disposed++);
+    object.setStyle('sketch', { sketch: { method: 'cpu', buckets: 3 } });
+    expect(object.style).toBe('sketch');
+    expect(surface.style).toBe('sketch');
+    expect(disposed).toBe(1);
+    expect(surface.cel.geometry).toBe(geometry);
+    expect(surface.frame.md3Frames.value).toBe(frames);
+    expect(surface.outline).toBe(outline);
+    expect(surface.sketchMethod).toBe('cpu');
+    expect(surface.sketchCPU!.material).toHaveLength(3);
+    expect(surface.cel.visible).toBe(false);
+    const cpu = surface.sketchCPU!;
+    object.setStyle('cel', { ramp: { tones: 3 } });
+    expect(surface.cel.material.name).toBe('md3-toon cel');
+    expect(surface.sketchCPU).toBeUndefined();
+    expect(cpu.parent).toBeNull();
+    expect(surface.cel.visible).toBe(true);
+    expect(surface.sketchUniforms).toBeUndefined();
+    // The ramp asked for: three tones.
+    const ramp = surface.cel.material.uniforms.ramp.value as { image: { data: Uint8Array } };
+    const data = ramp.image.data;
+    const tones = new Set<number>();
+    for (let i = 0; i < data.length; i += 4) tones.add(data[i]);
+    expect(tones.size).toBe(3);
+  });
+});
