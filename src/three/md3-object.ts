@@ -372,6 +372,7 @@ export class MD3SurfaceObject extends Object3D {
       );
       if (!this.cel.geometry.boundingBox) this.cel.geometry.computeBoundingBox();
       cpu.geometry.boundingBox = this.cel.geometry.boundingBox!.clone();
+      cpu.castShadow = this.cel.castShadow;
       cpu.receiveShadow = this.cel.receiveShadow;
       // The scene's light is read before the cut (the GPU mesh, hidden, reads none).
       const cut = cpu.onBeforeRender.bind(cpu);

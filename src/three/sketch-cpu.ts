@@ -27,6 +27,7 @@ import {
 import type { Weld } from '../geometry/weld.js';
 import type { FrameUniforms } from './cel-material.js';
 import type { SceneOptions } from './scene-link.js';
+import { createCutShadowMaterials, type ShadowMaterials } from './shadow-materials.js';
 import {
   createSketchMaterial,
   type ResolvedSketchOptions,
@@ -66,6 +67,7 @@ export class SketchCPUMesh extends Mesh<BufferGeometry, ShaderMaterial[]> {
   readonly #sketch: ResolvedSketchOptions;
   readonly #normalMatrix = new Matrix3();
   readonly #modelView = new Matrix4();
+  readonly #shadow: ShadowMaterials;
 
   /**
    * @param surface the surface whose `packedNormals` the GPU also reads (computed normals
@@ -130,6 +132,15 @@ export class SketchCPUMesh extends Mesh<BufferGeometry, ShaderMaterial[]> {
     this.#vertices = vertices;
     // The uvs never change: written once where subdivide() reads them in place.
     buffers.uvs.set(stToUV(surface.st));
+    const shadow = createCutShadowMaterials(vertices);
+    this.customDepthMaterial = shadow.depth;
+    this.customDistanceMaterial = shadow.distance;
+    this.#shadow = shadow;
+  }
+
+  /** Shadow maps are drawn before the picture: the cut is made for them first. */
+  override onBeforeShadow(_renderer: WebGLRenderer, _object: Object3D, camera: Camera): void {
+    this.update(camera);
   }
 
   override onBeforeRender(renderer: WebGLRenderer, _scene: Object3D, camera: Camera): void {
@@ -283,5 +294,7 @@ export class SketchCPUMesh extends Mesh<BufferGeometry, ShaderMaterial[]> {
     this.geometry.dispose();
     for (const m of this.material) m.dispose();
     this.#vertices.dispose();
+    this.#shadow.depth.dispose();
+    this.#shadow.distance.dispose();
   }
 }

@@ -187,10 +187,15 @@ test('an animated player casts its own shape: the shadow matches the silhouette 
   await call(page, 'setFrame', 40);
   const silhouette = mask(bytes(await call(page, 'fromLight', 'silhouette', 45)));
   const shadow = mask(bytes(await call(page, 'fromLight', 'shadow', 45)));
+  // Sketched on the CPU-cut mesh: the same shadow.
+  await call(page, 'setStyle', 'sketch', { sketch: { method: 'cpu' } });
+  const cutShadow = mask(bytes(await call(page, 'fromLight', 'shadow', 45)));
+  await call(page, 'setStyle', 'cel');
   await call(page, 'plainShadows');
   const plain = mask(bytes(await call(page, 'fromLight', 'shadow', 45)));
   const scores = {
     shadow: iou(shadow, silhouette),
+    cutShadow: iou(cutShadow, silhouette),
     stillPose: iou(shadow, still),
     plainShadow: iou(plain, silhouette),
     area: silhouette.filter(Boolean).length,
@@ -198,6 +203,7 @@ test('an animated player casts its own shape: the shadow matches the silhouette 
   console.log('shadow', scores);
   expect(scores.area).toBeGreaterThan(1000);
   expect(scores.shadow).toBeGreaterThan(0.8);
+  expect(scores.cutShadow).toBeGreaterThan(0.8);
   expect(scores.stillPose).toBeLessThan(scores.shadow - 0.15);
   expect(scores.plainShadow).toBeLessThan(scores.shadow - 0.15);
 });

@@ -159,19 +159,26 @@ const api = {
     p.traverse((o) => {
       if (o instanceof Mesh) meshes.push(o);
     });
+    const materials = (m: Mesh) =>
+      (Array.isArray(m.material) ? m.material : [m.material]) as {
+        colorWrite: boolean;
+        depthWrite: boolean;
+      }[];
     for (const m of meshes) {
       m.castShadow = what === 'shadow';
-      const material = m.material as { colorWrite: boolean; depthWrite: boolean };
-      material.colorWrite = what === 'silhouette';
-      material.depthWrite = what === 'silhouette';
+      for (const material of materials(m)) {
+        material.colorWrite = what === 'silhouette';
+        material.depthWrite = what === 'silhouette';
+      }
     }
     try {
       return pixels(() => renderer.render(scene, view));
     } finally {
       for (const m of meshes) {
-        const material = m.material as { colorWrite: boolean; depthWrite: boolean };
-        material.colorWrite = true;
-        material.depthWrite = true;
+        for (const material of materials(m)) {
+          material.colorWrite = true;
+          material.depthWrite = true;
+        }
       }
       floor.visible = false;
       light.castShadow = false;
