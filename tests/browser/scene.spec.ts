@@ -15,10 +15,20 @@ type Pixels = Uint8Array;
 // One page for every test: the pack is read once.
 test.describe.configure({ mode: 'serial' });
 let page: Page;
+/** The page's errors and console errors (three.js reports shader compile errors there). */
+const errors: string[] = [];
 
 test.beforeAll(async ({ browser }) => {
   page = await browser.newPage();
+  page.on('pageerror', (e) => errors.push(e.message));
+  page.on('console', (m) => {
+    if (m.type() === 'error') errors.push(m.text());
+  });
   await open(page);
+});
+
+test.afterEach(() => {
+  expect(errors).toEqual([]);
 });
 
 test.afterAll(async () => {
@@ -74,6 +84,7 @@ type Api = {
   setFrame(frame: number): void;
   light(x: number, y: number, z: number, color?: number, intensity?: number): void;
   fog(near: number, far: number, color: number | null): void;
+  toneMapping(exposure: number | null): void;
   front(distance: number): string;
   fromLight(what: 'silhouette' | 'shadow', half: number): string;
   plainShadows(): void;
@@ -208,6 +219,28 @@ test('an animated player casts its own shape: the shadow matches the silhouette 
   expect(scores.plainShadow).toBeLessThan(scores.shadow - 0.15);
 });
 
+test('tone mapping applies with toneMapped, and only then', async () => {
+  await call(page, 'load', 'sergei', {});
+  const plain = bytes(await call(page, 'front', 130));
+  await call(page, 'toneMapping', 4);
+  const untouched = bytes(await call(page, 'front', 130));
+  expect(Buffer.from(untouched).equals(Buffer.from(plain))).toBe(true);
+  await call(page, 'setStyle', 'cel', { scene: { toneMapped: true } });
+  const mapped = bytes(await call(page, 'front', 130));
+  await call(page, 'toneMapping', null);
+  const model = mask(plain);
+  let a = 0;
+  let b = 0;
+  for (let i = 0; i < model.length; i++) {
+    if (!model[i]) continue;
+    a += luminance(plain, i);
+    b += luminance(mapped, i);
+  }
+  console.log('tone mapping', { brighter: b / a });
+  // Exposure 4 through ACES: the dark player much brighter.
+  expect(b / a).toBeGreaterThan(1.5);
+});
+
 test('a surface that receives shadows takes its darkest tone where one falls', async () => {
   await call(page, 'load', 'sergei', { light: 'scene', receiveShadow: true }, 'cel', {
     ramp: { shadingFactor: 0.05 },
@@ -235,6 +268,23 @@ test('a surface that receives shadows takes its darkest tone where one falls', a
   console.log('receive', { left, right });
   expect(left).toBeLessThan(0.5);
   expect(right).toBeGreaterThan(0.98);
+  // Sketched, on the GPU and on the CPU-cut mesh, with every scene option: the shadow's side
+  // drawn in the darkest bucket (darker than the lit side).
+  const scene = { light: 'scene', receiveShadow: true, fog: true, toneMapped: true };
+  for (const method of ['gpu', 'cpu']) {
+    await call(page, 'setStyle', 'sketch', { scene, sketch: { method } });
+    const sketched = bytes(await call(page, 'front', 90));
+    const sides = [0, 0, 0, 0];
+    for (let i = 0; i < model.length; i++) {
+      const x = i % SIZE;
+      if (!model[i] || (x >= 120 && x <= 136)) continue;
+      const k = x < 120 ? 0 : 2;
+      sides[k] += luminance(sketched, i);
+      sides[k + 1]++;
+    }
+    console.log('receive, sketched', method, sides);
+    expect(sides[0] / sides[1]).toBeLessThan(0.8 * (sides[2] / sides[3]));
+  }
   await call(page, 'lightOff');
 });
 

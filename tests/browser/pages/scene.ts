@@ -3,6 +3,7 @@
  * through the library API; scene.spec.ts drives it through `window.sceneTest`.
  */
 import {
+  ACESFilmicToneMapping,
   BasicShadowMap,
   Color,
   DirectionalLight,
@@ -10,6 +11,7 @@ import {
   Fog,
   Mesh,
   MeshBasicMaterial,
+  NoToneMapping,
   OrthographicCamera,
   PerspectiveCamera,
   PlaneGeometry,
@@ -124,6 +126,11 @@ const api = {
     light.position.set(x, y, z);
     light.color.set(color);
     light.intensity = intensity;
+  },
+  /** The renderer's tone mapping: ACES filmic at `exposure`, or none. */
+  toneMapping(exposure: number | null): void {
+    renderer.toneMapping = exposure === null ? NoToneMapping : ACESFilmicToneMapping;
+    renderer.toneMappingExposure = exposure ?? 1;
   },
   fog(near: number, far: number, color: number | null): void {
     scene.fog = color === null ? null : new Fog(color, near, far);
