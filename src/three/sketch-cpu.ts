@@ -8,6 +8,7 @@ import {
   Matrix4,
   Mesh,
   NearestFilter,
+  type Object3D,
   RGBAFormat,
   type ShaderMaterial,
   type Sphere,
@@ -25,6 +26,8 @@ import {
 } from '../geometry/subdivide/index.js';
 import type { Weld } from '../geometry/weld.js';
 import type { FrameUniforms } from './cel-material.js';
+import type { SceneOptions } from './scene-link.js';
+import { createCutShadowMaterials, type ShadowMaterials } from './shadow-materials.js';
 import {
   createSketchMaterial,
   type ResolvedSketchOptions,
@@ -64,6 +67,7 @@ export class SketchCPUMesh extends Mesh<BufferGeometry, ShaderMaterial[]> {
   readonly #sketch: ResolvedSketchOptions;
   readonly #normalMatrix = new Matrix3();
   readonly #modelView = new Matrix4();
+  readonly #shadow: ShadowMaterials;
 
   /**
    * @param surface the surface whose `packedNormals` the GPU also reads (computed normals
@@ -77,6 +81,7 @@ export class SketchCPUMesh extends Mesh<BufferGeometry, ShaderMaterial[]> {
     sketch: ResolvedSketchOptions,
     lightSpace: 'world' | 'view',
     bounds: Sphere,
+    scene?: Pick<SceneOptions, 'fog' | 'toneMapped' | 'receiveShadow'>,
   ) {
     // three.js winding, as the GPU variant's geometry: cut triangles keep their input's.
     const topology = buildSubdivisionTopology(
@@ -102,7 +107,12 @@ export class SketchCPUMesh extends Mesh<BufferGeometry, ShaderMaterial[]> {
     const materials = [];
     for (let k = 0; k < sketch.buckets; k++) {
       materials.push(
-        createSketchMaterial(frame, uniforms, { sketch, lightSpace, cpu: { vertices, bucket: k } }),
+        createSketchMaterial(frame, uniforms, {
+          sketch,
+          lightSpace,
+          cpu: { vertices, bucket: k },
+          ...(scene ? { scene } : {}),
+        }),
       );
     }
     super(geometry, materials);
@@ -122,9 +132,18 @@ export class SketchCPUMesh extends Mesh<BufferGeometry, ShaderMaterial[]> {
     this.#vertices = vertices;
     // The uvs never change: written once where subdivide() reads them in place.
     buffers.uvs.set(stToUV(surface.st));
+    const shadow = createCutShadowMaterials(vertices);
+    this.customDepthMaterial = shadow.depth;
+    this.customDistanceMaterial = shadow.distance;
+    this.#shadow = shadow;
   }
 
-  override onBeforeRender(renderer: WebGLRenderer, _scene: unknown, camera: Camera): void {
+  /** Shadow maps are drawn before the picture: the cut is made for them first. */
+  override onBeforeShadow(_renderer: WebGLRenderer, _object: Object3D, camera: Camera): void {
+    this.update(camera);
+  }
+
+  override onBeforeRender(renderer: WebGLRenderer, _scene: Object3D, camera: Camera): void {
     const u = this.#uniforms;
     u.sketchFrequency.value = sketchFrequency(
       this.#sketch,
@@ -275,5 +294,7 @@ export class SketchCPUMesh extends Mesh<BufferGeometry, ShaderMaterial[]> {
     this.geometry.dispose();
     for (const m of this.material) m.dispose();
     this.#vertices.dispose();
+    this.#shadow.depth.dispose();
+    this.#shadow.distance.dispose();
   }
 }
