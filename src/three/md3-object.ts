@@ -36,6 +36,8 @@ export class MD3Object extends Object3D {
   readonly #matrix = new Float32Array(16);
   /** The generated stroke texture, when the sketch options gave none. */
   #strokes: DataArrayTexture | undefined;
+  /** What {@link own} was given: disposed with the object. */
+  readonly #owned: { dispose(): void }[] = [];
   #options: MD3ObjectOptions;
 
   constructor(model: MD3Model, options: MD3ObjectOptions = {}) {
@@ -169,5 +171,6 @@ export class MD3Object extends Object3D {
   override dispose(): void {
     for (const s of this.surfaces) s.dispose();
     this.#strokes?.dispose();
+    for (const o of this.#owned) o.dispose();
   }
 }
