@@ -1,4 +1,6 @@
-import { defineConfig } from 'vite';
+import { existsSync, readdirSync, rmSync } from 'node:fs';
+import { join } from 'node:path';
+import { defineConfig, type Plugin } from 'vite';
 import { glslMinify } from './scripts/glsl-minify.js';
 
 /**
@@ -12,12 +14,25 @@ const MODULE_ENTRIES = {
   'element/index': 'src/element/index.ts',
 };
 
+/** The standalone module's chunks of an earlier build (dist/ is not emptied for it): removed. */
+function removeStaleChunks(): Plugin {
+  return {
+    name: 'md3-toon:remove-stale-chunks',
+    buildStart() {
+      if (!existsSync('dist')) return;
+      for (const name of readdirSync('dist')) {
+        if (/^md3-viewer-.+\.js(\.map)?$/.test(name)) rmSync(join('dist', name));
+      }
+    },
+  };
+}
+
 /**
  * The library's browser builds, into dist/ beside the format library that tsc compiles there:
  *
  * - `vite build -c vite.lib.config.ts --mode element`: dist/md3-viewer.js, one ES module with
  *   three.js bundled in that defines `<md3-viewer>` when imported (a plain `<script
- *   type="module">`, no bundler);
+ *   type="module">`, no bundler), and the chunks beside it that it imports on first use;
  * - `vite build -c vite.lib.config.ts --mode browser`: dist/web/, the bundler entries (everything,
  *   the format library, the three.js layer, the element class) as ES modules that keep the
  *   source's module boundaries (one file per source file, GLSL inlined), so that a bundler drops
@@ -28,7 +43,7 @@ export default defineConfig(({ mode }) => {
   const element = mode === 'element';
   return {
     publicDir: false,
-    plugins: [glslMinify()],
+    plugins: element ? [glslMinify(), removeStaleChunks()] : [glslMinify()],
     build: {
       outDir: element ? 'dist' : 'dist/web',
       emptyOutDir: !element,
@@ -47,8 +62,18 @@ export default defineConfig(({ mode }) => {
           // module is the end product, so it is minified whole, with every imported constant
           // inlined and no comments but licences.
           {
+            // The chunks it imports on first use (sketch mode's kernel, the SVG export) import
+            // what they share with it from it: its exports may grow for them.
+            preserveEntrySignatures: 'allow-extension',
             optimization: { inlineConst: { mode: 'all', pass: 2 } },
-            output: { minify: true, comments: { legal: true, annotation: false, jsdoc: false } },
+            output: {
+              minify: true,
+              comments: { legal: true, annotation: false, jsdoc: false },
+              // Beside it in dist/, found relative to its own URL: md3-viewer-wasm-<hash>.js
+              // (sketch mode's kernel), md3-viewer-outline-svg-<hash>.js (the SVG export).
+              chunkFileNames: (chunk) =>
+                `md3-viewer-${chunk.name.replace(/\.generated$/, '')}-[hash].js`,
+            },
           }
         : {
             external: [/^three($|\/)/, /^fflate($|\/)/],

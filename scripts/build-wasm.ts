@@ -1,7 +1,8 @@
 /**
  * Compiles the WebAssembly kernels of src/wasm (AssemblyScript) and writes each as a TypeScript
  * module of its bytes in base64 beside its user (src/geometry/subdivide/wasm.generated.ts), so
- * that Node, Vitest and Vite load it alike, synchronously, with no file to fetch. The generated
+ * that Node, Vitest and Vite load it alike, by a dynamic import (in a bundle, a chunk of its
+ * own, fetched on first use). The generated
  * file is not committed: npm's build, test, dev and bench scripts run this first. It names the
  * hash of what it was made from (source, flags, compiler version), and is not made again while
  * that is the same: compiling takes about 10 s here.

@@ -70,7 +70,7 @@ const panel = params.render
       {
         changed,
         save: () => void savePNG(),
-        saveSVG: () => saveSVG(),
+        saveSVG: () => void saveSVG(),
         resetCamera: () => viewer.frame(),
         open: () => picker.click(),
       },
@@ -230,8 +230,8 @@ async function savePNG(): Promise<void> {
   );
 }
 
-function saveSVG(): void {
-  download(new Blob([viewer.svg().svg], { type: 'image/svg+xml' }), 'svg');
+async function saveSVG(): Promise<void> {
+  download(new Blob([(await viewer.svg()).svg], { type: 'image/svg+xml' }), 'svg');
 }
 
 function download(blob: Blob, extension: string): void {

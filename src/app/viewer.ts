@@ -76,7 +76,7 @@ export class Viewer extends Stage {
   }
 
   /** The visible outline of the view as SVG, at the canvas's size (or `width` x `height`). */
-  svg(width?: number, height?: number): OutlineSVG {
+  svg(width?: number, height?: number): Promise<OutlineSVG> {
     const canvas = this.renderer.domElement;
     return this.outlineSVG(this.renderer, width ?? canvas.width, height ?? canvas.height);
   }

@@ -528,7 +528,12 @@ export async function capture(
     if (kind === 'svg') {
       // The page's own hook (src/app/main.ts): what its Save SVG writes.
       const text = await page.evaluate(
-        () => (window as unknown as { md3toon?: { svg(): { svg: string } } }).md3toon?.svg().svg,
+        async () =>
+          (
+            await (
+              window as unknown as { md3toon?: { svg(): Promise<{ svg: string }> } }
+            ).md3toon?.svg()
+          )?.svg,
       );
       return text ? Buffer.from(text) : 'the page has no SVG export';
     }

@@ -523,17 +523,19 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
   /**
    * The outline's visible lines for the current view and frame as an SVG document (a string):
    * one path per chain of edges, widths and colours as drawn, hidden parts left out; sized in
-   * CSS pixels like the element (default), or `width` x `height` device pixels.
+   * CSS pixels like the element (default), or `width` x `height` device pixels. Asynchronous:
+   * the SVG export is a file of its own, fetched on first use.
    */
-  toSVG(options: { width?: number; height?: number } = {}): string {
+  async toSVG(options: { width?: number; height?: number } = {}): Promise<string> {
     const shared = this.#shared;
     if (!shared || shared.contextLost) throw new Error('md3-viewer: no WebGL context to draw with');
     if (!this.stage.shown) throw new Error('md3-viewer: nothing loaded to draw the outline of');
-    return this.stage.outlineSVG(
+    const out = await this.stage.outlineSVG(
       shared.renderer,
       options.width ?? this.canvas.width,
       options.height ?? this.canvas.height,
-    ).svg;
+    );
+    return out.svg;
   }
 
   /**

@@ -22,9 +22,10 @@ import type { AnimationName } from '../formats/animation.js';
 import { type Catalogue, defaultPick } from '../formats/catalogue.js';
 import { messageOf } from '../formats/error.js';
 import type { MD3Model } from '../formats/md3/types.js';
+import { loadSubdivisionKernel } from '../geometry/subdivide/index.js';
 import type { ContentCache, ContentDiagnostic } from '../three/content.js';
 import { MD3Object, type MD3ObjectOptions } from '../three/md3-object.js';
-import { type OutlineSVG, outlineSVG } from '../three/outline-svg.js';
+import type { OutlineSVG } from '../three/outline-svg.js';
 import { loadModel, loadPlayer, type MD3Player } from '../three/player.js';
 import { createDefaultSketchTexture } from '../three/sketch-texture.js';
 import { SETTING_DEFAULTS, type Settings } from './settings.js';
@@ -300,6 +301,10 @@ export class Stage {
 
   async #build(source: Source): Promise<Shown> {
     const p = this.settings(source);
+    // Sketch mode's CPU cut takes the WebAssembly kernel, a chunk of its own: loaded first, so
+    // that the surfaces built use it (it resolves false where it cannot run, and they cut in
+    // JavaScript).
+    if (p.mode === 'sketch') await loadSubdivisionKernel();
     const options = this.objectOptions(p);
     if (source.kind === 'model') {
       const object = new MD3Object(source.model, { ...options, fallbackColor: BARE_COLOR });
@@ -371,9 +376,11 @@ export class Stage {
   /**
    * The outline's visible lines as drawn by `renderer` (the page's, or the element's shared
    * one), `width` x `height` device pixels, as SVG: what *Save SVG*, `toSVG()` and
-   * `render --out x.svg` write.
+   * `render --out x.svg` write. The SVG export is a module of its own (a chunk in a bundle),
+   * imported on first use.
    */
-  outlineSVG(renderer: WebGLRenderer, width: number, height: number): OutlineSVG {
+  async outlineSVG(renderer: WebGLRenderer, width: number, height: number): Promise<OutlineSVG> {
+    const { outlineSVG } = await import('../three/outline-svg.js');
     return outlineSVG(renderer, this.scene, this.camera, {
       width,
       height,

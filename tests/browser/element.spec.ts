@@ -597,9 +597,9 @@ test.describe('md3-viewer', () => {
     expect([pic.width, pic.height]).toEqual([240, 320]);
     expectToonbot(pic, 200);
     // toSVG: the outline's visible lines, sized like the element, chained into paths.
-    const svg = await page.evaluate(() => {
+    const svg = await page.evaluate(async () => {
       const el = document.querySelector<HTMLElementTagNameMap['md3-viewer']>('#v0')!;
-      const text = el.toSVG();
+      const text = await el.toSVG();
       const doc = new DOMParser().parseFromString(text, 'image/svg+xml');
       return {
         ok: doc.querySelector('parsererror') === null,

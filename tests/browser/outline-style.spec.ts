@@ -23,7 +23,7 @@ async function picture(page: Page): Promise<Picture> {
 
 /** The SVG's stroke widths and colours, as written. */
 async function strokes(page: Page): Promise<{ widths: number[]; colors: string[] }> {
-  const svg = await page.evaluate(() => window.md3toon!.svg().svg);
+  const svg = await page.evaluate(async () => (await window.md3toon!.svg()).svg);
   const widths = [...svg.matchAll(/stroke-width="([\d.]+)"/g)].map((m) => Number(m[1]));
   const colors = [...new Set([...svg.matchAll(/stroke="(#[0-9a-f]{6})"/g)].map((m) => m[1]))];
   return { widths, colors };

@@ -25,7 +25,7 @@ interface Agreement {
 async function agreement(page: Page): Promise<Agreement & { wellFormed: boolean; title: string }> {
   return page.evaluate(async () => {
     const api = window.md3toon!;
-    const out = api.svg();
+    const out = await api.svg();
     const parsed = new DOMParser().parseFromString(out.svg, 'image/svg+xml');
     const wellFormed =
       parsed.querySelector('parsererror') === null && parsed.documentElement.localName === 'svg';
@@ -124,7 +124,7 @@ test('the page saves the visible outline as SVG: well-formed, chained, and the o
     expect(a.title).toMatch(/toonbot/);
     expectAgreement(`sample r${ratio}`, a);
     // The SVG is sized in CSS pixels over a viewBox in device pixels.
-    const svg = await page.evaluate(() => window.md3toon!.svg().svg);
+    const svg = await page.evaluate(async () => (await window.md3toon!.svg()).svg);
     expect(svg).toContain(`width="320" height="320" viewBox="0 0 ${320 * ratio} ${320 * ratio}"`);
     expect(svg).toContain('stroke="#ff00ff"');
     expect(errors).toEqual([]);
@@ -145,13 +145,13 @@ test('hidden lines are left out of the SVG: back-face edges behind the model, an
   const a = await agreement(page);
   expectAgreement('major', a);
   // In backface mode most inked edges are behind the model: the SVG has only those seen.
-  const counts = await page.evaluate(() => {
+  const counts = await page.evaluate(async () => {
     let edges = 0;
     window.md3toon!.viewer.scene.traverse((o) => {
       const e = (o as { edges?: { count: number } }).edges;
       if (e) edges += e.count;
     });
-    return { edges, visible: window.md3toon!.svg().visibleEdges };
+    return { edges, visible: (await window.md3toon!.svg()).visibleEdges };
   });
   expect(counts.visible).toBeLessThan(counts.edges / 4);
   expect(errors).toEqual([]);

@@ -4,7 +4,7 @@
  * subdivide.ts, the API; types.ts, the types it and its passes share; general.ts, the passes of
  * any update; fast.ts, those of the usual update, bit-identical to the general ones; wasm.ts,
  * the WebAssembly kernel of the usual update (built from src/wasm/subdivide.ts into
- * wasm.generated.ts by scripts/build-wasm.ts).
+ * wasm.generated.ts by scripts/build-wasm.ts, imported when first asked for).
  *
  * @module
  */
@@ -23,4 +23,4 @@ export type {
   SubdivisionScratch,
   SubdivisionTopology,
 } from './types.js';
-export { subdivisionWasmAvailable } from './wasm.js';
+export { loadSubdivisionKernel, subdivisionWasmAvailable } from './wasm.js';

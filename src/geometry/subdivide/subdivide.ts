@@ -16,7 +16,7 @@ import type {
   SubdivisionBuffers,
   SubdivisionTopology,
 } from './types.js';
-import { allocateArrays, createSubdivisionMemory } from './wasm.js';
+import { allocateArrays, createSubdivisionMemory, subdivisionKernelSettled } from './wasm.js';
 
 /**
  * Index slots a bucket's region holds per input triangle. A triangle's piece of one bucket lies
@@ -159,6 +159,11 @@ export function createSubdivisionBuffers(
   };
   const memory = engine === 'js' ? null : createSubdivisionMemory(topology, sizes);
   if (engine === 'wasm' && memory === null) {
+    if (!subdivisionKernelSettled()) {
+      throw new Error(
+        "subdivide: the WebAssembly kernel is not loaded yet: await loadSubdivisionKernel() before engine 'wasm'",
+      );
+    }
     throw new Error(
       'subdivide: the WebAssembly kernel cannot run here (no WebAssembly with SIMD, compiling ' +
         "refused, or too little memory); use engine 'auto' or 'js'",

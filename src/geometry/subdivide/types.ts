@@ -107,8 +107,9 @@ export interface SubdivisionBufferOptions {
   sources?: boolean;
   /**
    * `'auto'`: the WebAssembly kernel where it runs (WebAssembly with SIMD, and compiling
-   * allowed), else JavaScript. `'wasm'` throws where the kernel cannot run; `'js'` never uses
-   * it. The kernel does the usual update, with no two thresholds equal and no shade on one;
+   * allowed) and has been loaded (`loadSubdivisionKernel`, which this starts), else JavaScript.
+   * `'wasm'` throws where the kernel cannot run or is not loaded yet (await
+   * `loadSubdivisionKernel()` first); `'js'` never uses it. The kernel does the usual update, with no two thresholds equal and no shade on one;
    * the others take the JavaScript passes either way.
    */
   engine?: 'auto' | SubdivisionEngine;

@@ -2,8 +2,11 @@
  * The WebAssembly kernel of `subdivide` (src/wasm/subdivide.ts): its memory, laid out once per
  * set of buffers for the worst case and never grown, so that the output arrays of
  * `createSubdivisionBuffers` can be views of it that stay valid; and the call of its passes.
- * Where WebAssembly (with SIMD) is missing or refused, {@link createSubdivisionMemory} returns
- * null and subdivide runs its JavaScript passes, which make the same output.
+ * The kernel's bytes are a module of their own (wasm.generated.ts), imported on first use by
+ * {@link loadSubdivisionKernel} and compiled asynchronously, so that a bundle carries them in a
+ * chunk that only sketch mode fetches. Until it has loaded, and where WebAssembly (with SIMD) is
+ * missing or refused, {@link createSubdivisionMemory} returns null and subdivide runs its
+ * JavaScript passes, which make the same output.
  *
  * @module
  */
@@ -14,7 +17,6 @@ import type {
   SubdivisionKernel,
   SubdivisionTopology,
 } from './types.js';
-import { SUBDIVIDE_WASM_BASE64 } from './wasm.generated.js';
 
 /** The kernel's exports (see src/wasm/subdivide.ts): each takes the parameter block's offset. */
 interface KernelExports {
@@ -106,32 +108,59 @@ function nextFloat32(f: number): number {
 const PAGE = 65536;
 const MAX_PAGES = 65536;
 
+/** The compiled kernel: undefined until {@link loadSubdivisionKernel} has settled, null where it cannot run. */
 let compiled: WebAssembly.Module | null | undefined;
+let loading: Promise<boolean> | undefined;
 
 /**
- * The compiled kernel, or null where it cannot run: no WebAssembly, no SIMD (the module does
- * not validate), or compiling refused (a Content-Security-Policy without 'wasm-unsafe-eval').
- * Compiled once, synchronously (the module is about a kilobyte, well under what browsers allow
- * on the main thread).
+ * Loads the kernel, once: imports its bytes (a chunk of their own in a bundle) and compiles
+ * them asynchronously. Resolves whether it can run here: false with no WebAssembly, no SIMD
+ * (the module does not validate), compiling refused (a Content-Security-Policy without
+ * 'wasm-unsafe-eval') or its bytes not to be had; it never rejects. Buffers made after it has
+ * resolved true use the kernel (engine `'auto'` or `'wasm'`); `'auto'` buffers made before
+ * cut in JavaScript, bit for bit the same.
+ *
+ * @example
+ * ```ts
+ * if (await loadSubdivisionKernel()) out = createSubdivisionBuffers(topology, 4, { engine: 'wasm' });
+ * ```
  */
-function kernelModule(): WebAssembly.Module | null {
-  if (compiled !== undefined) return compiled;
-  compiled = null;
+export function loadSubdivisionKernel(): Promise<boolean> {
+  loading ??= compileKernel().then((module) => {
+    compiled = module;
+    return module !== null;
+  });
+  return loading;
+}
+
+async function compileKernel(): Promise<WebAssembly.Module | null> {
   if (typeof WebAssembly === 'undefined') return null;
   try {
+    const { SUBDIVIDE_WASM_BASE64 } = await import('./wasm.generated.js');
     const text = atob(SUBDIVIDE_WASM_BASE64);
     const bytes = new Uint8Array(text.length);
     for (let i = 0; i < text.length; i++) bytes[i] = text.charCodeAt(i);
-    if (WebAssembly.validate(bytes)) compiled = new WebAssembly.Module(bytes);
+    return WebAssembly.validate(bytes) ? await WebAssembly.compile(bytes) : null;
   } catch {
-    compiled = null;
+    return null;
   }
-  return compiled;
 }
 
-/** Whether subdivide can use its WebAssembly kernel here. */
+/**
+ * Whether subdivide can use its WebAssembly kernel now: true once {@link loadSubdivisionKernel}
+ * has resolved true, false before and where it cannot run.
+ */
 export function subdivisionWasmAvailable(): boolean {
-  return kernelModule() !== null;
+  return compiled != null;
+}
+
+/**
+ * Whether the kernel has been loaded (or found unable to run): false until
+ * {@link loadSubdivisionKernel} has settled. Starts loading it when not.
+ */
+export function subdivisionKernelSettled(): boolean {
+  if (compiled === undefined) void loadSubdivisionKernel();
+  return compiled !== undefined;
 }
 
 /** Byte offsets of the kernel's own arrays in its memory. */
@@ -252,7 +281,8 @@ export class SubdivisionMemory implements SubdivisionKernel {
 
 /**
  * Lays out a memory for `sizes` and `topology` and starts the kernel in it; null where the
- * kernel cannot run (see {@link kernelModule}) or the memory would pass 4 GiB or cannot be had.
+ * kernel is not loaded yet (this starts loading it), cannot run (see
+ * {@link loadSubdivisionKernel}), or the memory would pass 4 GiB or cannot be had.
  * The kernel writes eight cut entries from the last edge's place on, so `sizes.edgeCuts` must
  * have room for every cut and 8 more.
  */
@@ -260,8 +290,11 @@ export function createSubdivisionMemory(
   topology: SubdivisionTopology,
   sizes: SubdivisionArraySizes,
 ): SubdivisionMemory | null {
-  const module = kernelModule();
-  if (module === null) return null;
+  const module = compiled;
+  if (module == null) {
+    if (module === undefined) void loadSubdivisionKernel();
+    return null;
+  }
   let bytes = 0;
   const place = (length: number, size: number) => {
     const offset = bytes;

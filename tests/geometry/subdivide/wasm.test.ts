@@ -1,11 +1,12 @@
 import fc from 'fast-check';
-import { afterEach, describe, expect, it, vi } from 'vitest';
+import { afterEach, beforeAll, describe, expect, it, vi } from 'vitest';
 import { parseMD3 } from '../../../src/formats/md3/read.js';
 import { PK3Archive } from '../../../src/formats/pk3.js';
 import {
   buildSubdivisionTopology,
   createSubdivisionBuffers,
   defaultThresholds,
+  loadSubdivisionKernel,
   MAX_BUCKETS,
   type SubdivisionBuffers,
   type SubdivisionTopology,
@@ -80,6 +81,10 @@ const ascending = (values: number[]) => [...values].sort((a, b) => a - b);
 /** Triangles over a few shared vertices, possibly non-manifold, some with a repeated corner. */
 const soup = (shade: fc.Arbitrary<number>) =>
   shadedSoup({ shade, maxVerts: 12, maxTriangles: 20, repeatedCorners: true });
+
+beforeAll(async () => {
+  expect(await loadSubdivisionKernel()).toBe(true);
+});
 
 describe(`subdivide: the WebAssembly kernel and the JavaScript agree (FUZZ_SEED=${FUZZ_SEED})`, () => {
   it('runs here, so that these tests compare two engines', () => {
@@ -271,6 +276,37 @@ describe('subdivide: the WebAssembly kernel in use', () => {
   });
 });
 
+describe('subdivide before its kernel is loaded', () => {
+  afterEach(() => {
+    vi.resetModules();
+  });
+
+  it("cuts in JavaScript with engine 'auto', refuses 'wasm', and uses the kernel once loaded", async () => {
+    vi.resetModules();
+    const fresh = await import('../../../src/geometry/subdivide/index.js');
+    const topology = fresh.buildSubdivisionTopology(new Uint32Array([0, 1, 2]), 3);
+    expect(fresh.subdivisionWasmAvailable()).toBe(false);
+    expect(() => fresh.createSubdivisionBuffers(topology, 4, { engine: 'wasm' })).toThrow(
+      /not loaded yet: await loadSubdivisionKernel\(\)/,
+    );
+    const before = fresh.createSubdivisionBuffers(topology, 4);
+    expect(before.engine).toBe('js');
+    const positions = new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]);
+    const uvs = new Float32Array(6);
+    const shades = new Float32Array([0.1, 0.6, 0.9]);
+    fresh.subdivide(topology, positions, uvs, shades, [0.5], before);
+    // Making 'auto' buffers started the load: the same promise, once.
+    const loading = fresh.loadSubdivisionKernel();
+    expect(fresh.loadSubdivisionKernel()).toBe(loading);
+    expect(await loading).toBe(true);
+    const after = fresh.createSubdivisionBuffers(topology, 4);
+    expect(after.engine).toBe('wasm');
+    expect(fresh.createSubdivisionBuffers(topology, 4, { engine: 'wasm' }).engine).toBe('wasm');
+    fresh.subdivide(topology, positions, uvs, shades, [0.5], after);
+    expectSame(after, before);
+  });
+});
+
 describe('subdivide without WebAssembly', () => {
   afterEach(() => {
     vi.unstubAllGlobals();
@@ -281,6 +317,7 @@ describe('subdivide without WebAssembly', () => {
     vi.resetModules();
     vi.stubGlobal('WebAssembly', undefined);
     const fresh = await import('../../../src/geometry/subdivide/index.js');
+    expect(await fresh.loadSubdivisionKernel()).toBe(false);
     expect(fresh.subdivisionWasmAvailable()).toBe(false);
     const topology = fresh.buildSubdivisionTopology(new Uint32Array([0, 1, 2]), 3);
     const out = fresh.createSubdivisionBuffers(topology, 4);
