@@ -1,7 +1,7 @@
 import { existsSync, readdirSync, rmSync } from 'node:fs';
 import { join } from 'node:path';
 import { defineConfig, type Plugin } from 'vite';
-import { glslMinify } from './scripts/glsl-minify.js';
+import { glslMinify, threeGLSLMinify } from './scripts/glsl-minify.js';
 
 /**
  * The bundler entries of the package: each a module of its own, with three.js and fflate left
@@ -43,7 +43,7 @@ export default defineConfig(({ mode }) => {
   const element = mode === 'element';
   return {
     publicDir: false,
-    plugins: element ? [glslMinify(), removeStaleChunks()] : [glslMinify()],
+    plugins: element ? [glslMinify(), threeGLSLMinify(), removeStaleChunks()] : [glslMinify()],
     build: {
       outDir: element ? 'dist' : 'dist/web',
       emptyOutDir: !element,

@@ -53,3 +53,35 @@ export function glslMinify(): Plugin {
     },
   };
 }
+
+/** three.js's bundled build, whose shader chunks and shader library are string constants. */
+const THREE_BUILD = /\/node_modules\/three\/build\/three\.module\.js$/;
+/** A top-level constant of one string literal, as three.js's build writes its GLSL. */
+const STRING_CONSTANT = /^((?:var|const) [\w$]+ = )("(?:[^"\\\n]|\\.)*");$/gm;
+
+/**
+ * Vite plugin for a bundle with three.js inside (the standalone element): three.js's own GLSL,
+ * the shader chunks and library its WebGLRenderer carries whole, minified as the package's
+ * ({@link minifyGLSL}). Only top-level string constants of more than one line are touched: three's
+ * build declares each chunk so (`var alphahash_fragment = "#ifdef ...";`).
+ */
+export function threeGLSLMinify(): Plugin {
+  return {
+    name: 'md3-toon:three-glsl-minify',
+    transform(code, id) {
+      if (!THREE_BUILD.test(id)) return undefined;
+      // Each constant stays on its own line, so the lines map as they were.
+      const out = code.replace(STRING_CONSTANT, (whole, head: string, literal: string) => {
+        let value: unknown;
+        try {
+          value = JSON.parse(literal);
+        } catch {
+          return whole;
+        }
+        if (typeof value !== 'string' || !value.includes('\n')) return whole;
+        return `${head}${JSON.stringify(minifyGLSL(value))};`;
+      });
+      return { code: out, map: null };
+    },
+  };
+}
