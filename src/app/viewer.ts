@@ -2,7 +2,7 @@
  * The page's view: a {@link Stage} drawn by its own renderer on the page's canvas, with orbit
  * controls, the page background following the settings, and PNG snapshots.
  */
-import { type Box3, Color, WebGLRenderer } from 'three';
+import { AxesHelper, Box3, BoxHelper, Color, type Object3D, Vector3, WebGLRenderer } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { OutlineSVG } from '../three/outline-svg.js';
 import { renderToBlob } from '../three/snapshot.js';
@@ -55,6 +55,29 @@ export class Viewer extends Stage {
     this.renderer.render(this.scene, this.camera);
     const ms = performance.now() - t0;
     this.frameMs = this.frameMs === 0 ? ms : this.frameMs * 0.9 + ms * 0.1;
+  }
+
+  /** The tags' axes and the bounding box, as `debug` asks. */
+  protected override debugHelpers(root: Object3D): Object3D[] {
+    const helpers: Object3D[] = [];
+    if (this.debug.tags) {
+      const size = new Box3().setFromObject(root).getSize(new Vector3()).length() / 12;
+      const tags: Object3D[] = [];
+      root.traverse((o) => {
+        if (o.name.startsWith('tag_')) tags.push(o);
+      });
+      for (const tag of tags) {
+        const axes = new AxesHelper(size);
+        tag.add(axes);
+        helpers.push(axes);
+      }
+    }
+    if (this.debug.bounds) {
+      const bounds = new BoxHelper(root, 0xffff00);
+      this.scene.add(bounds);
+      helpers.push(bounds);
+    }
+    return helpers;
   }
 
   override frame(box?: Box3): void {

@@ -6,9 +6,7 @@
  * with its own renderer; every `<md3-viewer>` element has one, drawn by the shared renderer.
  */
 import {
-  AxesHelper,
   Box3,
-  BoxHelper,
   type DataArrayTexture,
   Mesh,
   type Object3D,
@@ -89,10 +87,13 @@ export class Stage {
   speed = 1;
   /** Step between frames instead of blending them. */
   interpolate = true;
-  /** Debug views: triangle edges, the tags' axes, the bounding box. */
+  /**
+   * Debug views: triangle edges, the tags' axes, the bounding box (those two drawn by a
+   * subclass's {@link debugHelpers}: the page's Viewer).
+   */
   readonly debug = { wireframe: false, tags: false, bounds: false };
+  /** The debug helpers {@link debugHelpers} made for what is shown. */
   #helpers: Object3D[] = [];
-  #bounds: BoxHelper | undefined;
   #strokes: DataArrayTexture | undefined;
   #strokesBuckets = 0;
   #last = performance.now();
@@ -268,6 +269,15 @@ export class Stage {
     for (const d of diagnostics) shown.diagnostics.push(d);
   }
 
+  /**
+   * The helpers of the debug views `debug.tags` and `debug.bounds` for `root`, each already
+   * added to the scene or the model; removed and disposed by the stage. None here: the page's
+   * Viewer draws them, so that an element's module carries no helper classes.
+   */
+  protected debugHelpers(_root: Object3D): Object3D[] {
+    return [];
+  }
+
   /** Shows or hides the debug views for what is shown. */
   applyDebug(): void {
     this.#removeHelpers();
@@ -280,23 +290,7 @@ export class Stage {
         }
       }
     });
-    if (this.debug.tags) {
-      const size = new Box3().setFromObject(root).getSize(new Vector3()).length() / 12;
-      const tags: Object3D[] = [];
-      root.traverse((o) => {
-        if (o.name.startsWith('tag_')) tags.push(o);
-      });
-      for (const tag of tags) {
-        const axes = new AxesHelper(size);
-        tag.add(axes);
-        this.#helpers.push(axes);
-      }
-    }
-    if (this.debug.bounds) {
-      this.#bounds = new BoxHelper(root, 0xffff00);
-      this.scene.add(this.#bounds);
-      this.#helpers.push(this.#bounds);
-    }
+    this.#helpers = this.debugHelpers(root);
   }
 
   async #build(source: Source): Promise<Shown> {
@@ -438,10 +432,9 @@ export class Stage {
   #removeHelpers(): void {
     for (const h of this.#helpers) {
       h.removeFromParent();
-      (h as AxesHelper).dispose?.();
+      (h as { dispose?(): void }).dispose?.();
     }
     this.#helpers = [];
-    this.#bounds = undefined;
   }
 
   /** Takes what is shown out of the scene and frees it. */
@@ -455,9 +448,9 @@ export class Stage {
     }
   }
 
-  /** Keeps the bounding-box helper on what is shown (call before drawing). */
+  /** Keeps the debug helpers (the bounding box) on what is shown (call before drawing). */
   updateHelpers(): void {
-    this.#bounds?.update();
+    for (const h of this.#helpers) (h as { update?(): void }).update?.();
   }
 
   /**
