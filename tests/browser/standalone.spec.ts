@@ -1,7 +1,8 @@
 /**
  * The built module, dist/md3-viewer.js (`npm run build`), on a static page from a plain file
  * server: no bundler, no import map, no other script. Loaded twice (two copies of the module),
- * which must not throw.
+ * which must not throw. The chunks beside it (dist/md3-viewer-*.js) load relative to its URL on
+ * first use: sketch mode's WebAssembly kernel, the SVG export of `toSVG()`.
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { createServer, type Server } from 'node:http';
@@ -42,6 +43,7 @@ test.beforeAll(async () => {
       return;
     }
     if (path === '/md3-viewer.js') file = MODULE;
+    else if (/^\/md3-viewer-[\w-]+\.js$/.test(path)) file = join('dist', path);
     else if (path.startsWith('/models/')) file = join('public', normalize(path));
     if (!file || !existsSync(file) || file.endsWith('/')) {
       response.writeHead(404, { 'content-type': 'text/plain' }).end('not found');
@@ -84,7 +86,24 @@ test('the built module renders on a static page without a bundler, defined once 
     { timeout: 60_000 },
   );
   expect(errors).toEqual([]);
-  expect(scripts.sort()).toEqual(['/md3-viewer.js', '/md3-viewer.js?second-copy']);
+  // The sketch viewer's cut fetched the kernel, and runs in it.
+  expect(scripts.sort()).toEqual([
+    expect.stringMatching(/^\/md3-viewer-wasm-[\w-]+\.js$/),
+    '/md3-viewer.js',
+    '/md3-viewer.js?second-copy',
+  ]);
+  const engines = await page.evaluate(() => {
+    const found: string[] = [];
+    const b = document.querySelector('#b') as unknown as {
+      stage: { scene: { traverse(f: (o: object) => void): void } };
+    };
+    b.stage.scene.traverse((o) => {
+      const engine = (o as { buffers?: { engine?: string } }).buffers?.engine;
+      if (engine) found.push(engine);
+    });
+    return [...new Set(found)];
+  });
+  expect(engines).toEqual(['wasm']);
   const cel = decode(await page.locator('#a').screenshot());
   expect(count(cel, isRed)).toBeGreaterThan(100);
   expect(count(cel, isBlue)).toBeGreaterThan(100);
@@ -92,4 +111,10 @@ test('the built module renders on a static page without a bundler, defined once 
   const sketch = decode(await page.locator('#b').screenshot());
   expect(count(sketch, isRed)).toBe(0);
   expect(count(sketch, isDark)).toBeGreaterThan(100);
+  // toSVG() fetches the SVG export.
+  const svg = await page.evaluate(() =>
+    (document.querySelector('#a') as unknown as { toSVG(): Promise<string> }).toSVG(),
+  );
+  expect(svg).toMatch(/<svg [^>]*>[\s\S]*<path d="M/);
+  expect(scripts.filter((s) => /^\/md3-viewer-outline-svg-[\w-]+\.js$/.test(s))).toHaveLength(1);
 });

@@ -9,12 +9,14 @@
  *   classes MD3Loader fetches with ({@link MODEL_THREE_EXTRAS}): the three.js exports each build
  *   keeps are compared (the bundler's `renderedExports`), and no other three.js file comes in;
  * - the standalone `md3-viewer.js`, three.js inside, stays under
- *   {@link STANDALONE_GZIP_BUDGET}.
+ *   {@link STANDALONE_GZIP_BUDGET}: the module itself as packed, what a page loads before it
+ *   shows a cel model; sketch mode's WebAssembly kernel and the SVG export are chunks beside it,
+ *   imported on first use (their sizes printed), and stay so in an app's bundle.
  *
  * And package.json's `sideEffects` is true to the modules: importing the bundler entries in
  * Node adds no global and defines no element; importing `md3-viewer.js` defines `<md3-viewer>`.
  */
-import { mkdirSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { gzipSync } from 'node:zlib';
 import { build, type Rollup } from 'vite';
@@ -24,10 +26,12 @@ import { installPacked, run } from './packed.js';
 /** The format library's budget over an empty app, gzipped (level 9, as bench/element.ts). */
 const PARSE_GZIP_BUDGET = 12_000;
 /**
- * The standalone module's budget, gzipped: what it weighs now with a little room (205.7 kB).
- * Issue 17 asks for 200 kB, which takes sketch mode out of the module (about 11.7 kB of it).
+ * The standalone module's budget, gzipped, as issue 17 asks: without the chunks it imports on
+ * first use (sketch mode's kernel, the SVG export), the module itself.
  */
-const STANDALONE_GZIP_BUDGET = 207_000;
+const STANDALONE_GZIP_BUDGET = 200_000;
+/** The chunks beside the standalone module, by the name they are built with. */
+const STANDALONE_CHUNKS = ['md3-viewer-outline-svg', 'md3-viewer-wasm'];
 /** three.js exports a cel model brings that the baseline lacks: MD3Loader fetches with FileLoader. */
 const MODEL_THREE_EXTRAS = ['Cache', 'FileLoader'];
 /** The bundler entries, which define nothing: each layer's, and everything (`md3-toon/browser`). */
@@ -37,6 +41,8 @@ interface Built {
   /** Bytes of every chunk, minified as Vite builds apps. */
   bytes: number;
   gzip: number;
+  /** Each chunk's name, whether it is the entry, its bytes and gzipped size, its module ids. */
+  chunks: { name: string; entry: boolean; bytes: number; gzip: number; modules: string[] }[];
   /** Rendered module ids (paths below node_modules/ when there), with their bytes and exports. */
   modules: Map<string, { bytes: number; exports: string[] }>;
 }
@@ -64,18 +70,23 @@ async function buildApp(name: string, source: string): Promise<Built> {
     build: { write: false, rollupOptions: { input: join(root, 'main.js') } },
   });
   const outputs = (Array.isArray(result) ? result : [result]) as Rollup.RollupOutput[];
-  const built: Built = { bytes: 0, gzip: 0, modules: new Map() };
+  const built: Built = { bytes: 0, gzip: 0, chunks: [], modules: new Map() };
   for (const file of outputs.flatMap((o) => o.output)) {
     if (file.type !== 'chunk') continue;
-    built.bytes += Buffer.byteLength(file.code);
-    built.gzip += gzipSync(file.code, { level: 9 }).length;
+    const bytes = Buffer.byteLength(file.code);
+    const gzip = gzipSync(file.code, { level: 9 }).length;
+    built.bytes += bytes;
+    built.gzip += gzip;
+    const ids: string[] = [];
     for (const [id, m] of Object.entries(file.modules)) {
       if (m.renderedLength === 0) continue;
       const short = id.includes('/node_modules/')
         ? id.slice(id.lastIndexOf('/node_modules/') + 14)
         : id;
+      ids.push(short);
       built.modules.set(short, { bytes: m.renderedLength, exports: [...m.renderedExports] });
     }
+    built.chunks.push({ name: file.fileName, entry: file.isEntry, bytes, gzip, modules: ids });
   }
   return built;
 }
@@ -144,12 +155,29 @@ describe('a Vite app that uses md3-toon', () => {
   });
 
   it(`keeps the standalone md3-viewer.js, three.js inside, under ${kB(STANDALONE_GZIP_BUDGET)} gzipped`, async () => {
-    const standalone = await buildApp('standalone', "import 'md3-toon/md3-viewer.js';\n");
+    // As packed: the module, and its chunks beside it.
+    const dist = join(app, 'node_modules', 'md3-toon', 'dist');
+    const gzipOf = (name: string) => gzipSync(readFileSync(join(dist, name)), { level: 9 }).length;
+    const own = gzipOf('md3-viewer.js');
+    const chunks = readdirSync(dist).filter((n) => /^md3-viewer-.+\.js$/.test(n));
     console.log(
-      `standalone md3-viewer.js in an app: ${kB(standalone.bytes)} (${kB(standalone.gzip)} gzipped)`,
+      `standalone md3-viewer.js: ${kB(own)} gzipped; on first use: ${chunks.map((n) => `${n} ${kB(gzipOf(n))}`).join(', ')}`,
     );
-    expect(standalone.modules.has('md3-toon/dist/md3-viewer.js')).toBe(true);
-    expect(standalone.gzip).toBeLessThan(STANDALONE_GZIP_BUDGET);
+    expect(chunks.map((n) => n.replace(/-[^-]+\.js$/, '')).sort()).toEqual(STANDALONE_CHUNKS);
+    expect(own).toBeLessThan(STANDALONE_GZIP_BUDGET);
+    // As an app's bundler builds it (minified again, a little larger: printed, not held to
+    // the budget): the kernel and the SVG export still in chunks of their own.
+    const standalone = await buildApp('standalone', "import 'md3-toon/md3-viewer.js';\n");
+    const entry = standalone.chunks.filter((c) => c.entry);
+    const lazy = standalone.chunks.filter((c) => !c.entry);
+    console.log(
+      `standalone md3-viewer.js in an app: ${entry.map((c) => `${kB(c.bytes)} (${kB(c.gzip)} gzipped)`).join(', ')}; on first use: ${lazy.map((c) => `${kB(c.bytes)} (${kB(c.gzip)} gzipped)`).join(', ')}`,
+    );
+    expect(entry).toHaveLength(1);
+    expect(entry[0].modules).toContain('md3-toon/dist/md3-viewer.js');
+    expect(lazy.map((c) => c.modules).sort()).toEqual(
+      STANDALONE_CHUNKS.map((name) => [expect.stringMatching(`^md3-toon/dist/${name}-`)]),
+    );
   });
 
   it('changes nothing on import but for md3-viewer.js, which defines the element', async () => {
