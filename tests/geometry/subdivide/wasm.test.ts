@@ -307,6 +307,27 @@ describe('subdivide before its kernel is loaded', () => {
   });
 });
 
+describe('subdivide where compiling is refused', () => {
+  afterEach(() => {
+    vi.unstubAllGlobals();
+    vi.resetModules();
+  });
+
+  it("cuts in JavaScript when WebAssembly.compile rejects (a CSP without 'wasm-unsafe-eval')", async () => {
+    vi.resetModules();
+    const refused = Object.create(WebAssembly) as typeof WebAssembly;
+    refused.compile = () => Promise.reject(new WebAssembly.CompileError('refused by CSP'));
+    vi.stubGlobal('WebAssembly', refused);
+    const fresh = await import('../../../src/geometry/subdivide/index.js');
+    expect(await fresh.loadSubdivisionKernel()).toBe(false);
+    const topology = fresh.buildSubdivisionTopology(new Uint32Array([0, 1, 2]), 3);
+    expect(fresh.createSubdivisionBuffers(topology, 4).engine).toBe('js');
+    expect(() => fresh.createSubdivisionBuffers(topology, 4, { engine: 'wasm' })).toThrow(
+      /the WebAssembly kernel cannot run here/,
+    );
+  });
+});
+
 describe('subdivide without WebAssembly', () => {
   afterEach(() => {
     vi.unstubAllGlobals();
