@@ -31,6 +31,7 @@ import { OutlineEffect } from 'three/examples/jsm/effects/OutlineEffect.js';
 import { indicesToCCW, positionsToYUp, stToUV } from '../src/formats/md3/coords.js';
 import { parseMD3 } from '../src/formats/md3/read.js';
 import type { MD3Model } from '../src/formats/md3/types.js';
+import { loadSubdivisionKernel } from '../src/geometry/subdivide/index.js';
 import { MD3Object } from '../src/three/md3-object.js';
 import type { RGB } from '../src/toon/ramp.js';
 import type {
@@ -177,6 +178,8 @@ const page: RenderBenchPage = {
     const bytes = new Uint8Array(await (await fetch(options.modelUrl)).arrayBuffer());
     const full = parseMD3(bytes);
     const single = firstFrameOnly(full);
+    // Sketch mode's CPU cut in the WebAssembly kernel, as the page and the element load it first.
+    await loadSubdivisionKernel();
 
     const renderer = new WebGLRenderer({ canvas, antialias: options.antialias });
     renderer.setPixelRatio(1);

@@ -20,6 +20,7 @@ import {
   buildSubdivisionTopology,
   createSubdivisionBuffers,
   defaultThresholds,
+  loadSubdivisionKernel,
   type SubdivisionBuffers,
   type SubdivisionEngine,
   type SubdivisionTopology,
@@ -583,6 +584,8 @@ export async function runSubdivideBench(
 ): Promise<SubdivideBenchResult> {
   const started = performance.now();
   const settings = options.quick ? QUICK : SUBDIVIDE_BENCH_DEFAULTS;
+  // The default engine is the kernel once it has loaded.
+  await loadSubdivisionKernel();
   const players = loadPlayers();
   const sphere = [bumpySphere()];
   const cases: SubdivideCase[] = [];
