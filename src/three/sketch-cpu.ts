@@ -32,6 +32,13 @@ import {
   sketchFrequency,
 } from './sketch-material.js';
 
+/**
+ * The CPU cut's WebAssembly kernel, a module of its own loaded on first use: a {@link SketchCPUMesh}
+ * made before it has loaded cuts in JavaScript (the same output, slower), so await this before
+ * building sketch-mode objects (the page and `<md3-viewer>` do).
+ */
+export { loadSubdivisionKernel } from '../geometry/subdivide/index.js';
+
 /** Texels a row of the vertex texture: two per vertex (x, y, z, s and u, v). */
 const VERTEX_TEXTURE_WIDTH = 2048;
 /** Values remembered to tell whether the cut must be redone: frame a, b, t, G (9), L (3), thresholds. */
