@@ -6,9 +6,7 @@
  * with its own renderer; every `<md3-viewer>` element has one, drawn by the shared renderer.
  */
 import {
-  AxesHelper,
   Box3,
-  BoxHelper,
   type DataArrayTexture,
   Mesh,
   type Object3D,
@@ -22,9 +20,10 @@ import type { AnimationName } from '../formats/animation.js';
 import { type Catalogue, defaultPick } from '../formats/catalogue.js';
 import { messageOf } from '../formats/error.js';
 import type { MD3Model } from '../formats/md3/types.js';
+import { loadSubdivisionKernel } from '../geometry/subdivide/index.js';
 import type { ContentCache, ContentDiagnostic } from '../three/content.js';
 import { MD3Object, type MD3ObjectOptions } from '../three/md3-object.js';
-import { type OutlineSVG, outlineSVG } from '../three/outline-svg.js';
+import type { OutlineSVG } from '../three/outline-svg.js';
 import { loadModel, loadPlayer, type MD3Player } from '../three/player.js';
 import { createDefaultSketchTexture } from '../three/sketch-texture.js';
 import { SETTING_DEFAULTS, type Settings } from './settings.js';
@@ -100,10 +99,13 @@ export class Stage {
   speed = 1;
   /** Step between frames instead of blending them. */
   interpolate = true;
-  /** Debug views: triangle edges, the tags' axes, the bounding box. */
+  /**
+   * Debug views: triangle edges, the tags' axes, the bounding box (those two drawn by a
+   * subclass's {@link debugHelpers}: the page's Viewer).
+   */
   readonly debug = { wireframe: false, tags: false, bounds: false };
+  /** The debug helpers {@link debugHelpers} made for what is shown. */
   #helpers: Object3D[] = [];
-  #bounds: BoxHelper | undefined;
   #strokes: DataArrayTexture | undefined;
   #strokesBuckets = 0;
   #last = performance.now();
@@ -307,6 +309,15 @@ export class Stage {
     for (const d of diagnostics) shown.diagnostics.push(d);
   }
 
+  /**
+   * The helpers of the debug views `debug.tags` and `debug.bounds` for `root`, each already
+   * added to the scene or the model; removed and disposed by the stage. None here: the page's
+   * Viewer draws them, so that an element's module carries no helper classes.
+   */
+  protected debugHelpers(_root: Object3D): Object3D[] {
+    return [];
+  }
+
   /** Shows or hides the debug views for what is shown. */
   applyDebug(): void {
     this.#removeHelpers();
@@ -319,27 +330,15 @@ export class Stage {
         }
       }
     });
-    if (this.debug.tags) {
-      const size = new Box3().setFromObject(root).getSize(new Vector3()).length() / 12;
-      const tags: Object3D[] = [];
-      root.traverse((o) => {
-        if (o.name.startsWith('tag_')) tags.push(o);
-      });
-      for (const tag of tags) {
-        const axes = new AxesHelper(size);
-        tag.add(axes);
-        this.#helpers.push(axes);
-      }
-    }
-    if (this.debug.bounds) {
-      this.#bounds = new BoxHelper(root, 0xffff00);
-      this.scene.add(this.#bounds);
-      this.#helpers.push(this.#bounds);
-    }
+    this.#helpers = this.debugHelpers(root);
   }
 
   async #build(source: Source): Promise<Shown> {
     const p = this.settings(source);
+    // Sketch mode's CPU cut takes the WebAssembly kernel, a chunk of its own: loaded first, so
+    // that the surfaces built use it (it resolves false where it cannot run, and they cut in
+    // JavaScript).
+    if (p.mode === 'sketch') await loadSubdivisionKernel();
     const options = this.objectOptions(p);
     const key = buildKey(p, options);
     if (source.kind === 'model') {
@@ -413,9 +412,11 @@ export class Stage {
   /**
    * The outline's visible lines as drawn by `renderer` (the page's, or the element's shared
    * one), `width` x `height` device pixels, as SVG: what *Save SVG*, `toSVG()` and
-   * `render --out x.svg` write.
+   * `render --out x.svg` write. The SVG export is a module of its own (a chunk in a bundle),
+   * imported on first use.
    */
-  outlineSVG(renderer: WebGLRenderer, width: number, height: number): OutlineSVG {
+  async outlineSVG(renderer: WebGLRenderer, width: number, height: number): Promise<OutlineSVG> {
+    const { outlineSVG } = await import('../three/outline-svg.js');
     return outlineSVG(renderer, this.scene, this.camera, {
       width,
       height,
@@ -473,10 +474,9 @@ export class Stage {
   #removeHelpers(): void {
     for (const h of this.#helpers) {
       h.removeFromParent();
-      (h as AxesHelper).dispose?.();
+      (h as { dispose?(): void }).dispose?.();
     }
     this.#helpers = [];
-    this.#bounds = undefined;
   }
 
   /** Takes what is shown out of the scene and frees it. */
@@ -490,9 +490,9 @@ export class Stage {
     }
   }
 
-  /** Keeps the bounding-box helper on what is shown (call before drawing). */
+  /** Keeps the debug helpers (the bounding box) on what is shown (call before drawing). */
   updateHelpers(): void {
-    this.#bounds?.update();
+    for (const h of this.#helpers) (h as { update?(): void }).update?.();
   }
 
   /**
