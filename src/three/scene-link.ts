@@ -6,7 +6,7 @@
 import {
   type Camera,
   type Color,
-  DirectionalLight,
+  type DirectionalLight,
   type Object3D,
   type ShaderMaterial,
   UniformsLib,
@@ -81,7 +81,10 @@ export function applySceneOptions(material: ShaderMaterial, options: SceneOption
 export function findDirectionalLight(root: Object3D): DirectionalLight | undefined {
   let found: DirectionalLight | undefined;
   root.traverse((o) => {
-    if (!found && o instanceof DirectionalLight) found = o;
+    // three.js's own flag, not instanceof: a cel app that never makes a light bundles none.
+    if (!found && (o as Partial<DirectionalLight>).isDirectionalLight === true) {
+      found = o as DirectionalLight;
+    }
   });
   return found;
 }
