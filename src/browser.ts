@@ -9,17 +9,7 @@
  * defineMD3Viewer();
  */
 
-export {
-  defineMD3Viewer,
-  errorCode,
-  MD3ViewerElement,
-  type MD3ViewerErrorCode,
-  type MD3ViewerErrorDetail,
-  type MD3ViewerEventMap,
-  type MD3ViewerLoadDetail,
-  type MD3ViewerProgressDetail,
-} from './element/md3-viewer.js';
-export { SharedRenderer, sharedRenderer } from './element/shared-renderer.js';
+export * from './element/index.js';
 export * from './index.js';
 export * from './three/index.js';
 export {

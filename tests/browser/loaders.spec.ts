@@ -8,7 +8,7 @@ import { expect, type Page, test } from '@playwright/test';
 import { decodeTGA } from '../../src/formats/tga.js';
 import { averageColor, buildRamp } from '../../src/toon/ramp.js';
 import { OPENARENA_PK3 } from '../utils/openarena.js';
-import { count, decode, type Picture, type RGB } from './pixels.js';
+import { count, decode, near, type Picture, type RGB } from './pixels.js';
 
 const TOONBOT = 'public/models/players/toonbot/';
 
@@ -21,14 +21,6 @@ function tonesOf(file: string): RGB[] {
   const tones: RGB[] = [];
   for (let i = 0; i < ramp.length; i += 4) tones.push([ramp[i], ramp[i + 1], ramp[i + 2]]);
   return tones;
-}
-
-function near(c: RGB, t: RGB, tolerance = 6): boolean {
-  return (
-    Math.abs(c[0] - t[0]) <= tolerance &&
-    Math.abs(c[1] - t[1]) <= tolerance &&
-    Math.abs(c[2] - t[2]) <= tolerance
-  );
 }
 
 const isModel = ([r, g, b]: RGB): boolean => r + g + b > 30;

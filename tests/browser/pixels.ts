@@ -37,6 +37,15 @@ export function isDark([r, g, b]: RGB): boolean {
   return r + g + b < 90;
 }
 
+/** Each channel within `tolerance` of the target's. */
+export function near(c: RGB, t: RGB, tolerance = 6): boolean {
+  return (
+    Math.abs(c[0] - t[0]) <= tolerance &&
+    Math.abs(c[1] - t[1]) <= tolerance &&
+    Math.abs(c[2] - t[2]) <= tolerance
+  );
+}
+
 export function isRed([r, g, b]: RGB): boolean {
   return r > g + 60 && r > b + 60;
 }

@@ -13,7 +13,16 @@ import { decodeTGA } from '../../src/formats/tga.js';
 import { VirtualFS } from '../../src/formats/vfs.js';
 import { averageColor, buildRamp } from '../../src/toon/ramp.js';
 import { OPENARENA_PK3 } from '../utils/openarena.js';
-import { count, decode, isBackground, isDark, load, type Picture, type RGB } from './pixels.js';
+import {
+  count,
+  decode,
+  isBackground,
+  isDark,
+  load,
+  near,
+  type Picture,
+  type RGB,
+} from './pixels.js';
 
 const PACK_URL = '/content/pak2-players.pk3';
 
@@ -58,14 +67,6 @@ async function litTones(player: string): Promise<Map<string, RGB>> {
     }
   }
   return tones;
-}
-
-function near(c: RGB, t: RGB, tolerance = 6): boolean {
-  return (
-    Math.abs(c[0] - t[0]) <= tolerance &&
-    Math.abs(c[1] - t[1]) <= tolerance &&
-    Math.abs(c[2] - t[2]) <= tolerance
-  );
 }
 
 async function canvas(page: Page): Promise<Picture> {
