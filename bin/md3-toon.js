@@ -41,4 +41,5 @@ const { main } = await import(entry.href);
 process.exitCode = await main(process.argv.slice(2), {
   stdout: (s) => process.stdout.write(s),
   stderr: (s) => process.stderr.write(s),
+  progress: process.stderr.isTTY === true,
 });

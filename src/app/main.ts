@@ -360,10 +360,38 @@ declare global {
       svg: Viewer['svg'];
       /** The outline alone, drawn as on screen: RGBA rows bottom to top (tests, the CLI). */
       outlinePixels: () => { base64: string; width: number; height: number };
+      /** Another player or model of the content shown, without reloading (the CLI's batches). */
+      showPick: typeof showPick;
     };
   }
 }
+/**
+ * Shows another player (with `skin`) or model of the content on screen, framed as on load, at
+ * `frame` (a model's at 0 unless given); resolves with its diagnostics' codes and messages.
+ * @throws when nothing from content is shown, or the pick does not load
+ */
+async function showPick(pick: {
+  player?: string;
+  model?: string;
+  skin?: string;
+  frame?: number;
+}): Promise<{ code: string; message: string }[]> {
+  const source = viewer.source;
+  if (source?.kind !== 'content') throw new Error('no content is shown');
+  params.skin = pick.skin ?? 'default';
+  params.frame = pick.frame ?? (pick.model !== undefined ? 0 : undefined);
+  const label = pick.player ?? pick.model ?? source.label;
+  const { content, release } = source;
+  const next = { kind: 'content' as const, content, label, ...(release ? { release } : {}) };
+  await viewer.show(
+    pick.model !== undefined ? { ...next, model: pick.model } : { ...next, player: pick.player },
+  );
+  viewer.render();
+  return (viewer.shown?.diagnostics ?? []).map((d) => ({ code: d.code, message: d.message }));
+}
+
 window.md3toon = {
+  showPick,
   renderer: viewer.renderer,
   viewer,
   project,

@@ -7,6 +7,8 @@ import { MD3ToonError } from '../formats/error.js';
 export interface CLIIO {
   stdout: (s: string) => void;
   stderr: (s: string) => void;
+  /** stderr is a terminal: `render` says a progress line per picture there. */
+  progress?: boolean;
 }
 
 /** Exit codes: 0 success, 1 bad input (a file that cannot be read or parsed), 2 usage error. */

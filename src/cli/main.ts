@@ -1,3 +1,4 @@
+import { readFileSync } from 'node:fs';
 import { parseArgs } from 'node:util';
 import { messageOf } from '../formats/error.js';
 import { diagnoseLODs, type MD3Diagnostic } from '../formats/md3/diagnostics.js';
@@ -40,9 +41,10 @@ export const USAGE = `Usage: md3-toon <command> [options]
 
 Commands:
   inspect <target>...   summarise MD3 models and players
-  render <target>       draw a model or player cel-shaded or sketched to a PNG
-                        (md3-toon render --help)
+  render <target>...    draw models or players cel-shaded or sketched to PNGs, one or a
+                        whole pack's players in one browser (md3-toon render --help)
   help                  print this help
+  --version             print md3-toon's version
 
 A target is one of:
   file.md3                          one model
@@ -406,6 +408,15 @@ function parseInspectArgs(args: string[]) {
   });
 }
 
+/** The package's version, from its package.json (beside dist/ and src/). */
+export function version(): string {
+  const manifest: unknown = JSON.parse(
+    readFileSync(new URL('../../package.json', import.meta.url), 'utf8'),
+  );
+  const value = (manifest as { version?: unknown }).version;
+  return typeof value === 'string' ? value : 'unknown';
+}
+
 /**
  * The `md3-toon` command line. `argv` is the arguments after the program name
  * (`process.argv.slice(2)`); returns the exit code (see {@link EXIT_OK}). With `--json`, inspect
@@ -427,6 +438,9 @@ export async function main(argv: string[], io: CLIIO): Promise<number> {
       case '--help':
       case '-h':
         io.stdout(USAGE);
+        return EXIT_OK;
+      case '--version':
+        io.stdout(`${PROGRAM} ${version()}\n`);
         return EXIT_OK;
       case 'inspect':
         return await inspect(rest, io);

@@ -171,7 +171,10 @@ describe('md3-toon inspect, game folders and --pak', () => {
 });
 
 describe('md3-toon render, game folders (failing before any browser)', () => {
-  const out = () => join(dir, 'no', 'such', 'x.png');
+  const out = () => join(dir, 'x.png');
+  /** The real command with no Chromium: what it says before it would start one. */
+  const noBrowser = (...args: string[]) =>
+    runBin(args, { env: { ...process.env, CHROMIUM_PATH: join(dir, 'no-chromium') } });
 
   it('names the skins there are for a player of a folder', async () => {
     const r = await run('render', `${game}:models/players/toy`, '--out', out(), '--skin', 'pink');
@@ -192,8 +195,8 @@ describe('md3-toon render, game folders (failing before any browser)', () => {
     const inspected = await run('inspect', '--json', `${skinless}:models/players/toy`);
     expect(inspected.code).toBe(0);
     expect((JSON.parse(inspected.stdout) as PlayerSummary).skins).toEqual([]);
-    const r = await run('render', `${skinless}:models/players/toy`, '--out', out());
-    expect(r.stderr).toMatch(/cannot write --out .*: no folder/);
+    const r = await noBrowser('render', `${skinless}:models/players/toy`, '--out', out());
+    expect(r.stderr).toMatch(/Chromium not found at /);
     const red = await run(
       'render',
       `${skinless}:models/players/toy`,
@@ -206,11 +209,11 @@ describe('md3-toon render, game folders (failing before any browser)', () => {
   });
 
   it('says what it chose in a bare game folder', async () => {
-    const r = await run('render', game, '--out', out());
+    const r = await noBrowser('render', game, '--out', out());
     expect(r.stderr).toContain(
       `md3-toon: ${game}: rendering models/players/toy (its first player)`,
     );
-    expect(r.stderr).toMatch(/no folder/);
+    expect(r.stderr).toMatch(/Chromium not found at /);
   });
 });
 

@@ -284,11 +284,11 @@ describe('md3-toon render', () => {
   it('says in one line that --out is a folder, and that a folder for it is missing', async () => {
     const target = `${OPENARENA_PK3}:models/players/sergei/upper.md3`;
     const folder = await cli('render', target, '--out', dir);
-    expect(folder.code).toBe(1);
+    expect(folder.code).toBe(2);
     expect(folder.stderr.trim().split('\n')).toHaveLength(1);
     expect(folder.stderr).toMatch(/is a folder/);
     const missing = await cli('render', target, '--out', join(dir, 'no', 'such', 'x.png'));
-    expect(missing.code).toBe(1);
+    expect(missing.code).toBe(2);
     expect(missing.stderr.trim().split('\n')).toHaveLength(1);
     expect(missing.stderr).toMatch(/cannot write --out .*: no folder /);
   }, 120_000);

@@ -1,0 +1,173 @@
+/**
+ * Many pictures in one browser: the items of a `md3-toon render` call, taken one after another
+ * on one {@link PageSession}. A content's items after its first are shown in place by the page's
+ * `showPick` hook (the content mounted once, its shaders compiled once); an item that fails is
+ * said in one line and the rest go on.
+ */
+import { mkdir, writeFile } from 'node:fs/promises';
+import { dirname } from 'node:path';
+import { messageOf } from '../formats/error.js';
+import { type CLIIO, PROGRAM, printable } from './common.js';
+import { capture, coverage, firstLine, type Input, type PageSession } from './render-page.js';
+
+/** One picture to take. */
+export interface BatchItem {
+  /** What it is, for its lines. */
+  label: string;
+  /** Where the picture goes (.png, or .svg for the outline's lines). */
+  out: string;
+  /** Found before the browser: the item is reported failed and skipped. */
+  failed?: string;
+  /** Shown on the group's page by the hook; undefined: the group's URL shows it. */
+  pick?: { player: string; skin: string } | { model: string };
+  /** The frame a model is held at (`--frame`). */
+  frame?: number;
+}
+
+/** Items sharing one content: served once, loaded once. */
+export interface BatchGroup {
+  /** Files to serve for it. */
+  files: Input;
+  /** The page's URL query that loads the content. */
+  query: URLSearchParams;
+  items: BatchItem[];
+}
+
+/** What became of one item. */
+export interface ItemResult {
+  label: string;
+  out: string;
+  ok: boolean;
+  /** The failure's line, for one that failed. */
+  error?: string;
+  /** Milliseconds from asking for it to its file written (0 for one failed before). */
+  ms: number;
+  /** The page's diagnostics for what it showed (codes and messages). */
+  diagnostics: { code: string; message: string }[];
+}
+
+/** How the items are written and said. */
+export interface BatchOptions {
+  width: number;
+  height: number;
+  /** A progress line per item on stderr (a terminal). */
+  progress: boolean;
+}
+
+type Hooked = {
+  md3toon?: {
+    showPick(pick: {
+      player?: string;
+      model?: string;
+      skin?: string;
+      frame?: number;
+    }): Promise<{ code: string; message: string }[]>;
+    viewer: { shown?: { diagnostics: { code: string; message: string }[] } };
+  };
+};
+
+/** The diagnostics of what the page shows. */
+async function shownDiagnostics(session: PageSession): Promise<ItemResult['diagnostics']> {
+  return session.page
+    .evaluate(() =>
+      ((window as unknown as Hooked).md3toon?.viewer.shown?.diagnostics ?? []).map((d) => ({
+        code: d.code,
+        message: d.message,
+      })),
+    )
+    .catch(() => []);
+}
+
+/**
+ * Takes every item of `groups` on `session`, writing each picture and a `wrote` line on
+ * stdout; each failure is one line on stderr. Never throws for an item.
+ */
+export async function runBatch(
+  session: PageSession,
+  groups: readonly BatchGroup[],
+  io: CLIIO,
+  options: BatchOptions,
+): Promise<ItemResult[]> {
+  const results: ItemResult[] = [];
+  const total = groups.reduce((n, g) => n + g.items.length, 0);
+  const say = (result: ItemResult) => {
+    results.push(result);
+    if (!result.ok) {
+      io.stderr(
+        `${PROGRAM}: ${printable(result.label)}: ${printable((result.error ?? '').replace(/\s*[\r\n]+\s*/g, ' '))}\n`,
+      );
+    } else if (options.progress) {
+      io.stderr(
+        `[${results.length}/${total}] ${printable(result.label)}: ${(result.ms / 1000).toFixed(2)} s\n`,
+      );
+    }
+  };
+  for (const group of groups) {
+    for (const [path, read] of group.files) session.input.set(path, read);
+    const url = `${session.origin}/?${group.query}`;
+    let loaded = false;
+    for (const item of group.items) {
+      const base = { label: item.label, out: item.out, diagnostics: [] };
+      if (item.failed !== undefined) {
+        say({ ...base, ok: false, error: item.failed, ms: 0 });
+        continue;
+      }
+      if (session.closed) {
+        say({ ...base, ok: false, error: 'the browser closed (an item before broke it)', ms: 0 });
+        continue;
+      }
+      const t0 = performance.now();
+      const svg = /\.svg$/i.test(item.out);
+      let diagnostics: ItemResult['diagnostics'] = [];
+      const kind = svg ? 'svg' : 'png';
+      let shot: Buffer | string = 'nothing shown';
+      if (!loaded || item.pick === undefined) {
+        shot = await capture(session.page, url, kind);
+        loaded = typeof shot !== 'string';
+        if (loaded) diagnostics = await shownDiagnostics(session);
+      }
+      const { pick } = item;
+      if (loaded && pick !== undefined) {
+        const asked = { ...pick, ...(item.frame !== undefined ? { frame: item.frame } : {}) };
+        const show = async (): Promise<string | undefined> => {
+          try {
+            diagnostics = await session.page.evaluate(
+              (p) => (window as unknown as Hooked).md3toon?.showPick(p) ?? [],
+              asked,
+            );
+            return undefined;
+          } catch (error) {
+            return firstLine(error).replace(/^page\.evaluate: (Error: )?/, '');
+          }
+        };
+        shot = await capture(session.page, show, kind);
+      }
+      const fail = (error: string) =>
+        say({ ...base, ok: false, error, ms: performance.now() - t0, diagnostics });
+      if (typeof shot === 'string') {
+        fail(shot);
+        continue;
+      }
+      if (svg ? !shot.includes('<path') : (await coverage(session.page, shot)) < 0.001) {
+        fail(
+          svg
+            ? 'no outline in view: the SVG would be empty (is --outline none?)'
+            : 'the rendered image is blank (nothing in view)',
+        );
+        continue;
+      }
+      try {
+        await mkdir(dirname(item.out), { recursive: true });
+        await writeFile(item.out, shot);
+      } catch (error) {
+        // One line, never a stack trace: no permission, a full disk.
+        fail(`cannot write ${item.out}: ${messageOf(error)}`);
+        continue;
+      }
+      io.stdout(`wrote ${item.out} (${options.width}x${options.height})\n`);
+      say({ ...base, ok: true, ms: performance.now() - t0, diagnostics });
+    }
+    for (const path of group.files.keys()) session.input.delete(path);
+  }
+  return results;
+}

@@ -1,0 +1,328 @@
+/**
+ * The page `md3-toon render` drives: the built app served with the input on 127.0.0.1, and
+ * headless Chromium showing it. A {@link PageSession} is one browser and one page that serve
+ * any number of pictures.
+ */
+import { readFile } from 'node:fs/promises';
+import { createServer, type IncomingMessage, type Server, type ServerResponse } from 'node:http';
+import { extname, join, normalize, sep } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import type { Browser, Page } from 'playwright-core';
+import { messageOf } from '../formats/error.js';
+import { CHROMIUM_ARGS } from './chromium.js';
+
+/** Where the built page is: dist-app/ beside dist/ (`npm run build`). */
+export const APP_DIR = fileURLToPath(new URL('../../dist-app/', import.meta.url));
+
+const TYPES: Record<string, string> = {
+  '.html': 'text/html',
+  '.js': 'text/javascript',
+  '.css': 'text/css',
+  '.md3': 'application/octet-stream',
+  '.tga': 'application/octet-stream',
+  '.skin': 'text/plain',
+  '.cfg': 'text/plain',
+  '.svg': 'image/svg+xml',
+  '.woff2': 'font/woff2',
+};
+
+/** What the page is given to show: files at URL paths below `/__input/`. */
+export type Input = Map<string, () => Promise<Uint8Array | string>>;
+
+/**
+ * The path a request asks for, decoded; undefined for one that cannot name a file: a URL that
+ * does not parse (`//`), a malformed escape (a file named `50%.tga` asked for as it is) or a NUL.
+ */
+export function requestPath(url: string | undefined): string | undefined {
+  let path: string;
+  try {
+    path = decodeURIComponent(new URL(url ?? '/', 'http://x').pathname);
+  } catch {
+    return undefined;
+  }
+  return path.includes('\0') ? undefined : path;
+}
+
+/**
+ * Serves the built page and the input on 127.0.0.1 only, to requests naming that address as
+ * their host (a page elsewhere that rebinds a name to 127.0.0.1 gets 403). Never throws: a path
+ * that cannot be decoded is 400 (the page reports the file as missing), one outside the page's
+ * folder 403, anything else not there 404.
+ */
+export function serve(input: Input): Promise<{ server: Server; origin: string }> {
+  let host = '';
+  const answer = (request: IncomingMessage, response: ServerResponse) => {
+    if (request.headers.host !== host) {
+      response.writeHead(403).end();
+      return;
+    }
+    if (request.method !== 'GET' && request.method !== 'HEAD') {
+      response.writeHead(405, { allow: 'GET, HEAD' }).end();
+      return;
+    }
+    const path = requestPath(request.url);
+    if (path === undefined) {
+      response.writeHead(400).end();
+      return;
+    }
+    const item = input.get(path);
+    if (item) {
+      item().then(
+        (body) => {
+          response.writeHead(200, {
+            'content-type': typeof body === 'string' ? 'application/json' : TYPES['.md3'],
+          });
+          response.end(body);
+        },
+        () => response.writeHead(500).end(),
+      );
+      return;
+    }
+    const file = normalize(join(APP_DIR, path === '/' ? 'index.html' : path));
+    if (!file.startsWith(APP_DIR.endsWith(sep) ? APP_DIR : APP_DIR + sep)) {
+      response.writeHead(403).end();
+      return;
+    }
+    readFile(file).then(
+      (body) => {
+        response.writeHead(200, {
+          'content-type': TYPES[extname(file)] ?? 'application/octet-stream',
+        });
+        response.end(body);
+      },
+      () => response.writeHead(404).end(),
+    );
+  };
+  const server = createServer((request, response) => {
+    try {
+      answer(request, response);
+    } catch {
+      // Nothing above should throw; if it does, that request fails, never the render.
+      if (!response.headersSent) response.writeHead(500);
+      response.end();
+    }
+  });
+  return new Promise((resolve, reject) => {
+    server.once('error', reject);
+    server.listen(0, '127.0.0.1', () => {
+      const address = server.address();
+      const port = typeof address === 'object' && address ? address.port : 0;
+      host = `127.0.0.1:${port}`;
+      resolve({ server, origin: `http://${host}` });
+    });
+  });
+}
+
+/**
+ * The share of a screenshot's pixels that differ from its first (the background), found by the
+ * page itself: the browser decodes the PNG, so the command needs no PNG package.
+ */
+export async function coverage(page: Page, png: Buffer): Promise<number> {
+  return page.evaluate(async (base64) => {
+    const bytes = Uint8Array.from(atob(base64), (c) => c.charCodeAt(0));
+    const bitmap = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
+    const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+    const context = canvas.getContext('2d');
+    if (!context) return 1;
+    context.drawImage(bitmap, 0, 0);
+    const d = context.getImageData(0, 0, bitmap.width, bitmap.height).data;
+    let differ = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (Math.abs(d[i] - d[0]) + Math.abs(d[i + 1] - d[1]) + Math.abs(d[i + 2] - d[2]) > 24) {
+        differ++;
+      }
+    }
+    return differ / (bitmap.width * bitmap.height);
+  }, png.toString('base64'));
+}
+
+/** What `render` says when Playwright's core is not installed: the one line to install it. */
+export const NO_PLAYWRIGHT =
+  "Playwright's core, which render drives Chromium with, is not installed: npm install playwright-core";
+
+/**
+ * Playwright's core (an optional peer: a web app using the library does not need it), or the
+ * line saying how to install it.
+ */
+export async function loadPlaywright(
+  load: () => Promise<typeof import('playwright-core')> = () => import('playwright-core'),
+): Promise<typeof import('playwright-core') | string> {
+  try {
+    return await load();
+  } catch (error) {
+    const code = (error as { code?: unknown }).code;
+    if (code === 'ERR_MODULE_NOT_FOUND' || /Cannot find (module|package)/.test(messageOf(error))) {
+      return NO_PLAYWRIGHT;
+    }
+    throw error;
+  }
+}
+
+/** How long the page may take to show the model. */
+const READY_TIMEOUT_MS = 120_000;
+
+/**
+ * The page at `url` (or, given a function, what it shows on the page already loaded; it
+ * resolves with a failure's line or undefined) screenshotted once it is ready (`body[data-status=ready]`), or why not, as
+ * one line: the page's own error, or the page crashed, the browser closed, or it took over
+ * `timeout` ms. Any page of any browser: it throws for nothing the page or the browser does.
+ */
+export async function capture(
+  page: Page,
+  url: string | (() => Promise<string | undefined>),
+  kind: 'png' | 'svg' = 'png',
+  timeout = READY_TIMEOUT_MS,
+): Promise<Buffer | string> {
+  let crashed = false;
+  // Raced with the page's end: a call on a page whose browser went away can wait forever.
+  const gone = new Promise<string>((resolve) => {
+    page.once('crash', () => {
+      crashed = true;
+      resolve('the page crashed (its renderer process ended)');
+    });
+    page.once('close', () => resolve('the browser closed (the page was closed)'));
+  });
+  const shoot = async (): Promise<Buffer | string> => {
+    if (typeof url === 'string') {
+      await page.goto(url, { timeout });
+      await page.waitForSelector('body[data-status=ready], body[data-status=error]', { timeout });
+      if ((await page.getAttribute('body', 'data-status')) === 'error') {
+        return (await page.textContent('#status')) || 'the page failed';
+      }
+    } else {
+      // Another pick of the page's content, shown in place (no reload: nothing compiles again).
+      const failure = await url();
+      if (failure !== undefined) return failure;
+    }
+    await page.evaluate(
+      () => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))),
+    );
+    if (kind === 'svg') {
+      // The page's own hook (src/app/main.ts): what its Save SVG writes.
+      const text = await page.evaluate(
+        () => (window as unknown as { md3toon?: { svg(): { svg: string } } }).md3toon?.svg().svg,
+      );
+      return text ? Buffer.from(text) : 'the page has no SVG export';
+    }
+    return await page.locator('#view').screenshot();
+  };
+  const failed = async (error: unknown): Promise<string> => {
+    // A navigation the crash aborted fails before Playwright tells of the crash: said as the crash.
+    const end = await Promise.race([gone, new Promise<undefined>((done) => setTimeout(done, 250))]);
+    return end ?? pageFailure(error, crashed, timeout);
+  };
+  return Promise.race([shoot().catch(failed), gone]);
+}
+
+/** A Playwright error of the page or the browser, as one line saying which went wrong. */
+export function pageFailure(error: unknown, crashed: boolean, timeout?: number): string {
+  const detail = firstLine(error);
+  if (crashed || /\bcrash/i.test(detail)) return `the page crashed (${detail})`;
+  if (timeout !== undefined && error instanceof Error && error.name === 'TimeoutError') {
+    return `the page was not ready within ${timeout / 1000} s (${detail})`;
+  }
+  if (/\bclosed\b|\bdisconnected\b/i.test(detail)) return `the browser closed (${detail})`;
+  return `the page failed (${detail})`;
+}
+
+/** Why Chromium did not start: Playwright's first line, and how the process ended if it did. */
+export function launchFailure(error: unknown): string {
+  const message = error instanceof Error ? error.message : String(error);
+  const exit = /process did exit: exitCode=(\w+), signal=(\w+)/.exec(message);
+  const how = !exit
+    ? ''
+    : exit[2] !== 'null'
+      ? `; it was killed by ${exit[2]}`
+      : `; it exited with code ${exit[1]}`;
+  return `${firstLine(error)}${how}`;
+}
+
+/** The first line of an error's message (Playwright's go on with a call log). */
+export function firstLine(error: unknown): string {
+  const message = error instanceof Error ? error.message : String(error);
+  return message.trim().split(/\r?\n/, 1)[0].trim() || 'no message';
+}
+
+/** How long each step of a {@link PageSession} took, in milliseconds. */
+export interface SessionTimings {
+  /** Chromium's launch. */
+  browser: number;
+  /** A new page (tab) of it. */
+  page: number;
+}
+
+/**
+ * One headless Chromium and one page of it, with the built page and {@link PageSession.input}
+ * served: every picture of a `render` call is taken here, so the browser starts once.
+ */
+export class PageSession {
+  /** Files the page can fetch (below `/__input/`); add to it at any time. */
+  readonly input: Input;
+  readonly origin: string;
+  readonly page: Page;
+  readonly timings: SessionTimings;
+  readonly #server: Server;
+  readonly #browser: Browser;
+
+  private constructor(
+    parts: Pick<PageSession, 'input' | 'origin' | 'page' | 'timings'>,
+    server: Server,
+    browser: Browser,
+  ) {
+    this.input = parts.input;
+    this.origin = parts.origin;
+    this.page = parts.page;
+    this.timings = parts.timings;
+    this.#server = server;
+    this.#browser = browser;
+  }
+
+  /**
+   * Starts the server, Chromium at `executablePath` and a page of `width` x `height` CSS pixels.
+   * @returns the session, or one line saying what did not start
+   */
+  static async open(
+    playwright: typeof import('playwright-core'),
+    executablePath: string,
+    width: number,
+    height: number,
+  ): Promise<PageSession | string> {
+    const input: Input = new Map();
+    const { server, origin } = await serve(input);
+    const t0 = performance.now();
+    let browser: Browser;
+    try {
+      browser = await playwright.chromium.launch({ executablePath, args: [...CHROMIUM_ARGS] });
+    } catch (error) {
+      server.close();
+      return `Chromium (${executablePath}) did not start (${launchFailure(error)})`;
+    }
+    const t1 = performance.now();
+    try {
+      // Raced with the browser's end: a newPage() of a browser killed meanwhile can wait forever.
+      const page = await Promise.race([
+        browser.newPage({ viewport: { width, height }, deviceScaleFactor: 1 }),
+        new Promise<never>((_, reject) =>
+          browser.once('disconnected', () => reject(new Error('disconnected'))),
+        ),
+      ]);
+      const timings = { browser: t1 - t0, page: performance.now() - t1 };
+      return new PageSession({ input, origin, page, timings }, server, browser);
+    } catch (error) {
+      await browser.close().catch(() => undefined);
+      server.close();
+      return pageFailure(error, false);
+    }
+  }
+
+  /** True once the browser has gone (crashed, killed): later pictures cannot be taken. */
+  get closed(): boolean {
+    return !this.#browser.isConnected() || this.page.isClosed();
+  }
+
+  /** Closes the browser (one that crashed is gone either way) and the server. */
+  async close(): Promise<void> {
+    await this.#browser.close().catch(() => undefined);
+    this.#server.close();
+  }
+}

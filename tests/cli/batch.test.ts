@@ -1,0 +1,190 @@
+/**
+ * `md3-toon render` with many pictures in one browser (the built command: `npm run build`
+ * first): every player of the players pack by one `--all`; a broken player among good ones;
+ * output paths refused before any browser starts.
+ */
+import {
+  chmodSync,
+  existsSync,
+  mkdirSync,
+  mkdtempSync,
+  readFileSync,
+  rmSync,
+  writeFileSync,
+} from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { zipSync } from 'fflate';
+import { PNG } from 'pngjs';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { neededFiles, openStack } from '../../src/cli/content-stack.js';
+import { VirtualFS } from '../../src/formats/vfs.js';
+import { runBin } from '../utils/cli.js';
+import { OPENARENA_PK3, OPENARENA_PLAYERS, readOpenArenaPk3 } from '../utils/openarena.js';
+import { litTones, near, type RGB } from '../utils/player-tones.js';
+
+let dir: string;
+beforeAll(() => {
+  dir = mkdtempSync(join(tmpdir(), 'md3-toon-batch-'));
+});
+afterAll(() => rmSync(dir, { recursive: true, force: true }));
+
+/** How many of `tones` cover at least `min` pixels of the picture. */
+function tonesShown(png: PNG, tones: Iterable<RGB>, min = 4): number {
+  let shown = 0;
+  for (const tone of tones) {
+    let n = 0;
+    for (let i = 0; i < png.data.length && n < min; i += 4) {
+      if (near([png.data[i], png.data[i + 1], png.data[i + 2]], tone)) n++;
+    }
+    if (n >= min) shown++;
+  }
+  return shown;
+}
+
+describe('render --all', () => {
+  it('renders the 12 players of the pack in one call, each in its own colours', async () => {
+    const out = join(dir, 'players');
+    rmSync(out, { recursive: true, force: true });
+    mkdirSync(out);
+    const r = await runBin([
+      'render',
+      OPENARENA_PK3,
+      '--all',
+      '--out-dir',
+      out,
+      '--width',
+      '128',
+      '--height',
+      '128',
+    ]);
+    expect(r.code, r.stderr).toBe(0);
+    expect(r.stdout.trim().split('\n')).toEqual(
+      OPENARENA_PLAYERS.map((p) => `wrote ${join(out, `${p}.png`)} (128x128)`),
+    );
+    const vfs = new VirtualFS();
+    vfs.addPK3(readOpenArenaPk3(), 'pak2-players.pk3');
+    const tones = new Map<string, RGB[]>();
+    for (const p of OPENARENA_PLAYERS) tones.set(p, [...(await litTones(vfs, p)).values()]);
+    for (const player of OPENARENA_PLAYERS) {
+      const png = PNG.sync.read(readFileSync(join(out, `${player}.png`)));
+      expect([png.width, png.height]).toEqual([128, 128]);
+      // Most of its own textures' lit tones are on screen, a larger share than any other
+      // player's: each picture shows its own player, not the first one twelve times.
+      const own = tones.get(player) ?? [];
+      const ownShare = tonesShown(png, own) / own.length;
+      expect(ownShare, `${player}: its own tones`).toBeGreaterThanOrEqual(0.6);
+      for (const other of OPENARENA_PLAYERS) {
+        if (other === player) continue;
+        const theirs = tones.get(other) ?? [];
+        expect(
+          tonesShown(png, theirs) / theirs.length,
+          `${player}'s picture, ${other}'s tones`,
+        ).toBeLessThan(ownShare);
+      }
+    }
+  }, 300_000);
+
+  it('reports a broken player in one line, writes the others and exits 1', async () => {
+    // Two good players of the pack with what they need, and one whose legs are no MD3.
+    const stack = await openStack([OPENARENA_PK3]);
+    const files: Record<string, Uint8Array> = {};
+    for (const player of ['beret', 'sergei']) {
+      for (const path of await neededFiles(stack, { player }))
+        files[path] = await stack.vfs.read(path);
+    }
+    for (const part of ['upper', 'head']) {
+      files[`models/players/broken/${part}.md3`] = files[`models/players/beret/${part}.md3`];
+    }
+    files['models/players/broken/lower.md3'] = new TextEncoder().encode('not a model at all');
+    const pack = join(dir, 'mixed.pk3');
+    writeFileSync(pack, zipSync(files, { level: 0 }));
+    const out = join(dir, 'mixed');
+    mkdirSync(out);
+    const r = await runBin([
+      'render',
+      pack,
+      '--all',
+      '--out-dir',
+      out,
+      '--width',
+      '128',
+      '--height',
+      '128',
+    ]);
+    expect(r.code, r.stderr).toBe(1);
+    const lines = r.stderr.trim().split('\n');
+    expect(lines, r.stderr).toHaveLength(1);
+    expect(lines[0]).toMatch(/^md3-toon: broken: .*lower\.md3/);
+    expect(existsSync(join(out, 'beret.png'))).toBe(true);
+    expect(existsSync(join(out, 'sergei.png'))).toBe(true);
+    expect(existsSync(join(out, 'broken.png'))).toBe(false);
+    expect(r.stdout).toContain(`wrote ${join(out, 'sergei.png')}`);
+  }, 300_000);
+});
+
+describe('render: output paths', () => {
+  /** A Chromium that only leaves a mark: any of these cases starting it fails. */
+  let fake: string;
+  let mark: string;
+  beforeAll(() => {
+    mark = join(dir, 'chromium-started');
+    fake = join(dir, 'fake-chromium');
+    writeFileSync(fake, `#!/bin/sh\ntouch '${mark}'\nexit 1\n`);
+    chmodSync(fake, 0o755);
+  });
+  const env = () => ({ ...process.env, CHROMIUM_PATH: fake });
+
+  it('refuses each in one line, exit code 2, well before any browser would start', async () => {
+    const file = join(dir, 'a-file');
+    writeFileSync(file, '');
+    const cases: [string[], RegExp][] = [
+      [
+        [OPENARENA_PK3, '--all', '--out-dir', join(dir, 'no', 'such')],
+        /--out-dir .*: no such folder/,
+      ],
+      [[OPENARENA_PK3, '--all', '--out-dir', file], /--out-dir .* is a file/],
+      [
+        [`${OPENARENA_PK3}:models/players/sergei`, '--out', join(dir, 'no', 'x.png')],
+        /cannot write --out .*: no folder/,
+      ],
+      [[`${OPENARENA_PK3}:models/players/sergei`, '--out', dir], /--out .* is a folder/],
+    ];
+    if (process.getuid?.() !== 0) {
+      const locked = join(dir, 'locked');
+      mkdirSync(locked);
+      chmodSync(locked, 0o555);
+      cases.push([
+        [OPENARENA_PK3, '--all', '--out-dir', locked],
+        /cannot write in --out-dir .*: no permission/,
+      ]);
+    }
+    // The command's own start (Node, its modules) on this machine, to time the checks against.
+    const start = Math.min(
+      ...(await Promise.all([0, 1].map(() => runBin(['--version'])))).map((r) => r.ms),
+    );
+    for (const [args, pattern] of cases) {
+      const r = await runBin(['render', ...args], { env: env() });
+      expect(r.code, `${args.join(' ')}: ${r.stderr}`).toBe(2);
+      expect(r.stderr.trim().split('\n'), r.stderr).toHaveLength(1);
+      expect(r.stderr).toMatch(pattern);
+      // Launching Chromium takes seconds: the checks take a fraction of one.
+      expect(r.ms - start, `${args.join(' ')}: ${r.ms} ms, --version ${start} ms`).toBeLessThan(
+        500,
+      );
+    }
+    expect(existsSync(mark), 'a browser was started').toBe(false);
+  }, 60_000);
+
+  it('says the version, and --help names every option render takes', async () => {
+    const manifest = JSON.parse(
+      readFileSync(new URL('../../package.json', import.meta.url), 'utf8'),
+    );
+    const v = await runBin(['--version']);
+    expect(v.stdout).toBe(`md3-toon ${manifest.version}\n`);
+    const help = await runBin(['render', '--help']);
+    for (const flag of ['--out', '--out-dir', '--all', '--skins', '--models', '--pak', '--width']) {
+      expect(help.stdout).toContain(`  ${flag} `);
+    }
+  }, 60_000);
+});
