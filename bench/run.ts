@@ -11,6 +11,7 @@
  *   npm run bench -- --render-frames 30 --render-warmup 5
  *   npm run bench -- --element-frames 30 --element-warmup 5
  *   npm run bench -- --only hostile --hostile-runs 5   # issue 14's hostile content (npm run build first)
+ *   npm run bench -- --only thumbnails   # 12 player thumbnails: one render --all against 12 renders (npm run build first)
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { arch, cpus, loadavg, platform } from 'node:os';
@@ -46,7 +47,15 @@ const elementFrames = count(values['element-frames'], 'element-frames');
 const elementWarmup = count(values['element-warmup'], 'element-warmup');
 const hostileRuns = count(values['hostile-runs'], 'hostile-runs');
 
-const BENCHMARKS = ['parse', 'subdivide', 'render', 'content', 'element', 'hostile'] as const;
+const BENCHMARKS = [
+  'parse',
+  'subdivide',
+  'render',
+  'content',
+  'element',
+  'hostile',
+  'thumbnails',
+] as const;
 type BenchmarkName = (typeof BENCHMARKS)[number];
 /** The benchmarks to run: `--only a,b`, or all. */
 const only = new Set<BenchmarkName>(
@@ -81,6 +90,7 @@ const results: {
   content?: Awaited<ReturnType<typeof import('./content.js').runContentBenchmark>>;
   element?: Awaited<ReturnType<typeof import('./element.js').runElementBenchmark>>;
   hostile?: ReturnType<typeof import('./hostile.js').runHostileBenchmark>;
+  thumbnails?: ReturnType<typeof import('./thumbnails.js').runThumbnailsBenchmark>;
 } = {};
 if (only.has('parse')) {
   results.parse = runParseBenchmark({
@@ -118,6 +128,10 @@ if (only.has('hostile')) {
   results.hostile = runHostileBenchmark({
     ...(hostileRuns === undefined ? {} : { runs: hostileRuns }),
   });
+}
+if (only.has('thumbnails')) {
+  const { runThumbnailsBenchmark } = await import('./thumbnails.js');
+  results.thumbnails = runThumbnailsBenchmark();
 }
 machine.loadAfter = Math.round(loadavg()[0] * 100) / 100;
 

@@ -22,6 +22,9 @@ export interface BatchItem {
   pick?: { player: string; skin: string } | { model: string };
   /** The frame a model is held at (`--frame`). */
   frame?: number;
+  /** The packs and folders it came from, and its files in them, for the report. */
+  sources?: readonly string[];
+  files?: readonly string[];
 }
 
 /** Items sharing one content: served once, loaded once. */
@@ -30,6 +33,8 @@ export interface BatchGroup {
   files: Input;
   /** The page's URL query that loads the content. */
   query: URLSearchParams;
+  /** The player the query shows, with its default skin: that item needs no second showing. */
+  shows?: string;
   items: BatchItem[];
 }
 
@@ -44,6 +49,9 @@ export interface ItemResult {
   ms: number;
   /** The page's diagnostics for what it showed (codes and messages). */
   diagnostics: { code: string; message: string }[];
+  /** The packs and folders it came from, and its files in them. */
+  sources: readonly string[];
+  files: readonly string[];
 }
 
 /** How the items are written and said. */
@@ -107,7 +115,13 @@ export async function runBatch(
     const url = `${session.origin}/?${group.query}`;
     let loaded = false;
     for (const item of group.items) {
-      const base = { label: item.label, out: item.out, diagnostics: [] };
+      const base = {
+        label: item.label,
+        out: item.out,
+        diagnostics: [],
+        sources: item.sources ?? [],
+        files: item.files ?? [],
+      };
       if (item.failed !== undefined) {
         say({ ...base, ok: false, error: item.failed, ms: 0 });
         continue;
@@ -121,13 +135,21 @@ export async function runBatch(
       let diagnostics: ItemResult['diagnostics'] = [];
       const kind = svg ? 'svg' : 'png';
       let shot: Buffer | string = 'nothing shown';
-      if (!loaded || item.pick === undefined) {
+      const { pick } = item;
+      let fresh = false;
+      if (!loaded || pick === undefined) {
         shot = await capture(session.page, url, kind);
         loaded = typeof shot !== 'string';
+        fresh = loaded;
         if (loaded) diagnostics = await shownDiagnostics(session);
       }
-      const { pick } = item;
-      if (loaded && pick !== undefined) {
+      const shownAlready =
+        fresh &&
+        pick !== undefined &&
+        'player' in pick &&
+        pick.player === group.shows &&
+        pick.skin === 'default';
+      if (loaded && pick !== undefined && !shownAlready) {
         const asked = { ...pick, ...(item.frame !== undefined ? { frame: item.frame } : {}) };
         const show = async (): Promise<string | undefined> => {
           try {

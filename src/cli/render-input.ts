@@ -167,6 +167,8 @@ export interface PlannedItem {
   pick: { player: string; skin: string } | { model: string };
   /** Why it cannot be rendered, found here (a part that does not parse); else undefined. */
   failed?: string;
+  /** With `files`: the content's files it is drawn from (models, skins, scripts, images). */
+  files?: string[];
 }
 
 /** A content's every player (and model), read once and served as one archive. */
@@ -190,7 +192,7 @@ export async function readAll(
   arg: string,
   values: FlagValues,
   paks: readonly string[],
-  options: { skins: 'default' | 'all'; models: boolean; prefix: string },
+  options: { skins: 'default' | 'all'; models: boolean; prefix: string; files?: boolean },
 ): Promise<ReadAll> {
   const target = splitTarget(arg, isFileSync, isFolderSync);
   if (target.kind === 'member') {
@@ -222,6 +224,7 @@ export async function readAll(
       try {
         await readPlayer(stack, player.name, skin);
         good.push({ player: player.name });
+        if (options.files) item.files = await neededFiles(stack, { player: player.name });
       } catch (error) {
         item.failed = userMessage(error) ?? messageOf(error);
       }
@@ -241,6 +244,7 @@ export async function readAll(
           largeModels: budget.largeModels,
         });
         good.push({ model: model.path });
+        if (options.files) item.files = await neededFiles(stack, { model: model.path });
       } catch (error) {
         item.failed = userMessage(error) ?? messageOf(error);
       }

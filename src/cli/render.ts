@@ -5,7 +5,7 @@
  * and one page take every picture of the call (batch.ts).
  */
 import { existsSync } from 'node:fs';
-import { access, constants, stat } from 'node:fs/promises';
+import { access, constants, stat, writeFile } from 'node:fs/promises';
 import { dirname, extname, join, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 import { messageOf } from '../formats/error.js';
@@ -27,7 +27,8 @@ import {
   userMessage,
 } from './common.js';
 import { CLI_SETTINGS, readAll, readInput, SETTING_FLAGS } from './render-input.js';
-import { APP_DIR, loadPlaywright, PageSession } from './render-page.js';
+import { APP_DIR, loadPlaywright, PageSession, type SessionTimings } from './render-page.js';
+import { buildReport, formatReportSummary } from './report.js';
 
 export {
   capture,
@@ -57,6 +58,8 @@ export const RENDER_USAGE = `Usage: md3-toon render [--pak PACK]... <model> --ou
                                 DIR/NAME.png; the content read once, one page for all of them
   --skins default|all           with --all: each skin of each player, to DIR/NAME_SKIN.png
   --models                      with --all: every other model too, to DIR/its/path.png
+  --report FILE.json            per picture: the files it came from, render time, diagnostics,
+                                missing textures and skins; and a summary of it on stderr
   --width N --height N          image size in pixels (default 512 x 512)
 Drawing settings (the page's URL parameters and <md3-viewer>'s attributes of the same names):
 ${settingsHelp()}${wrap(`Older names still accepted: ${CLI_SETTINGS.flatMap((k) => SETTINGS[k].flagAliases.map((a) => `--${a} (--${SETTINGS[k].name})`)).join(', ')}.`, '', 0, 100).join('\n')}
@@ -69,6 +72,7 @@ const STRING_OPTIONS = [
   'out',
   'out-dir',
   'skins',
+  'report',
   'width',
   'height',
   ...SETTING_FLAGS.keys(),
@@ -141,12 +145,15 @@ async function outDirProblem(dir: string): Promise<string | undefined> {
 }
 
 /** Why the picture cannot be written to `out`, or undefined. */
-async function outFileProblem(out: string): Promise<string | undefined> {
+async function outFileProblem(out: string, flag = 'out'): Promise<string | undefined> {
   const found = await stat(out).catch(() => undefined);
-  if (found?.isDirectory()) return `--out ${out} is a folder: give a file name such as picture.png`;
+  if (found?.isDirectory()) {
+    return `--${flag} ${out} is a folder: give a file name such as ${flag === 'out' ? 'picture.png' : 'report.json'}`;
+  }
   const folder = dirname(resolve(out));
-  if (!(await isFolder(folder))) return `cannot write --out ${out}: no folder ${dirname(out)}`;
-  if (!(await writable(found ? out : folder))) return `cannot write --out ${out}: no permission`;
+  if (!(await isFolder(folder))) return `cannot write --${flag} ${out}: no folder ${dirname(out)}`;
+  if (!(await writable(found ? out : folder)))
+    return `cannot write --${flag} ${out}: no permission`;
   return undefined;
 }
 
@@ -163,7 +170,7 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     io.stdout(RENDER_USAGE);
     return EXIT_OK;
   }
-  const { pak, all, models, skins, 'out-dir': outDir, ...flags } = values;
+  const { pak, all, models, skins, 'out-dir': outDir, report, ...flags } = values;
   const paks = pak ?? [];
   if (positionals.length === 0) {
     throw new UsageError(`render: give a model${all ? ' (a .pk3 or game folder with --all)' : ''}`);
@@ -218,9 +225,12 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   const problem =
     outDir !== undefined ? await outDirProblem(outDir) : await outFileProblem(values.out ?? '');
   if (problem) return failOutput(problem);
+  const reportProblem = report === undefined ? undefined : await outFileProblem(report, 'report');
+  if (reportProblem) return failOutput(reportProblem);
+  const t0 = performance.now();
   const groups: BatchGroup[] = [];
   /** Items that failed before their content could be read (a pack that does not open). */
-  let unread = 0;
+  const unreadResults: ItemResult[] = [];
   const groupQuery = (own: Record<string, string>) => {
     const q = new URLSearchParams(query);
     for (const [key, value] of Object.entries(own)) q.set(key, value);
@@ -238,17 +248,21 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
           skins: skins === 'all' ? 'all' : 'default',
           models: models === true,
           prefix,
+          files: report !== undefined,
         });
         for (const problem of content.problems) io.stderr(`${PROGRAM}: ${printable(problem)}\n`);
         groups.push({
           files: content.input,
           query: groupQuery(content.query),
+          ...(content.query.player !== undefined ? { shows: content.query.player } : {}),
           items: content.items.map((item) => ({
             label: positionals.length > 1 ? `${arg}:${item.label}` : item.label,
             out: join(outDir ?? '.', `${item.name}.png`),
             pick: item.pick,
             ...(item.failed !== undefined ? { failed: item.failed } : {}),
             ...(frame !== undefined ? { frame } : {}),
+            sources: content.sources,
+            ...(item.files ? { files: item.files } : {}),
           })),
         });
         continue;
@@ -264,11 +278,21 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
       });
     } catch (error) {
       if (error instanceof UsageError) throw error;
-      line(arg, userMessage(error) ?? messageOf(error));
-      unread++;
+      const message = userMessage(error) ?? messageOf(error);
+      line(arg, message);
+      unreadResults.push({
+        label: arg,
+        out: '',
+        ok: false,
+        error: message,
+        ms: 0,
+        diagnostics: [],
+        sources: [],
+        files: [],
+      });
     }
   }
-  if (!batch && unread > 0) return EXIT_INPUT;
+  if (!batch && unreadResults.length > 0) return EXIT_INPUT;
   const outs = new Map<string, string>();
   for (const item of groups.flatMap((g) => g.items)) {
     const key = resolve(item.out);
@@ -278,10 +302,37 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     }
     outs.set(key, item.label);
   }
+  const finish = async (results: ItemResult[], session?: SessionTimings): Promise<number> => {
+    const all = [...unreadResults, ...results];
+    if (report !== undefined) {
+      const doc = buildReport(all, session, performance.now() - t0);
+      try {
+        await writeFile(report, `${JSON.stringify(doc, null, 2)}\n`);
+      } catch (error) {
+        line(report, `cannot write --report: ${messageOf(error)}`);
+        return EXIT_INPUT;
+      }
+      io.stderr(formatReportSummary(doc));
+    }
+    return all.every((r) => r.ok) ? EXIT_OK : EXIT_INPUT;
+  };
   if (!groups.some((g) => g.items.some((item) => item.failed === undefined))) {
     // Nothing left to render: say what failed without starting a browser.
-    for (const item of groups.flatMap((g) => g.items)) line(item.label, item.failed ?? '');
-    return EXIT_INPUT;
+    const results: ItemResult[] = [];
+    for (const item of groups.flatMap((g) => g.items)) {
+      line(item.label, item.failed ?? '');
+      results.push({
+        label: item.label,
+        out: item.out,
+        ok: false,
+        error: item.failed ?? '',
+        ms: 0,
+        diagnostics: [],
+        sources: item.sources ?? [],
+        files: item.files ?? [],
+      });
+    }
+    return finish(results);
   }
   if (!existsSync(join(APP_DIR, 'index.html'))) {
     return fail(`the page is not built (${APP_DIR}): run npm run build`);
@@ -313,7 +364,7 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   } finally {
     await session.close();
   }
-  return unread === 0 && results.every((r) => r.ok) ? EXIT_OK : EXIT_INPUT;
+  return finish(results, session.timings);
 }
 
 function parseRenderArgs(args: string[]) {

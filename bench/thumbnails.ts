@@ -1,0 +1,96 @@
+/**
+ * Issue 18's thumbnails: the 12 players of the players pack at 256x256, by one
+ * `md3-toon render --all` against 12 separate `md3-toon render` calls, in the same run. Each is
+ * a plain `node` process of the built command (`npm run build` first), as users run it: without
+ * the allocator settings npm run bench gives its own process. The batch's split (browser start,
+ * page, each picture) comes from its own `--report`.
+ */
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import type { RenderReport } from '../src/cli/report.js';
+import { median } from './stats.js';
+
+const BIN = fileURLToPath(new URL('../bin/md3-toon.js', import.meta.url));
+const PK3 =
+  process.env.MD3TOON_OPENARENA_PK3 ?? '/usr/share/games/openarena/baseoa/pak2-players.pk3';
+const SIZE = ['--width', '256', '--height', '256'];
+
+/** The command once, as a user runs it: its wall time in ms; throws if it failed. */
+function command(args: string[]): number {
+  const env = { ...process.env };
+  for (const k of ['MALLOC_MMAP_THRESHOLD_', 'MALLOC_TRIM_THRESHOLD_', 'MALLOC_TOP_PAD_']) {
+    delete env[k];
+  }
+  const t0 = performance.now();
+  const r = spawnSync('node', [BIN, ...args], { env, encoding: 'utf8' });
+  const ms = performance.now() - t0;
+  if (r.status !== 0) {
+    throw new Error(`bench: md3-toon ${args.join(' ')} exited ${r.status}: ${r.stderr.trim()}`);
+  }
+  return ms;
+}
+
+const round = (ms: number) => Math.round(ms);
+
+export function runThumbnailsBenchmark() {
+  const dir = mkdtempSync(join(tmpdir(), 'md3-toon-thumbnails-'));
+  try {
+    const reportFile = join(dir, 'report.json');
+    const batchMs = command([
+      'render',
+      PK3,
+      '--all',
+      '--out-dir',
+      dir,
+      ...SIZE,
+      '--report',
+      reportFile,
+    ]);
+    const report = JSON.parse(readFileSync(reportFile, 'utf8')) as RenderReport;
+    const items = report.items.map((i) => ({ label: i.label, ms: i.renderMs }));
+    const players = items.map((i) => i.label);
+    const separate = players.map((player) => ({
+      player,
+      ms: round(
+        command([
+          'render',
+          `${PK3}:models/players/${player}`,
+          '--out',
+          join(dir, `${player}-one.png`),
+          ...SIZE,
+        ]),
+      ),
+    }));
+    const separateMs = separate.reduce((a, b) => a + b.ms, 0);
+    // One more thumbnail: a picture after the first (which loads the content).
+    const marginalMs = median(items.slice(1).map((i) => i.ms));
+    return {
+      players: players.length,
+      size: '256x256',
+      batch: {
+        wallMs: round(batchMs),
+        browserStartMs: report.timings.browserMs,
+        pageMs: report.timings.pageMs,
+        firstPictureMs: items[0]?.ms,
+        marginalMs: round(marginalMs),
+        items,
+      },
+      separate: {
+        wallMs: separateMs,
+        medianMs: round(median(separate.map((s) => s.ms))),
+        calls: separate,
+      },
+      speedup: Math.round((separateMs / batchMs) * 10) / 10,
+      targets: {
+        speedupAtLeast8: separateMs / batchMs >= 8,
+        batchUnder15s: batchMs < 15_000,
+        marginalUnder600ms: marginalMs < 600,
+      },
+    };
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+}
