@@ -74,6 +74,17 @@ type Hooked = {
   };
 };
 
+/** Stops the page's animation loop (what the page shows stays on screen). */
+async function stopDrawingLoop(session: PageSession): Promise<void> {
+  await session.page
+    .evaluate(() =>
+      (
+        window as unknown as { md3toon?: { renderer: { setAnimationLoop(f: null): void } } }
+      ).md3toon?.renderer.setAnimationLoop(null),
+    )
+    .catch(() => undefined);
+}
+
 /** The diagnostics of what the page shows. */
 async function shownDiagnostics(session: PageSession): Promise<ItemResult['diagnostics']> {
   return session.page
@@ -142,6 +153,9 @@ export async function runBatch(
         loaded = typeof shot !== 'string';
         fresh = loaded;
         if (loaded) diagnostics = await shownDiagnostics(session);
+        // The page draws every frame for a viewer; a still picture needs one draw per pick
+        // (showPick draws it), and the loop would take the CPU from the pictures after it.
+        if (loaded && group.items.length > 1) await stopDrawingLoop(session);
       }
       const shownAlready =
         fresh &&

@@ -61,6 +61,7 @@ export const RENDER_USAGE = `Usage: md3-toon render [--pak PACK]... <model> --ou
   --report FILE.json            per picture: the files it came from, render time, diagnostics,
                                 missing textures and skins; and a summary of it on stderr
   --width N --height N          image size in pixels (default 512 x 512)
+  -h, --help                    print this help
 Drawing settings (the page's URL parameters and <md3-viewer>'s attributes of the same names):
 ${settingsHelp()}${wrap(`Older names still accepted: ${CLI_SETTINGS.flatMap((k) => SETTINGS[k].flagAliases.map((a) => `--${a} (--${SETTINGS[k].name})`)).join(', ')}.`, '', 0, 100).join('\n')}
 A picture that fails is said in one line and the others go on; the exit code is then 1.

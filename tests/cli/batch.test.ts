@@ -18,6 +18,7 @@ import { zipSync } from 'fflate';
 import { PNG } from 'pngjs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { neededFiles, openStack } from '../../src/cli/content-stack.js';
+import type { RenderReport } from '../../src/cli/report.js';
 import { VirtualFS } from '../../src/formats/vfs.js';
 import { runBin } from '../utils/cli.js';
 import { OPENARENA_PK3, OPENARENA_PLAYERS, readOpenArenaPk3 } from '../utils/openarena.js';
@@ -87,7 +88,7 @@ describe('render --all', () => {
     expect(mean(cross)).toBeLessThanOrEqual(0.25);
   }, 300_000);
 
-  it('reports a broken player in one line, writes the others and exits 1', async () => {
+  it('reports a broken player in one line, writes the others, exits 1; --report says what is missing', async () => {
     // Two good players of the pack with what they need, and one whose legs are no MD3.
     const stack = await openStack([OPENARENA_PK3]);
     const files: Record<string, Uint8Array> = {};
@@ -99,6 +100,12 @@ describe('render --all', () => {
       files[`models/players/broken/${part}.md3`] = files[`models/players/beret/${part}.md3`];
     }
     files['models/players/broken/lower.md3'] = new TextEncoder().encode('not a model at all');
+    // And beret's own images left out: his report names them missing.
+    const gone = Object.keys(files).filter((p) =>
+      /^models\/players\/beret\/.*\.(tga|jpg)$/.test(p),
+    );
+    expect(gone.length).toBeGreaterThan(0);
+    for (const path of gone) delete files[path];
     const pack = join(dir, 'mixed.pk3');
     writeFileSync(pack, zipSync(files, { level: 0 }));
     const out = join(dir, 'mixed');
@@ -113,11 +120,34 @@ describe('render --all', () => {
       '128',
       '--height',
       '128',
+      '--report',
+      join(out, 'report.json'),
     ]);
     expect(r.code, r.stderr).toBe(1);
+    // The failure is one line; the rest of stderr is the report's summary.
     const lines = r.stderr.trim().split('\n');
-    expect(lines, r.stderr).toHaveLength(1);
+    expect(
+      lines.filter((l) => l.startsWith('md3-toon:')),
+      r.stderr,
+    ).toHaveLength(1);
     expect(lines[0]).toMatch(/^md3-toon: broken: .*lower\.md3/);
+    expect(lines[1]).toMatch(/^3 pictures: 2 written, 1 failed, in [0-9.]+ s \(browser start /);
+    expect(r.stderr).toMatch(/^ {2}beret: [0-9]+ missing: /m);
+    const report = JSON.parse(readFileSync(join(out, 'report.json'), 'utf8')) as RenderReport;
+    expect(report.items.map((i) => [i.label, i.ok])).toEqual([
+      ['beret', true],
+      ['broken', false],
+      ['sergei', true],
+    ]);
+    const [beret, broken, sergei] = report.items;
+    expect(broken.error).toMatch(/lower\.md3/);
+    expect(beret.renderMs).toBeGreaterThan(0);
+    expect(beret.sources).toEqual([pack]);
+    expect(beret.files).toContain('models/players/beret/lower.md3');
+    expect(beret.missing.length).toBeGreaterThan(0);
+    expect(beret.missing.every((d) => d.code === 'MISSING_IMAGE')).toBe(true);
+    expect(sergei.missing).toEqual([]);
+    expect(sergei.files).toContain('models/players/sergei/head_default.skin');
     expect(existsSync(join(out, 'beret.png'))).toBe(true);
     expect(existsSync(join(out, 'sergei.png'))).toBe(true);
     expect(existsSync(join(out, 'broken.png'))).toBe(false);
