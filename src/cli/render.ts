@@ -229,143 +229,158 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   const reportProblem = report === undefined ? undefined : await outFileProblem(report, 'report');
   if (reportProblem) return failOutput(reportProblem);
   const t0 = performance.now();
-  const groups: BatchGroup[] = [];
-  /** Items that failed before their content could be read (a pack that does not open). */
-  const unreadResults: ItemResult[] = [];
-  const groupQuery = (own: Record<string, string>) => {
-    const q = new URLSearchParams(query);
-    for (const [key, value] of Object.entries(own)) q.set(key, value);
-    // A picture of a moment: players stand at time 0 unless --time says otherwise.
-    if (own.player && !q.has('time')) q.set('time', '0');
-    // And a model from content at frame 0 unless --frame says, as a bare .md3 is.
-    if (own.model?.endsWith('/archive.pk3') && !own.player && !q.has('frame')) q.set('frame', '0');
-    return q;
+  /** The browser and its page, or why not (one line). */
+  const startSession = async (): Promise<PageSession | string> => {
+    if (!existsSync(join(APP_DIR, 'index.html'))) {
+      return `the page is not built (${APP_DIR}): run npm run build`;
+    }
+    const executablePath = CHROMIUM_PATH;
+    if (!existsSync(executablePath)) {
+      return `Chromium not found at ${executablePath}: install Debian's chromium or set CHROMIUM_PATH`;
+    }
+    const strokes = new Map<string, () => Promise<Uint8Array>>();
+    for (const [i, file] of strokeFiles.entries()) {
+      const path = file.trim();
+      if (!isFileSync(path)) return `--strokes: no image file ${path}`;
+      strokes.set(strokePaths[i], () => readInputFile(path));
+    }
+    const playwright = await loadPlaywright();
+    if (typeof playwright === 'string') return playwright;
+    const session = await PageSession.open(playwright, executablePath, width, height);
+    if (typeof session !== 'string')
+      for (const [path, read] of strokes) session.input.set(path, read);
+    return session;
   };
-  for (const [i, arg] of positionals.entries()) {
-    const prefix = positionals.length > 1 ? `/__input/${i}` : '/__input';
-    try {
-      if (all) {
-        const content = await readAll(arg, flags, paks, {
-          skins: skins === 'all' ? 'all' : 'default',
-          models: models === true,
-          prefix,
-          files: report !== undefined,
-        });
-        for (const problem of content.problems) io.stderr(`${PROGRAM}: ${printable(problem)}\n`);
-        groups.push({
-          files: content.input,
-          query: groupQuery(content.query),
-          ...(content.query.player !== undefined ? { shows: content.query.player } : {}),
-          items: content.items.map((item) => ({
-            label: positionals.length > 1 ? `${arg}:${item.label}` : item.label,
-            out: join(outDir ?? '.', `${item.name}.png`),
-            pick: item.pick,
-            ...(item.failed !== undefined ? { failed: item.failed } : {}),
-            ...(frame !== undefined ? { frame } : {}),
-            sources: content.sources,
-            ...(item.files ? { files: item.files } : {}),
-          })),
-        });
-        continue;
-      }
-      const served = await readInput(arg, flags, paks, prefix);
-      for (const problem of served.problems) io.stderr(`${PROGRAM}: ${printable(problem)}\n`);
-      if (served.chose) line(arg, served.chose);
-      const out = outDir !== undefined ? join(outDir, `${served.name}.png`) : (values.out ?? '');
-      groups.push({
-        files: served.input,
-        query: groupQuery(served.query),
-        items: [{ label: arg, out }],
-      });
-    } catch (error) {
-      if (error instanceof UsageError) throw error;
-      const message = userMessage(error) ?? messageOf(error);
-      line(arg, message);
-      unreadResults.push({
-        label: arg,
-        out: '',
-        ok: false,
-        error: message,
-        ms: 0,
-        diagnostics: [],
-        sources: [],
-        files: [],
-      });
-    }
-  }
-  if (!batch && unreadResults.length > 0) return EXIT_INPUT;
-  const outs = new Map<string, string>();
-  for (const item of groups.flatMap((g) => g.items)) {
-    const key = resolve(item.out);
-    const other = outs.get(key);
-    if (other !== undefined) {
-      return failOutput(`${other} and ${item.label} would both be written to ${item.out}`);
-    }
-    outs.set(key, item.label);
-  }
-  const finish = async (results: ItemResult[], session?: SessionTimings): Promise<number> => {
-    const all = [...unreadResults, ...results];
-    if (report !== undefined) {
-      const doc = buildReport(all, session, performance.now() - t0);
-      try {
-        await writeFile(report, `${JSON.stringify(doc, null, 2)}\n`);
-      } catch (error) {
-        line(report, `cannot write --report: ${messageOf(error)}`);
-        return EXIT_INPUT;
-      }
-      io.stderr(formatReportSummary(doc));
-    }
-    return all.every((r) => r.ok) ? EXIT_OK : EXIT_INPUT;
-  };
-  if (!groups.some((g) => g.items.some((item) => item.failed === undefined))) {
-    // Nothing left to render: say what failed without starting a browser.
-    const results: ItemResult[] = [];
-    for (const item of groups.flatMap((g) => g.items)) {
-      line(item.label, item.failed ?? '');
-      results.push({
-        label: item.label,
-        out: item.out,
-        ok: false,
-        error: item.failed ?? '',
-        ms: 0,
-        diagnostics: [],
-        sources: item.sources ?? [],
-        files: item.files ?? [],
-      });
-    }
-    return finish(results);
-  }
-  if (!existsSync(join(APP_DIR, 'index.html'))) {
-    return fail(`the page is not built (${APP_DIR}): run npm run build`);
-  }
-  const executablePath = CHROMIUM_PATH;
-  if (!existsSync(executablePath)) {
-    return fail(
-      `Chromium not found at ${executablePath}: install Debian's chromium or set CHROMIUM_PATH`,
-    );
-  }
-  const strokes = new Map<string, () => Promise<Uint8Array>>();
-  for (const [i, file] of strokeFiles.entries()) {
-    const path = file.trim();
-    if (!isFileSync(path)) return fail(`--strokes: no image file ${path}`);
-    strokes.set(strokePaths[i], () => readInputFile(path));
-  }
-  const playwright = await loadPlaywright();
-  if (typeof playwright === 'string') return fail(playwright);
-  const session = await PageSession.open(playwright, executablePath, width, height);
-  if (typeof session === 'string') return fail(session);
-  let results: ItemResult[];
+  // Several pictures: the browser starts while their content is read and checked (a single
+  // picture's input is checked first, so that bad input never starts one).
+  // Caught at once: a failure is said when the pictures need the browser, never unhandled.
+  const start = () => startSession().catch((error: unknown) => messageOf(error));
+  let opened: Promise<PageSession | string> | undefined = batch ? start() : undefined;
   try {
-    for (const [path, read] of strokes) session.input.set(path, read);
-    results = await runBatch(session, groups, io, {
+    return await renderItems();
+  } finally {
+    const session = await opened;
+    if (session !== undefined && typeof session !== 'string') await session.close();
+  }
+
+  async function renderItems(): Promise<number> {
+    const groups: BatchGroup[] = [];
+    /** Items that failed before their content could be read (a pack that does not open). */
+    const unreadResults: ItemResult[] = [];
+    const groupQuery = (own: Record<string, string>) => {
+      const q = new URLSearchParams(query);
+      for (const [key, value] of Object.entries(own)) q.set(key, value);
+      // A picture of a moment: players stand at time 0 unless --time says otherwise.
+      if (own.player && !q.has('time')) q.set('time', '0');
+      // And a model from content at frame 0 unless --frame says, as a bare .md3 is.
+      if (own.model?.endsWith('/archive.pk3') && !own.player && !q.has('frame'))
+        q.set('frame', '0');
+      return q;
+    };
+    for (const [i, arg] of positionals.entries()) {
+      const prefix = positionals.length > 1 ? `/__input/${i}` : '/__input';
+      try {
+        if (all) {
+          const content = await readAll(arg, flags, paks, {
+            skins: skins === 'all' ? 'all' : 'default',
+            models: models === true,
+            prefix,
+            files: report !== undefined,
+          });
+          for (const problem of content.problems) io.stderr(`${PROGRAM}: ${printable(problem)}\n`);
+          groups.push({
+            files: content.input,
+            query: groupQuery(content.query),
+            ...(content.query.player !== undefined ? { shows: content.query.player } : {}),
+            items: content.items.map((item) => ({
+              label: positionals.length > 1 ? `${arg}:${item.label}` : item.label,
+              out: join(outDir ?? '.', `${item.name}.png`),
+              pick: item.pick,
+              ...(item.failed !== undefined ? { failed: item.failed } : {}),
+              ...(frame !== undefined ? { frame } : {}),
+              sources: content.sources,
+              ...(item.files ? { files: item.files } : {}),
+            })),
+          });
+          continue;
+        }
+        const served = await readInput(arg, flags, paks, prefix);
+        for (const problem of served.problems) io.stderr(`${PROGRAM}: ${printable(problem)}\n`);
+        if (served.chose) line(arg, served.chose);
+        const out = outDir !== undefined ? join(outDir, `${served.name}.png`) : (values.out ?? '');
+        groups.push({
+          files: served.input,
+          query: groupQuery(served.query),
+          items: [{ label: arg, out }],
+        });
+      } catch (error) {
+        if (error instanceof UsageError) throw error;
+        const message = userMessage(error) ?? messageOf(error);
+        line(arg, message);
+        unreadResults.push({
+          label: arg,
+          out: '',
+          ok: false,
+          error: message,
+          ms: 0,
+          diagnostics: [],
+          sources: [],
+          files: [],
+        });
+      }
+    }
+    if (!batch && unreadResults.length > 0) return EXIT_INPUT;
+    const outs = new Map<string, string>();
+    for (const item of groups.flatMap((g) => g.items)) {
+      const key = resolve(item.out);
+      const other = outs.get(key);
+      if (other !== undefined) {
+        return failOutput(`${other} and ${item.label} would both be written to ${item.out}`);
+      }
+      outs.set(key, item.label);
+    }
+    const finish = async (results: ItemResult[], session?: SessionTimings): Promise<number> => {
+      const all = [...unreadResults, ...results];
+      if (report !== undefined) {
+        const doc = buildReport(all, session, performance.now() - t0);
+        try {
+          await writeFile(report, `${JSON.stringify(doc, null, 2)}\n`);
+        } catch (error) {
+          line(report, `cannot write --report: ${messageOf(error)}`);
+          return EXIT_INPUT;
+        }
+        io.stderr(formatReportSummary(doc));
+      }
+      return all.every((r) => r.ok) ? EXIT_OK : EXIT_INPUT;
+    };
+    if (!groups.some((g) => g.items.some((item) => item.failed === undefined))) {
+      // Nothing left to render: say what failed without starting a browser.
+      const results: ItemResult[] = [];
+      for (const item of groups.flatMap((g) => g.items)) {
+        line(item.label, item.failed ?? '');
+        results.push({
+          label: item.label,
+          out: item.out,
+          ok: false,
+          error: item.failed ?? '',
+          ms: 0,
+          diagnostics: [],
+          sources: item.sources ?? [],
+          files: item.files ?? [],
+        });
+      }
+      return finish(results);
+    }
+    opened ??= start();
+    const session = await opened;
+    if (typeof session === 'string') return fail(session);
+    const results = await runBatch(session, groups, io, {
       width,
       height,
       progress: io.progress === true,
     });
-  } finally {
-    await session.close();
+    return finish(results, session.timings);
   }
-  return finish(results, session.timings);
 }
 
 function parseRenderArgs(args: string[]) {
