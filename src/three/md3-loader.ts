@@ -1,4 +1,4 @@
-import { FileLoader, Loader, LoaderUtils, type LoadingManager } from 'three';
+import { FileLoader, Loader, type LoadingManager } from 'three';
 import { resolveSurfaceShader } from '../formats/catalogue.js';
 import { MD3ToonError, messageOf } from '../formats/error.js';
 import { gameFileURL, imageFiles } from '../formats/game-url.js';

@@ -2,6 +2,8 @@
 import { expect, type Page } from '@playwright/test';
 import { PNG } from 'pngjs';
 
+export { near } from '../utils/player-tones.js';
+
 export type RGB = [number, number, number];
 
 export interface Picture {
@@ -35,15 +37,6 @@ export function isBackground([r, g, b]: RGB, background: RGB = BACKGROUND): bool
 /** Outline pixels (the outline is black; antialiased edges of it count while mostly black). */
 export function isDark([r, g, b]: RGB): boolean {
   return r + g + b < 90;
-}
-
-/** Each channel within `tolerance` of the target's. */
-export function near(c: RGB, t: RGB, tolerance = 6): boolean {
-  return (
-    Math.abs(c[0] - t[0]) <= tolerance &&
-    Math.abs(c[1] - t[1]) <= tolerance &&
-    Math.abs(c[2] - t[2]) <= tolerance
-  );
 }
 
 export function isRed([r, g, b]: RGB): boolean {

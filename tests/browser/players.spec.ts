@@ -5,14 +5,9 @@
 import { readFileSync } from 'node:fs';
 import { expect, type Page, test } from '@playwright/test';
 import { zipSync } from 'fflate';
-import { resolveSurfaceShader } from '../../src/formats/catalogue.js';
-import { parseMD3 } from '../../src/formats/md3/read.js';
-import { buildShaderLibrary, surfaceMaterial } from '../../src/formats/shader-script.js';
-import { parseSkin } from '../../src/formats/skin.js';
-import { decodeTGA } from '../../src/formats/tga.js';
 import { VirtualFS } from '../../src/formats/vfs.js';
-import { averageColor, buildRamp } from '../../src/toon/ramp.js';
 import { OPENARENA_PK3 } from '../utils/openarena.js';
+import { litTones as playerTones } from '../utils/player-tones.js';
 import {
   count,
   decode,
@@ -35,38 +30,10 @@ async function servePack(page: Page): Promise<void> {
   );
 }
 
-/**
- * Each surface's lit tone in the 2-tone ramp of its texture's average colour, as sRGB bytes,
- * found here from the format library alone (skin, shader scripts, TGA): what the page must show.
- */
 async function litTones(player: string): Promise<Map<string, RGB>> {
   const vfs = new VirtualFS();
   vfs.addPK3(new Uint8Array(readFileSync(OPENARENA_PK3)), 'pak2-players.pk3');
-  const scripts = vfs.list('scripts/').filter((p) => p.endsWith('.shader'));
-  const library = buildShaderLibrary(
-    await Promise.all(scripts.map(async (path) => ({ path, text: await vfs.readText(path) }))),
-  );
-  const tones = new Map<string, RGB>();
-  for (const part of ['lower', 'upper', 'head']) {
-    const folder = `models/players/${player}/`;
-    const model = parseMD3(await vfs.read(`${folder}${part}.md3`));
-    const skin = parseSkin(await vfs.readText(`${folder}${part}_default.skin`));
-    for (const surface of model.surfaces) {
-      const shader = resolveSurfaceShader(skin, surface.name, surface.shaders[0]?.name);
-      if (!shader) continue;
-      const material = surfaceMaterial(library, shader);
-      const path = material.imageCandidates.find((p) => vfs.has(p));
-      if (!path?.endsWith('.tga')) continue;
-      const image = decodeTGA(await vfs.read(path), path);
-      const color = averageColor(image.data, image.width, image.height, {
-        ignoreAlpha: material.transparency === 'opaque',
-      });
-      const ramp = buildRamp(color);
-      const last = ramp.length - 4;
-      tones.set(surface.name, [ramp[last], ramp[last + 1], ramp[last + 2]]);
-    }
-  }
-  return tones;
+  return playerTones(vfs, player);
 }
 
 async function canvas(page: Page): Promise<Picture> {
