@@ -272,7 +272,7 @@ async function inspectStack(
   if ('player' in pick) {
     try {
       const input = await readPlayer(stack, pick.player, undefined);
-      report.player(summarizePlayer(arg, input));
+      report.player(await summarizePlayer(arg, input));
     } catch (error) {
       report.error(arg, userMessage(error) ?? messageOf(error));
     }

@@ -4,16 +4,19 @@
  * image extension fallbacks, over a VirtualFS.
  */
 import type { Texture } from 'three';
-import { type Catalogue, catalogue, resolveSurfaceShader } from '../formats/catalogue.js';
-import { MD3ToonError, messageOf } from '../formats/error.js';
+import { type Catalogue, catalogue } from '../formats/catalogue.js';
+import {
+  type ContentDiagnostic,
+  readShaderScripts,
+  surfaceImage,
+} from '../formats/content-check.js';
+import { messageOf } from '../formats/error.js';
 import { checkImageSize, type DecodedImage, imageDimensions, imageKind } from '../formats/image.js';
 import type { MD3Surface } from '../formats/md3/types.js';
 import {
   buildShaderLibrary,
-  type ShaderFile,
   type ShaderLibrary,
   type SurfaceMaterial,
-  surfaceMaterial,
 } from '../formats/shader-script.js';
 import type { Skin } from '../formats/skin.js';
 import type { VirtualFS } from '../formats/vfs.js';
@@ -21,24 +24,7 @@ import { averageColor, type RGB } from '../toon/ramp.js';
 import type { SurfaceLook } from './md3-object.js';
 import { browserImageDecoder, decodeImage, type ImageDecoder, imageTexture } from './textures.js';
 
-/** Something about the content that is not as the engine expects; it still loads. */
-export interface ContentDiagnostic {
-  code:
-    | 'NO_SHADER'
-    | 'MISSING_IMAGE'
-    | 'BAD_IMAGE'
-    | 'BAD_SKIN'
-    | 'MISSING_SKIN'
-    | 'NO_SKIN_FILES'
-    | 'NO_ANIMATION_CFG'
-    | 'BAD_ANIMATION_CFG'
-    | 'BAD_LOD'
-    | 'MISSING_TAG'
-    | 'SHADER_SCRIPT';
-  /** The file (or `file: surface`) concerned. */
-  where: string;
-  message: string;
-}
+export type { ContentDiagnostic };
 
 export interface ContentOptions {
   /** Decodes JPG and PNG; default: the browser's (TGA is decoded by the format library). */
@@ -87,25 +73,7 @@ export class ContentCache {
    */
   shaders(): Promise<ShaderLibrary> {
     this.#shaders ??= (async () => {
-      const paths = this.vfs.list('scripts/').filter((p) => p.endsWith('.shader'));
-      const budget = this.vfs.budget;
-      // A script that cannot be read (a bad CRC, say) or would pass the shader text budget is
-      // left out with a diagnostic; the others stay, as the engine drops one file and carries on.
-      // One at a time, each counted before it is read: past the budget nothing more is inflated.
-      const files: ShaderFile[] = [];
-      for (const path of paths) {
-        try {
-          const size = this.vfs.size(path);
-          if (size !== undefined) budget.charge('shaderText', size, path);
-          const text = await this.vfs.readText(path);
-          if (size === undefined) budget.charge('shaderText', text.length, path);
-          files.push({ path, text });
-        } catch (error) {
-          if (!(error instanceof MD3ToonError)) throw error;
-          files.push({ path, unreadable: error.detail });
-        }
-      }
-      return buildShaderLibrary(files);
+      return buildShaderLibrary(await readShaderScripts(this.vfs));
     })();
     // A failure is not kept: the next call tries again.
     this.#shaders.catch(() => {
@@ -170,33 +138,19 @@ export class ContentCache {
     const looks = new Map<string, SurfaceLook>();
     await Promise.all(
       surfaces.map(async (surface) => {
-        const where = `${file}: ${surface.name}`;
-        const shader = resolveSurfaceShader(skin, surface.name, surface.shaders[0]?.name);
-        if (shader === undefined) {
-          diagnostics.push({
-            code: 'NO_SHADER',
-            where,
-            message: `${where}: ${skin ? 'the skin has no shader for this surface' : 'no shader name'}; the engine draws its default shader`,
-          });
+        const found = surfaceImage(library, skin, surface, file, (p) => this.vfs.has(p));
+        if (!found.found) {
+          diagnostics.push(found.diagnostic);
           return;
         }
-        const material = surfaceMaterial(library, shader);
-        const path = this.#imageOf(material);
-        if (path === undefined) {
-          diagnostics.push({
-            code: 'MISSING_IMAGE',
-            where,
-            message: `${where}: shader "${shader}"${material.defined ? ' (a shader script)' : ''}: no image ${material.imageCandidates.slice(0, 4).join(', ') || '(none named)'}`,
-          });
-          return;
-        }
+        const { material, path } = found;
         try {
           const image = await this.image(path);
           looks.set(surface.name, lookOf(image, material, path));
         } catch (error) {
           diagnostics.push({
             code: 'BAD_IMAGE',
-            where,
+            where: `${file}: ${surface.name}`,
             message: messageOf(error),
           });
         }
@@ -213,16 +167,10 @@ export class ContentCache {
     const library = await this.shaders();
     const paths = new Set<string>();
     for (const surface of surfaces) {
-      const shader = resolveSurfaceShader(skin, surface.name, surface.shaders[0]?.name);
-      const path =
-        shader === undefined ? undefined : this.#imageOf(surfaceMaterial(library, shader));
-      if (path !== undefined) paths.add(path);
+      const found = surfaceImage(library, skin, surface, '', (p) => this.vfs.has(p));
+      if (found.found) paths.add(found.path);
     }
     return [...paths];
-  }
-
-  #imageOf(material: SurfaceMaterial): string | undefined {
-    return material.imageCandidates.find((p) => this.vfs.has(p));
   }
 
   /** Frees every texture made (the players using them must be disposed, or not drawn again). */

@@ -18,6 +18,7 @@ import {
   type PlayerModel,
   type PlayerPart,
 } from '../formats/catalogue.js';
+import { missingPartTags } from '../formats/content-check.js';
 import {
   MD3ToonError,
   type MD3ToonErrorCategory,
@@ -29,7 +30,6 @@ import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
 import { parseSkin, type Skin } from '../formats/skin.js';
 import type { VirtualFS } from '../formats/vfs.js';
-import { tagIndex } from '../geometry/tags.js';
 import { createAnimationClips } from './clips.js';
 import type { ContentCache, ContentDiagnostic } from './content.js';
 import { MD3Object, type MD3ObjectOptions, type MD3StyleOptions } from './md3-object.js';
@@ -500,18 +500,7 @@ function checkParts(
   models: MD3Model[],
   diagnostics: ContentDiagnostic[],
 ): void {
-  const needed = { lower: ['tag_torso'], upper: ['tag_head', 'tag_weapon'], head: [] }[part];
-  models.forEach((model, i) => {
-    for (const tag of needed) {
-      if (tagIndex(model.tags, tag) < 0) {
-        diagnostics.push({
-          code: 'MISSING_TAG',
-          where: files[i],
-          message: `${files[i]}: no ${tag}; what sits on it stays at the part's origin`,
-        });
-      }
-    }
-  });
+  diagnostics.push(...missingPartTags(part, files, models));
   if (models.length > 1) {
     for (const d of diagnoseLODs(models[0], models.slice(1))) {
       diagnostics.push({ code: 'BAD_LOD', where: files[0], message: `${files[0]}: ${d.message}` });
