@@ -57,6 +57,7 @@ export class Viewer extends Stage {
     this.updateHelpers();
     const t0 = performance.now();
     this.renderer.render(this.scene, this.camera);
+    this.afterDraw();
     const ms = performance.now() - t0;
     this.frameMs = this.frameMs === 0 ? ms : this.frameMs * 0.9 + ms * 0.1;
   }

@@ -25,7 +25,7 @@ export interface Stack {
   vfs: VirtualFS;
   /** What was mounted, lowest priority first, as {@link VirtualFS.sourceOf} reports it. */
   sources: string[];
-  /** The one pk3 the stack is, when it is exactly one (it is then served as it is). */
+  /** The one pk3 the stack is, when it is exactly one. */
   single?: Uint8Array;
   /** Packs of a game folder that did not open and were left out, one line each. */
   problems: string[];
@@ -263,9 +263,19 @@ export async function neededFiles(stack: Stack, pick: StackPick): Promise<string
   return [...files].sort();
 }
 
-/** One archive of `paths` as the stack resolves them, stored (level 0): quick to build. */
+/**
+ * One archive of `paths` as the stack resolves them, stored (level 0): quick to build, and the
+ * page reads it by ranges with nothing to inflate.
+ */
 export async function stackArchive(stack: Stack, paths: readonly string[]): Promise<Uint8Array> {
   const entries: Record<string, Uint8Array> = {};
-  for (const path of paths) entries[path] = await stack.vfs.read(path);
+  try {
+    for (const path of paths) entries[path] = await stack.vfs.read(path);
+  } catch (error) {
+    // A file past a limit (a 200 MB skin): the one pack served as it is, where the page meets
+    // the same limit and says so in its diagnostics, drawing the rest.
+    if (error instanceof MD3ToonError && stack.single !== undefined) return stack.single;
+    throw error;
+  }
   return zipSync(entries, { level: 0 });
 }

@@ -142,12 +142,10 @@ export async function readInput(
       }
     }
   }
-  // A model is served in an archive of its own files, where it is the first model the page
-  // picks (the page's model= takes no path inside a .pk3 to a .md3); a player is named.
-  const bytes =
-    stack.single !== undefined && 'player' in pick
-      ? stack.single
-      : await stackArchive(stack, await neededFiles(stack, pick));
+  // Served in an archive of its own files, stored (inflated once here; the page reads it by
+  // ranges, none of it compressed): a model is then the first model the page picks (the page's
+  // model= takes no path inside a .pk3 to a .md3); a player is named.
+  const bytes = await stackArchive(stack, await neededFiles(stack, pick));
   const input: Input = new Map([[`${prefix}/archive.pk3`, async () => bytes]]);
   const query: Record<string, string> =
     'model' in pick
@@ -256,13 +254,11 @@ export async function readAll(
       options.models ? 'no MD3 models in it' : 'no players in it (--models renders its models)',
     );
   }
-  let bytes = stack.single;
-  if (bytes === undefined) {
-    const files = new Set<string>();
-    for (const pick of good) for (const f of await neededFiles(stack, pick)) files.add(f);
-    bytes = await stackArchive(stack, [...files].sort());
-  }
-  const archive = bytes;
+  // Stored, as for one picture (readInput): each pick's files inflated once, here, while the
+  // browser starts; the page reads what each picture needs by ranges.
+  const files = new Set<string>();
+  for (const pick of good) for (const f of await neededFiles(stack, pick)) files.add(f);
+  const archive = await stackArchive(stack, [...files].sort());
   const path = `${options.prefix}/archive.pk3`;
   const first = good.find((p) => 'player' in p);
   return {

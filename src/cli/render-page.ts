@@ -44,10 +44,33 @@ export function requestPath(url: string | undefined): string | undefined {
 }
 
 /**
+ * The bytes `[start, end)` a `Range` header asks for of a body of `size` bytes (one range:
+ * `bytes=a-b`, `bytes=a-`, `bytes=-n`), 'unsatisfiable' for one past the end, or undefined
+ * for none or one this server answers whole (several ranges, another unit, a malformed one), as
+ * RFC 9110 allows.
+ */
+export function byteRange(
+  header: string | undefined,
+  size: number,
+): [number, number] | 'unsatisfiable' | undefined {
+  const match = /^bytes=(\d*)-(\d*)$/.exec(header?.trim() ?? '');
+  if (!match || (match[1] === '' && match[2] === '')) return undefined;
+  if (match[1] === '') {
+    const suffix = Number(match[2]);
+    return suffix === 0 ? 'unsatisfiable' : [Math.max(0, size - suffix), size];
+  }
+  const start = Number(match[1]);
+  const last = match[2] === '' ? size - 1 : Number(match[2]);
+  if (start >= size) return 'unsatisfiable';
+  if (last < start) return undefined;
+  return [start, Math.min(last + 1, size)];
+}
+
+/**
  * Serves the built page and the input on 127.0.0.1 only, to requests naming that address as
  * their host (a page elsewhere that rebinds a name to 127.0.0.1 gets 403). Never throws: a path
  * that cannot be decoded is 400 (the page reports the file as missing), one outside the page's
- * folder 403, anything else not there 404.
+ * folder 403, anything else not there 404. The input's files answer byte ranges ({@link byteRange}).
  */
 export function serve(input: Input): Promise<{ server: Server; origin: string }> {
   let host = '';
@@ -69,10 +92,30 @@ export function serve(input: Input): Promise<{ server: Server; origin: string }>
     if (item) {
       item().then(
         (body) => {
-          response.writeHead(200, {
-            'content-type': typeof body === 'string' ? 'application/json' : TYPES['.md3'],
-          });
-          response.end(body);
+          if (typeof body === 'string') {
+            response.writeHead(200, { 'content-type': 'application/json' });
+            response.end(body);
+            return;
+          }
+          // Ranges: the page reads a pack's directory and the files a picture needs, not all
+          // of it (the players pack is 77 MB; one player's pictures read 2-6 MB of it).
+          const range = byteRange(request.headers.range, body.length);
+          const headers = { 'content-type': TYPES['.md3'], 'accept-ranges': 'bytes' };
+          if (range === undefined) {
+            response.writeHead(200, { ...headers, 'content-length': body.length });
+            response.end(body);
+          } else if (range === 'unsatisfiable') {
+            response.writeHead(416, { ...headers, 'content-range': `bytes */${body.length}` });
+            response.end();
+          } else {
+            const [start, end] = range;
+            response.writeHead(206, {
+              ...headers,
+              'content-length': end - start,
+              'content-range': `bytes ${start}-${end - 1}/${body.length}`,
+            });
+            response.end(body.subarray(start, end));
+          }
         },
         () => response.writeHead(500).end(),
       );

@@ -611,6 +611,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     renderer.setClearColor(0x000000, 0);
     this.stage.updateHelpers();
     renderer.render(this.stage.scene, this.stage.camera);
+    this.stage.afterDraw();
   }
 
   drawn(): void {

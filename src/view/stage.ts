@@ -269,6 +269,9 @@ export class Stage {
     return true;
   }
 
+  /** Builds replaced but not yet freed (see {@link afterDraw}). */
+  readonly #retired: Shown[] = [];
+
   #swap(next: Shown): void {
     this.#removeShown();
     this.shown = next;
@@ -483,11 +486,21 @@ export class Stage {
   #removeShown(): void {
     if (this.shown) {
       this.scene.remove(this.shown.root);
-      for (const o of this.shown.objects) o.dispose();
-      this.shown.player?.dispose();
-      this.shown.weapon?.dispose();
+      // Kept until the next draw: three.js frees a shader program with the last material using
+      // it, so a build freed before its successor is drawn makes every program compile again
+      // (a player's 3-6 programs, 20-60 ms each on SwiftShader, at each pick of a batch).
+      for (const old of this.#retired.splice(0)) disposeShown(old);
+      this.#retired.push(this.shown);
       this.shown = undefined;
     }
+  }
+
+  /**
+   * Frees what the last show or rebuild replaced; the face calls it after each draw (what was
+   * replaced is never drawn again; its programs are the new build's by then).
+   */
+  afterDraw(): void {
+    for (const old of this.#retired.splice(0)) disposeShown(old);
   }
 
   /** Keeps the debug helpers (the bounding box) on what is shown (call before drawing). */
@@ -502,10 +515,18 @@ export class Stage {
   dispose(): void {
     this.#removeHelpers();
     this.#removeShown();
+    this.afterDraw();
     if (this.source?.kind === 'content') releaseContent(this.source);
     this.source = undefined;
     this.#strokes?.dispose();
     this.#strokes = undefined;
     this.#strokesBuckets = 0;
   }
+}
+
+/** Frees a build's objects (their geometry and materials; the content's textures stay). */
+function disposeShown(shown: Shown): void {
+  for (const o of shown.objects) o.dispose();
+  shown.player?.dispose();
+  shown.weapon?.dispose();
 }

@@ -22,6 +22,7 @@ import { PNG } from 'pngjs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { CHROMIUM_ARGS, CHROMIUM_PATH } from '../../src/cli/chromium.js';
 import { capture, serve } from '../../src/cli/render.js';
+import { byteRange } from '../../src/cli/render-page.js';
 import { type BinRun, runBin } from '../utils/cli.js';
 import { makeBytes } from '../utils/md3-fixtures.js';
 import { newlineSkinPk3 } from './fixtures.js';
@@ -268,6 +269,44 @@ describe('the little server of render', () => {
     } finally {
       server.close();
     }
+  });
+
+  it('answers byte ranges of the input (the page reads a pack by ranges), the rest whole', async () => {
+    const body = Uint8Array.from({ length: 1000 }, (_, i) => i & 255);
+    const { server, origin } = await serve(new Map([['/__input/archive.pk3', async () => body]]));
+    const ask = async (range?: string) => {
+      const r = await fetch(`${origin}/__input/archive.pk3`, range ? { headers: { range } } : {});
+      return {
+        status: r.status,
+        range: r.headers.get('content-range'),
+        bytes: new Uint8Array(await r.arrayBuffer()),
+      };
+    };
+    try {
+      const part = await ask('bytes=10-19');
+      expect([part.status, part.range]).toEqual([206, 'bytes 10-19/1000']);
+      expect(part.bytes).toEqual(body.subarray(10, 20));
+      expect((await ask('bytes=-24')).bytes).toEqual(body.subarray(976));
+      expect((await ask('bytes=990-')).bytes).toEqual(body.subarray(990));
+      expect((await ask('bytes=990-5000')).range).toBe('bytes 990-999/1000');
+      expect((await ask('bytes=1000-')).status).toBe(416);
+      // Several ranges, other units, nonsense: the whole body, as RFC 9110 allows.
+      for (const whole of [undefined, 'bytes=0-1,5-6', 'items=0-1', 'bytes=5-2', 'bytes=x']) {
+        const r = await ask(whole);
+        expect([r.status, r.bytes.length]).toEqual([200, 1000]);
+      }
+    } finally {
+      server.close();
+    }
+  });
+
+  it('byteRange reads one range of a Range header', () => {
+    expect(byteRange('bytes=0-0', 10)).toEqual([0, 1]);
+    expect(byteRange(' bytes=3- ', 10)).toEqual([3, 10]);
+    expect(byteRange('bytes=-0', 10)).toBe('unsatisfiable');
+    expect(byteRange('bytes=-20', 10)).toEqual([0, 10]);
+    expect(byteRange('bytes=-', 10)).toBeUndefined();
+    expect(byteRange(undefined, 10)).toBeUndefined();
   });
 
   it('a skin naming a file with "%" is a missing image: the render goes on', async () => {
