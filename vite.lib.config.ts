@@ -1,5 +1,5 @@
 import { existsSync, readdirSync, rmSync } from 'node:fs';
-import { join } from 'node:path';
+import { join, resolve } from 'node:path';
 import { defineConfig, type Plugin } from 'vite';
 import { glslMinify, threeGLSLMinify } from './scripts/glsl-minify.js';
 
@@ -28,6 +28,24 @@ function removeStaleChunks(): Plugin {
 }
 
 /**
+ * The standalone module's sketch mode loaded on first use: `src/three/sketch-link.ts` (which
+ * imports sketch mode's code with the objects that draw it, for the bundler entries) replaced by
+ * `sketch-link-lazy.ts`, which imports it the first time the stage asks for sketch mode.
+ */
+function lazySketch(): Plugin {
+  const lazy = resolve('src/three/sketch-link-lazy.ts');
+  return {
+    name: 'md3-toon:lazy-sketch',
+    enforce: 'pre',
+    async resolveId(source, importer, options) {
+      if (!importer || !/(^|\/)sketch-link\.js$/.test(source)) return null;
+      const resolved = await this.resolve(source, importer, { ...options, skipSelf: true });
+      return resolved?.id === resolve('src/three/sketch-link.ts') ? lazy : resolved;
+    },
+  };
+}
+
+/**
  * The library's browser builds, into dist/ beside the format library that tsc compiles there:
  *
  * - `vite build -c vite.lib.config.ts --mode element`: dist/md3-viewer.js, one ES module with
@@ -43,7 +61,9 @@ export default defineConfig(({ mode }) => {
   const element = mode === 'element';
   return {
     publicDir: false,
-    plugins: element ? [glslMinify(), threeGLSLMinify(), removeStaleChunks()] : [glslMinify()],
+    plugins: element
+      ? [glslMinify(), threeGLSLMinify(), removeStaleChunks(), lazySketch()]
+      : [glslMinify()],
     build: {
       outDir: element ? 'dist' : 'dist/web',
       emptyOutDir: !element,
@@ -69,10 +89,11 @@ export default defineConfig(({ mode }) => {
             output: {
               minify: true,
               comments: { legal: true, annotation: false, jsdoc: false },
-              // Beside it in dist/, found relative to its own URL: md3-viewer-wasm-<hash>.js
-              // (sketch mode's kernel), md3-viewer-outline-svg-<hash>.js (the SVG export).
+              // Beside it in dist/, found relative to its own URL: md3-viewer-sketch-<hash>.js
+              // (sketch mode), md3-viewer-wasm-<hash>.js (sketch mode's kernel),
+              // md3-viewer-outline-svg-<hash>.js (the SVG export).
               chunkFileNames: (chunk) =>
-                `md3-viewer-${chunk.name.replace(/\.generated$/, '')}-[hash].js`,
+                `md3-viewer-${chunk.name.replace(/\.generated$|-parts$/, '')}-[hash].js`,
             },
           }
         : {

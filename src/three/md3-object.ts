@@ -10,8 +10,8 @@ import {
   type SurfaceSketch,
 } from './md3-surface.js';
 import type { DepthBounds } from './outline.js';
-import { resolveSketchOptions, type SketchMethod } from './sketch-material.js';
-import { createDefaultSketchTexture } from './sketch-texture.js';
+import { sketchParts } from './sketch-link.js';
+import type { SketchMethod } from './sketch-material.js';
 
 export {
   MD3_OBJECT_DEFAULTS,
@@ -65,6 +65,7 @@ export class MD3Object extends Object3D {
   /** The sketch options resolved and their stroke texture (generated when none is given). */
   #sketchOf(options: MD3ObjectOptions): SurfaceSketch | undefined {
     if ((options.style ?? MD3_OBJECT_DEFAULTS.style) !== 'sketch') return undefined;
+    const { resolveSketchOptions, createDefaultSketchTexture } = sketchParts();
     const resolved = resolveSketchOptions(options.sketch);
     let strokes = options.sketch?.strokes;
     if (!strokes) {

@@ -38,15 +38,13 @@ import {
   type SceneOptions,
 } from './scene-link.js';
 import { createShadowMaterials } from './shadow-materials.js';
-import { SketchCPUMesh } from './sketch-cpu.js';
-import {
-  createSketchMaterial,
-  createSketchUniforms,
-  type ResolvedSketchOptions,
-  type SketchMethod,
-  type SketchOptions,
-  type SketchUniforms,
-  sketchFrequency,
+import type { SketchCPUMesh } from './sketch-cpu.js';
+import { sketchParts } from './sketch-link.js';
+import type {
+  ResolvedSketchOptions,
+  SketchMethod,
+  SketchOptions,
+  SketchUniforms,
 } from './sketch-material.js';
 
 /** What a surface is coloured with: its texture's average colour, and the texture itself. */
@@ -229,6 +227,7 @@ export class MD3SurfaceObject extends Object3D {
     const sceneMaterial = scene ? { scene } : {};
     let material: ShaderMaterial;
     if (sketch) {
+      const { createSketchUniforms, createSketchMaterial } = sketchParts();
       this.sketchUniforms = createSketchUniforms(
         sketch.strokes,
         sketch.options,
@@ -275,7 +274,7 @@ export class MD3SurfaceObject extends Object3D {
     }
     const sketch = this.#sketch;
     if (sketch && this.sketchUniforms) {
-      this.sketchUniforms.sketchFrequency.value = sketchFrequency(
+      this.sketchUniforms.sketchFrequency.value = sketchParts().sketchFrequency(
         sketch.options,
         sketch.strokes.image.width,
         renderer.getPixelRatio(),
@@ -358,7 +357,7 @@ export class MD3SurfaceObject extends Object3D {
     if (!sketch || method === undefined) return;
     if (method === 'cpu' && !this.#sketchCPU && this.surface.indices.length > 0) {
       const scene = this.#options.scene;
-      const cpu = new SketchCPUMesh(
+      const cpu = new (sketchParts().SketchCPUMesh)(
         this.#shaded,
         this.#welded(),
         this.frame,

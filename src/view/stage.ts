@@ -20,12 +20,11 @@ import type { AnimationName } from '../formats/animation.js';
 import { type Catalogue, defaultPick } from '../formats/catalogue.js';
 import { messageOf } from '../formats/error.js';
 import type { MD3Model } from '../formats/md3/types.js';
-import { loadSubdivisionKernel } from '../geometry/subdivide/index.js';
 import type { ContentCache, ContentDiagnostic } from '../three/content.js';
 import { MD3Object, type MD3ObjectOptions } from '../three/md3-object.js';
 import type { OutlineSVG } from '../three/outline-svg.js';
 import { loadModel, loadPlayer, type MD3Player } from '../three/player.js';
-import { createDefaultSketchTexture } from '../three/sketch-texture.js';
+import { loadSketch, sketchParts } from '../three/sketch-link.js';
 import { SETTING_DEFAULTS, type Settings } from './settings.js';
 
 /** What the viewer shows, before it is built into three.js objects. */
@@ -136,7 +135,7 @@ export class Stage {
     const sketch = p.mode === 'sketch';
     if (sketch && (!this.#strokes || this.#strokesBuckets < p.buckets)) {
       this.#strokes?.dispose();
-      this.#strokes = createDefaultSketchTexture({ buckets: p.buckets });
+      this.#strokes = sketchParts().createDefaultSketchTexture({ buckets: p.buckets });
       this.#strokesBuckets = p.buckets;
     }
     return {
@@ -243,6 +242,7 @@ export class Stage {
    */
   async rebuild(): Promise<void> {
     if (!this.source) return;
+    if (this.settings().mode === 'sketch') await loadSketch();
     if (this.restyle()) return;
     this.#swap(await this.#build(this.source));
   }
@@ -299,6 +299,7 @@ export class Stage {
     shown.weapon?.dispose();
     shown.weapon = undefined;
     if (!path) return;
+    if (this.settings().mode === 'sketch') await loadSketch();
     const { object, diagnostics } = await loadModel(
       this.source.content,
       path,
@@ -335,10 +336,10 @@ export class Stage {
 
   async #build(source: Source): Promise<Shown> {
     const p = this.settings(source);
-    // Sketch mode's CPU cut takes the WebAssembly kernel, a chunk of its own: loaded first, so
-    // that the surfaces built use it (it resolves false where it cannot run, and they cut in
-    // JavaScript).
-    if (p.mode === 'sketch') await loadSubdivisionKernel();
+    // Sketch mode's code and its CPU cut's WebAssembly kernel are chunks of their own in the
+    // standalone module: loaded first, so that the surfaces built use them (the kernel resolves
+    // false where it cannot run, and they cut in JavaScript).
+    if (p.mode === 'sketch') await loadSketch();
     const options = this.objectOptions(p);
     const key = buildKey(p, options);
     if (source.kind === 'model') {

@@ -5,7 +5,7 @@
  */
 import type { DataArrayTexture } from 'three';
 import type { VFSFile } from '../formats/vfs.js';
-import { createSketchTexture } from '../three/sketch-texture.js';
+import { loadSketch } from '../three/sketch-link.js';
 import { decodeImage } from '../three/textures.js';
 import { fetchBytes } from './remote.js';
 
@@ -17,7 +17,7 @@ export async function strokeTexture(files: readonly VFSFile[]): Promise<DataArra
       return decodeImage(f.bytes ?? (await f.read!()), f.path);
     }),
   );
-  return createSketchTexture(images, 256);
+  return (await loadSketch()).createSketchTexture(images, 256);
 }
 
 /** The stroke images at `urls` (the `strokes` setting), fetched and decoded. */

@@ -10,8 +10,9 @@
  *   keeps are compared (the bundler's `renderedExports`), and no other three.js file comes in;
  * - the standalone `md3-viewer.js`, three.js inside, stays under
  *   {@link STANDALONE_GZIP_BUDGET}: the module itself as packed, what a page loads before it
- *   shows a cel model; sketch mode's WebAssembly kernel and the SVG export are chunks beside it,
- *   imported on first use (their sizes printed), and stay so in an app's bundle.
+ *   shows a cel model; sketch mode (its materials, CPU cut and stroke textures), its WebAssembly
+ *   kernel and the SVG export are chunks beside it, imported on first use (their sizes
+ *   printed), and stay so in an app's bundle.
  *
  * And package.json's `sideEffects` is true to the modules: importing the bundler entries in
  * Node adds no global and defines no element; importing `md3-viewer.js` defines `<md3-viewer>`.
@@ -26,15 +27,15 @@ import { installPacked, run } from './packed.js';
 /** The format library's budget over an empty app, gzipped (level 9, as bench/element.ts). */
 const PARSE_GZIP_BUDGET = 12_000;
 /**
- * The standalone module's ceiling, gzipped: the module itself, without the chunks it imports on
- * first use (sketch mode's kernel, the SVG export). Issue 17 asks for 200 kB: it was 197.8 kB
- * before the scene options, the element's model-viewer features and the ranged pack reader
- * landed, 203.5 kB (gzip -9) with them. What would take it under: sketch mode and OrbitControls
- * loaded on first use (about 7 and 5 kB gzipped). Until then this holds it where it is.
+ * The standalone module's ceiling, gzipped (issue 17): the module itself, what a page loads
+ * before its first picture, without the chunks it imports on first use, which a page showing a
+ * cel model never loads: sketch mode (its materials, the CPU cut in JavaScript, the generated
+ * stroke textures: about 11 kB gzipped, loaded when sketch mode is first asked for), its
+ * WebAssembly kernel (loaded with it), and the SVG export of `toSVG()`.
  */
-const STANDALONE_GZIP_BUDGET = 205_000;
+const STANDALONE_GZIP_BUDGET = 200_000;
 /** The chunks beside the standalone module, by the name they are built with. */
-const STANDALONE_CHUNKS = ['md3-viewer-outline-svg', 'md3-viewer-wasm'];
+const STANDALONE_CHUNKS = ['md3-viewer-outline-svg', 'md3-viewer-sketch', 'md3-viewer-wasm'];
 /** three.js exports a cel model brings that the baseline lacks: MD3Loader fetches with FileLoader. */
 const MODEL_THREE_EXTRAS = ['Cache', 'FileLoader'];
 /** The bundler entries, which define nothing: each layer's, and everything (`md3-toon/browser`). */
@@ -166,7 +167,10 @@ describe('a Vite app that uses md3-toon', () => {
     console.log(
       `standalone md3-viewer.js: ${kB(own)} gzipped; on first use: ${chunks.map((n) => `${n} ${kB(gzipOf(n))}`).join(', ')}`,
     );
-    expect(chunks.map((n) => n.replace(/-[^-]+\.js$/, '')).sort()).toEqual(STANDALONE_CHUNKS);
+    // (A chunk's hash may hold a '-'.)
+    const named = (n: string) =>
+      STANDALONE_CHUNKS.find((name) => new RegExp(`^${name}-[\\w-]+\\.js$`).test(n));
+    expect(chunks.map(named).sort()).toEqual(STANDALONE_CHUNKS);
     expect(own).toBeLessThan(STANDALONE_GZIP_BUDGET);
     // As an app's bundler builds it (minified again, a little larger: printed, not held to
     // the budget): the kernel and the SVG export still in chunks of their own.
