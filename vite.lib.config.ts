@@ -82,7 +82,7 @@ export default defineConfig(({ mode }) => {
           // module is the end product, so it is minified whole, with every imported constant
           // inlined and no comments but licences.
           {
-            // The chunks it imports on first use (sketch mode's kernel, the SVG export) import
+            // The chunks it imports on first use (sketch mode, its kernel, the SVG export) import
             // what they share with it from it: its exports may grow for them.
             preserveEntrySignatures: 'allow-extension',
             optimization: { inlineConst: { mode: 'all', pass: 2 } },

@@ -1,7 +1,7 @@
 /**
  * `sketch-link.ts` as the standalone `md3-viewer.js` is built (vite.lib.config.ts puts this
  * module in its place): sketch mode's code (its materials, the CPU cut, the stroke textures,
- * about 7 kB gzipped) is a chunk of its own, imported the first time sketch mode is asked for,
+ * about 11 kB gzipped) is a chunk of its own, imported the first time sketch mode is asked for,
  * so that a page showing a cel model does not load it. {@link loadSketch} must have resolved
  * before a sketch-mode object is built: the stage awaits it.
  */

@@ -173,7 +173,7 @@ describe('a Vite app that uses md3-toon', () => {
     expect(chunks.map(named).sort()).toEqual(STANDALONE_CHUNKS);
     expect(own).toBeLessThan(STANDALONE_GZIP_BUDGET);
     // As an app's bundler builds it (minified again, a little larger: printed, not held to
-    // the budget): the kernel and the SVG export still in chunks of their own.
+    // the budget): sketch mode, its kernel and the SVG export still in chunks of their own.
     const standalone = await buildApp('standalone', "import 'md3-toon/md3-viewer.js';\n");
     const entry = standalone.chunks.filter((c) => c.entry);
     const lazy = standalone.chunks.filter((c) => !c.entry);
