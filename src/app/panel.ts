@@ -208,7 +208,8 @@ export function createPanel(
   model.add(viewer.debug, 'bounds').name('Show bounds').onChange(debug);
 
   const view = gui.addFolder('View');
-  const bg = { value: hex(p.background) };
+  // A transparent background (background=transparent) is shown as white until a colour is picked.
+  const bg = { value: hex(p.background === 'transparent' ? 0xffffff : p.background) };
   view
     .addColor(bg, 'value')
     .name('Background')

@@ -20,7 +20,12 @@ export class Viewer extends Stage {
 
   constructor(canvas: HTMLCanvasElement, params: Settings) {
     super(params);
-    this.renderer = new WebGLRenderer({ canvas, antialias: params.antialias });
+    // An alpha channel only when asked for: a context's alpha is fixed when it is made.
+    this.renderer = new WebGLRenderer({
+      canvas,
+      antialias: params.antialias,
+      alpha: params.background === 'transparent',
+    });
     this.renderer.setPixelRatio(window.devicePixelRatio);
     this.controls = new OrbitControls(this.camera, canvas);
     this.controls.enableDamping = true;
@@ -33,9 +38,15 @@ export class Viewer extends Stage {
       this.camera.fov = this.params.fieldOfView;
       this.camera.updateProjectionMatrix();
     }
-    const background = new Color(this.params.background);
-    this.scene.background = background;
-    document.body.style.background = `#${this.params.background.toString(16).padStart(6, '0')}`;
+    const bg = this.params.background;
+    // Transparent: nothing drawn behind the model, the page's own background gone too, so that
+    // a screenshot without a page background (md3-toon render --transparent) keeps alpha 0.
+    const background = new Color(bg === 'transparent' ? 0xffffff : bg);
+    this.scene.background = bg === 'transparent' ? null : background;
+    this.renderer.setClearColor(0x000000, bg === 'transparent' ? 0 : 1);
+    document.body.style.background =
+      bg === 'transparent' ? 'transparent' : `#${bg.toString(16).padStart(6, '0')}`;
+    document.documentElement.style.background = bg === 'transparent' ? 'transparent' : '';
     // Text over the view stays readable on a light background.
     const { r, g, b } = background;
     document.body.dataset.theme = 0.2126 * r + 0.7152 * g + 0.0722 * b > 0.35 ? 'light' : 'dark';

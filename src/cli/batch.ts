@@ -60,6 +60,8 @@ export interface BatchOptions {
   height: number;
   /** A progress line per item on stderr (a terminal). */
   progress: boolean;
+  /** PNGs keep the page's alpha (background=transparent): no page background under them. */
+  transparent?: boolean;
 }
 
 type Hooked = {
@@ -149,7 +151,7 @@ export async function runBatch(
       const { pick } = item;
       let fresh = false;
       if (!loaded || pick === undefined) {
-        shot = await capture(session.page, url, kind);
+        shot = await capture(session.page, url, kind, undefined, options.transparent);
         loaded = typeof shot !== 'string';
         fresh = loaded;
         if (loaded) diagnostics = await shownDiagnostics(session);
@@ -176,7 +178,7 @@ export async function runBatch(
             return firstLine(error).replace(/^page\.evaluate: (Error: )?/, '');
           }
         };
-        shot = await capture(session.page, show, kind);
+        shot = await capture(session.page, show, kind, undefined, options.transparent);
       }
       const fail = (error: string) =>
         say({ ...base, ok: false, error, ms: performance.now() - t0, diagnostics });

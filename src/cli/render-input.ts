@@ -7,8 +7,10 @@ import { basename } from 'node:path';
 import { catalogue } from '../formats/catalogue.js';
 import { messageOf } from '../formats/error.js';
 import { parseMD3 } from '../formats/md3/read.js';
+import { barrelPath } from '../formats/weapon.js';
 import {
   budgetOf,
+  parseWeapon,
   readSettings,
   SETTINGS,
   type SettingKey,
@@ -42,6 +44,7 @@ const PLAYER_SETTINGS: ReadonlySet<SettingKey> = new Set([
   'torsoAnimation',
   'time',
   'lod',
+  'weapon',
 ]);
 /** The settings that name an animation, checked against the player's animation.cfg. */
 const ANIMATION_SETTINGS: ReadonlySet<SettingKey> = new Set(['legsAnimation', 'torsoAnimation']);
@@ -60,6 +63,32 @@ export interface ReadInput {
   name: string;
   /** The files and packs the content came from. */
   sources: readonly string[];
+}
+
+/**
+ * The files `--weapon` needs (its model, its barrel's, their images), read from the stack and
+ * checked here; none without the flag.
+ * @throws Error (one line) for a weapon the content does not have; its MD3Error for a broken one
+ */
+async function weaponFiles(
+  stack: Awaited<ReturnType<typeof openStack>>,
+  values: FlagValues,
+  largeModels: boolean,
+): Promise<string[]> {
+  const given = values.weapon;
+  if (typeof given !== 'string') return [];
+  const path = parseWeapon(given);
+  if (path === undefined) return [];
+  if (!stack.vfs.has(path)) {
+    throw new Error(
+      `--weapon ${given}: the content has no ${path} (give the pack that holds it with --pak)`,
+    );
+  }
+  parseMD3(await stack.vfs.read(path), { file: path, largeModels });
+  const files = await neededFiles(stack, { model: path });
+  const barrel = barrelPath(path);
+  if (stack.vfs.has(barrel)) files.push(...(await neededFiles(stack, { model: barrel })));
+  return files;
 }
 
 /** The budget the flags give (checked already by settingsQuery). */
@@ -124,6 +153,7 @@ export async function readInput(
     : 'player' in pick
       ? `rendering models/players/${pick.player} (its first player)`
       : `rendering ${pick.model} (its first model; it has no players)`;
+  let weapon: string[] = [];
   if ('model' in pick) {
     playerFlags(pick.model);
     parseMD3(await stack.vfs.read(pick.model), {
@@ -131,6 +161,7 @@ export async function readInput(
       largeModels: budget.largeModels,
     });
   } else {
+    weapon = await weaponFiles(stack, values, budget.largeModels);
     const player = await readPlayer(stack, pick.player, skin);
     for (const [flag, key] of SETTING_FLAGS) {
       if (!ANIMATION_SETTINGS.has(key)) continue;
@@ -147,7 +178,10 @@ export async function readInput(
   const bytes =
     stack.single !== undefined && 'player' in pick
       ? stack.single
-      : await stackArchive(stack, await neededFiles(stack, pick));
+      : await stackArchive(
+          stack,
+          [...new Set([...(await neededFiles(stack, pick)), ...weapon])].sort(),
+        );
   const input: Input = new Map([[`${prefix}/archive.pk3`, async () => bytes]]);
   const query: Record<string, string> =
     'model' in pick
@@ -204,6 +238,9 @@ export async function readAll(
   const budget = flagBudget(values);
   const stack = await openStack([...paks, target.path], budget);
   const found = catalogue(stack.vfs);
+  // Every player holds it: a weapon the content lacks fails the whole content, at once.
+  const weapon =
+    found.players.length > 0 ? await weaponFiles(stack, values, budget.largeModels) : [];
   const items: PlannedItem[] = [];
   const good: StackPick[] = [];
   const players = stack.folderPlayer
@@ -258,7 +295,7 @@ export async function readAll(
   }
   let bytes = stack.single;
   if (bytes === undefined) {
-    const files = new Set<string>();
+    const files = new Set<string>(weapon);
     for (const pick of good) for (const f of await neededFiles(stack, pick)) files.add(f);
     bytes = await stackArchive(stack, [...files].sort());
   }

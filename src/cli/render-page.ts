@@ -128,7 +128,9 @@ export async function coverage(page: Page, png: Buffer): Promise<number> {
     const d = context.getImageData(0, 0, bitmap.width, bitmap.height).data;
     let differ = 0;
     for (let i = 0; i < d.length; i += 4) {
-      if (Math.abs(d[i] - d[0]) + Math.abs(d[i + 1] - d[1]) + Math.abs(d[i + 2] - d[2]) > 24) {
+      const rgb = Math.abs(d[i] - d[0]) + Math.abs(d[i + 1] - d[1]) + Math.abs(d[i + 2] - d[2]);
+      // Alpha too: on a transparent background the black outline differs only in alpha.
+      if (rgb + Math.abs(d[i + 3] - d[3]) > 24) {
         differ++;
       }
     }
@@ -166,12 +168,14 @@ const READY_TIMEOUT_MS = 120_000;
  * resolves with a failure's line or undefined) screenshotted once it is ready (`body[data-status=ready]`), or why not, as
  * one line: the page's own error, or the page crashed, the browser closed, or it took over
  * `timeout` ms. Any page of any browser: it throws for nothing the page or the browser does.
+ * `transparent`: the PNG keeps the page's alpha (no page background under it).
  */
 export async function capture(
   page: Page,
   url: string | (() => Promise<string | undefined>),
   kind: 'png' | 'svg' = 'png',
   timeout = READY_TIMEOUT_MS,
+  transparent = false,
 ): Promise<Buffer | string> {
   let crashed = false;
   // Raced with the page's end: a call on a page whose browser went away can wait forever.
@@ -209,7 +213,9 @@ export async function capture(
       );
       return text ? Buffer.from(text) : 'the page has no SVG export';
     }
-    return await page.locator('#view').screenshot();
+    // Transparent: the canvas's alpha kept (Chromium composites its premultiplied pixels over
+    // no page background and writes the PNG's colours unpremultiplied).
+    return await page.locator('#view').screenshot({ omitBackground: transparent });
   };
   const failed = async (error: unknown): Promise<string> => {
     // A navigation the crash aborted fails before Playwright tells of the crash: said as the crash.

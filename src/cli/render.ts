@@ -9,7 +9,9 @@ import { access, constants, stat, writeFile } from 'node:fs/promises';
 import { dirname, extname, join, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 import { messageOf } from '../formats/error.js';
-import { readSettings, SETTINGS, type SettingKey } from '../view/settings.js';
+import { isPresetName, PRESET_EXPECTED } from '../view/presets.js';
+import { presetsHelp } from '../view/presets-docs.js';
+import { PRESET_PARAMETER, readSettings, SETTINGS, type SettingKey } from '../view/settings.js';
 import { settingsHelp, wrap } from '../view/settings-docs.js';
 import { type BatchGroup, type ItemResult, runBatch } from './batch.js';
 import { CHROMIUM_PATH } from './chromium.js';
@@ -61,9 +63,12 @@ export const RENDER_USAGE = `Usage: md3-toon render [--pak PACK]... <model> --ou
   --report FILE.json            per picture: the files it came from, render time, diagnostics,
                                 missing textures and skins; and a summary of it on stderr
   --width N --height N          image size in pixels (default 512 x 512)
+  --preset NAME                 a look (below) as the base: the settings flags given override it
+  --transparent                 --background transparent: a PNG with alpha 0 where nothing is drawn
   -h, --help                    print this help
 Drawing settings (the page's URL parameters and <md3-viewer>'s attributes of the same names):
-${settingsHelp()}${wrap(`Older names still accepted: ${CLI_SETTINGS.flatMap((k) => SETTINGS[k].flagAliases.map((a) => `--${a} (--${SETTINGS[k].name})`)).join(', ')}.`, '', 0, 100).join('\n')}
+${settingsHelp()}Presets (--preset NAME; the page's preset=NAME):
+${presetsHelp()}${wrap(`Older names still accepted: ${CLI_SETTINGS.flatMap((k) => SETTINGS[k].flagAliases.map((a) => `--${a} (--${SETTINGS[k].name})`)).join(', ')}.`, '', 0, 100).join('\n')}
 A picture that fails is said in one line and the others go on; the exit code is then 1.
 Output paths are checked before any browser starts (exit code 2). On a terminal, a progress
 line per picture on stderr. Chromium: /usr/bin/chromium, or CHROMIUM_PATH.
@@ -76,6 +81,7 @@ const STRING_OPTIONS = [
   'report',
   'width',
   'height',
+  PRESET_PARAMETER,
   ...SETTING_FLAGS.keys(),
 ] as const;
 
@@ -109,6 +115,8 @@ export function settingsQuery(
       },
     },
   );
+  const preset = values[PRESET_PARAMETER];
+  if (typeof preset === 'string') query.set(PRESET_PARAMETER, preset.trim());
   for (const [key, flag] of given) query.set(SETTINGS[key].name, values[flag] as string);
   return query;
 }
@@ -171,7 +179,17 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     io.stdout(RENDER_USAGE);
     return EXIT_OK;
   }
-  const { pak, all, models, skins, 'out-dir': outDir, report, ...flags } = values;
+  const { pak, all, models, skins, 'out-dir': outDir, report, transparent, ...given } = values;
+  const preset = given[PRESET_PARAMETER];
+  if (preset !== undefined && !isPresetName(preset.trim())) {
+    throw new UsageError(`render: --preset ${JSON.stringify(preset)}: expected ${PRESET_EXPECTED}`);
+  }
+  if (transparent && given.background !== undefined) {
+    throw new UsageError(
+      'render: --transparent is --background transparent: give one of them, not both',
+    );
+  }
+  const flags = transparent ? { ...given, background: 'transparent' } : given;
   const paks = pak ?? [];
   if (positionals.length === 0) {
     throw new UsageError(`render: give a model${all ? ' (a .pk3 or game folder with --all)' : ''}`);
@@ -377,6 +395,9 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     const results = await runBatch(session, groups, io, {
       width,
       height,
+      transparent:
+        readSettings((n) => query.get(n), { face: 'url', warn: () => {} }).background ===
+        'transparent',
       progress: io.progress === true,
     });
     return finish(results, session.timings);
@@ -393,11 +414,13 @@ function parseRenderArgs(args: string[]) {
       pak: { type: 'string', multiple: true },
       all: { type: 'boolean' },
       models: { type: 'boolean' },
+      transparent: { type: 'boolean' },
       help: { type: 'boolean', short: 'h' },
     } as Record<(typeof STRING_OPTIONS)[number], { type: 'string' }> & {
       pak: { type: 'string'; multiple: true };
       all: { type: 'boolean' };
       models: { type: 'boolean' };
+      transparent: { type: 'boolean' };
       help: { type: 'boolean'; short: 'h' };
     },
   });

@@ -34,6 +34,8 @@ export interface ContentDiagnostic {
     | 'BAD_ANIMATION_CFG'
     | 'BAD_LOD'
     | 'MISSING_TAG'
+    /** A player's weapon (the weapon setting) or its barrel that does not load. */
+    | 'BAD_WEAPON'
     | 'SHADER_SCRIPT';
   /** The file (or `file: surface`) concerned. */
   where: string;

@@ -29,6 +29,7 @@ import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
 import { parseSkin, type Skin } from '../formats/skin.js';
 import type { VirtualFS } from '../formats/vfs.js';
+import { barrelPath } from '../formats/weapon.js';
 import { tagIndex } from '../geometry/tags.js';
 import { createAnimationClips } from './clips.js';
 import type { ContentCache, ContentDiagnostic } from './content.js';
@@ -547,4 +548,47 @@ export async function loadModel(
   const object = new MD3Object(model, { ...options, look: (s) => looks.get(s.name) });
   object.name = path;
   return { object, diagnostics };
+}
+
+/** A weapon as a player holds it; see {@link loadWeapon}. */
+export interface LoadedWeapon extends LoadedModel {
+  /** Its `NAME_barrel.md3`, on its `tag_barrel`, when the content has one. */
+  barrel?: MD3Object;
+}
+
+/**
+ * Loads a weapon model of the content as cgame builds it for a player (CG_AddPlayerWeapon):
+ * the weapon itself and, when the content has its `NAME_barrel.md3`, the barrel on the
+ * weapon's `tag_barrel` (at the weapon's origin, with a diagnostic, when it has no such tag; a
+ * barrel that does not load is a diagnostic too). Hold it with {@link MD3Player.attachToTag}
+ * (`tag_weapon`): it then follows the torso's animation.
+ *
+ * @throws what {@link loadModel} throws for the weapon itself (a missing file, a broken MD3)
+ */
+export async function loadWeapon(
+  content: ContentCache,
+  path: string,
+  options: Omit<MD3ObjectOptions, 'look'> = {},
+): Promise<LoadedWeapon> {
+  const weapon = await loadModel(content, path, options);
+  const barrelFile = barrelPath(path);
+  if (!content.vfs.has(barrelFile)) return weapon;
+  try {
+    const barrel = await loadModel(content, barrelFile, options);
+    weapon.diagnostics.push(...barrel.diagnostics);
+    const tag = weapon.object.tags.get('tag_barrel');
+    if (!tag) {
+      weapon.diagnostics.push({
+        code: 'MISSING_TAG',
+        where: path,
+        message: `${path}: no tag_barrel; its barrel stays at the weapon's origin`,
+      });
+    }
+    (tag ?? weapon.object).add(barrel.object);
+    return { ...weapon, barrel: barrel.object };
+  } catch (error) {
+    if (!(error instanceof MD3ToonError)) throw error;
+    weapon.diagnostics.push({ code: 'BAD_WEAPON', where: barrelFile, message: messageOf(error) });
+    return weapon;
+  }
 }

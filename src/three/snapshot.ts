@@ -66,6 +66,19 @@ export function withAspect<T>(camera: Camera, aspect: number, body: () => T): T 
 }
 
 /**
+ * RGBA drawn over transparent black holds colour times alpha (the blending and the multisample
+ * resolve both weigh colour by coverage), while ImageData and PNG want colour alone: divided
+ * back, so that an antialiased edge keeps its colour instead of darkening towards black.
+ */
+export function unpremultiply(pixels: Uint8Array | Uint8ClampedArray): void {
+  for (let i = 0; i < pixels.length; i += 4) {
+    const a = pixels[i + 3];
+    if (a === 0 || a === 255) continue;
+    for (let c = i; c < i + 3; c++) pixels[c] = Math.min(255, Math.round((pixels[c] * 255) / a));
+  }
+}
+
+/**
  * Draws `scene` from `camera` into a `width` x `height` multisampled target and encodes it.
  * The camera's aspect is the picture's while it draws, then restored, as are the renderer's
  * target and clear colour and the scene's background.
@@ -98,6 +111,7 @@ export async function renderToBlob(
     renderer.render(scene, camera);
     const pixels = new Uint8Array(w * h * 4);
     renderer.readRenderTargetPixels(target, 0, 0, w, h, pixels);
+    if (transparent) unpremultiply(pixels);
     const out = new OffscreenCanvas(w, h);
     const context = out.getContext('2d');
     if (!context) throw new Error('snapshot: no 2D canvas context');

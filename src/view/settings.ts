@@ -12,6 +12,8 @@
  */
 
 import { BUDGET_DEFAULTS, type BudgetLimits } from '../formats/budget.js';
+import { weaponPath } from '../formats/weapon.js';
+import { PRESET_EXPECTED, presetSettings } from './presets.js';
 import {
   animation,
   choice,
@@ -26,6 +28,7 @@ import {
   optionalNumber,
   type PropertyKind,
   type PropertyType,
+  parseHexColor,
   parseList,
   type Setting,
   setting,
@@ -66,6 +69,18 @@ function isSitePath(text: string): boolean {
   } catch {
     return false;
   }
+}
+
+/**
+ * A `weapon` value as the model's path in the content: `NAME` (letters, digits, `_`, `-`) is
+ * Quake 3's `models/weapons2/NAME/NAME.md3`; a path ending in `.md3` (relative, `/` or `\`,
+ * no `..`) is taken as it is, lower-cased as the content's paths are.
+ */
+export function parseWeapon(text: string): string | undefined {
+  const t = text.trim().toLowerCase().replace(/\\/g, '/');
+  if (/^[a-z0-9_-]{1,64}$/.test(t)) return weaponPath(t);
+  if (!/^[a-z0-9_.-]+(\/[a-z0-9_.-]+)*\.md3$/.test(t) || t.length > 256) return undefined;
+  return t.split('/').some((part) => part === '..' || part === '.') ? undefined : t;
 }
 
 /**
@@ -300,13 +315,23 @@ export const SETTINGS = {
     expected: 'degrees from 1 to 179, such as 30',
     doc: "the camera's vertical field of view in degrees (<md3-viewer> has model-viewer's field-of-view attribute: 30deg, auto)",
   }),
-  /** Background colour, 0xrrggbb. */
-  background: color(0x20242c, {
-    name: 'background',
-    faces: 'url+cli',
-    apply: 'view',
-    doc: 'background colour',
-  }),
+  /** Background colour, 0xrrggbb, or `transparent` (alpha 0 where nothing is drawn). */
+  background: setting(
+    {
+      name: 'background',
+      faces: 'url+cli',
+      apply: 'view',
+      doc: 'background colour, or transparent (a PNG with alpha 0 where nothing is drawn; CLI --transparent)',
+    },
+    {
+      default: 0x20242c as number | 'transparent',
+      parse: (t) => (t.trim().toLowerCase() === 'transparent' ? 'transparent' : parseHexColor(t)),
+      expected: 'a hex colour such as 20242c or %23ff0, or transparent',
+      format: (v) => (v === 'transparent' ? v : v.toString(16).padStart(6, '0')),
+      metavar: 'RRGGBB|transparent',
+      property: 'string',
+    },
+  ),
   /**
    * What to show instead of the sample, a path on this site: one `.md3`, a `.pk3`, or a folder
    * ending in `/` (a player folder).
@@ -378,6 +403,26 @@ export const SETTINGS = {
       property: 'string',
     },
   ),
+  /**
+   * Player: a weapon on the torso's `tag_weapon`, as the game holds it (its `NAME_barrel.md3`
+   * on its `tag_barrel` when the content has one): a model of the content, or a short name
+   * `NAME` for `models/weapons2/NAME/NAME.md3`.
+   */
+  weapon: setting(
+    {
+      name: 'weapon',
+      doc: 'player: a weapon in the hand (on tag_weapon): NAME for models/weapons2/NAME/NAME.md3, or a .md3 path of the content',
+      metavar: 'NAME|PATH',
+    },
+    {
+      default: undefined as string | undefined,
+      parse: parseWeapon,
+      expected: 'a weapon name such as machinegun, or a .md3 path of the content',
+      format: (v) => v ?? '',
+      metavar: 'NAME|PATH',
+      property: 'string',
+    },
+  ),
   /** Bytes one content may download, in MiB (1..65536; 256). */
   maxDownload: numberIn({ min: 1, max: 65536 }, BUDGET_DEFAULTS.download / MiB, {
     name: 'max-download',
@@ -445,6 +490,12 @@ export const SETTINGS = {
 
 export type SettingKey = keyof typeof SETTINGS;
 
+/**
+ * The URL parameter and CLI flag naming a preset (presets.ts): its settings are the base the
+ * settings given override. Not a setting itself: nothing is drawn differently by its name.
+ */
+export const PRESET_PARAMETER = 'preset';
+
 type ValueOf<S> = S extends Setting<infer T, Faces, PropertyKind> ? T : never;
 
 /** Every setting's value, keyed by its camelCase name. */
@@ -508,7 +559,9 @@ export interface ReadOptions {
 
 /**
  * Reads settings by name with `get` (the last value given; legacy aliases where the name itself
- * is absent). Missing and invalid values take their defaults; an invalid one warns.
+ * is absent). Missing and invalid values take their defaults; an invalid one warns. On the URL
+ * and CLI faces, `get('preset')` names a preset (presets.ts) whose settings replace the
+ * defaults; an unknown one warns.
  */
 export function readSettings(
   get: (name: string) => string | null | undefined,
@@ -516,7 +569,18 @@ export function readSettings(
 ): Settings {
   const warn = options.warn ?? ((m) => console.warn(m));
   const face = options.face ?? 'url';
-  const settings = defaultSettings(options.defaults);
+  // A preset (the page's preset=, the CLI's --preset) is the base the values given override.
+  const presetText = face === 'element' ? undefined : get(PRESET_PARAMETER);
+  let preset: Partial<Settings> | undefined;
+  if (presetText !== null && presetText !== undefined) {
+    preset = presetSettings(presetText);
+    if (!preset) {
+      warn(
+        `md3-toon: ${PRESET_PARAMETER}=${JSON.stringify(presetText)} ignored: expected ${PRESET_EXPECTED}`,
+      );
+    }
+  }
+  const settings = defaultSettings({ ...options.defaults, ...preset });
   const out = settings as Record<SettingKey, unknown>;
   for (const key of settingsFor(face)) {
     const s = settingOf(key);
@@ -549,9 +613,10 @@ export function readSettings(
 }
 
 /** Every name the URL reads (settings and their aliases). */
-export const URL_NAMES: ReadonlySet<string> = new Set(
-  settingsFor('url').flatMap((k) => [SETTINGS[k].name, ...SETTINGS[k].urlAliases]),
-);
+export const URL_NAMES: ReadonlySet<string> = new Set([
+  ...settingsFor('url').flatMap((k) => [SETTINGS[k].name, ...SETTINGS[k].urlAliases]),
+  PRESET_PARAMETER,
+]);
 
 /**
  * The page's settings from a query string (`?a=1&b=2`, with or without `?`) or URLSearchParams.

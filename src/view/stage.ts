@@ -24,7 +24,7 @@ import { loadSubdivisionKernel } from '../geometry/subdivide/index.js';
 import type { ContentCache, ContentDiagnostic } from '../three/content.js';
 import { MD3Object, type MD3ObjectOptions } from '../three/md3-object.js';
 import type { OutlineSVG } from '../three/outline-svg.js';
-import { loadModel, loadPlayer, type MD3Player } from '../three/player.js';
+import { loadModel, loadPlayer, loadWeapon, type MD3Player } from '../three/player.js';
 import { createDefaultSketchTexture } from '../three/sketch-texture.js';
 import { SETTING_DEFAULTS, type Settings } from './settings.js';
 
@@ -68,13 +68,29 @@ interface Shown {
  */
 function buildKey(p: Settings, options: Omit<MD3ObjectOptions, 'look'>): string {
   const { outline, normals } = options;
-  return JSON.stringify([outline, normals, p.skin, p.lod, p.legsAnimation, p.torsoAnimation]);
+  return JSON.stringify([
+    outline,
+    normals,
+    p.skin,
+    p.lod,
+    p.legsAnimation,
+    p.torsoAnimation,
+    p.weapon,
+  ]);
 }
 
 /** A content source's textures freed, or handed back to whoever shares it. */
 function releaseContent(source: Extract<Source, { kind: 'content' }>): void {
   if (source.release) source.release();
   else void source.content.dispose();
+}
+
+/** Frees a weapon and what sits on its tags (its barrel). */
+function disposeWeapon(weapon: MD3Object): void {
+  weapon.removeFromParent();
+  weapon.traverse((o) => {
+    if (o instanceof MD3Object) o.dispose();
+  });
 }
 
 /** A neutral colour for a bare model's surfaces (no skin, so no textures to look for). */
@@ -295,11 +311,10 @@ export class Stage {
   async setWeapon(path: string | undefined): Promise<void> {
     const shown = this.shown;
     if (!shown?.player || this.source?.kind !== 'content') return;
-    shown.weapon?.removeFromParent();
-    shown.weapon?.dispose();
+    if (shown.weapon) disposeWeapon(shown.weapon);
     shown.weapon = undefined;
     if (!path) return;
-    const { object, diagnostics } = await loadModel(
+    const { object, diagnostics } = await loadWeapon(
       this.source.content,
       path,
       this.objectOptions(),
@@ -370,14 +385,43 @@ export class Stage {
         console.warn(`md3-toon: ${name} ignored: ${messageOf(error)}`);
       }
     }
+    const diagnostics = [...player.diagnostics];
+    const weapon = p.weapon
+      ? await this.#holdWeapon(source.content, player, p.weapon, options)
+      : undefined;
+    if (weapon) diagnostics.push(...weapon.diagnostics);
     return {
       root: player,
       objects: [],
       player,
-      diagnostics: [...player.diagnostics],
+      ...(weapon?.object ? { weapon: weapon.object } : {}),
+      diagnostics,
       label: `${player.name} (${player.skin})`,
       key,
     };
+  }
+
+  /**
+   * The `weapon` setting's model (and barrel) in the player's hand; one that does not load is
+   * a diagnostic, the player shown without it (as a bad setting never breaks the view).
+   */
+  async #holdWeapon(
+    content: ContentCache,
+    player: MD3Player,
+    path: string,
+    options: Omit<MD3ObjectOptions, 'look'>,
+  ): Promise<{ object?: MD3Object; diagnostics: ContentDiagnostic[] }> {
+    try {
+      const weapon = await loadWeapon(content, path, options);
+      player.attachToTag(weapon.object, 'tag_weapon');
+      return weapon;
+    } catch (error) {
+      return {
+        diagnostics: [
+          { code: 'BAD_WEAPON', where: path, message: `weapon ${path}: ${messageOf(error)}` },
+        ],
+      };
+    }
   }
 
   /** With interpolation off: the frame shown whole, not blended towards the next. */
@@ -485,7 +529,7 @@ export class Stage {
       this.scene.remove(this.shown.root);
       for (const o of this.shown.objects) o.dispose();
       this.shown.player?.dispose();
-      this.shown.weapon?.dispose();
+      if (this.shown.weapon) disposeWeapon(this.shown.weapon);
       this.shown = undefined;
     }
   }

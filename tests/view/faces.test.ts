@@ -61,6 +61,7 @@ const EXAMPLES: Record<SettingKey, string> = {
   torsoAnimation: 'TORSO_ATTACK',
   time: '1500',
   lod: 'auto',
+  weapon: 'machinegun',
   maxDownload: '512',
   maxInflated: '1024',
   maxTexturePixels: '64',

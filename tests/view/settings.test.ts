@@ -142,6 +142,20 @@ describe('parseSettings', () => {
     expect(warnings.join('\n')).toMatch(new RegExp(`${name}=`));
   });
 
+  it('takes a transparent background and a weapon by short name or path', () => {
+    expect(parse('background=transparent').params.background).toBe('transparent');
+    expect(parse('background=Transparent').params.background).toBe('transparent');
+    expect(parse('weapon=machinegun').params.weapon).toBe(
+      'models/weapons2/machinegun/machinegun.md3',
+    );
+    expect(parse('weapon=Models\\Weapons2\\Rail\\railgun.md3').params.weapon).toBe(
+      'models/weapons2/rail/railgun.md3',
+    );
+    expect(serializeSettings(parse('background=transparent&weapon=rail').params)).toBe(
+      'background=transparent&weapon=models%2Fweapons2%2Frail%2Frail.md3',
+    );
+  });
+
   it('accepts URLSearchParams, and takes the last of repeated values', () => {
     expect(parseSettings(new URLSearchParams('tones=4&tones=5'), { warn: () => {} }).tones).toBe(5);
   });
@@ -179,6 +193,12 @@ describe('parseSettings', () => {
     ['frame=-1', 'frame'],
     ['frame=NaN', 'frame'],
     ['background=%23gg0000', 'background'],
+    ['background=none', 'background'],
+    ['weapon=../x.md3', 'weapon'],
+    ['weapon=models/../x.md3', 'weapon'],
+    ['weapon=/models/x.md3', 'weapon'],
+    ['weapon=models/x.tga', 'weapon'],
+    ['weapon=a b', 'weapon'],
   ])('ignores %s with a warning', (query, name) => {
     const { params, warnings } = parse(query);
     expect(warnings).toHaveLength(1);
