@@ -194,11 +194,16 @@ export function createPanel(
   const model = gui.addFolder('Model');
   let skin = model.add(p, 'skin', [p.skin]).name('Skin').onChange(rebuild);
   model.add(p, 'lod', [0, 1, 2, 'auto']).name('LOD').onChange(rebuild);
-  const weapon = { path: '(none)' };
+  // The weapon setting (kept in the URL like the others): a new one builds the player again.
+  const weapon = { path: p.weapon ?? '(none)' };
+  const setWeapon = (v: string) => {
+    p.weapon = v === '(none)' ? undefined : v;
+    rebuild();
+  };
   let weaponControl = model
-    .add(weapon, 'path', ['(none)'])
+    .add(weapon, 'path', ['(none)', ...(p.weapon ? [p.weapon] : [])])
     .name('Weapon')
-    .onChange((v: string) => void viewer.setWeapon(v === '(none)' ? undefined : v));
+    .onChange(setWeapon);
   const debug = () => {
     viewer.applyDebug();
     redraw();
@@ -245,11 +250,12 @@ export function createPanel(
       for (const c of light.controllers) c.updateDisplay();
     },
     refresh(skins: string[] = [p.skin], models: string[] = []): void {
-      weapon.path = '(none)';
+      weapon.path = p.weapon ?? '(none)';
+      const held = p.weapon && !models.includes(p.weapon) ? [p.weapon] : [];
       weaponControl = weaponControl
-        .options(['(none)', ...models])
+        .options(['(none)', ...models, ...held])
         .name('Weapon')
-        .onChange((v: string) => void viewer.setWeapon(v === '(none)' ? undefined : v));
+        .onChange(setWeapon);
       skin = skin
         .options(skins.length > 0 ? skins : [p.skin])
         .name('Skin')
