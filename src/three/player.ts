@@ -149,6 +149,8 @@ export class MD3Player extends Object3D {
   readonly headMount = new Object3D();
   /** Upper's tag_weapon: attach a weapon here. */
   readonly weaponMount = new Object3D();
+  /** The sphere the outline's depth falloff runs over: the whole player's, its weapon too. */
+  readonly #depthSphere: Sphere;
   #legs: { name: AnimationName; start: number } = { name: DEFAULT_LEGS, start: 0 };
   #torso: { name: AnimationName; start: number } = { name: DEFAULT_TORSO, start: 0 };
   #time = 0;
@@ -187,6 +189,7 @@ export class MD3Player extends Object3D {
     // The outline's depth falloff runs over the whole player, not each part.
     this.updateMatrixWorld(true);
     const sphere = new Box3().setFromObject(this).getBoundingSphere(new Sphere());
+    this.#depthSphere = sphere;
     for (const model of [...models.lower, ...models.upper, ...models.head]) {
       model.setOutlineDepthBounds({ object: this, sphere });
     }
@@ -267,7 +270,10 @@ export class MD3Player extends Object3D {
     mount(this.weaponMount, upper, 'tag_weapon');
   }
 
-  /** Places `object` on a tag of the player (default tag_weapon, in the hand). */
+  /**
+   * Places `object` on a tag of the player (default tag_weapon, in the hand); its models'
+   * outlines thin with depth over the player's sphere, as the player's own do.
+   */
   attachToTag(object: Object3D, tag: 'tag_weapon' | 'tag_head' | 'tag_torso' = 'tag_weapon'): void {
     const mounts = {
       tag_weapon: this.weaponMount,
@@ -275,6 +281,10 @@ export class MD3Player extends Object3D {
       tag_torso: this.torsoMount,
     };
     mounts[tag].add(object);
+    object.traverse((o) => {
+      if (o instanceof MD3Object)
+        o.setOutlineDepthBounds({ object: this, sphere: this.#depthSphere });
+    });
   }
 
   /** The animations as three.js clips for AnimationMixer, per part (see createAnimationClips). */

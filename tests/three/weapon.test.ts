@@ -78,6 +78,10 @@ describe('loadWeapon on tag_weapon', () => {
     expect(at(barrel).y).toBeCloseTo(28, 4);
     expect(at(barrel).z).toBeCloseTo(7 + d, 4);
     closeTo(barrel.matrixWorld, weapon.object.tags.get('tag_barrel')!.matrixWorld);
+    // Its outline thins with depth over the player, as the player's own parts' do.
+    for (const o of [weapon.object, barrel]) {
+      expect(o.surfaces[0].outline?.depthBounds.object).toBe(player);
+    }
     player.dispose();
   });
 
