@@ -70,15 +70,12 @@ beforeAll(async () => {
     .filter(([name]) => name !== 'background')
     .flatMap(([name, value]) => [`--${name}`, value]);
   const weapon = ['--pak', weaponPack, TARGET, '--weapon', 'zap'];
-  thumbnail = await render(
-    [...weapon, '--preset', 'thumbnail', '--transparent'],
-    join(dir, 'thumb.png'),
-  );
-  spelled = await render(
-    [...weapon, ...flags, '--background', 'transparent'],
-    join(dir, 'spelled.png'),
-  );
-  bare = await render([TARGET], join(dir, 'bare.png'));
+  // At once: each waits on its browser's start much of the time.
+  [thumbnail, spelled, bare] = await Promise.all([
+    render([...weapon, '--preset', 'thumbnail', '--transparent'], join(dir, 'thumb.png')),
+    render([...weapon, ...flags, '--background', 'transparent'], join(dir, 'spelled.png')),
+    render([TARGET], join(dir, 'bare.png')),
+  ]);
 }, 240_000);
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
 
