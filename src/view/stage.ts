@@ -63,8 +63,8 @@ interface Shown {
 
 /**
  * What only a new build can change: the geometry's normals, the outline's edges, the skin, the
- * LOD and the animations started. Settings outside it (mode, tones, light, strokes) restyle
- * what is shown in place.
+ * LOD, the animations started and the weapon held. Settings outside it (mode, tones, light,
+ * strokes) restyle what is shown in place.
  */
 function buildKey(p: Settings, options: Omit<MD3ObjectOptions, 'look'>): string {
   const { outline, normals } = options;
