@@ -30,6 +30,7 @@ import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
 import { parseSkin, type Skin } from '../formats/skin.js';
 import type { VirtualFS } from '../formats/vfs.js';
+import { barrelPath } from '../formats/weapon.js';
 import { createAnimationClips } from './clips.js';
 import type { ContentCache, ContentDiagnostic } from './content.js';
 import { MD3Object, type MD3ObjectOptions, type MD3StyleOptions } from './md3-object.js';
@@ -148,6 +149,8 @@ export class MD3Player extends Object3D {
   readonly headMount = new Object3D();
   /** Upper's tag_weapon: attach a weapon here. */
   readonly weaponMount = new Object3D();
+  /** The sphere the outline's depth falloff runs over: the whole player's, its weapon too. */
+  readonly #depthSphere: Sphere;
   #legs: { name: AnimationName; start: number } = { name: DEFAULT_LEGS, start: 0 };
   #torso: { name: AnimationName; start: number } = { name: DEFAULT_TORSO, start: 0 };
   #time = 0;
@@ -186,6 +189,7 @@ export class MD3Player extends Object3D {
     // The outline's depth falloff runs over the whole player, not each part.
     this.updateMatrixWorld(true);
     const sphere = new Box3().setFromObject(this).getBoundingSphere(new Sphere());
+    this.#depthSphere = sphere;
     for (const model of [...models.lower, ...models.upper, ...models.head]) {
       model.setOutlineDepthBounds({ object: this, sphere });
     }
@@ -266,7 +270,10 @@ export class MD3Player extends Object3D {
     mount(this.weaponMount, upper, 'tag_weapon');
   }
 
-  /** Places `object` on a tag of the player (default tag_weapon, in the hand). */
+  /**
+   * Places `object` on a tag of the player (default tag_weapon, in the hand); its models'
+   * outlines thin with depth over the player's sphere, as the player's own do.
+   */
   attachToTag(object: Object3D, tag: 'tag_weapon' | 'tag_head' | 'tag_torso' = 'tag_weapon'): void {
     const mounts = {
       tag_weapon: this.weaponMount,
@@ -274,6 +281,10 @@ export class MD3Player extends Object3D {
       tag_torso: this.torsoMount,
     };
     mounts[tag].add(object);
+    object.traverse((o) => {
+      if (o instanceof MD3Object)
+        o.setOutlineDepthBounds({ object: this, sphere: this.#depthSphere });
+    });
   }
 
   /** The animations as three.js clips for AnimationMixer, per part (see createAnimationClips). */
@@ -536,4 +547,47 @@ export async function loadModel(
   const object = new MD3Object(model, { ...options, look: (s) => looks.get(s.name) });
   object.name = path;
   return { object, diagnostics };
+}
+
+/** A weapon as a player holds it; see {@link loadWeapon}. */
+export interface LoadedWeapon extends LoadedModel {
+  /** Its `NAME_barrel.md3`, on its `tag_barrel`, when the content has one. */
+  barrel?: MD3Object;
+}
+
+/**
+ * Loads a weapon model of the content as cgame builds it for a player (CG_AddPlayerWeapon):
+ * the weapon itself and, when the content has its `NAME_barrel.md3`, the barrel on the
+ * weapon's `tag_barrel` (at the weapon's origin, with a diagnostic, when it has no such tag; a
+ * barrel that does not load is a diagnostic too). Hold it with {@link MD3Player.attachToTag}
+ * (`tag_weapon`): it then follows the torso's animation.
+ *
+ * @throws what {@link loadModel} throws for the weapon itself (a missing file, a broken MD3)
+ */
+export async function loadWeapon(
+  content: ContentCache,
+  path: string,
+  options: Omit<MD3ObjectOptions, 'look'> = {},
+): Promise<LoadedWeapon> {
+  const weapon = await loadModel(content, path, options);
+  const barrelFile = barrelPath(path);
+  if (!content.vfs.has(barrelFile)) return weapon;
+  try {
+    const barrel = await loadModel(content, barrelFile, options);
+    weapon.diagnostics.push(...barrel.diagnostics);
+    const tag = weapon.object.tags.get('tag_barrel');
+    if (!tag) {
+      weapon.diagnostics.push({
+        code: 'MISSING_TAG',
+        where: path,
+        message: `${path}: no tag_barrel; its barrel stays at the weapon's origin`,
+      });
+    }
+    (tag ?? weapon.object).add(barrel.object);
+    return { ...weapon, barrel: barrel.object };
+  } catch (error) {
+    if (!(error instanceof MD3ToonError)) throw error;
+    weapon.diagnostics.push({ code: 'BAD_WEAPON', where: barrelFile, message: messageOf(error) });
+    return weapon;
+  }
 }
