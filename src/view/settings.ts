@@ -295,11 +295,51 @@ export const SETTINGS = {
   /** Vertical field of view of the camera, in degrees. */
   fieldOfView: numberIn({ min: 1, max: 179 }, 40, {
     name: 'field-of-view',
+    flagAliases: ['fov'],
     faces: 'url+cli',
     apply: 'view',
     expected: 'degrees from 1 to 179, such as 30',
     doc: "the camera's vertical field of view in degrees (<md3-viewer> has model-viewer's field-of-view attribute: 30deg, auto)",
   }),
+  /**
+   * The camera's bearing around the model's up axis in degrees: 0 in front of it, 90 at its
+   * left side, 180 behind. Undefined: the usual three-quarter view (about 19.3).
+   */
+  yaw: optionalNumber(
+    { min: -3600, max: 3600 },
+    {
+      name: 'yaw',
+      faces: 'url+cli',
+      apply: 'view',
+      expected: 'degrees in [-3600, 3600], such as 45 (0: the front, 90: the left side)',
+      doc: "the camera's bearing around the model in degrees: 0 its front, 90 its left side, 180 its back (default: about 19.3, three-quarter)",
+    },
+  ),
+  /** The camera's height above the horizon in degrees, [-89, 89]. Undefined: about 8.1. */
+  pitch: optionalNumber(
+    { min: -89, max: 89 },
+    {
+      name: 'pitch',
+      faces: 'url+cli',
+      apply: 'view',
+      expected: 'degrees in [-89, 89], such as 30',
+      doc: 'the camera in degrees above the horizon (default: about 8.1)',
+    },
+  ),
+  /**
+   * The share of the picture's width and height left free on each side of the model's
+   * bounding box, [0, 0.45]. Undefined: the usual framing (1.6 times the box's diagonal away).
+   */
+  margin: optionalNumber(
+    { min: 0, max: 0.45 },
+    {
+      name: 'margin',
+      faces: 'url+cli',
+      apply: 'view',
+      expected: 'a share of the picture in [0, 0.45], such as 0.05',
+      doc: "fit the model's bounding box to the picture less this share on each side (default: the usual, looser framing)",
+    },
+  ),
   /** Background colour, 0xrrggbb. */
   background: color(0x20242c, {
     name: 'background',

@@ -26,6 +26,7 @@ import { MD3Object, type MD3ObjectOptions } from '../three/md3-object.js';
 import type { OutlineSVG } from '../three/outline-svg.js';
 import { loadModel, loadPlayer, type MD3Player } from '../three/player.js';
 import { createDefaultSketchTexture } from '../three/sketch-texture.js';
+import { defaultDistance, fitDistance, type ViewAngles, viewDirection } from './framing.js';
 import { SETTING_DEFAULTS, type Settings } from './settings.js';
 
 /** What the viewer shows, before it is built into three.js objects. */
@@ -221,19 +222,7 @@ export class Stage {
         void previous.content.dispose();
       }
     }
-    if (frame) {
-      // Framed on the first frame of the animation, whatever the time or `frame=`, so that the
-      // view is the same on every load.
-      const fixed = this.params.frame;
-      const time = this.time;
-      this.params.frame = undefined;
-      this.time = 0;
-      this.update(this.#last);
-      this.frame();
-      this.params.frame = fixed;
-      this.time = time;
-      this.update(this.#last);
-    }
+    if (frame) this.reframe();
   }
 
   /**
@@ -425,29 +414,72 @@ export class Stage {
   }
 
   /**
-   * Aims the camera at what is shown (or at `box`), at its first frame, from the same side
-   * every time. The camera's aspect must be the view's already.
+   * Aims the camera at what is shown (or at `box`), at its first frame, from the settings'
+   * `yaw` and `pitch` (default: the same side every time). With a `margin`, the box fits the
+   * picture less that margin; `fit` names more views the same distance must fit too (a
+   * turntable's, so that every view has one scale). The camera's aspect must be the view's
+   * already.
    */
-  frame(box?: Box3): void {
+  frame(box?: Box3, fit: readonly ViewAngles[] = []): void {
     if (!this.shown) return;
     this.shown.root.updateMatrixWorld(true);
     box ??= new Box3().setFromObject(this.shown.root);
     if (box.isEmpty()) return;
     const center = box.getCenter(new Vector3());
+    const { yaw, pitch, margin } = this.params;
     // Back off further in a portrait view (a phone), where the width is what limits.
     const size = box.getSize(new Vector3()).length() * Math.max(1, 1 / this.camera.aspect);
+    const lens = { fov: this.camera.fov, aspect: this.camera.aspect };
+    const distance =
+      margin === undefined
+        ? defaultDistance(box, this.camera.aspect)
+        : Math.max(
+            ...[{ yaw, pitch }, ...fit].map((v) =>
+              fitDistance(box, viewDirection(v), lens, margin),
+            ),
+          );
     this.target.copy(center);
-    this.framedDistance = size * 1.6;
-    this.camera.position
-      .copy(center)
-      .add(new Vector3(0.35, 0.15, 1).normalize().multiplyScalar(size * 1.6));
+    this.framedDistance = distance;
+    this.camera.position.copy(center).add(viewDirection({ yaw, pitch }).multiplyScalar(distance));
     this.camera.near = size / 100;
-    this.camera.far = size * 10;
+    this.camera.far = Math.max(size * 10, distance + size);
+    this.camera.lookAt(center);
     this.camera.updateProjectionMatrix();
     if (this.controls) {
       this.controls.target.copy(center);
       this.controls.update();
     }
+  }
+
+  /**
+   * Frames what is shown as {@link show} does: on the first frame of its animation, whatever
+   * the viewer's time or `frame` (a player's fixed `time` stays), so that the view is the same
+   * on every load; `box` (a function of the posed model) and `fit` as {@link frame} takes them.
+   */
+  reframe(box?: (shown: Object3D) => Box3, fit: readonly ViewAngles[] = []): void {
+    if (!this.shown) return;
+    const fixed = this.params.frame;
+    const time = this.time;
+    this.params.frame = undefined;
+    this.time = 0;
+    this.update(this.#last);
+    this.shown.root.updateMatrixWorld(true);
+    this.frame(box?.(this.shown.root), fit);
+    this.params.frame = fixed;
+    this.time = time;
+    this.update(this.#last);
+  }
+
+  /**
+   * Turns the camera to `angles` around the last framing's target, at its distance: another
+   * view of one framing (a turntable's cell), the scale unchanged.
+   */
+  aim(angles: ViewAngles): void {
+    this.camera.position
+      .copy(this.target)
+      .add(viewDirection(angles).multiplyScalar(this.framedDistance));
+    this.camera.lookAt(this.target);
+    this.controls?.update();
   }
 
   /** Counts for the information panel. */

@@ -45,7 +45,7 @@ describe('parseSettings', () => {
     const { params, warnings } = parse(
       '?tones=3&thresholds=0.2,0.6&shading=0.3&light=1,-2,0.5&lightSpace=view' +
         '&outline=silhouette&width=6&outlineColor=%23ff8000&crease=45&normals=computed' +
-        '&color=texture&frame=2.5&field-of-view=30&background=fff',
+        '&color=texture&frame=2.5&field-of-view=30&yaw=-45&pitch=30&margin=0.05&background=fff',
     );
     expect(warnings).toEqual([]);
     expect(params).toEqual({
@@ -69,6 +69,9 @@ describe('parseSettings', () => {
       color: 'texture',
       frame: 2.5,
       fieldOfView: 30,
+      yaw: -45,
+      pitch: 30,
+      margin: 0.05,
       background: 0xffffff,
       model: undefined,
       render: false,
