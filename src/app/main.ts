@@ -24,6 +24,16 @@ import { type Choice, Overlay } from './overlay.js';
 import { createPanel } from './panel.js';
 import { initialSettings, remember as rememberSettings } from './persist.js';
 import { type Source, Viewer } from './viewer.js';
+import {
+  type FramingRequest,
+  type SheetPicture,
+  type SheetRequest,
+  sheet,
+  showView,
+  type Timing,
+  timing,
+  type ViewRequest,
+} from './views.js';
 
 /** What the page shows when the URL names nothing: a player folder, walking and waving. */
 const SAMPLE = {
@@ -362,6 +372,12 @@ declare global {
       outlinePixels: () => { base64: string; width: number; height: number };
       /** Another player or model of the content shown, without reloading (the CLI's batches). */
       showPick: typeof showPick;
+      /** One view of what is shown, drawn in place (the CLI's --icon). */
+      showView: (view: ViewRequest, framing?: FramingRequest & { fit?: ViewRequest[] }) => void;
+      /** Many views of what is shown in one sheet (the CLI's --turntable and --animation). */
+      sheet: (request: SheetRequest) => Promise<SheetPicture>;
+      /** How the shown model's poses are timed (an animation's row of animation.cfg). */
+      timing: (animation?: string) => Timing;
     };
   }
 }
@@ -392,6 +408,9 @@ async function showPick(pick: {
 
 window.md3toon = {
   showPick,
+  showView: (view, framing) => showView(viewer, view, framing),
+  sheet: (request) => sheet(viewer, request),
+  timing: (animation) => timing(viewer, animation),
   renderer: viewer.renderer,
   viewer,
   project,

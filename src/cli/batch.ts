@@ -60,6 +60,11 @@ export interface BatchOptions {
   height: number;
   /** A progress line per item on stderr (a terminal). */
   progress: boolean;
+  /**
+   * Makes the item's files from what the page shows instead of writing its screenshot (a
+   * sprite sheet, an icon): the `wrote` lines, or the failure's line.
+   */
+  write?: (session: PageSession, item: BatchItem) => Promise<string[] | string>;
 }
 
 type Hooked = {
@@ -190,6 +195,16 @@ export async function runBatch(
             ? 'no outline in view: the SVG would be empty (is --outline none?)'
             : 'the rendered image is blank (nothing in view)',
         );
+        continue;
+      }
+      if (options.write) {
+        const wrote = await options.write(session, item);
+        if (typeof wrote === 'string') {
+          fail(wrote);
+          continue;
+        }
+        for (const line of wrote) io.stdout(`wrote ${line}\n`);
+        say({ ...base, ok: true, ms: performance.now() - t0, diagnostics });
         continue;
       }
       try {

@@ -29,6 +29,14 @@ import {
 import { CLI_SETTINGS, readAll, readInput, SETTING_FLAGS } from './render-input.js';
 import { APP_DIR, loadPlaywright, PageSession, type SessionTimings } from './render-page.js';
 import { buildReport, formatReportSummary } from './report.js';
+import {
+  animationFlags,
+  companions,
+  SHEET_STRING_OPTIONS,
+  SHEET_USAGE,
+  sheetMode,
+  writeSheet,
+} from './sheets.js';
 
 export {
   capture,
@@ -42,6 +50,7 @@ export {
 export const RENDER_USAGE = `Usage: md3-toon render [--pak PACK]... <model> --out file.png|file.svg [options]
        md3-toon render [--pak PACK]... <model>... --out-dir DIR [options]
        md3-toon render [--pak PACK]... <pk3 | game folder>... --all --out-dir DIR [options]
+       md3-toon render ... --turntable N | --animation NAME [--frames N] [--directions D] | --icon
   <model>: file.md3, archive.pk3:path.md3, or a player: archive.pk3:models/players/NAME
   or a models/players/NAME folder (legs, torso and head assembled on their tags);
   game-folder:path.md3 and game-folder:models/players/NAME from a game folder (baseoa/, a mod
@@ -60,8 +69,8 @@ export const RENDER_USAGE = `Usage: md3-toon render [--pak PACK]... <model> --ou
   --models                      with --all: every other model too, to DIR/its/path.png
   --report FILE.json            per picture: the files it came from, render time, diagnostics,
                                 missing textures and skins; and a summary of it on stderr
-  --width N --height N          image size in pixels (default 512 x 512)
-  -h, --help                    print this help
+  --width N --height N          image size in pixels (default 512 x 512); a sheet's cell size
+${SHEET_USAGE}  -h, --help                    print this help
 Drawing settings (the page's URL parameters and <md3-viewer>'s attributes of the same names):
 ${settingsHelp()}${wrap(`Older names still accepted: ${CLI_SETTINGS.flatMap((k) => SETTINGS[k].flagAliases.map((a) => `--${a} (--${SETTINGS[k].name})`)).join(', ')}.`, '', 0, 100).join('\n')}
 A picture that fails is said in one line and the others go on; the exit code is then 1.
@@ -76,6 +85,7 @@ const STRING_OPTIONS = [
   'report',
   'width',
   'height',
+  ...SHEET_STRING_OPTIONS,
   ...SETTING_FLAGS.keys(),
 ] as const;
 
@@ -171,7 +181,24 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     io.stdout(RENDER_USAGE);
     return EXIT_OK;
   }
-  const { pak, all, models, skins, 'out-dir': outDir, report, ...flags } = values;
+  const {
+    pak,
+    all,
+    models,
+    skins,
+    'out-dir': outDir,
+    report,
+    turntable: _turntable,
+    columns: _columns,
+    animation: _animation,
+    frames: _frames,
+    directions: _directions,
+    icon: _icon,
+    ...given
+  } = values;
+  const mode = sheetMode(values);
+  // A bake's animation is the legs' or the torso's setting: checked and served as those are.
+  const flags = { ...given, ...animationFlags(mode) };
   const paks = pak ?? [];
   if (positionals.length === 0) {
     throw new UsageError(`render: give a model${all ? ' (a .pk3 or game folder with --all)' : ''}`);
@@ -206,8 +233,9 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     ...(strokeFiles.length > 0 ? { strokes: strokePaths.join(',') } : {}),
   });
   query.set('render', '1');
-  const width = size(values.width, 'width', 512);
-  const height = size(values.height, 'height', 512);
+  // The game's icons are 64 x 64.
+  const width = size(values.width, 'width', mode?.kind === 'icon' ? 64 : 512);
+  const height = size(values.height, 'height', mode?.kind === 'icon' ? 64 : 512);
   const frame = query.has('frame') ? Number(query.get('frame')) : undefined;
   const line = (what: string, message: string) =>
     io.stderr(
@@ -226,6 +254,10 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   const problem =
     outDir !== undefined ? await outDirProblem(outDir) : await outFileProblem(values.out ?? '');
   if (problem) return failOutput(problem);
+  for (const companion of outDir === undefined ? companions(values.out ?? '', mode) : []) {
+    const beside = await outFileProblem(companion);
+    if (beside) return failOutput(beside);
+  }
   const reportProblem = report === undefined ? undefined : await outFileProblem(report, 'report');
   if (reportProblem) return failOutput(reportProblem);
   const t0 = performance.now();
@@ -378,6 +410,7 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
       width,
       height,
       progress: io.progress === true,
+      ...(mode ? { write: (s, item) => writeSheet(s, item, mode, { width, height }) } : {}),
     });
     return finish(results, session.timings);
   }
@@ -393,11 +426,13 @@ function parseRenderArgs(args: string[]) {
       pak: { type: 'string', multiple: true },
       all: { type: 'boolean' },
       models: { type: 'boolean' },
+      icon: { type: 'boolean' },
       help: { type: 'boolean', short: 'h' },
     } as Record<(typeof STRING_OPTIONS)[number], { type: 'string' }> & {
       pak: { type: 'string'; multiple: true };
       all: { type: 'boolean' };
       models: { type: 'boolean' };
+      icon: { type: 'boolean' };
       help: { type: 'boolean'; short: 'h' };
     },
   });

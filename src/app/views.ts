@@ -1,0 +1,193 @@
+/**
+ * The page's hooks for pictures of one model from many sides (`md3-toon render --turntable`,
+ * `--animation`, `--icon`): each view drawn in place, no reload, and a sheet of views composed
+ * here on an OffscreenCanvas, so that the command needs no PNG library. The CLI calls them
+ * through `window.md3toon`.
+ */
+import { Box3 } from 'three';
+import type { Settings } from '../view/settings.js';
+import type { Viewer } from './viewer.js';
+
+/** One view: the camera's angles (degrees) and the pose (a model's frame, a player's time). */
+export interface ViewRequest {
+  yaw?: number;
+  pitch?: number;
+  /** A model's frame (fractions blend). */
+  frame?: number;
+  /** A player's animation time in ms. */
+  time?: number;
+}
+
+/** How a set of views is framed. */
+export interface FramingRequest {
+  /** The margin to fit with, over the settings' own. */
+  margin?: number;
+  /** `head`: a player's head alone, framed on its bounds (an icon). */
+  only?: 'head';
+}
+
+/** A sheet of views: cells left to right, top to bottom, `columns` to a row. */
+export interface SheetRequest extends FramingRequest {
+  views: ViewRequest[];
+  columns: number;
+}
+
+/** A sheet drawn: the PNG and its RGBA pixels (rows top to bottom), base64. */
+export interface SheetPicture {
+  png: string;
+  rgba: string;
+  width: number;
+  height: number;
+  cellWidth: number;
+  cellHeight: number;
+}
+
+/** What the shown model's poses are timed by. */
+export type Timing =
+  | {
+      kind: 'player';
+      /** The animation's row of animation.cfg, if it has one. */
+      animation?: {
+        firstFrame: number;
+        numFrames: number;
+        loopFrames: number;
+        fps: number;
+        frameLerp: number;
+      };
+    }
+  | { kind: 'model'; frames: number };
+
+function base64(bytes: Uint8Array | Uint8ClampedArray): string {
+  let text = '';
+  for (let i = 0; i < bytes.length; i += 0x8000) {
+    text += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+  }
+  return btoa(text);
+}
+
+/** Shows or hides a player's legs and torso (and weapon): the head alone for an icon. */
+function headOnly(viewer: Viewer, only: boolean): void {
+  const shown = viewer.shown;
+  if (!shown?.player) {
+    if (only) throw new Error('an icon is of a player (its head): this is a model');
+    return;
+  }
+  const { lower, upper } = shown.player.parts;
+  lower.visible = !only;
+  upper.visible = !only;
+  if (shown.weapon) shown.weapon.visible = !only;
+}
+
+/**
+ * Frames what is shown for `views` (on the first frame of its animation, as on load): from the
+ * first view's angles, at a distance every view fits (with a margin), on the head's bounds for
+ * `only: 'head'`.
+ */
+function frameViews(viewer: Viewer, views: readonly ViewRequest[], framing: FramingRequest): void {
+  const params: Settings = viewer.params;
+  headOnly(viewer, framing.only === 'head');
+  if (framing.margin !== undefined) params.margin = framing.margin;
+  const first = views[0] ?? {};
+  params.yaw = first.yaw;
+  params.pitch = first.pitch;
+  const player = viewer.shown?.player;
+  const box =
+    framing.only === 'head' && player
+      ? () => new Box3().setFromObject(player.parts.head)
+      : undefined;
+  viewer.resize();
+  viewer.reframe(
+    box,
+    views.map((v) => ({ yaw: v.yaw, pitch: v.pitch })),
+  );
+}
+
+/** Poses what is shown for `view`, turns the camera to it and draws it. */
+function drawView(viewer: Viewer, view: ViewRequest): void {
+  const params = viewer.params;
+  viewer.aim({ yaw: view.yaw, pitch: view.pitch });
+  params.yaw = view.yaw;
+  params.pitch = view.pitch;
+  if (viewer.shown?.player) {
+    if (view.time !== undefined) params.time = view.time;
+  } else if (view.frame !== undefined) {
+    params.frame = view.frame;
+  }
+  viewer.update(performance.now());
+  viewer.render();
+}
+
+/**
+ * Shows one view of what is shown, framed as {@link sheet} frames its views (`fit`: the other
+ * views the framing must hold), and draws it.
+ */
+export function showView(
+  viewer: Viewer,
+  view: ViewRequest,
+  framing: FramingRequest & { fit?: ViewRequest[] } = {},
+): void {
+  frameViews(viewer, [view, ...(framing.fit ?? [])], framing);
+  drawView(viewer, view);
+}
+
+/**
+ * Draws every view of `request` into one sheet, each cell the canvas's size, and returns it.
+ * @throws when nothing is shown
+ */
+export async function sheet(viewer: Viewer, request: SheetRequest): Promise<SheetPicture> {
+  if (!viewer.shown) throw new Error('nothing is shown');
+  const params = viewer.params;
+  // The settings the views change, as they were: the next picture of a batch is framed by them.
+  const kept = {
+    yaw: params.yaw,
+    pitch: params.pitch,
+    margin: params.margin,
+    time: params.time,
+    frame: params.frame,
+  };
+  try {
+    return await drawSheet(viewer, request);
+  } finally {
+    Object.assign(params, kept);
+  }
+}
+
+async function drawSheet(viewer: Viewer, request: SheetRequest): Promise<SheetPicture> {
+  const canvas = viewer.renderer.domElement;
+  frameViews(viewer, request.views, request);
+  const { width: cellWidth, height: cellHeight } = canvas;
+  const columns = Math.max(1, request.columns);
+  const rows = Math.ceil(request.views.length / columns);
+  const out = new OffscreenCanvas(cellWidth * columns, cellHeight * rows);
+  const context = out.getContext('2d');
+  if (!context) throw new Error('no 2D canvas for the sheet');
+  for (const [i, view] of request.views.entries()) {
+    drawView(viewer, view);
+    // Read in the same task as the draw: the drawing buffer is still this view's.
+    context.drawImage(canvas, (i % columns) * cellWidth, Math.floor(i / columns) * cellHeight);
+  }
+  const blob = await out.convertToBlob({ type: 'image/png' });
+  const pixels = context.getImageData(0, 0, out.width, out.height).data;
+  return {
+    png: base64(new Uint8Array(await blob.arrayBuffer())),
+    rgba: base64(pixels),
+    width: out.width,
+    height: out.height,
+    cellWidth,
+    cellHeight,
+  };
+}
+
+/** How the shown model's poses are timed: a player's animation's row, or a model's frames. */
+export function timing(viewer: Viewer, animation?: string): Timing {
+  const shown = viewer.shown;
+  if (shown?.player) {
+    const row = animation
+      ? shown.player.animationConfig?.animations.find((a) => a.name === animation)
+      : undefined;
+    if (!row) return { kind: 'player' };
+    const { firstFrame, numFrames, loopFrames, fps, frameLerp } = row;
+    return { kind: 'player', animation: { firstFrame, numFrames, loopFrames, fps, frameLerp } };
+  }
+  return { kind: 'model', frames: viewer.info().frames };
+}
