@@ -5,8 +5,8 @@
  * and one page take every picture of the call (batch.ts).
  */
 import { existsSync } from 'node:fs';
-import { access, constants, stat, writeFile } from 'node:fs/promises';
-import { dirname, extname, join, resolve } from 'node:path';
+import { access, constants, readFile, stat, writeFile } from 'node:fs/promises';
+import { basename, dirname, extname, join, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 import { messageOf } from '../formats/error.js';
 import { readSettings, SETTINGS, type SettingKey } from '../view/settings.js';
@@ -26,6 +26,7 @@ import {
   UsageError,
   userMessage,
 } from './common.js';
+import { contactSheet } from './contact-sheet.js';
 import { CLI_SETTINGS, readAll, readInput, SETTING_FLAGS } from './render-input.js';
 import { APP_DIR, loadPlaywright, PageSession, type SessionTimings } from './render-page.js';
 import { buildReport, formatReportSummary } from './report.js';
@@ -67,6 +68,8 @@ export const RENDER_USAGE = `Usage: md3-toon render [--pak PACK]... <model> --ou
                                 DIR/NAME.png; the content read once, one page for all of them
   --skins default|all           with --all: each skin of each player, to DIR/NAME_SKIN.png
   --models                      with --all: every other model too, to DIR/its/path.png
+  --sheet FILE.png              with --out-dir: a contact sheet of every picture written, each
+                                named under it (a thumbnail sheet of a pack with --all)
   --report FILE.json            per picture: the files it came from, render time, diagnostics,
                                 missing textures and skins; and a summary of it on stderr
   --width N --height N          image size in pixels (default 512 x 512); a sheet's cell size
@@ -83,6 +86,7 @@ const STRING_OPTIONS = [
   'out-dir',
   'skins',
   'report',
+  'sheet',
   'width',
   'height',
   ...SHEET_STRING_OPTIONS,
@@ -188,6 +192,7 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     skins,
     'out-dir': outDir,
     report,
+    sheet: contact,
     turntable: _turntable,
     columns: _columns,
     animation: _animation,
@@ -213,6 +218,14 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     );
   }
   if (!batch && !values.out) throw new UsageError('render: --out file.png is required');
+  if (contact !== undefined) {
+    if (!batch)
+      throw new UsageError('render: --sheet gathers several pictures: give --out-dir DIR');
+    if (mode !== undefined && mode.kind !== 'icon') {
+      throw new UsageError('render: --sheet gathers pictures and icons, not sprite sheets');
+    }
+    if (!/\.png$/i.test(contact)) throw new UsageError('render: --sheet writes a .png: FILE.png');
+  }
   if (skins !== undefined && skins !== 'all' && skins !== 'default') {
     throw new UsageError(`render: --skins takes default or all, not "${skins}"`);
   }
@@ -260,6 +273,8 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   }
   const reportProblem = report === undefined ? undefined : await outFileProblem(report, 'report');
   if (reportProblem) return failOutput(reportProblem);
+  const sheetProblem = contact === undefined ? undefined : await outFileProblem(contact, 'sheet');
+  if (sheetProblem) return failOutput(sheetProblem);
   const t0 = performance.now();
   /** The browser and its page, or why not (one line). */
   const startSession = async (): Promise<PageSession | string> => {
@@ -293,6 +308,43 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   } finally {
     const session = await opened;
     if (session !== undefined && typeof session !== 'string') await session.close();
+  }
+
+  /** The batch's pictures gathered in one sheet (--sheet), said on stdout; false if it failed. */
+  async function writeContactSheet(
+    session: PageSession,
+    path: string,
+    results: readonly ItemResult[],
+  ): Promise<boolean> {
+    const pictures = [];
+    for (const r of results) {
+      if (!r.ok || !/\.png$/i.test(r.out)) continue;
+      try {
+        pictures.push({ png: await readFile(r.out), label: basename(r.out, extname(r.out)) });
+      } catch (error) {
+        line(r.out, `cannot read it back for --sheet: ${messageOf(error)}`);
+      }
+    }
+    // The pictures' own background (checked already by settingsQuery) between and under them.
+    const flagValues: Record<string, unknown> = flags;
+    const { background } = readSettings(
+      (name) => (typeof flagValues[name] === 'string' ? (flagValues[name] as string) : undefined),
+      { face: 'cli', warn: () => {} },
+    );
+    const drawn = await contactSheet(session, pictures, { background });
+    if (typeof drawn === 'string') {
+      line(path, drawn);
+      return false;
+    }
+    try {
+      await writeFile(path, drawn.png);
+    } catch (error) {
+      line(path, `cannot write --sheet: ${messageOf(error)}`);
+      return false;
+    }
+    const { width: w, height: h, columns, rows } = drawn.layout;
+    io.stdout(`wrote ${path} (${w}x${h}: ${pictures.length} pictures, ${columns} x ${rows})\n`);
+    return true;
   }
 
   async function renderItems(): Promise<number> {
@@ -363,6 +415,7 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     }
     if (!batch && unreadResults.length > 0) return EXIT_INPUT;
     const outs = new Map<string, string>();
+    if (contact !== undefined) outs.set(resolve(contact), '--sheet');
     for (const item of groups.flatMap((g) => g.items)) {
       const key = resolve(item.out);
       const other = outs.get(key);
@@ -412,6 +465,9 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
       progress: io.progress === true,
       ...(mode ? { write: (s, item) => writeSheet(s, item, mode, { width, height }) } : {}),
     });
+    if (contact !== undefined && !(await writeContactSheet(session, contact, results))) {
+      return EXIT_INPUT;
+    }
     return finish(results, session.timings);
   }
 }

@@ -17,6 +17,7 @@ import { OPENARENA_PK3, readOpenArenaPk3 } from '../utils/openarena.js';
 import { litTones, near, type RGB } from '../utils/player-tones.js';
 
 const SERGEI = `${OPENARENA_PK3}:models/players/sergei`;
+const MAJOR = `${OPENARENA_PK3}:models/players/major`;
 const CELL = 64;
 const VIEWS = 8;
 /** The single renders the bake's cells are compared with: direction k at yaw 45k. */
@@ -28,6 +29,7 @@ const at = (name: string) => join(dir, name);
 
 beforeAll(async () => {
   dir = mkdtempSync(join(tmpdir(), 'md3-toon-sheets-'));
+  mkdirSync(join(dir, 'icons'));
   const size = ['--width', String(CELL), '--height', String(CELL)];
   const jobs: [string, string[]][] = [
     ['turntable', [SERGEI, '--turntable', String(VIEWS), ...size, '--out', at('tt.png')]],
@@ -46,7 +48,7 @@ beforeAll(async () => {
         at('run.png'),
       ],
     ],
-    ['icon', [SERGEI, '--icon', '--out', at('icon.png')]],
+    ['icon', [SERGEI, MAJOR, '--icon', '--out-dir', at('icons'), '--sheet', at('icons.png')]],
     ...SINGLE.map((k): [string, string[]] => [
       `yaw${45 * k}`,
       [
@@ -208,8 +210,8 @@ describe('render --animation --directions', () => {
 describe('render --icon', () => {
   it("frames the player's head alone, tight, 64 x 64, in its own tones", async () => {
     const r = ran('icon');
-    expect(r.stdout).toContain(`wrote ${at('icon.png')} (64x64, the head)`);
-    const icon = png('icon.png');
+    expect(r.stdout).toContain(`wrote ${at('icons/sergei.png')} (64x64, the head)`);
+    const icon = png('icons/sergei.png');
     expect([icon.width, icon.height]).toEqual([64, 64]);
     const data = new Uint8Array(icon.data);
     const f = figure(data, 64);
@@ -231,6 +233,23 @@ describe('render --icon', () => {
   });
 });
 
+describe('render --sheet', () => {
+  it("gathers a batch's pictures in one sheet, each named under it", () => {
+    const r = ran('icon');
+    expect(r.stdout).toContain(`wrote ${at('icons.png')} (128x80: 2 pictures, 2 x 1)`);
+    const sheet = png('icons.png');
+    expect([sheet.width, sheet.height]).toEqual([128, 80]);
+    for (const [i, name] of ['sergei', 'major'].entries()) {
+      const picture = new Uint8Array(png(`icons/${name}.png`).data);
+      const cell = crop(sheet.data, sheet.width, i * 64, 0, 64, 64);
+      expect(differing(picture, cell, 2), name).toBe(0);
+      // Its label: light text on the pictures' dark background, in the strip under it.
+      const label = crop(sheet.data, sheet.width, i * 64, 64, 64, 16);
+      expect(figure(label, 64).share, `${name}'s label`).toBeGreaterThan(0.03);
+    }
+  });
+});
+
 describe('render sheet flags', () => {
   it('refuses flags that do not go together, in one line, exit code 2', async () => {
     mkdirSync(at('x.gif'), { recursive: true });
@@ -247,6 +266,11 @@ describe('render sheet flags', () => {
       [['--turntable', '4', '--out', at('x.png')], /--out .*x\.gif is a folder/],
       [['--yaw', 'left', '--out', at('x.png')], /--yaw "left": expected degrees/],
       [['--pitch', '90', '--out', at('x.png')], /--pitch "90": expected degrees in \[-89, 89\]/],
+      [['--sheet', at('s.png'), '--out', at('x.png')], /--sheet gathers several pictures/],
+      [
+        [MAJOR, '--turntable', '4', '--sheet', at('s.png'), '--out-dir', dir],
+        /--sheet gathers pictures and icons, not sprite sheets/,
+      ],
     ];
     for (const [args, pattern] of cases) {
       const r = await run('render', SERGEI, ...args);
@@ -268,6 +292,7 @@ describe('render sheet flags', () => {
       '--yaw',
       '--pitch',
       '--margin',
+      '--sheet FILE.png',
       '--fov (--field-of-view)',
     ]) {
       expect(r.stdout).toContain(flag);
