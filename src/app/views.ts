@@ -30,16 +30,20 @@ export interface FramingRequest {
 export interface SheetRequest extends FramingRequest {
   views: ViewRequest[];
   columns: number;
+  /** Also an animated GIF of the cells, each shown this many ms. */
+  gif?: { delay: number };
 }
 
-/** A sheet drawn: the PNG and its RGBA pixels (rows top to bottom), base64. */
+/** A sheet drawn: the PNG (and the GIF) base64, and the share of pixels not background. */
 export interface SheetPicture {
   png: string;
-  rgba: string;
+  gif?: string;
   width: number;
   height: number;
   cellWidth: number;
   cellHeight: number;
+  /** The share of the cells' pixels unlike the first (the background): 0 is a blank sheet. */
+  coverage: number;
 }
 
 /** What the shown model's poses are timed by. */
@@ -63,6 +67,30 @@ function base64(bytes: Uint8Array | Uint8ClampedArray): string {
     text += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
   }
   return btoa(text);
+}
+
+/** The share of the cells' pixels unlike the first pixel (the background). */
+function coverage(
+  rgba: Uint8ClampedArray,
+  width: number,
+  cell: { width: number; height: number; columns: number; count: number },
+): number {
+  let differ = 0;
+  for (let i = 0; i < cell.count; i++) {
+    const x0 = (i % cell.columns) * cell.width;
+    const y0 = Math.floor(i / cell.columns) * cell.height;
+    for (let y = y0; y < y0 + cell.height; y++) {
+      for (let x = x0; x < x0 + cell.width; x++) {
+        const p = (y * width + x) * 4;
+        const d =
+          Math.abs(rgba[p] - rgba[0]) +
+          Math.abs(rgba[p + 1] - rgba[1]) +
+          Math.abs(rgba[p + 2] - rgba[2]);
+        if (d > 24 || rgba[p + 3] !== rgba[3]) differ++;
+      }
+    }
+  }
+  return differ / Math.max(1, cell.count * cell.width * cell.height);
 }
 
 /** Shows or hides a player's legs and torso (and weapon): the head alone for an icon. */
@@ -168,13 +196,22 @@ async function drawSheet(viewer: Viewer, request: SheetRequest): Promise<SheetPi
   }
   const blob = await out.convertToBlob({ type: 'image/png' });
   const pixels = context.getImageData(0, 0, out.width, out.height).data;
+  const cell = { width: cellWidth, height: cellHeight, columns, count: request.views.length };
+  let gif: string | undefined;
+  if (request.gif) {
+    // A chunk of its own: only turntables load the encoder.
+    const { cellsOf, encodeGIF } = await import('./gif.js');
+    const frames = cellsOf(pixels, out.width, cell);
+    gif = base64(encodeGIF(frames, cellWidth, cellHeight, request.gif));
+  }
   return {
     png: base64(new Uint8Array(await blob.arrayBuffer())),
-    rgba: base64(pixels),
+    ...(gif !== undefined ? { gif } : {}),
     width: out.width,
     height: out.height,
     cellWidth,
     cellHeight,
+    coverage: coverage(pixels, out.width, cell),
   };
 }
 

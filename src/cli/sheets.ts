@@ -3,7 +3,8 @@
  * and a GIF of N views around it), `--animation NAME --frames N --directions D` (an animation
  * baked from D directions, rows the directions and columns the frames, with a JSON atlas) and
  * `--icon` (the head alone, framed tight). The page draws the views in place and composes the
- * sheet (src/app/views.ts); here the flags are read and the files written.
+ * sheet and its GIF (src/app/views.ts, src/app/gif.ts); here the flags are read and the files
+ * written.
  */
 import { mkdir, writeFile } from 'node:fs/promises';
 import { basename, dirname } from 'node:path';
@@ -12,7 +13,6 @@ import { DEFAULT_PITCH } from '../view/view-angles.js';
 import { type Atlas, buildAtlas, gridColumns, sampleTimes, yawsAround } from './atlas.js';
 import type { BatchItem } from './batch.js';
 import { UsageError } from './common.js';
-import { cellsOf, encodeGIF } from './gif.js';
 import { capture, firstLine, type PageSession } from './render-page.js';
 
 /** What a render call makes of each model, besides one picture. */
@@ -39,7 +39,8 @@ export const SHEET_STRING_OPTIONS = [
 
 /** The `--help` lines of the flags. */
 export const SHEET_USAGE = `  --turntable N                 N views around the model (yaw = --yaw, default 0, + 360k/N):
-                                one sprite sheet FILE.png and an animated FILE.gif beside it
+                                one sprite sheet FILE.png and an animated FILE.gif beside it;
+                                every view at one scale (with --margin, the one all views fit)
   --columns C                   with --turntable: C cells to a row (default: a near-square grid)
   --animation NAME              bake an animation.cfg animation: LEGS_* on the legs (the torso
                                 stands), TORSO_* on the torso (the legs idle), BOTH_* on both;
@@ -48,8 +49,9 @@ export const SHEET_USAGE = `  --turntable N                 N views around the m
   --frames N                    samples over the animation (default: each of its frames)
   --directions D                views around the model, 360/D degrees apart from --yaw (default
                                 8, the classic sprite; yaw 0 is the model's front)
-  --icon                        the player's head alone, facing the viewer, framed tight (as the
-                                game's icon_*.png); 64 x 64 unless --width/--height say
+  --icon                        the player's head alone, facing the viewer (--yaw 0), framed
+                                tight (--margin 0.04), as the game's icon_*.tga; 64 x 64 unless
+                                --width/--height say
 `;
 
 /** A sheet's side may not pass this (browsers' canvas limit, and a sane file). */
@@ -162,13 +164,15 @@ type Views = {
     sheet(request: {
       views: { yaw?: number; pitch?: number; time?: number; frame?: number }[];
       columns: number;
+      gif?: { delay: number };
     }): Promise<{
       png: string;
-      rgba: string;
+      gif?: string;
       width: number;
       height: number;
       cellWidth: number;
       cellHeight: number;
+      coverage: number;
     }>;
     timing(animation?: string):
       | {
@@ -192,38 +196,35 @@ function pageError(error: unknown): string {
   return firstLine(error).replace(/^page\.evaluate: (Error: )?/, '');
 }
 
-/** Draws `views` on the page into a sheet of `columns`, or says why not. */
-async function drawSheet(session: PageSession, views: ViewList, columns: number) {
+/**
+ * Draws `views` on the page into a sheet of `columns` (and a GIF of them, each `gif.delay` ms),
+ * or says why not: a blank sheet too.
+ */
+async function drawSheet(
+  session: PageSession,
+  views: ViewList,
+  columns: number,
+  gif?: { delay: number },
+) {
+  let sheet: Awaited<ReturnType<NonNullable<Views['md3toon']>['sheet']>>;
   try {
-    const sheet = await session.page.evaluate(
+    sheet = await session.page.evaluate(
       (request) => {
         const hooks = (window as unknown as Views).md3toon;
         if (!hooks) throw new Error('the page has no sheet hook');
         return hooks.sheet(request);
       },
-      { views, columns },
+      { views, columns, ...(gif ? { gif } : {}) },
     );
-    return {
-      ...sheet,
-      png: Buffer.from(sheet.png, 'base64'),
-      rgba: new Uint8Array(Buffer.from(sheet.rgba, 'base64')),
-    };
   } catch (error) {
     return pageError(error);
   }
-}
-
-/** The share of pixels that differ from the first (the background). */
-function coverageOf(rgba: Uint8Array): number {
-  let differ = 0;
-  for (let i = 0; i < rgba.length; i += 4) {
-    const d =
-      Math.abs(rgba[i] - rgba[0]) +
-      Math.abs(rgba[i + 1] - rgba[1]) +
-      Math.abs(rgba[i + 2] - rgba[2]);
-    if (d > 24 || rgba[i + 3] !== rgba[3]) differ++;
-  }
-  return differ / Math.max(1, rgba.length / 4);
+  if (sheet.coverage < 0.001) return 'the rendered sheet is blank (nothing in view)';
+  return {
+    ...sheet,
+    png: Buffer.from(sheet.png, 'base64'),
+    gif: sheet.gif !== undefined ? Buffer.from(sheet.gif, 'base64') : undefined,
+  };
 }
 
 /** Why a sheet of `columns` x `rows` cells of the page's size cannot be drawn, or undefined. */
@@ -265,20 +266,13 @@ export async function writeSheet(
     const large = tooLarge(mode.columns, rows, size);
     if (large) return large;
     const views = yawsAround(mode.views, mode.yaw).map((yaw) => ({ yaw, pitch: mode.pitch }));
-    const sheet = await drawSheet(session, views, mode.columns);
-    if (typeof sheet === 'string') return sheet;
-    if (coverageOf(sheet.rgba) < 0.001) return 'the rendered sheet is blank (nothing in view)';
-    const cells = cellsOf(sheet.rgba, sheet.width, {
-      width: sheet.cellWidth,
-      height: sheet.cellHeight,
-      columns: mode.columns,
-      count: mode.views,
-    });
     // One turn in about 3 s; GIF keeps hundredths, and players slow frames under 20 ms.
     const delay = Math.max(20, Math.round(300 / mode.views) * 10);
-    const gif = encodeGIF(cells, sheet.cellWidth, sheet.cellHeight, { delay });
+    const sheet = await drawSheet(session, views, mode.columns, { delay });
+    if (typeof sheet === 'string') return sheet;
+    if (!sheet.gif) return 'the page made no GIF';
     const [gifPath] = companions(item.out, mode);
-    const failed = (await write(item.out, sheet.png)) ?? (await write(gifPath, gif));
+    const failed = (await write(item.out, sheet.png)) ?? (await write(gifPath, sheet.gif));
     if (failed) return failed;
     return [
       `${item.out} (${sheet.width}x${sheet.height}: ${mode.views} views of ${sheet.cellWidth}x${sheet.cellHeight})`,
@@ -382,7 +376,6 @@ async function writeBake(
   if (large) return large;
   const sheet = await drawSheet(session, views, spec.frames);
   if (typeof sheet === 'string') return sheet;
-  if (coverageOf(sheet.rgba) < 0.001) return 'the rendered sheet is blank (nothing in view)';
   const atlas: Atlas = buildAtlas({
     ...spec,
     image: basename(item.out),

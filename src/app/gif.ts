@@ -1,11 +1,13 @@
 /**
- * Animated GIFs of a sheet's cells, with gifenc (pure JavaScript, no native code). GIF rather
+ * Animated GIFs of a sheet's cells, with gifenc (pure JavaScript, no native code), made by the
+ * page (a chunk of its own, loaded for the first turntable): the package brings a web app no
+ * image encoder, and the command gets the GIF's bytes as it gets the sheet's. GIF rather
  * than APNG: cel shading draws a few flat tones, which a 256-colour palette holds with the
  * outline's antialiasing (a 16-view turntable of 128 px cells: each frame within a few levels of
  * its cell), every browser and chat plays it, and the encoder is fast. Transparent pixels (a
  * transparent background) become the palette's transparent entry.
  */
-import gifenc from 'gifenc';
+import { applyPalette, GIFEncoder, quantize } from 'gifenc';
 
 /** One frame's RGBA pixels, rows top to bottom. */
 export type RGBA = Uint8Array | Uint8ClampedArray;
@@ -25,7 +27,6 @@ export function encodeGIF(
   height: number,
   options: GIFOptions,
 ): Uint8Array {
-  const { GIFEncoder, quantize, applyPalette } = gifenc;
   const gif = GIFEncoder();
   for (const rgba of frames) {
     let transparent = false;

@@ -1,6 +1,6 @@
 /**
  * The parts of gifenc 1.0 (https://github.com/mattdesl/gifenc, which ships no types) that
- * gif.ts uses: its CommonJS module, imported whole.
+ * gif.ts uses: its ES module's named exports (what Vite bundles).
  */
 declare module 'gifenc' {
   type Format = 'rgb565' | 'rgb444' | 'rgba4444';
@@ -27,18 +27,15 @@ declare module 'gifenc' {
     finish(): void;
     bytes(): Uint8Array;
   }
-  const gifenc: {
-    GIFEncoder(options?: { auto?: boolean; initialCapacity?: number }): Encoder;
-    quantize(
-      rgba: Uint8Array | Uint8ClampedArray,
-      maxColors: number,
-      options?: QuantizeOptions,
-    ): Palette;
-    applyPalette(
-      rgba: Uint8Array | Uint8ClampedArray,
-      palette: Palette,
-      format?: Format,
-    ): Uint8Array;
-  };
-  export default gifenc;
+  export function GIFEncoder(options?: { auto?: boolean; initialCapacity?: number }): Encoder;
+  export function quantize(
+    rgba: Uint8Array | Uint8ClampedArray,
+    maxColors: number,
+    options?: QuantizeOptions,
+  ): Palette;
+  export function applyPalette(
+    rgba: Uint8Array | Uint8ClampedArray,
+    palette: Palette,
+    format?: Format,
+  ): Uint8Array;
 }
