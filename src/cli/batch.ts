@@ -62,6 +62,11 @@ export interface BatchOptions {
   progress: boolean;
   /** PNGs keep the page's alpha (background=transparent): no page background under them. */
   transparent?: boolean;
+  /**
+   * Makes the item's files from what the page shows instead of writing its screenshot (a
+   * sprite sheet, an icon): the `wrote` lines, or the failure's line.
+   */
+  write?: (session: PageSession, item: BatchItem) => Promise<string[] | string>;
 }
 
 type Hooked = {
@@ -192,6 +197,16 @@ export async function runBatch(
             ? 'no outline in view: the SVG would be empty (is --outline none?)'
             : 'the rendered image is blank (nothing in view)',
         );
+        continue;
+      }
+      if (options.write) {
+        const wrote = await options.write(session, item);
+        if (typeof wrote === 'string') {
+          fail(wrote);
+          continue;
+        }
+        for (const line of wrote) io.stdout(`wrote ${line}\n`);
+        say({ ...base, ok: true, ms: performance.now() - t0, diagnostics });
         continue;
       }
       try {

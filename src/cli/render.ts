@@ -5,8 +5,8 @@
  * and one page take every picture of the call (batch.ts).
  */
 import { existsSync } from 'node:fs';
-import { access, constants, stat, writeFile } from 'node:fs/promises';
-import { dirname, extname, join, resolve } from 'node:path';
+import { access, constants, readFile, stat, writeFile } from 'node:fs/promises';
+import { basename, dirname, extname, join, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 import { messageOf } from '../formats/error.js';
 import { isPresetName, PRESET_EXPECTED } from '../view/presets.js';
@@ -28,9 +28,18 @@ import {
   UsageError,
   userMessage,
 } from './common.js';
+import { contactSheet } from './contact-sheet.js';
 import { CLI_SETTINGS, readAll, readInput, SETTING_FLAGS } from './render-input.js';
 import { APP_DIR, loadPlaywright, PageSession, type SessionTimings } from './render-page.js';
 import { buildReport, formatReportSummary } from './report.js';
+import {
+  animationFlags,
+  companions,
+  SHEET_STRING_OPTIONS,
+  SHEET_USAGE,
+  sheetMode,
+  writeSheet,
+} from './sheets.js';
 
 export {
   capture,
@@ -44,6 +53,7 @@ export {
 export const RENDER_USAGE = `Usage: md3-toon render [--pak PACK]... <model> --out file.png|file.svg [options]
        md3-toon render [--pak PACK]... <model>... --out-dir DIR [options]
        md3-toon render [--pak PACK]... <pk3 | game folder>... --all --out-dir DIR [options]
+       md3-toon render ... --turntable N | --animation NAME [--frames N] [--directions D] | --icon
   <model>: file.md3, archive.pk3:path.md3, or a player: archive.pk3:models/players/NAME
   or a models/players/NAME folder (legs, torso and head assembled on their tags);
   game-folder:path.md3 and game-folder:models/players/NAME from a game folder (baseoa/, a mod
@@ -60,12 +70,14 @@ export const RENDER_USAGE = `Usage: md3-toon render [--pak PACK]... <model> --ou
                                 DIR/NAME.png; the content read once, one page for all of them
   --skins default|all           with --all: each skin of each player, to DIR/NAME_SKIN.png
   --models                      with --all: every other model too, to DIR/its/path.png
+  --sheet FILE.png              with --out-dir: a contact sheet of every picture written, each
+                                named under it (a thumbnail sheet of a pack with --all)
   --report FILE.json            per picture: the files it came from, render time, diagnostics,
                                 missing textures and skins; and a summary of it on stderr
-  --width N --height N          image size in pixels (default 512 x 512)
+  --width N --height N          image size in pixels (default 512 x 512); a sheet's cell size
   --preset NAME                 a look (below) as the base: the settings flags given override it
   --transparent                 --background transparent: a PNG with alpha 0 where nothing is drawn
-  -h, --help                    print this help
+${SHEET_USAGE}  -h, --help                    print this help
 Drawing settings (the page's URL parameters and <md3-viewer>'s attributes of the same names):
 ${settingsHelp()}Presets (--preset NAME; the page's preset=NAME):
 ${presetsHelp()}${wrap(`Older names still accepted: ${CLI_SETTINGS.flatMap((k) => SETTINGS[k].flagAliases.map((a) => `--${a} (--${SETTINGS[k].name})`)).join(', ')}.`, '', 0, 100).join('\n')}
@@ -79,9 +91,11 @@ const STRING_OPTIONS = [
   'out-dir',
   'skins',
   'report',
+  'sheet',
   'width',
   'height',
   PRESET_PARAMETER,
+  ...SHEET_STRING_OPTIONS,
   ...SETTING_FLAGS.keys(),
 ] as const;
 
@@ -179,7 +193,23 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     io.stdout(RENDER_USAGE);
     return EXIT_OK;
   }
-  const { pak, all, models, skins, 'out-dir': outDir, report, transparent, ...given } = values;
+  const {
+    pak,
+    all,
+    models,
+    skins,
+    'out-dir': outDir,
+    report,
+    transparent,
+    sheet: contact,
+    turntable: _turntable,
+    columns: _columns,
+    animation: _animation,
+    frames: _frames,
+    directions: _directions,
+    icon: _icon,
+    ...given
+  } = values;
   const preset = given[PRESET_PARAMETER];
   if (preset !== undefined && !isPresetName(preset.trim())) {
     throw new UsageError(`render: --preset ${JSON.stringify(preset)}: expected ${PRESET_EXPECTED}`);
@@ -189,7 +219,13 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
       'render: --transparent is --background transparent: give one of them, not both',
     );
   }
-  const flags = transparent ? { ...given, background: 'transparent' } : given;
+  const mode = sheetMode(values);
+  // A bake's animation is the legs' or the torso's setting: checked and served as those are.
+  const flags = {
+    ...given,
+    ...(transparent ? { background: 'transparent' } : {}),
+    ...animationFlags(mode),
+  };
   const paks = pak ?? [];
   if (positionals.length === 0) {
     throw new UsageError(`render: give a model${all ? ' (a .pk3 or game folder with --all)' : ''}`);
@@ -204,6 +240,14 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     );
   }
   if (!batch && !values.out) throw new UsageError('render: --out file.png is required');
+  if (contact !== undefined) {
+    if (!batch)
+      throw new UsageError('render: --sheet gathers several pictures: give --out-dir DIR');
+    if (mode !== undefined && mode.kind !== 'icon') {
+      throw new UsageError('render: --sheet gathers pictures and icons, not sprite sheets');
+    }
+    if (!/\.png$/i.test(contact)) throw new UsageError('render: --sheet writes a .png: FILE.png');
+  }
   if (skins !== undefined && skins !== 'all' && skins !== 'default') {
     throw new UsageError(`render: --skins takes default or all, not "${skins}"`);
   }
@@ -224,8 +268,9 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     ...(strokeFiles.length > 0 ? { strokes: strokePaths.join(',') } : {}),
   });
   query.set('render', '1');
-  const width = size(values.width, 'width', 512);
-  const height = size(values.height, 'height', 512);
+  // The game's icons are 64 x 64.
+  const width = size(values.width, 'width', mode?.kind === 'icon' ? 64 : 512);
+  const height = size(values.height, 'height', mode?.kind === 'icon' ? 64 : 512);
   const frame = query.has('frame') ? Number(query.get('frame')) : undefined;
   const line = (what: string, message: string) =>
     io.stderr(
@@ -244,8 +289,14 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   const problem =
     outDir !== undefined ? await outDirProblem(outDir) : await outFileProblem(values.out ?? '');
   if (problem) return failOutput(problem);
+  for (const companion of outDir === undefined ? companions(values.out ?? '', mode) : []) {
+    const beside = await outFileProblem(companion);
+    if (beside) return failOutput(beside);
+  }
   const reportProblem = report === undefined ? undefined : await outFileProblem(report, 'report');
   if (reportProblem) return failOutput(reportProblem);
+  const sheetProblem = contact === undefined ? undefined : await outFileProblem(contact, 'sheet');
+  if (sheetProblem) return failOutput(sheetProblem);
   const t0 = performance.now();
   /** The browser and its page, or why not (one line). */
   const startSession = async (): Promise<PageSession | string> => {
@@ -279,6 +330,43 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   } finally {
     const session = await opened;
     if (session !== undefined && typeof session !== 'string') await session.close();
+  }
+
+  /** The batch's pictures gathered in one sheet (--sheet), said on stdout; false if it failed. */
+  async function writeContactSheet(
+    session: PageSession,
+    path: string,
+    results: readonly ItemResult[],
+  ): Promise<boolean> {
+    const pictures = [];
+    for (const r of results) {
+      if (!r.ok || !/\.png$/i.test(r.out)) continue;
+      try {
+        pictures.push({ png: await readFile(r.out), label: basename(r.out, extname(r.out)) });
+      } catch (error) {
+        line(r.out, `cannot read it back for --sheet: ${messageOf(error)}`);
+      }
+    }
+    // The pictures' own background (checked already by settingsQuery) between and under them.
+    const flagValues: Record<string, unknown> = flags;
+    const { background } = readSettings(
+      (name) => (typeof flagValues[name] === 'string' ? (flagValues[name] as string) : undefined),
+      { face: 'cli', warn: () => {} },
+    );
+    const drawn = await contactSheet(session, pictures, { background });
+    if (typeof drawn === 'string') {
+      line(path, drawn);
+      return false;
+    }
+    try {
+      await writeFile(path, drawn.png);
+    } catch (error) {
+      line(path, `cannot write --sheet: ${messageOf(error)}`);
+      return false;
+    }
+    const { width: w, height: h, columns, rows } = drawn.layout;
+    io.stdout(`wrote ${path} (${w}x${h}: ${pictures.length} pictures, ${columns} x ${rows})\n`);
+    return true;
   }
 
   async function renderItems(): Promise<number> {
@@ -349,6 +437,7 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
     }
     if (!batch && unreadResults.length > 0) return EXIT_INPUT;
     const outs = new Map<string, string>();
+    if (contact !== undefined) outs.set(resolve(contact), '--sheet');
     for (const item of groups.flatMap((g) => g.items)) {
       const key = resolve(item.out);
       const other = outs.get(key);
@@ -399,7 +488,11 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
         readSettings((n) => query.get(n), { face: 'url', warn: () => {} }).background ===
         'transparent',
       progress: io.progress === true,
+      ...(mode ? { write: (s, item) => writeSheet(s, item, mode, { width, height }) } : {}),
     });
+    if (contact !== undefined && !(await writeContactSheet(session, contact, results))) {
+      return EXIT_INPUT;
+    }
     return finish(results, session.timings);
   }
 }
@@ -415,12 +508,14 @@ function parseRenderArgs(args: string[]) {
       all: { type: 'boolean' },
       models: { type: 'boolean' },
       transparent: { type: 'boolean' },
+      icon: { type: 'boolean' },
       help: { type: 'boolean', short: 'h' },
     } as Record<(typeof STRING_OPTIONS)[number], { type: 'string' }> & {
       pak: { type: 'string'; multiple: true };
       all: { type: 'boolean' };
       models: { type: 'boolean' };
       transparent: { type: 'boolean' };
+      icon: { type: 'boolean' };
       help: { type: 'boolean'; short: 'h' };
     },
   });
