@@ -269,13 +269,6 @@ export async function neededFiles(stack: Stack, pick: StackPick): Promise<string
  */
 export async function stackArchive(stack: Stack, paths: readonly string[]): Promise<Uint8Array> {
   const entries: Record<string, Uint8Array> = {};
-  try {
-    for (const path of paths) entries[path] = await stack.vfs.read(path);
-  } catch (error) {
-    // A file past a limit (a 200 MB skin): the one pack served as it is, where the page meets
-    // the same limit and says so in its diagnostics, drawing the rest.
-    if (error instanceof MD3ToonError && stack.single !== undefined) return stack.single;
-    throw error;
-  }
+  for (const path of paths) entries[path] = await stack.vfs.read(path);
   return zipSync(entries, { level: 0 });
 }

@@ -173,13 +173,16 @@ export async function readInput(
       }
     }
   }
-  // Served in an archive of its own files, stored (inflated once here; the page reads it by
-  // ranges, none of it compressed): a model is then the first model the page picks (the page's
-  // model= takes no path inside a .pk3 to a .md3); a player is named.
-  const bytes = await stackArchive(
-    stack,
-    [...new Set([...(await neededFiles(stack, pick)), ...weapon])].sort(),
-  );
+  // A lone pk3 with a player is served as it is (the page reads what it shows by ranges); else
+  // an archive of the files it needs, stored: a model is then the first model the page picks
+  // (the page's model= takes no path inside a .pk3 to a .md3); a player is named.
+  const bytes =
+    stack.single !== undefined && 'player' in pick
+      ? stack.single
+      : await stackArchive(
+          stack,
+          [...new Set([...(await neededFiles(stack, pick)), ...weapon])].sort(),
+        );
   const input: Input = new Map([[`${prefix}/archive.pk3`, async () => bytes]]);
   const query: Record<string, string> =
     'model' in pick
@@ -291,11 +294,16 @@ export async function readAll(
       options.models ? 'no MD3 models in it' : 'no players in it (--models renders its models)',
     );
   }
-  // Stored, as for one picture (readInput): each pick's files inflated once, here, while the
-  // browser starts; the page reads what each picture needs by ranges.
-  const files = new Set<string>(weapon);
-  for (const pick of good) for (const f of await neededFiles(stack, pick)) files.add(f);
-  const archive = await stackArchive(stack, [...files].sort());
+  // As for one picture (readInput): a lone pk3 as it is, read by ranges (inflating every
+  // picture's images here first cost 3 s of the 5.5 s before the first picture: the page
+  // inflates each as it shows it); else a stored archive of what the pictures need.
+  let bytes = stack.single;
+  if (bytes === undefined) {
+    const files = new Set<string>(weapon);
+    for (const pick of good) for (const f of await neededFiles(stack, pick)) files.add(f);
+    bytes = await stackArchive(stack, [...files].sort());
+  }
+  const archive = bytes;
   const path = `${options.prefix}/archive.pk3`;
   const first = good.find((p) => 'player' in p);
   return {

@@ -241,8 +241,18 @@ export async function capture(
       const failure = await url();
       if (failure !== undefined) return failure;
     }
-    await page.evaluate(
-      () => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))),
+    // Two frames for what was drawn to reach the screen, and where the view is on it.
+    const clip = await page.evaluate(
+      () =>
+        new Promise<{ x: number; y: number; width: number; height: number } | undefined>(
+          (done) =>
+            requestAnimationFrame(() =>
+              requestAnimationFrame(() => {
+                const r = document.querySelector('#view')?.getBoundingClientRect();
+                done(r && { x: r.x, y: r.y, width: r.width, height: r.height });
+              }),
+            ),
+        ),
     );
     if (kind === 'svg') {
       // The page's own hook (src/app/main.ts): what its Save SVG writes.
@@ -258,7 +268,10 @@ export async function capture(
     }
     // Transparent: the canvas's alpha kept (Chromium composites its premultiplied pixels over
     // no page background and writes the PNG's colours unpremultiplied).
-    return await page.locator('#view').screenshot({ omitBackground: transparent });
+    // The page's region, not the element's screenshot: that one waits for the element to be
+    // stable over more frames first (100-300 ms a picture here), for the same pixels.
+    if (clip === undefined || clip.width < 1 || clip.height < 1) return 'the page has no view';
+    return await page.screenshot({ clip, omitBackground: transparent });
   };
   const failed = async (error: unknown): Promise<string> => {
     // A navigation the crash aborted fails before Playwright tells of the crash: said as the crash.
