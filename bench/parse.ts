@@ -1,15 +1,20 @@
-import { performance } from 'node:perf_hooks';
+/**
+ * MD3 parse benchmark in plain node (the browser's: bench/parse-browser.ts); the passes are
+ * bench/parse-core.ts's.
+ */
 import { parseMD3 } from '../src/formats/md3/read.js';
 import type { MD3Model } from '../src/formats/md3/types.js';
 import { PK3Archive } from '../src/formats/pk3.js';
+import { packFrames } from '../src/three/frame-texture.js';
 import { OPENARENA_PK3, readOpenArenaPk3 } from '../tests/utils/openarena.js';
 import { type NaiveModel, parseNaiveMD3 } from './naive-md3.js';
-import { median, round, summarize } from './stats.js';
+import { type ParseFigures, runParsePasses } from './parse-core.js';
+import { round } from './stats.js';
 
 export interface ParseBenchOptions {
   /** Untimed passes of each reader before timing. */
   warmupPasses?: number;
-  /** Timed passes of each reader, interleaved (parseMD3, naive, parseMD3, …). */
+  /** Timed passes of each reader, interleaved (lazy, gpuReady, eager, naive, lazy, …). */
   passes?: number;
 }
 
@@ -18,35 +23,15 @@ export const PARSE_BENCH_DEFAULTS: Required<ParseBenchOptions> = Object.freeze({
   passes: 21,
 });
 
-/** What the issue asks of parseMD3: throughput and speed-up over the naive reader. */
-export const PARSE_TARGETS = Object.freeze({ mbPerSec: 500, ratio: 4 });
-
-/** Megabytes are 10^6 bytes. */
-export interface Throughput {
-  medianMBps: number;
-  minMBps: number;
-  maxMBps: number;
-  medianMs: number;
-  /** (max - min) / median: how noisy the machine was. */
-  spread: number;
-  samplesMBps: number[];
-}
-
-export interface ParseBenchResult {
+export interface ParseBenchResult extends ParseFigures {
   source: string;
-  files: number;
-  bytesPerPass: number;
-  warmupPasses: number;
-  passes: number;
+  /** `node v…` or `chromium …`. */
+  environment: string;
+  /** The glibc allocator variables set (node only): empty in plain node, the figure. */
+  allocator?: Record<string, string>;
   /** Whether garbage was collected before each timed pass (node --expose-gc). */
   gcBetweenPasses: boolean;
   verified: { files: number; positions: 'exact'; maxNormalError: number };
-  parseMD3: Throughput;
-  naive: Throughput;
-  /** parseMD3's median MB/s over the naive reader's. */
-  ratio: number;
-  targets: typeof PARSE_TARGETS;
-  pass: { mbPerSec: boolean; ratio: boolean };
 }
 
 /**
@@ -101,7 +86,7 @@ export function compareReaders(label: string, model: MD3Model, naive: NaiveModel
 }
 
 /** Every .md3 of the OpenArena pack, inflated once, in path order. */
-function loadFiles(): { name: string; bytes: Uint8Array }[] {
+export function loadParseFiles(): { name: string; bytes: Uint8Array }[] {
   const archive = PK3Archive.open(readOpenArenaPk3());
   return archive
     .list('.md3')
@@ -109,81 +94,62 @@ function loadFiles(): { name: string; bytes: Uint8Array }[] {
     .map((e) => ({ name: e.name, bytes: archive.read(e) }));
 }
 
-/** Defeats dead-code elimination: every parse's result feeds it. */
-let sink = 0;
-
 /** Collects garbage when node runs with --expose-gc (npm run bench does). */
 const collect = (globalThis as { gc?: () => void }).gc;
 
 /**
- * One timed pass. The previous pass's garbage is collected first, outside the timing, so that
- * neither reader pays for the other's allocations.
- */
-function pass(files: readonly Uint8Array[], read: (b: Uint8Array) => { surfaces: unknown[] }) {
-  collect?.();
-  const start = performance.now();
-  for (const bytes of files) sink += read(bytes).surfaces.length;
-  return performance.now() - start;
-}
-
-function throughput(ms: readonly number[], bytes: number): Throughput {
-  const mbps = ms.map((t) => bytes / 1e6 / (t / 1000));
-  const { median: med, min, max } = summarize(mbps);
-  return {
-    medianMBps: round(med, 1),
-    minMBps: round(min, 1),
-    maxMBps: round(max, 1),
-    medianMs: round(median(ms), 2),
-    spread: round((max - min) / med, 3),
-    samplesMBps: mbps.map((v) => round(v, 1)),
-  };
-}
-
-/**
- * Parse throughput over every MD3 in the OpenArena player pack, parseMD3 (which always
- * validates) against {@link parseNaiveMD3}, with all frames decoded by both.
+ * Parse throughput over every MD3 in the OpenArena player pack in this node process: parseMD3
+ * lazy (GPU-ready: validated, frames as the file's int16 records), lazy plus packFrames, eager
+ * (every float decoded) and the naive reader, interleaved. Plain `node` is the figure; under
+ * `npm run bench` (glibc MALLOC_* tunables, --expose-gc) `allocator` says so, to report apart.
  */
 export function runParseBenchmark(options: ParseBenchOptions = {}): ParseBenchResult {
   const { warmupPasses, passes } = { ...PARSE_BENCH_DEFAULTS, ...options };
-  const files = loadFiles();
-  const buffers = files.map((f) => f.bytes);
-  const bytesPerPass = buffers.reduce((n, b) => n + b.length, 0);
-
-  // Fairness first: both readers must build the same model from every file.
-  let maxNormalError = 0;
-  for (const f of files) {
-    const d = compareReaders(f.name, parseMD3(f.bytes), parseNaiveMD3(f.bytes));
-    maxNormalError = Math.max(maxNormalError, d);
-  }
-
-  for (let i = 0; i < warmupPasses; i++) {
-    pass(buffers, parseMD3);
-    pass(buffers, parseNaiveMD3);
-  }
-  const ours: number[] = [];
-  const naive: number[] = [];
-  // Interleaved, so that both share whatever else the machine is doing.
-  for (let i = 0; i < passes; i++) {
-    ours.push(pass(buffers, parseMD3));
-    naive.push(pass(buffers, parseNaiveMD3));
-  }
-  if (sink < 0) console.error(sink);
-
-  const a = throughput(ours, bytesPerPass);
-  const b = throughput(naive, bytesPerPass);
-  const ratio = round(a.medianMBps / b.medianMBps, 2);
-  return {
-    source: OPENARENA_PK3,
-    files: files.length,
-    bytesPerPass,
+  const files = loadParseFiles();
+  const maxNormalError = verifyReaders(files);
+  const figures = runParsePasses(
+    files.map((f) => f.bytes),
     warmupPasses,
     passes,
+    collect,
+  );
+  return {
+    source: OPENARENA_PK3,
+    environment: `node ${process.version}`,
+    allocator: allocatorSettings(),
     gcBetweenPasses: collect !== undefined,
     verified: { files: files.length, positions: 'exact', maxNormalError: round(maxNormalError, 6) },
-    parseMD3: a,
-    naive: b,
-    ratio,
-    targets: PARSE_TARGETS,
-    pass: { mbPerSec: a.medianMBps >= PARSE_TARGETS.mbPerSec, ratio: ratio >= PARSE_TARGETS.ratio },
+    ...figures,
   };
+}
+
+/** The glibc allocator variables set for this process (npm run bench sets them): none is plain. */
+export function allocatorSettings(): Record<string, string> {
+  const names = ['MALLOC_MMAP_THRESHOLD_', 'MALLOC_TRIM_THRESHOLD_', 'MALLOC_TOP_PAD_'];
+  return Object.fromEntries(
+    names.flatMap((k) => (process.env[k] === undefined ? [] : [[k, String(process.env[k])]])),
+  );
+}
+
+/**
+ * Fairness first: the naive reader must build what parseMD3 builds from every file, lazy and
+ * eager alike, and the frame texture from the records must hold what it holds from the floats.
+ * Returns the largest normal difference.
+ */
+export function verifyReaders(files: readonly { name: string; bytes: Uint8Array }[]): number {
+  let worst = 0;
+  for (const f of files) {
+    const naive = parseNaiveMD3(f.bytes);
+    const lazy = parseMD3(f.bytes);
+    const packed = lazy.surfaces.map((s) => packFrames(s).data);
+    worst = Math.max(worst, compareReaders(f.name, lazy, naive));
+    lazy.surfaces.forEach((s, i) => {
+      // Floats have been read now: packFrames encodes them instead of copying the records.
+      if (!sameArray(packFrames(s).data, packed[i])) {
+        throw new Error(`${f.name}: surface ${i}: the frame texture differs from the floats'`);
+      }
+    });
+    worst = Math.max(worst, compareReaders(f.name, parseMD3(f.bytes, { decode: 'eager' }), naive));
+  }
+  return worst;
 }

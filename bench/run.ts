@@ -6,7 +6,8 @@
  *
  *   npm run bench                     # print
  *   npm run bench -- --save           # and write bench/results/<date>.json (git-ignored)
- *   npm run bench -- --only render,element   # just these (parse, subdivide, render, content, element)
+ *   npm run bench -- --only render,element   # just these (parse, parse-browser, subdivide, render, content, element)
+ *   node --import tsx bench/run.ts --only parse,parse-browser   # the parse figures as users run: plain node, no MALLOC_*
  *   npm run bench -- --passes 30 --warmup 5
  *   npm run bench -- --render-frames 30 --render-warmup 5
  *   npm run bench -- --element-frames 30 --element-warmup 5
@@ -49,6 +50,7 @@ const hostileRuns = count(values['hostile-runs'], 'hostile-runs');
 
 const BENCHMARKS = [
   'parse',
+  'parse-browser',
   'subdivide',
   'render',
   'content',
@@ -85,6 +87,7 @@ const machine = {
 /** What ran (a benchmark left out by --only is absent). */
 const results: {
   parse?: ReturnType<typeof runParseBenchmark>;
+  parseBrowser?: Awaited<ReturnType<typeof import('./parse-browser.js').runParseBrowserBenchmark>>;
   subdivide?: Awaited<ReturnType<typeof import('./subdivide.js').runSubdivideBench>>;
   render?: Awaited<ReturnType<typeof import('./render.js').runRenderBenchmark>>;
   content?: Awaited<ReturnType<typeof import('./content.js').runContentBenchmark>>;
@@ -94,6 +97,13 @@ const results: {
 } = {};
 if (only.has('parse')) {
   results.parse = runParseBenchmark({
+    ...(passes === undefined ? {} : { passes }),
+    ...(warmupPasses === undefined ? {} : { warmupPasses }),
+  });
+}
+if (only.has('parse-browser')) {
+  const { runParseBrowserBenchmark } = await import('./parse-browser.js');
+  results.parseBrowser = await runParseBrowserBenchmark({
     ...(passes === undefined ? {} : { passes }),
     ...(warmupPasses === undefined ? {} : { warmupPasses }),
   });

@@ -7,6 +7,7 @@ import {
   ShortType,
 } from 'three';
 import { MD3_XYZ_SCALE } from '../formats/md3/constants.js';
+import { fileRecords } from '../formats/md3/records.js';
 import type { MD3Surface, Vec3 } from '../formats/md3/types.js';
 
 /**
@@ -22,7 +23,8 @@ import type { MD3Surface, Vec3 } from '../formats/md3/types.js';
  *
  * Addressing (`frameTexel`): texel index `i = frame * numVerts + vertex`, at
  * `(i % width, floor(i / width))`, rows filled left to right: `height = ceil(count / max)` rows of
- * `width = ceil(count / height)` texels, so padding is under one texel a row. `width` is the
+ * `width = ceil(count / height)` texels, so padding is under one texel a row, or a few more rows
+ * that divide `count` exactly and need none (`frameLayout`). `width` is the
  * texture's, read in GLSL with `textureSize`, so only `numVerts` is a uniform.
  */
 
@@ -46,7 +48,10 @@ export const PACK_FRAMES_DEFAULTS: Required<PackFramesOptions> = Object.freeze({
 
 /** A surface's frames, packed for {@link createFrameTexture}. */
 export interface PackedFrames {
-  /** `width * height` RGBA16I texels (x, y, z in 1/64 units, normal code bits); padding is 0. */
+  /**
+   * `width * height` RGBA16I texels (x, y, z in 1/64 units, normal code bits); padding is 0.
+   * May be a view of the parsed file's records (see {@link packFrames}): read it, don't change it.
+   */
   data: Int16Array;
   width: number;
   height: number;
@@ -69,7 +74,10 @@ export function frameTexel(
 }
 
 /**
- * Packs every frame of a surface, one RGBA16I texel per vertex per frame.
+ * Packs every frame of a surface, one RGBA16I texel per vertex per frame. A parsed surface whose
+ * floats nobody took ({@link fileRecords}) is taken from the file's records, decoding nothing
+ * (the records themselves when the layout has no padding, else a copy); any other is encoded
+ * from `positions` and `packedNormals`.
  *
  * @example
  * const packed = packFrames(surface, { maxTextureSize: renderer.capabilities.maxTextureSize });
@@ -79,6 +87,52 @@ export function frameTexel(
  */
 export function packFrames(surface: MD3Surface, options: PackFramesOptions = {}): PackedFrames {
   const { maxTextureSize } = { ...PACK_FRAMES_DEFAULTS, ...options };
+  const { numVerts, numFrames } = surface;
+  const count = numVerts * numFrames;
+  // A parsed surface's records are the texels already: copied as they are, no float decoded.
+  const records = fileRecords(surface);
+  if (records !== undefined && records.length !== count * 4) {
+    throw new RangeError(
+      `packFrames: surface "${surface.name}" holds ${records.length / 4} records for ` +
+        `${numVerts} vertices × ${numFrames} frames`,
+    );
+  }
+  const { width, height } = frameLayout(count, maxTextureSize);
+  if (height > maxTextureSize) {
+    throw new RangeError(
+      `packFrames: surface "${surface.name}" needs ${count} texels, more than ` +
+        `${maxTextureSize}×${maxTextureSize}`,
+    );
+  }
+  // With no padding the records are the texture's data as they are: nothing copied.
+  if (records !== undefined && width * height === count) {
+    return { data: records, width, height, numVerts, numFrames };
+  }
+  const data = new Int16Array(width * height * 4);
+  if (records !== undefined) data.set(records);
+  else encodeFloats(surface, data);
+  return { data, width, height, numVerts, numFrames };
+}
+
+/**
+ * The texture's size for `count` texels: as few rows as fit, then the narrowest width for them
+ * (padding under one texel a row), unless a few more rows (up to twice as many) divide `count`
+ * exactly: then no padding at all, and a parsed surface's records are the data themselves.
+ */
+export function frameLayout(
+  count: number,
+  maxTextureSize: number,
+): { width: number; height: number } {
+  const fewest = Math.max(1, Math.ceil(count / maxTextureSize));
+  const most = Math.min(maxTextureSize, fewest * 2);
+  for (let height = fewest; height <= most; height++) {
+    if (count % height === 0) return { width: count / height, height };
+  }
+  return { width: Math.max(1, Math.ceil(count / fewest)), height: fewest };
+}
+
+/** Packs a surface from its float positions and codes (one built or changed by hand). */
+function encodeFloats(surface: MD3Surface, data: Int16Array): void {
   const { numVerts, numFrames, positions, packedNormals } = surface;
   const count = numVerts * numFrames;
   if (positions.length !== count * 3 || packedNormals.length !== count) {
@@ -87,16 +141,6 @@ export function packFrames(surface: MD3Surface, options: PackFramesOptions = {})
         `${packedNormals.length} normals for ${numVerts} vertices × ${numFrames} frames`,
     );
   }
-  // As few rows as fit, then the narrowest width for them: padding stays under one texel a row.
-  const height = Math.max(1, Math.ceil(count / maxTextureSize));
-  const width = Math.max(1, Math.ceil(count / height));
-  if (height > maxTextureSize) {
-    throw new RangeError(
-      `packFrames: surface "${surface.name}" needs ${count} texels, more than ` +
-        `${maxTextureSize}×${maxTextureSize}`,
-    );
-  }
-  const data = new Int16Array(width * height * 4);
   for (let i = 0; i < count; i++) {
     for (let c = 0; c < 3; c++) {
       const value = positions[i * 3 + c] / MD3_XYZ_SCALE;
@@ -110,7 +154,6 @@ export function packFrames(surface: MD3Surface, options: PackFramesOptions = {})
     }
     data[i * 4 + 3] = packedNormals[i];
   }
-  return { data, width, height, numVerts, numFrames };
 }
 
 /** GPU bytes of a packed surface (padding included, no mipmaps). */

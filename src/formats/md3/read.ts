@@ -17,12 +17,11 @@ import {
   MD3_TRIANGLE_SIZE,
   MD3_VERSION,
   MD3_XYZ_NORMAL_SIZE,
-  MD3_XYZ_SCALE,
   SURFACE,
   TAG,
 } from './constants.js';
 import { MD3Error, type MD3ErrorCode } from './errors.js';
-import { normalTables } from './normals.js';
+import { decodeAll, lazySurface } from './records.js';
 import type { MD3Frame, MD3Model, MD3Shader, MD3Surface, MD3Tags, Vec3 } from './types.js';
 
 const LITTLE_ENDIAN = new Uint8Array(new Uint16Array([1]).buffer)[0] === 1;
@@ -107,43 +106,6 @@ class Reader {
     for (; i < stop; i++) if (bytes[i] !== 0) return true;
     return false;
   }
-
-  /**
-   * A copy of `length` bytes at `offset`, as a fresh (aligned) ArrayBuffer: typed-array views
-   * need aligned offsets, and files in the wild are not always aligned.
-   */
-  copy(offset: number, length: number): ArrayBuffer {
-    return this.bytes.slice(offset, offset + length).buffer;
-  }
-
-  /** An Int16Array over `count` int16 at `offset`, a view when aligned, else a copy. */
-  int16s(offset: number, count: number): Int16Array {
-    const at = this.bytes.byteOffset + offset;
-    if (LITTLE_ENDIAN && at % 2 === 0) return new Int16Array(this.bytes.buffer, at, count);
-    return new Int16Array(this.copyLE(offset, count, 2));
-  }
-
-  int32s(offset: number, count: number): Int32Array {
-    const at = this.bytes.byteOffset + offset;
-    if (LITTLE_ENDIAN && at % 4 === 0) return new Int32Array(this.bytes.buffer, at, count);
-    return new Int32Array(this.copyLE(offset, count, 4));
-  }
-
-  float32s(offset: number, count: number): Float32Array {
-    const at = this.bytes.byteOffset + offset;
-    if (LITTLE_ENDIAN && at % 4 === 0) return new Float32Array(this.bytes.buffer, at, count);
-    return new Float32Array(this.copyLE(offset, count, 4));
-  }
-
-  /** Copies `count` words of `size` bytes into native byte order. */
-  private copyLE(offset: number, count: number, size: number): ArrayBuffer {
-    const buffer = this.copy(offset, count * size);
-    if (!LITTLE_ENDIAN) {
-      const b = new Uint8Array(buffer);
-      for (let i = 0; i < b.length; i += size) b.subarray(i, i + size).reverse();
-    }
-    return buffer;
-  }
 }
 
 function toBytes(input: ArrayBuffer | ArrayBufferView, file: string | undefined): Uint8Array {
@@ -190,16 +152,34 @@ export interface MD3ParseOptions {
    * them to exhaust memory.
    */
   largeModels?: boolean;
+  /**
+   * When the surfaces' `positions`, `normals` and `packedNormals` are decoded. `lazy` (the
+   * default): on first read of each, per surface; the frames stay the file's int16 records,
+   * which the GPU frame texture takes as they are ({@link fileRecords}). `eager`: all of them
+   * during the parse, in one block a surface, for callers that read every float anyway.
+   */
+  decode?: 'lazy' | 'eager';
+  /**
+   * Copy the surfaces' triangles, texture coordinates and records out of `input` (one block a
+   * model). Default false: they are views of `input`'s buffer where its alignment allows (every
+   * file the Quake 3 tools write, given from offset 0 or any multiple of 4), so parsing
+   * allocates nothing that size; the model then shares the file's bytes, so change neither
+   * afterwards. Set it when `input` is reused (a read buffer, a pool).
+   */
+  copy?: boolean;
 }
 
 /**
  * Parses an MD3 file. Every count and offset is checked against the buffer before anything is
- * read or allocated; a broken file throws {@link MD3Error} and nothing else. The result owns its
- * arrays (it does not alias `input`).
+ * read or allocated; a broken file throws {@link MD3Error} and nothing else. The surfaces'
+ * triangles, texture coordinates and the file's int16 vertex records are views of `input`
+ * (or one copy a model: {@link MD3ParseOptions.copy}); the float `positions` and `normals`
+ * are decoded from the records on first read (see {@link MD3ParseOptions.decode}).
  *
  * @example
  * const model = parseMD3(await (await fetch('lower.md3')).arrayBuffer());
- * model.surfaces[0].positions; // Float32Array, frame-major, file units
+ * model.surfaces[0].positions; // Float32Array, frame-major, file units (decoded now, cached)
+ * parseMD3(bytes, { decode: 'eager' }); // every surface's floats decoded during the parse
  * parseMD3(bytes, { file: 'models/players/sarge/lower.md3' }); // errors name the file
  */
 export function parseMD3(
@@ -281,12 +261,26 @@ export function parseMD3(
 
   const frames = readFrames(r, ofsFrames, numFrames);
   const tags = readTags(r, ofsTags, numFrames, numTags);
-  const surfaces: MD3Surface[] = new Array(numSurfaces);
+  const plans: SurfacePlan[] = new Array(numSurfaces);
   let at = ofsSurfaces;
+  let total = 0;
   for (let i = 0; i < numSurfaces; i++) {
-    const surface = readSurface(r, at, i, numFrames);
-    surfaces[i] = surface.surface;
-    at += surface.size;
+    plans[i] = readSurface(r, at, i, numFrames);
+    at += plans[i].size;
+    total += plans[i].bytes;
+  }
+  // The frames stay the file's records: views of the input where its alignment allows (no
+  // allocation at all: fresh memory, page-faulted in, was the parse's cost), else one block for
+  // every surface's triangles, st and records (all multiples of 4 bytes), each byte of it
+  // copied from the file below.
+  const share = options.copy !== true && plans.every((p) => aligned(r.bytes, p));
+  const block = share ? undefined : allocate(total);
+  const eager = options.decode === 'eager';
+  const surfaces: MD3Surface[] = new Array(numSurfaces);
+  let offset = 0;
+  for (let i = 0; i < numSurfaces; i++) {
+    surfaces[i] = fillSurface(r, plans[i], numFrames, block, offset, eager);
+    offset += plans[i].bytes;
   }
 
   return {
@@ -343,12 +337,25 @@ function readTags(r: Reader, ofsTags: number, numFrames: number, numTags: number
   return { names, origins, axes };
 }
 
-interface SurfaceRead {
-  surface: MD3Surface;
+/** A surface's header, checked: where its blocks are, and how many bytes they take. */
+interface SurfacePlan {
+  name: string;
+  /** `surface N "name"`, for error messages. */
+  label: string;
+  flags: number;
+  numVerts: number;
+  numTriangles: number;
+  shaders: MD3Shader[];
+  trianglesAt: number;
+  stAt: number;
+  xyzAt: number;
+  /** Bytes of the model's block this surface takes: triangles, st, records. */
+  bytes: number;
+  /** The surface's extent in the file (its ofsEnd). */
   size: number;
 }
 
-function readSurface(r: Reader, at: number, index: number, numFrames: number): SurfaceRead {
+function readSurface(r: Reader, at: number, index: number, numFrames: number): SurfacePlan {
   const label0 = `surface ${index}`;
   r.require(at, MD3_SURFACE_HEADER_SIZE, `${label0}: header`);
   if (r.i32(at + SURFACE.ident) !== MD3_IDENT) {
@@ -453,49 +460,98 @@ function readSurface(r: Reader, at: number, index: number, numFrames: number): S
     shaders[s] = shader;
   }
 
-  // One block for all of the surface's arrays, every byte of it written below.
-  const count = numFrames * numVerts;
-  const stOffset = count * 24;
-  const indexOffset = stOffset + numVerts * 8;
-  const packedOffset = indexOffset + numTriangles * 12;
-  const buffer = allocate(packedOffset + count * 2);
-  const positions = new Float32Array(buffer, 0, count * 3);
-  const normals = new Float32Array(buffer, count * 12, count * 3);
-  const st = new Float32Array(buffer, stOffset, numVerts * 2);
-  const indices = new Uint32Array(buffer, indexOffset, numTriangles * 3);
-  const packedNormals = new Uint16Array(buffer, packedOffset, count);
+  return {
+    name,
+    label,
+    flags: r.i32(at + SURFACE.flags),
+    numVerts,
+    numTriangles,
+    shaders,
+    trianglesAt,
+    stAt,
+    xyzAt,
+    bytes: numTriangles * MD3_TRIANGLE_SIZE + numVerts * MD3_ST_SIZE + numFrames * numVerts * 8,
+    size: ofsEnd,
+  };
+}
 
-  const fileIndices = r.int32s(trianglesAt, numTriangles * 3);
+/**
+ * Copies a surface's triangles, texture coordinates and records out of the file into `buffer`
+ * at `offset` (memcpy, native byte order), checking every index. Returns the surface.
+ */
+function fillSurface(
+  r: Reader,
+  plan: SurfacePlan,
+  numFrames: number,
+  block: ArrayBuffer | undefined,
+  offset: number,
+  eager: boolean,
+): MD3Surface {
+  const { numVerts, numTriangles, label } = plan;
+  const count = numFrames * numVerts;
+  let indices: Uint32Array;
+  let st: Float32Array;
+  let records: Int16Array;
+  if (block === undefined) {
+    const { buffer, byteOffset } = r.bytes;
+    indices = new Uint32Array(buffer, byteOffset + plan.trianglesAt, numTriangles * 3);
+    st = new Float32Array(buffer, byteOffset + plan.stAt, numVerts * 2);
+    records = new Int16Array(buffer, byteOffset + plan.xyzAt, count * 4);
+  } else {
+    indices = new Uint32Array(block, offset, numTriangles * 3);
+    st = new Float32Array(block, offset + indices.byteLength, numVerts * 2);
+    records = new Int16Array(block, st.byteOffset + st.byteLength, count * 4);
+    copyLE(r.bytes, plan.trianglesAt, indices);
+    copyLE(r.bytes, plan.stAt, st);
+    copyLE(r.bytes, plan.xyzAt, records);
+  }
+  // Read as unsigned, a negative index is past numVerts too.
   for (let i = 0; i < indices.length; i++) {
-    const v = fileIndices[i];
-    if (v < 0 || v >= numVerts) {
+    if (indices[i] >= numVerts) {
       const t = Math.floor(i / 3);
       throw r.fail(
         'BAD_TRIANGLE_INDEX',
-        `${label}: triangle ${t} has index ${v}, numVerts is ${numVerts}`,
-        trianglesAt + i * 4,
+        `${label}: triangle ${t} has index ${indices[i] | 0}, numVerts is ${numVerts}`,
+        plan.trianglesAt + i * 4,
       );
     }
-    indices[i] = v;
   }
-  st.set(r.float32s(stAt, numVerts * 2));
-  decodeVertices(r.int16s(xyzAt, count * 4), positions, normals, packedNormals);
-
-  return {
-    surface: {
-      name,
-      flags: r.i32(at + SURFACE.flags),
-      numFrames,
-      numVerts,
-      shaders,
-      indices,
-      st,
-      positions,
-      normals,
-      packedNormals,
-    },
-    size: ofsEnd,
+  const parts = {
+    name: plan.name,
+    flags: plan.flags,
+    numFrames,
+    numVerts,
+    shaders: plan.shaders,
+    indices,
+    st,
+    records,
   };
+  return lazySurface(parts, eager ? decodeAll(records, allocate) : undefined);
+}
+
+/** Whether a surface's blocks can be typed-array views of `bytes`: little-endian, aligned. */
+function aligned(bytes: Uint8Array, plan: SurfacePlan): boolean {
+  const at = bytes.byteOffset;
+  return (
+    LITTLE_ENDIAN &&
+    (at + plan.trianglesAt) % 4 === 0 &&
+    (at + plan.stAt) % 4 === 0 &&
+    (at + plan.xyzAt) % 2 === 0
+  );
+}
+
+/** Copies the file's bytes at `offset` into `target` and puts each word in native order. */
+function copyLE(
+  bytes: Uint8Array,
+  offset: number,
+  target: Int16Array | Uint32Array | Float32Array,
+): void {
+  const out = new Uint8Array(target.buffer, target.byteOffset, target.byteLength);
+  out.set(bytes.subarray(offset, offset + out.length));
+  if (!LITTLE_ENDIAN) {
+    const size = target.BYTES_PER_ELEMENT;
+    for (let i = 0; i < out.length; i += size) out.subarray(i, i + size).reverse();
+  }
 }
 
 /**
@@ -520,32 +576,4 @@ function allocate(size: number): ArrayBuffer {
     }
   }
   return new ArrayBuffer(size);
-}
-
-/**
- * The hot loop: int16 x, y, z and a normal code per vertex, decoded through per-byte tables.
- * (Reading each vertex as two int32 words instead was measured 30% slower.)
- */
-function decodeVertices(
-  raw: Int16Array,
-  positions: Float32Array,
-  normals: Float32Array,
-  packedNormals: Uint16Array,
-): void {
-  const { sin, cos } = normalTables();
-  const count = packedNormals.length;
-  const scale = MD3_XYZ_SCALE;
-  for (let v = 0, i = 0, o = 0; v < count; v++, i += 4, o += 3) {
-    positions[o] = raw[i] * scale;
-    positions[o + 1] = raw[i + 1] * scale;
-    positions[o + 2] = raw[i + 2] * scale;
-    const code = raw[i + 3] & 0xffff;
-    packedNormals[v] = code;
-    const lat = code >> 8;
-    const lng = code & 0xff;
-    const s = sin[lng];
-    normals[o] = cos[lat] * s;
-    normals[o + 1] = sin[lat] * s;
-    normals[o + 2] = cos[lng];
-  }
 }

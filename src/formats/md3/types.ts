@@ -43,7 +43,11 @@ export interface MD3Surface {
   indices: Uint32Array;
   /** Texture coordinates, two per vertex, shared by all frames; t = 0 is the top of the image. */
   st: Float32Array;
-  /** Positions of every frame, frame-major: `3 * (frame * numVerts + vertex)`, file units. */
+  /**
+   * Positions of every frame, frame-major: `3 * (frame * numVerts + vertex)`, file units. On a
+   * parsed surface this (like `normals` and `packedNormals`) is an accessor that decodes the
+   * file's int16 records on first read and caches the array; assigning replaces it.
+   */
   positions: Float32Array;
   /**
    * Normals of every frame, laid out as `positions`, decoded as the engine does: its sine table

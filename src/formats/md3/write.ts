@@ -15,6 +15,7 @@ import {
   TAG,
 } from './constants.js';
 import { MD3Error } from './errors.js';
+import { fileRecords } from './records.js';
 import type { MD3Model, MD3Surface, Vec3 } from './types.js';
 
 function invalid(message: string): MD3Error {
@@ -70,14 +71,13 @@ function checkModel(model: MD3Model): void {
       throw invalid(`${label}: numFrames is ${s.numFrames}, the model has ${numFrames} frames`);
     }
     const count = s.numFrames * s.numVerts;
-    if (s.positions.length !== count * 3) {
-      throw invalid(`${label}: positions has ${s.positions.length} floats, expected ${count * 3}`);
-    }
-    if (s.packedNormals.length !== count) {
-      throw invalid(
-        `${label}: packedNormals has ${s.packedNormals.length} codes, expected ${count}`,
-      );
-    }
+    // A parsed surface nobody changed writes its records back: int16 by construction.
+    const records = fileRecords(s);
+    if (records !== undefined) {
+      if (records.length !== count * 4) {
+        throw invalid(`${label}: ${records.length / 4} vertex records, expected ${count}`);
+      }
+    } else checkFrames(s, label, count);
     if (s.st.length !== s.numVerts * 2) {
       throw invalid(`${label}: st has ${s.st.length} floats, expected ${s.numVerts * 2}`);
     }
@@ -89,17 +89,27 @@ function checkModel(model: MD3Model): void {
         );
       }
     }
-    for (let k = 0; k < s.positions.length; k++) {
-      const q = Math.round(s.positions[k] * 64);
-      if (!(q >= -32768 && q <= 32767)) {
-        const v = Math.floor(k / 3) % s.numVerts;
-        const f = Math.floor(k / 3 / s.numVerts);
-        throw invalid(
-          `${label}: vertex ${v} of frame ${f} is outside the int16 range (+-512 units)`,
-        );
-      }
-    }
   });
+}
+
+/** Throws unless a surface's float positions and codes fit the format. */
+function checkFrames(s: MD3Surface, label: string, count: number): void {
+  // Read once: on a parsed surface these are accessors.
+  const positions = s.positions;
+  if (positions.length !== count * 3) {
+    throw invalid(`${label}: positions has ${s.positions.length} floats, expected ${count * 3}`);
+  }
+  if (s.packedNormals.length !== count) {
+    throw invalid(`${label}: packedNormals has ${s.packedNormals.length} codes, expected ${count}`);
+  }
+  for (let k = 0; k < positions.length; k++) {
+    const q = Math.round(positions[k] * 64);
+    if (!(q >= -32768 && q <= 32767)) {
+      const v = Math.floor(k / 3) % s.numVerts;
+      const f = Math.floor(k / 3 / s.numVerts);
+      throw invalid(`${label}: vertex ${v} of frame ${f} is outside the int16 range (+-512 units)`);
+    }
+  }
 }
 
 class Writer {
@@ -226,11 +236,17 @@ function writeSurface(w: Writer, at: number, s: MD3Surface): void {
   for (let k = 0; k < s.st.length; k++) w.f32(at + ofsSt + k * 4, s.st[k]);
   const count = s.numFrames * s.numVerts;
   const view = w.view;
+  const records = fileRecords(s);
+  if (records !== undefined) {
+    for (let i = 0; i < count * 4; i++) view.setInt16(at + ofsXyz + i * 2, records[i], true);
+    return;
+  }
+  const { positions, packedNormals } = s;
   for (let v = 0; v < count; v++) {
     const o = at + ofsXyz + v * MD3_XYZ_NORMAL_SIZE;
-    view.setInt16(o, Math.round(s.positions[v * 3] * 64), true);
-    view.setInt16(o + 2, Math.round(s.positions[v * 3 + 1] * 64), true);
-    view.setInt16(o + 4, Math.round(s.positions[v * 3 + 2] * 64), true);
-    view.setUint16(o + 6, s.packedNormals[v], true);
+    view.setInt16(o, Math.round(positions[v * 3] * 64), true);
+    view.setInt16(o + 2, Math.round(positions[v * 3 + 1] * 64), true);
+    view.setInt16(o + 4, Math.round(positions[v * 3 + 2] * 64), true);
+    view.setUint16(o + 6, packedNormals[v], true);
   }
 }

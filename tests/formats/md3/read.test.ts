@@ -34,7 +34,7 @@ describe('parseMD3', () => {
     expect(s.shaders[0]).toEqual({ name: 'models/test/box_b.tga', index: 0 });
   });
 
-  it('accepts an ArrayBuffer, a subarray and unaligned data, and copies what it returns', () => {
+  it('accepts an ArrayBuffer, a subarray and unaligned data, which it copies', () => {
     const shifted = new Uint8Array(bytes.length + 3);
     shifted.set(bytes, 1);
     const unaligned = shifted.subarray(1, 1 + bytes.length);
