@@ -8,6 +8,8 @@
  * - `lazyCopy`: the same with `copy: true`: the records copied into one block a model;
  * - `gpuReady`: `lazy` plus packFrames of every surface (the texture's texels, in memory);
  * - `eager`: parseMD3 with `decode: 'eager'`: every position and normal decoded as floats;
+ * - `floatFloor`: `lazy` plus, for each surface, a fresh Float32Array of the size of `eager`'s
+ *   positions and normals, filled (memset): what eager's memory alone costs, no decoding;
  * - `naive`: bench/naive-md3.ts, every position and normal as floats, nothing validated.
  */
 import { parseMD3 } from '../src/formats/md3/read.js';
@@ -16,7 +18,14 @@ import { parseNaiveMD3 } from './naive-md3.js';
 import { median, round, summarize } from './stats.js';
 
 /** The readers timed, in the order each pass runs them. */
-export const PARSE_READERS = ['lazy', 'lazyCopy', 'gpuReady', 'eager', 'naive'] as const;
+export const PARSE_READERS = [
+  'lazy',
+  'lazyCopy',
+  'gpuReady',
+  'eager',
+  'floatFloor',
+  'naive',
+] as const;
 export type ParseReader = (typeof PARSE_READERS)[number];
 
 /**
@@ -61,6 +70,14 @@ const READ: Record<ParseReader, (bytes: Uint8Array) => number> = {
     return n;
   },
   eager: (bytes) => parseMD3(bytes, { decode: 'eager' }).surfaces.length,
+  floatFloor: (bytes) => {
+    let n = 0;
+    for (const s of parseMD3(bytes).surfaces) {
+      const floats = new Float32Array(s.numFrames * s.numVerts * 6).fill(1);
+      n += floats[floats.length >> 1];
+    }
+    return n;
+  },
   naive: (bytes) => parseNaiveMD3(bytes).surfaces.length,
 };
 
@@ -115,6 +132,7 @@ export function runParsePasses(
     lazyCopy: round(readers.lazyCopy.medianMBps / naive, 2),
     gpuReady: round(readers.gpuReady.medianMBps / naive, 2),
     eager: round(readers.eager.medianMBps / naive, 2),
+    floatFloor: round(readers.floatFloor.medianMBps / naive, 2),
   };
   return {
     files: files.length,

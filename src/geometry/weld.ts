@@ -1,3 +1,4 @@
+import { fileRecords } from '../formats/md3/records.js';
 import type { MD3Surface } from '../formats/md3/types.js';
 
 /**
@@ -32,8 +33,20 @@ export interface Weld {
  * ```
  */
 export function weldSurface(surface: MD3Surface): Weld {
-  const { numVerts, numFrames, positions } = surface;
-  const hashes = hashVertices(positions, numVerts, numFrames);
+  const { numVerts, numFrames } = surface;
+  // A parsed surface welds on its int16 records (its positions are those times 1/64, so equal
+  // alike) and its floats stay undecoded; any other surface on its float positions' bits.
+  const records = fileRecords(surface);
+  let values: Float32Array | Int16Array;
+  let hashes: Uint32Array;
+  if (records === undefined) {
+    values = surface.positions;
+    hashes = hashVertices(floatBits(values), numVerts, numFrames, 3);
+  } else {
+    values = records;
+    hashes = hashVertices(records, numVerts, numFrames, 4);
+  }
+  const size = records === undefined ? 3 : 4;
 
   const remap = new Uint32Array(numVerts);
   const representative = new Uint32Array(numVerts);
@@ -42,7 +55,7 @@ export function weldSurface(surface: MD3Surface): Weld {
   const mask = capacity - 1;
   // Slot -> welded id + 1 (0 = empty).
   const table = new Uint32Array(capacity);
-  const stride = numVerts * 3;
+  const stride = numVerts * size;
   const end = numFrames * stride;
   let count = 0;
 
@@ -54,7 +67,7 @@ export function weldSurface(surface: MD3Surface): Weld {
       const entry = table[slot];
       if (entry === 0) break;
       const rep = representative[entry - 1];
-      if (hashes[rep] === hash && samePositions(positions, rep * 3, v * 3, stride, end)) {
+      if (hashes[rep] === hash && samePositions(values, rep * size, v * size, stride, end)) {
         id = entry - 1;
         break;
       }
@@ -77,19 +90,30 @@ export function identityWeld(numVerts: number): Weld {
   return { remap, count: numVerts, representative: remap.slice() };
 }
 
+/** The float bits of `positions`, -0 as 0 so that the hash agrees with `===`. */
+function floatBits(positions: Float32Array): Uint32Array {
+  return new Uint32Array(positions.buffer, positions.byteOffset, positions.length);
+}
+
 /**
- * A 32-bit hash of each vertex's positions over all frames. Frames are the outer loop so that
- * memory is read in order (a surface's positions are megabytes on real players).
+ * A 32-bit hash of each vertex's x, y, z over all frames, from `words` holding `size` values a
+ * vertex (float bits, 3; or the file's records, 4, the normal code skipped). Frames are the
+ * outer loop so that memory is read in order (a surface's frames are megabytes on real players).
  */
-function hashVertices(positions: Float32Array, numVerts: number, numFrames: number): Uint32Array {
-  const bits = new Uint32Array(positions.buffer, positions.byteOffset, positions.length);
+function hashVertices(
+  words: Uint32Array | Int16Array,
+  numVerts: number,
+  numFrames: number,
+  size: number,
+): Uint32Array {
   const hashes = new Uint32Array(numVerts).fill(0x9747b28c);
+  const skip = size - 3;
   let i = 0;
   for (let f = 0; f < numFrames; f++) {
-    for (let v = 0; v < numVerts; v++) {
+    for (let v = 0; v < numVerts; v++, i += skip) {
       let h = hashes[v];
       for (let k = 0; k < 3; k++, i++) {
-        let word = bits[i];
+        let word = words[i];
         // -0 === 0: hash them alike so that the hash agrees with the equality used.
         if (word === 0x80000000) word = 0;
         // MurmurHash3's 32-bit block mix.
@@ -116,7 +140,7 @@ function hashVertices(positions: Float32Array, numVerts: number, numFrames: numb
 }
 
 function samePositions(
-  positions: Float32Array,
+  positions: Float32Array | Int16Array,
   a: number,
   b: number,
   stride: number,

@@ -15,8 +15,10 @@ import {
   Vector3,
   type WebGLRenderer,
 } from 'three';
+import { MD3_XYZ_SCALE } from '../formats/md3/constants.js';
 import { indicesToCCW, positionsToYUp, stToUV } from '../formats/md3/coords.js';
 import { encodeNormal } from '../formats/md3/normals.js';
+import { decodePositions, fileRecords } from '../formats/md3/records.js';
 import type { MD3Surface } from '../formats/md3/types.js';
 import { buildEdges } from '../geometry/edges.js';
 import { computeNormals } from '../geometry/normals.js';
@@ -414,24 +416,41 @@ function representativeAttribute(weld: Weld): BufferAttribute {
 }
 
 /**
+ * The largest distance from the origin of any vertex in any frame. From the records: the int16
+ * hypot times 1/64 (a power of two, so exactly the floats' hypot).
+ */
+function frameRadius(surface: MD3Surface, records: Int16Array | undefined): number {
+  let radius = 0;
+  if (records === undefined) {
+    const p = surface.positions;
+    for (let i = 0; i < p.length; i += 3) {
+      radius = Math.max(radius, Math.hypot(p[i], p[i + 1], p[i + 2]));
+    }
+    return radius;
+  }
+  for (let i = 0; i < records.length; i += 4) {
+    radius = Math.max(radius, Math.hypot(records[i], records[i + 1], records[i + 2]));
+  }
+  return radius * MD3_XYZ_SCALE;
+}
+
+/**
  * Geometry of a GPU-animated surface: the index in three.js winding and the uv (v = 1 - t); positions are
  * fetched from the frame texture by gl_VertexID. A frame-0 position attribute is kept for
  * three.js (draw counts, raycasting), and the bounding sphere covers every frame.
  */
 function surfaceGeometry(surface: MD3Surface): BufferGeometry {
   const geometry = new BufferGeometry();
-  const n = surface.numVerts * 3;
-  geometry.setAttribute(
-    'position',
-    new BufferAttribute(positionsToYUp(surface.positions.subarray(0, n)), 3),
-  );
+  // A parsed surface's file records give frame 0 and the radius; its floats stay undecoded.
+  const records = fileRecords(surface);
+  const first =
+    records === undefined
+      ? surface.positions.subarray(0, surface.numVerts * 3)
+      : decodePositions(records.subarray(0, surface.numVerts * 4));
+  geometry.setAttribute('position', new BufferAttribute(positionsToYUp(first), 3));
   geometry.setAttribute('uv', new BufferAttribute(stToUV(surface.st), 2));
   geometry.setIndex(new BufferAttribute(indicesToCCW(surface.indices), 1));
-  let radius = 0;
-  const p = surface.positions;
-  for (let i = 0; i < p.length; i += 3)
-    radius = Math.max(radius, Math.hypot(p[i], p[i + 1], p[i + 2]));
-  geometry.boundingSphere = new Sphere(new Vector3(), radius);
+  geometry.boundingSphere = new Sphere(new Vector3(), frameRadius(surface, records));
   geometry.name = surface.name;
   return geometry;
 }

@@ -1,9 +1,14 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
+import { parseMD3 } from '../../src/formats/md3/read.js';
+import { fileRecords } from '../../src/formats/md3/records.js';
 import type { MD3Surface } from '../../src/formats/md3/types.js';
+import { writeMD3 } from '../../src/formats/md3/write.js';
+import { PK3Archive } from '../../src/formats/pk3.js';
 import { identityWeld, weldSurface } from '../../src/geometry/weld.js';
 import { FUZZ_SEED } from '../utils/fuzz.js';
-import { boxSurface } from '../utils/md3-fixtures.js';
+import { boxSurface, makeModel } from '../utils/md3-fixtures.js';
+import { readOpenArenaPk3 } from '../utils/openarena.js';
 import { BOX_SIDE_CORNERS, BOX_SIDE_FACES, splitSeam } from './seams.js';
 
 /** The definition, by brute force: same position in every frame. */
@@ -112,5 +117,26 @@ describe('weldSurface', () => {
     const ms = performance.now() - started;
     expect(weld.count).toBe(500);
     expect(ms).toBeLessThan(500);
+  });
+
+  it('welds a parsed surface on its int16 records, as on its floats, decoding none', () => {
+    const model = makeModel(3);
+    model.surfaces[1] = splitSeam(model.surfaces[1], BOX_SIDE_CORNERS, BOX_SIDE_FACES);
+    const parsed = parseMD3(writeMD3(model)).surfaces[1];
+    const weld = weldSurface(parsed);
+    expect(fileRecords(parsed)).toBeDefined();
+    expect(weld.count).toBe(8);
+    expect(Array.from(weld.remap)).toEqual(bruteForce(parsed));
+
+    const archive = PK3Archive.open(readOpenArenaPk3());
+    for (const path of ['models/players/sergei/upper.md3', 'models/players/gargoyle/lower.md3']) {
+      for (const s of parseMD3(archive.read(path)).surfaces) {
+        const fromRecords = weldSurface(s);
+        expect(fileRecords(s)).toBeDefined();
+        void s.positions;
+        expect(fileRecords(s)).toBeUndefined();
+        expect(weldSurface(s)).toEqual(fromRecords);
+      }
+    }
   });
 });

@@ -56,7 +56,7 @@ export interface DecodedFrames {
  * decoded on first read (or taken from `decoded`), cached, and assignable. Being own properties,
  * spreading, `structuredClone` and deep equality read them like data properties (and decode).
  */
-export function lazySurface(parts: SurfaceParts, decoded?: DecodedFrames): MD3Surface {
+export function lazySurface(parts: SurfaceParts, decoded?: Partial<DecodedFrames>): MD3Surface {
   const { records } = parts;
   let positions = decoded?.positions;
   let normals = decoded?.normals;
@@ -137,15 +137,18 @@ export function decodeCodes(records: Int16Array): Uint16Array {
 }
 
 /**
- * All three arrays in one pass and one block (`decode: 'eager'`): positions, normals, codes.
- * The loop reads each record once and writes through per-byte tables.
+ * Positions and normals in one pass and one block (`decode: 'eager'`); the codes stay lazy (a
+ * 2-byte copy each, rarely read). The loop reads each record once and writes through per-byte
+ * tables.
  */
-export function decodeAll(records: Int16Array, allocate: (bytes: number) => ArrayBuffer) {
+export function decodeAll(
+  records: Int16Array,
+  allocate: (bytes: number) => ArrayBuffer,
+): Pick<DecodedFrames, 'positions' | 'normals'> {
   const count = records.length >> 2;
-  const buffer = allocate(count * 26);
+  const buffer = allocate(count * 24);
   const positions = new Float32Array(buffer, 0, count * 3);
   const normals = new Float32Array(buffer, count * 12, count * 3);
-  const packedNormals = new Uint16Array(buffer, count * 24, count);
   const { sin, cos } = normalTables();
   const scale = MD3_XYZ_SCALE;
   for (let v = 0, i = 0, o = 0; v < count; v++, i += 4, o += 3) {
@@ -153,7 +156,6 @@ export function decodeAll(records: Int16Array, allocate: (bytes: number) => Arra
     positions[o + 1] = records[i + 1] * scale;
     positions[o + 2] = records[i + 2] * scale;
     const code = records[i + 3] & 0xffff;
-    packedNormals[v] = code;
     const lat = code >> 8;
     const lng = code & 0xff;
     const s = sin[lng];
@@ -161,5 +163,5 @@ export function decodeAll(records: Int16Array, allocate: (bytes: number) => Arra
     normals[o + 1] = sin[lat] * s;
     normals[o + 2] = cos[lng];
   }
-  return { positions, normals, packedNormals } satisfies DecodedFrames;
+  return { positions, normals };
 }
