@@ -1,3 +1,5 @@
+import { MD3_XYZ_SCALE } from '../formats/md3/constants.js';
+import { fileRecords } from '../formats/md3/records.js';
 import type { MD3Surface } from '../formats/md3/types.js';
 import { type Weld, weldSurface } from './weld.js';
 
@@ -16,21 +18,27 @@ export function faceNormals(
   out: Float64Array = new Float64Array(surface.indices.length),
 ): Float64Array {
   checkFrame(surface, frame);
-  const { indices, positions } = surface;
-  const base = frame * surface.numVerts * 3;
+  // A parsed surface's records give one frame without decoding every frame's floats: int16
+  // differences times 1/64 are exactly the floats' differences, so the result is the same.
+  const records = fileRecords(surface);
+  const { indices } = surface;
+  const size = records === undefined ? 3 : 4;
+  const scale = records === undefined ? 1 : MD3_XYZ_SCALE;
+  const positions = records ?? surface.positions;
+  const base = frame * surface.numVerts * size;
   for (let i = 0; i + 2 < indices.length; i += 3) {
-    const a = base + indices[i] * 3;
-    const b = base + indices[i + 1] * 3;
-    const c = base + indices[i + 2] * 3;
+    const a = base + indices[i] * size;
+    const b = base + indices[i + 1] * size;
+    const c = base + indices[i + 2] * size;
     const ax = positions[a];
     const ay = positions[a + 1];
     const az = positions[a + 2];
-    const ux = positions[c] - ax;
-    const uy = positions[c + 1] - ay;
-    const uz = positions[c + 2] - az;
-    const vx = positions[b] - ax;
-    const vy = positions[b + 1] - ay;
-    const vz = positions[b + 2] - az;
+    const ux = (positions[c] - ax) * scale;
+    const uy = (positions[c + 1] - ay) * scale;
+    const uz = (positions[c + 2] - az) * scale;
+    const vx = (positions[b] - ax) * scale;
+    const vy = (positions[b + 1] - ay) * scale;
+    const vz = (positions[b + 2] - az) * scale;
     out[i] = uy * vz - uz * vy;
     out[i + 1] = uz * vx - ux * vz;
     out[i + 2] = ux * vy - uy * vx;

@@ -1,8 +1,12 @@
 import { describe, expect, it } from 'vitest';
+import { parseMD3 } from '../../src/formats/md3/read.js';
+import { fileRecords } from '../../src/formats/md3/records.js';
 import type { MD3Surface } from '../../src/formats/md3/types.js';
+import { PK3Archive } from '../../src/formats/pk3.js';
 import { computeNormals, faceNormals } from '../../src/geometry/normals.js';
 import { identityWeld, weldSurface } from '../../src/geometry/weld.js';
 import { boxSurface } from '../utils/md3-fixtures.js';
+import { readOpenArenaPk3 } from '../utils/openarena.js';
 import { BOX_SIDE_CORNERS, BOX_SIDE_FACES, splitSeam } from './seams.js';
 
 function vec(a: Float32Array | Float64Array, i: number): number[] {
@@ -86,5 +90,16 @@ describe('computeNormals', () => {
     const box = boxSurface('box', 1);
     const out = new Float32Array(24);
     expect(computeNormals(box, undefined, out)).toBe(out);
+  });
+
+  it("gives face normals from a parsed surface's records equal to those from its floats", () => {
+    const archive = PK3Archive.open(readOpenArenaPk3());
+    for (const s of parseMD3(archive.read('models/players/sergei/upper.md3')).surfaces) {
+      const frames = [0, s.numFrames - 1];
+      const fromRecords = frames.map((f) => faceNormals(s, f));
+      expect(fileRecords(s)).toBeDefined();
+      void s.positions;
+      expect(frames.map((f) => faceNormals(s, f))).toEqual(fromRecords);
+    }
   });
 });

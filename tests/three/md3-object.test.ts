@@ -1,5 +1,8 @@
 import { Color, SRGBColorSpace } from 'three';
 import { describe, expect, it } from 'vitest';
+import { parseMD3 } from '../../src/formats/md3/read.js';
+import { fileRecords } from '../../src/formats/md3/records.js';
+import { writeMD3 } from '../../src/formats/md3/write.js';
 import { MD3Object } from '../../src/three/md3-object.js';
 import { edgeClassBits, MODE_EDGES } from '../../src/three/outline.js';
 import { darkestTone } from '../../src/toon/ramp.js';
@@ -133,3 +136,24 @@ describe('MD3Object.setStyle', () => {
     expect(tones.size).toBe(3);
   });
 });
+
+describe('MD3Object of a parsed file', () => {
+  it('builds cel and outline from the file records, decoding no floats', () => {
+    const bytes = writeMD3(makeModel(3));
+    const model = parseMD3(bytes);
+    const object = new MD3Object(model, {});
+    expect(outlinesOf(object)).toHaveLength(model.surfaces.length);
+    for (const s of model.surfaces) expect(fileRecords(s)).toBeDefined();
+    const reference = new MD3Object(makeModel(3), {});
+    const radius = (o: MD3Object) => o.surfaces.map((s) => s.cel.geometry.boundingSphere?.radius);
+    expect(radius(object)).toEqual(radius(reference));
+    const first = (o: MD3Object) => o.surfaces.map((s) => s.cel.geometry.attributes.position.array);
+    expect(first(object)).toEqual(first(reference));
+    object.dispose();
+    reference.dispose();
+  });
+});
+
+function outlinesOf(object: MD3Object) {
+  return object.surfaces.map((s) => s.outline).filter((o) => o !== undefined);
+}
