@@ -44,16 +44,17 @@ export interface MD3ParseOptions {
   /**
    * When the surfaces' `positions`, `normals` and `packedNormals` are decoded. `lazy` (the
    * default): on first read of each, per surface; the frames stay the file's int16 records,
-   * which the GPU frame texture takes as they are ({@link fileRecords}). `eager`: all of them
-   * during the parse, in one block a surface, for callers that read every float anyway.
+   * which the GPU frame texture takes as they are (`fileRecords`). `eager`: positions and
+   * normals during the parse, in one block a surface (the codes stay lazy), for callers that
+   * read every float anyway.
    */
   decode?: 'lazy' | 'eager';
   /**
    * Copy the surfaces' triangles, texture coordinates and records out of `input` (one block a
    * model). Default false: they are views of `input`'s buffer where its alignment allows (every
    * file the Quake 3 tools write, given from offset 0 or any multiple of 4), so parsing
-   * allocates nothing that size; the model then shares the file's bytes, so change neither
-   * afterwards. Set it when `input` is reused (a read buffer, a pool).
+   * allocates nothing that size; the model then shares the file's bytes, so don't change,
+   * reuse or transfer `input` afterwards. Set it when `input` is reused (a read buffer, a pool).
    */
   copy?: boolean;
 }
