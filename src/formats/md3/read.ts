@@ -8,143 +8,15 @@ import {
   MD3_IDENT,
   MD3_MAX_FRAMES,
   MD3_MAX_SURFACES,
-  MD3_MAX_TRIANGLES,
-  MD3_MAX_VERTS,
-  MD3_SHADER_SIZE,
-  MD3_ST_SIZE,
   MD3_SURFACE_HEADER_SIZE,
   MD3_TAG_SIZE,
-  MD3_TRIANGLE_SIZE,
   MD3_VERSION,
-  MD3_XYZ_NORMAL_SIZE,
-  MD3_XYZ_SCALE,
-  SURFACE,
   TAG,
 } from './constants.js';
-import { MD3Error, type MD3ErrorCode } from './errors.js';
-import { normalTables } from './normals.js';
-import type { MD3Frame, MD3Model, MD3Shader, MD3Surface, MD3Tags, Vec3 } from './types.js';
-
-const LITTLE_ENDIAN = new Uint8Array(new Uint16Array([1]).buffer)[0] === 1;
-
-/** Where in the file a field is, for error messages. */
-function hex(n: number): string {
-  return n < 0 ? `-0x${(-n).toString(16)}` : `0x${n.toString(16)}`;
-}
-
-/** A bounds-checked little-endian view of the file. Every read is checked by its caller's range. */
-class Reader {
-  readonly bytes: Uint8Array;
-  readonly view: DataView;
-  /** The file's name for error messages, as the caller gave it. */
-  readonly file: string | undefined;
-  /** Reads must end at or before this offset: the header's ofsEnd once it is known. */
-  limit: number;
-  /** Counts past the format's maxima are read (else refused). */
-  readonly largeModels: boolean;
-
-  constructor(bytes: Uint8Array, file: string | undefined, largeModels: boolean) {
-    this.bytes = bytes;
-    this.file = file;
-    this.largeModels = largeModels;
-    this.view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
-    this.limit = bytes.byteLength;
-  }
-
-  /** The error for a fault at `offset`, naming the file. */
-  fail(code: MD3ErrorCode, message: string, offset: number): MD3Error {
-    return new MD3Error(code, message, { file: this.file, offset });
-  }
-
-  i32(offset: number): number {
-    return this.view.getInt32(offset, true);
-  }
-
-  f32(offset: number): number {
-    return this.view.getFloat32(offset, true);
-  }
-
-  vec3(offset: number): Vec3 {
-    return [this.f32(offset), this.f32(offset + 4), this.f32(offset + 8)];
-  }
-
-  /**
-   * Throws unless [offset, offset + length) lies inside the file (up to ofsEnd). `field` is where
-   * the offset was read from, reported when the offset itself points nowhere.
-   */
-  require(offset: number, length: number, what: string, field = offset): void {
-    if (offset < 0 || length < 0 || offset + length > this.limit) {
-      const end = this.limit === this.bytes.byteLength ? 'the file' : 'ofsEnd';
-      const code = offset < 0 || offset > this.limit ? 'BAD_OFFSET' : 'TRUNCATED';
-      throw this.fail(
-        code,
-        `${what}: needs bytes ${hex(offset)}..${hex(offset + length)}, but ${end} ends at ${hex(this.limit)}`,
-        code === 'BAD_OFFSET' ? field : offset,
-      );
-    }
-  }
-
-  /** A NUL-terminated string in a fixed field; throws if the field has no NUL. */
-  string(offset: number, size: number, what: string): string {
-    const bytes = this.bytes;
-    let end = offset;
-    const stop = offset + size;
-    while (end < stop && bytes[end] !== 0) end++;
-    if (end === stop) {
-      throw this.fail('UNTERMINATED_STRING', `${what}: no NUL in its ${size}-byte field`, offset);
-    }
-    let s = '';
-    for (let i = offset; i < end; i++) s += String.fromCharCode(bytes[i]);
-    return s;
-  }
-
-  /** True when the field holds non-zero bytes after its terminator. */
-  hasTrailingBytes(offset: number, size: number): boolean {
-    const bytes = this.bytes;
-    let i = offset;
-    const stop = offset + size;
-    while (i < stop && bytes[i] !== 0) i++;
-    for (; i < stop; i++) if (bytes[i] !== 0) return true;
-    return false;
-  }
-
-  /**
-   * A copy of `length` bytes at `offset`, as a fresh (aligned) ArrayBuffer: typed-array views
-   * need aligned offsets, and files in the wild are not always aligned.
-   */
-  copy(offset: number, length: number): ArrayBuffer {
-    return this.bytes.slice(offset, offset + length).buffer;
-  }
-
-  /** An Int16Array over `count` int16 at `offset`, a view when aligned, else a copy. */
-  int16s(offset: number, count: number): Int16Array {
-    const at = this.bytes.byteOffset + offset;
-    if (LITTLE_ENDIAN && at % 2 === 0) return new Int16Array(this.bytes.buffer, at, count);
-    return new Int16Array(this.copyLE(offset, count, 2));
-  }
-
-  int32s(offset: number, count: number): Int32Array {
-    const at = this.bytes.byteOffset + offset;
-    if (LITTLE_ENDIAN && at % 4 === 0) return new Int32Array(this.bytes.buffer, at, count);
-    return new Int32Array(this.copyLE(offset, count, 4));
-  }
-
-  float32s(offset: number, count: number): Float32Array {
-    const at = this.bytes.byteOffset + offset;
-    if (LITTLE_ENDIAN && at % 4 === 0) return new Float32Array(this.bytes.buffer, at, count);
-    return new Float32Array(this.copyLE(offset, count, 4));
-  }
-
-  /** Copies `count` words of `size` bytes into native byte order. */
-  private copyLE(offset: number, count: number, size: number): ArrayBuffer {
-    const buffer = this.copy(offset, count * size);
-    if (!LITTLE_ENDIAN) {
-      const b = new Uint8Array(buffer);
-      for (let i = 0; i < b.length; i += size) b.subarray(i, i + size).reverse();
-    }
-    return buffer;
-  }
-}
+import { MD3Error } from './errors.js';
+import { aligned, allocate, fillSurface, readSurface, type SurfacePlan } from './read-surface.js';
+import { checkCount, checkMaximum, Reader } from './reader.js';
+import type { MD3Frame, MD3Model, MD3Surface, MD3Tags } from './types.js';
 
 function toBytes(input: ArrayBuffer | ArrayBufferView, file: string | undefined): Uint8Array {
   if (input instanceof Uint8Array) return input;
@@ -153,27 +25,6 @@ function toBytes(input: ArrayBuffer | ArrayBufferView, file: string | undefined)
   }
   if (input instanceof ArrayBuffer) return new Uint8Array(input);
   throw new MD3Error('BAD_INPUT', 'md3: expected an ArrayBuffer or Uint8Array', { file });
-}
-
-/**
- * Throws `OVER_MAXIMUM` for a count past the format's maximum (qfiles.h), unless the caller
- * allows large models.
- */
-function checkMaximum(r: Reader, count: number, max: number, at: number, what: string): void {
-  if (count > max && !r.largeModels) {
-    throw r.fail(
-      'OVER_MAXIMUM',
-      `${what} is ${count}, over the format's maximum of ${max}; the large-models setting (parse option largeModels) reads it`,
-      at,
-    );
-  }
-}
-
-/** Throws unless 0 <= count and count * size bytes fit in what is left of the file. */
-function checkCount(r: Reader, count: number, size: number, at: number, what: string): void {
-  if (count < 0 || count * size > r.limit) {
-    throw r.fail('BAD_COUNT', `${what} is ${count}, more than ${r.limit} bytes can hold`, at);
-  }
 }
 
 /** Options of {@link parseMD3}. */
@@ -190,16 +41,35 @@ export interface MD3ParseOptions {
    * them to exhaust memory.
    */
   largeModels?: boolean;
+  /**
+   * When the surfaces' `positions`, `normals` and `packedNormals` are decoded. `lazy` (the
+   * default): on first read of each, per surface; the frames stay the file's int16 records,
+   * which the GPU frame texture takes as they are (`fileRecords`). `eager`: positions and
+   * normals during the parse, in one block a surface (the codes stay lazy), for callers that
+   * read every float anyway.
+   */
+  decode?: 'lazy' | 'eager';
+  /**
+   * Copy the surfaces' triangles, texture coordinates and records out of `input` (one block a
+   * model). Default false: they are views of `input`'s buffer where its alignment allows (every
+   * file the Quake 3 tools write, given from offset 0 or any multiple of 4), so parsing
+   * allocates nothing that size; the model then shares the file's bytes, so don't change,
+   * reuse or transfer `input` afterwards. Set it when `input` is reused (a read buffer, a pool).
+   */
+  copy?: boolean;
 }
 
 /**
  * Parses an MD3 file. Every count and offset is checked against the buffer before anything is
- * read or allocated; a broken file throws {@link MD3Error} and nothing else. The result owns its
- * arrays (it does not alias `input`).
+ * read or allocated; a broken file throws {@link MD3Error} and nothing else. The surfaces'
+ * triangles, texture coordinates and the file's int16 vertex records are views of `input`
+ * (or one copy a model: {@link MD3ParseOptions.copy}); the float `positions` and `normals`
+ * are decoded from the records on first read (see {@link MD3ParseOptions.decode}).
  *
  * @example
  * const model = parseMD3(await (await fetch('lower.md3')).arrayBuffer());
- * model.surfaces[0].positions; // Float32Array, frame-major, file units
+ * model.surfaces[0].positions; // Float32Array, frame-major, file units (decoded now, cached)
+ * parseMD3(bytes, { decode: 'eager' }); // every surface's floats decoded during the parse
  * parseMD3(bytes, { file: 'models/players/sarge/lower.md3' }); // errors name the file
  */
 export function parseMD3(
@@ -281,12 +151,26 @@ export function parseMD3(
 
   const frames = readFrames(r, ofsFrames, numFrames);
   const tags = readTags(r, ofsTags, numFrames, numTags);
-  const surfaces: MD3Surface[] = new Array(numSurfaces);
+  const plans: SurfacePlan[] = new Array(numSurfaces);
   let at = ofsSurfaces;
+  let total = 0;
   for (let i = 0; i < numSurfaces; i++) {
-    const surface = readSurface(r, at, i, numFrames);
-    surfaces[i] = surface.surface;
-    at += surface.size;
+    plans[i] = readSurface(r, at, i, numFrames);
+    at += plans[i].size;
+    total += plans[i].bytes;
+  }
+  // The frames stay the file's records: views of the input where its alignment allows (no
+  // allocation at all: fresh memory, page-faulted in, was the parse's cost), else one block for
+  // every surface's triangles, st and records (all multiples of 4 bytes), each byte of it
+  // copied from the file below.
+  const share = options.copy !== true && plans.every((p) => aligned(r.bytes, p));
+  const block = share ? undefined : allocate(total);
+  const eager = options.decode === 'eager';
+  const surfaces: MD3Surface[] = new Array(numSurfaces);
+  let offset = 0;
+  for (let i = 0; i < numSurfaces; i++) {
+    surfaces[i] = fillSurface(r, plans[i], numFrames, block, offset, eager);
+    offset += plans[i].bytes;
   }
 
   return {
@@ -341,211 +225,4 @@ function readTags(r: Reader, ofsTags: number, numFrames: number, numTags: number
     );
   }
   return { names, origins, axes };
-}
-
-interface SurfaceRead {
-  surface: MD3Surface;
-  size: number;
-}
-
-function readSurface(r: Reader, at: number, index: number, numFrames: number): SurfaceRead {
-  const label0 = `surface ${index}`;
-  r.require(at, MD3_SURFACE_HEADER_SIZE, `${label0}: header`);
-  if (r.i32(at + SURFACE.ident) !== MD3_IDENT) {
-    throw r.fail('BAD_SURFACE_IDENT', `${label0}: ident is not "IDP3"`, at + SURFACE.ident);
-  }
-  const name = r.string(at + SURFACE.name, MAX_QPATH, `${label0}: name`);
-  const label = `${label0} "${name}"`;
-  const surfaceFrames = r.i32(at + SURFACE.numFrames);
-  const numShaders = r.i32(at + SURFACE.numShaders);
-  const numVerts = r.i32(at + SURFACE.numVerts);
-  const numTriangles = r.i32(at + SURFACE.numTriangles);
-  const ofsTriangles = r.i32(at + SURFACE.ofsTriangles);
-  const ofsShaders = r.i32(at + SURFACE.ofsShaders);
-  const ofsSt = r.i32(at + SURFACE.ofsSt);
-  const ofsXyzNormals = r.i32(at + SURFACE.ofsXyzNormals);
-  const ofsEnd = r.i32(at + SURFACE.ofsEnd);
-
-  if (surfaceFrames !== numFrames) {
-    throw r.fail(
-      'SURFACE_FRAME_COUNT',
-      `${label}: numFrames is ${surfaceFrames}, the header says ${numFrames}`,
-      at + SURFACE.numFrames,
-    );
-  }
-  if (ofsEnd < MD3_SURFACE_HEADER_SIZE || at + ofsEnd > r.limit) {
-    throw r.fail(
-      'BAD_SURFACE_CHAIN',
-      `${label}: ofsEnd is ${ofsEnd}, so the surface would end at ${hex(at + ofsEnd)}, outside ${hex(MD3_SURFACE_HEADER_SIZE + at)}..${hex(r.limit)}`,
-      at + SURFACE.ofsEnd,
-    );
-  }
-  checkCount(r, numShaders, MD3_SHADER_SIZE, at + SURFACE.numShaders, `${label}: numShaders`);
-  checkCount(
-    r,
-    numVerts,
-    MD3_ST_SIZE + numFrames * MD3_XYZ_NORMAL_SIZE,
-    at + SURFACE.numVerts,
-    `${label}: numVerts`,
-  );
-  checkCount(
-    r,
-    numTriangles,
-    MD3_TRIANGLE_SIZE,
-    at + SURFACE.numTriangles,
-    `${label}: numTriangles`,
-  );
-  checkMaximum(r, numVerts, MD3_MAX_VERTS, at + SURFACE.numVerts, `${label}: numVerts`);
-  checkMaximum(
-    r,
-    numTriangles,
-    MD3_MAX_TRIANGLES,
-    at + SURFACE.numTriangles,
-    `${label}: numTriangles`,
-  );
-
-  // Every block lies inside the surface's own extent.
-  const end = at + ofsEnd;
-  const block = (ofs: number, length: number, what: string, field: number): number => {
-    const start = at + ofs;
-    if (ofs < 0 || start + length > end) {
-      throw r.fail(
-        ofs < 0 || ofs > ofsEnd ? 'BAD_OFFSET' : 'TRUNCATED',
-        `${label}: ${what} at ${ofs} needs ${length} bytes, the surface is ${ofsEnd} bytes`,
-        at + field,
-      );
-    }
-    return start;
-  };
-  const trianglesAt = block(
-    ofsTriangles,
-    numTriangles * MD3_TRIANGLE_SIZE,
-    `${numTriangles} triangles`,
-    SURFACE.ofsTriangles,
-  );
-  const shadersAt = block(
-    ofsShaders,
-    numShaders * MD3_SHADER_SIZE,
-    `${numShaders} shaders`,
-    SURFACE.ofsShaders,
-  );
-  const stAt = block(
-    ofsSt,
-    numVerts * MD3_ST_SIZE,
-    `${numVerts} texture coordinates`,
-    SURFACE.ofsSt,
-  );
-  const xyzAt = block(
-    ofsXyzNormals,
-    numFrames * numVerts * MD3_XYZ_NORMAL_SIZE,
-    `${numFrames} x ${numVerts} vertices`,
-    SURFACE.ofsXyzNormals,
-  );
-
-  const shaders: MD3Shader[] = new Array(numShaders);
-  for (let s = 0; s < numShaders; s++) {
-    const o = shadersAt + s * MD3_SHADER_SIZE;
-    const shader: MD3Shader = {
-      name: r.string(o, MAX_QPATH, `${label}: shader ${s}: name`),
-      index: r.i32(o + MAX_QPATH),
-    };
-    if (r.hasTrailingBytes(o, MAX_QPATH)) shader.nameField = r.bytes.slice(o, o + MAX_QPATH);
-    shaders[s] = shader;
-  }
-
-  // One block for all of the surface's arrays, every byte of it written below.
-  const count = numFrames * numVerts;
-  const stOffset = count * 24;
-  const indexOffset = stOffset + numVerts * 8;
-  const packedOffset = indexOffset + numTriangles * 12;
-  const buffer = allocate(packedOffset + count * 2);
-  const positions = new Float32Array(buffer, 0, count * 3);
-  const normals = new Float32Array(buffer, count * 12, count * 3);
-  const st = new Float32Array(buffer, stOffset, numVerts * 2);
-  const indices = new Uint32Array(buffer, indexOffset, numTriangles * 3);
-  const packedNormals = new Uint16Array(buffer, packedOffset, count);
-
-  const fileIndices = r.int32s(trianglesAt, numTriangles * 3);
-  for (let i = 0; i < indices.length; i++) {
-    const v = fileIndices[i];
-    if (v < 0 || v >= numVerts) {
-      const t = Math.floor(i / 3);
-      throw r.fail(
-        'BAD_TRIANGLE_INDEX',
-        `${label}: triangle ${t} has index ${v}, numVerts is ${numVerts}`,
-        trianglesAt + i * 4,
-      );
-    }
-    indices[i] = v;
-  }
-  st.set(r.float32s(stAt, numVerts * 2));
-  decodeVertices(r.int16s(xyzAt, count * 4), positions, normals, packedNormals);
-
-  return {
-    surface: {
-      name,
-      flags: r.i32(at + SURFACE.flags),
-      numFrames,
-      numVerts,
-      shaders,
-      indices,
-      st,
-      positions,
-      normals,
-      packedNormals,
-    },
-    size: ofsEnd,
-  };
-}
-
-/**
- * Node's Buffer.allocUnsafeSlow skips the zero-fill of `new ArrayBuffer`: the arrays are over
- * three times the size of the file, and skipping it was measured 12-25% faster over the
- * OpenArena pack. Used only for memory that is written in full before anyone sees it (a parse
- * that throws drops it). Browsers have no Buffer and get a plain ArrayBuffer.
- */
-const allocUnsafeSlow = (
-  globalThis as { Buffer?: { allocUnsafeSlow?: (size: number) => Uint8Array } }
-).Buffer?.allocUnsafeSlow;
-
-function allocate(size: number): ArrayBuffer {
-  if (allocUnsafeSlow !== undefined) {
-    const bytes = allocUnsafeSlow(size);
-    if (
-      bytes.byteOffset === 0 &&
-      bytes.buffer.byteLength === size &&
-      bytes.buffer instanceof ArrayBuffer
-    ) {
-      return bytes.buffer;
-    }
-  }
-  return new ArrayBuffer(size);
-}
-
-/**
- * The hot loop: int16 x, y, z and a normal code per vertex, decoded through per-byte tables.
- * (Reading each vertex as two int32 words instead was measured 30% slower.)
- */
-function decodeVertices(
-  raw: Int16Array,
-  positions: Float32Array,
-  normals: Float32Array,
-  packedNormals: Uint16Array,
-): void {
-  const { sin, cos } = normalTables();
-  const count = packedNormals.length;
-  const scale = MD3_XYZ_SCALE;
-  for (let v = 0, i = 0, o = 0; v < count; v++, i += 4, o += 3) {
-    positions[o] = raw[i] * scale;
-    positions[o + 1] = raw[i + 1] * scale;
-    positions[o + 2] = raw[i + 2] * scale;
-    const code = raw[i + 3] & 0xffff;
-    packedNormals[v] = code;
-    const lat = code >> 8;
-    const lng = code & 0xff;
-    const s = sin[lng];
-    normals[o] = cos[lat] * s;
-    normals[o + 1] = sin[lat] * s;
-    normals[o + 2] = cos[lng];
-  }
 }
