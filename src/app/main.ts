@@ -15,6 +15,13 @@ import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { ContentCache } from '../three/content.js';
 import { renderOutlinePass } from '../three/outline-svg.js';
 import { sourcesToTry } from '../view/first.js';
+import type {
+  FramingRequest,
+  SheetPicture,
+  SheetRequest,
+  Timing,
+  ViewRequest,
+} from '../view/page-hooks.js';
 import { fetchBytes, loadFromURL } from '../view/remote.js';
 import { budgetOf, type Settings } from '../view/settings.js';
 import { loadStrokes, strokeTexture } from '../view/strokes.js';
@@ -24,16 +31,7 @@ import { type Choice, Overlay } from './overlay.js';
 import { createPanel } from './panel.js';
 import { initialSettings, remember as rememberSettings } from './persist.js';
 import { type Source, Viewer } from './viewer.js';
-import {
-  type FramingRequest,
-  type SheetPicture,
-  type SheetRequest,
-  sheet,
-  showView,
-  type Timing,
-  timing,
-  type ViewRequest,
-} from './views.js';
+import { sheet, showView, timing } from './views.js';
 
 /** What the page shows when the URL names nothing: a player folder, walking and waving. */
 const SAMPLE = {

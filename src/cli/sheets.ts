@@ -9,6 +9,13 @@
 import { mkdir, writeFile } from 'node:fs/promises';
 import { basename, dirname } from 'node:path';
 import { messageOf } from '../formats/error.js';
+import type {
+  FramingRequest,
+  SheetPicture,
+  SheetRequest,
+  Timing,
+  ViewRequest,
+} from '../view/page-hooks.js';
 import { DEFAULT_PITCH } from '../view/view-angles.js';
 import { type Atlas, buildAtlas, gridColumns, sampleTimes, yawsAround } from './atlas.js';
 import type { BatchItem } from './batch.js';
@@ -157,35 +164,9 @@ export function companions(out: string, mode: SheetMode | undefined): string[] {
 
 type Views = {
   md3toon?: {
-    showView(
-      view: { yaw?: number; pitch?: number },
-      framing?: { margin?: number; only?: 'head' },
-    ): void;
-    sheet(request: {
-      views: { yaw?: number; pitch?: number; time?: number; frame?: number }[];
-      columns: number;
-      gif?: { delay: number };
-    }): Promise<{
-      png: string;
-      gif?: string;
-      width: number;
-      height: number;
-      cellWidth: number;
-      cellHeight: number;
-      coverage: number;
-    }>;
-    timing(animation?: string):
-      | {
-          kind: 'player';
-          animation?: {
-            firstFrame: number;
-            numFrames: number;
-            loopFrames: number;
-            fps: number;
-            frameLerp: number;
-          };
-        }
-      | { kind: 'model'; frames: number };
+    showView(view: ViewRequest, framing?: FramingRequest): void;
+    sheet(request: SheetRequest): Promise<SheetPicture>;
+    timing(animation?: string): Timing;
   };
 };
 

@@ -1,0 +1,58 @@
+/**
+ * What the page's hooks for many views of one model take and give (`window.md3toon.showView`,
+ * `sheet`, `timing`, src/app/views.ts): shared by the page and `md3-toon render`, which calls
+ * them from Node, so that neither face declares the other's types.
+ */
+
+/** One view: the camera's angles (degrees) and the pose (a model's frame, a player's time). */
+export interface ViewRequest {
+  yaw?: number;
+  pitch?: number;
+  /** A model's frame (fractions blend). */
+  frame?: number;
+  /** A player's animation time in ms. */
+  time?: number;
+}
+
+/** How a set of views is framed. */
+export interface FramingRequest {
+  /** The margin to fit with, over the settings' own. */
+  margin?: number;
+  /** `head`: a player's head alone, framed on its bounds (an icon). */
+  only?: 'head';
+}
+
+/** A sheet of views: cells left to right, top to bottom, `columns` to a row. */
+export interface SheetRequest extends FramingRequest {
+  views: ViewRequest[];
+  columns: number;
+  /** Also an animated GIF of the cells, each shown this many ms. */
+  gif?: { delay: number };
+}
+
+/** A sheet drawn: the PNG (and the GIF) base64, and the share of pixels not background. */
+export interface SheetPicture {
+  png: string;
+  gif?: string;
+  width: number;
+  height: number;
+  cellWidth: number;
+  cellHeight: number;
+  /** The share of the cells' pixels unlike the first (the background): 0 is a blank sheet. */
+  coverage: number;
+}
+
+/** What the shown model's poses are timed by. */
+export type Timing =
+  | {
+      kind: 'player';
+      /** The animation's row of animation.cfg, if it has one. */
+      animation?: {
+        firstFrame: number;
+        numFrames: number;
+        loopFrames: number;
+        fps: number;
+        frameLerp: number;
+      };
+    }
+  | { kind: 'model'; frames: number };
