@@ -244,14 +244,13 @@ export async function capture(
     // Two frames for what was drawn to reach the screen, and where the view is on it.
     const clip = await page.evaluate(
       () =>
-        new Promise<{ x: number; y: number; width: number; height: number } | undefined>(
-          (done) =>
-            requestAnimationFrame(() =>
-              requestAnimationFrame(() => {
-                const r = document.querySelector('#view')?.getBoundingClientRect();
-                done(r && { x: r.x, y: r.y, width: r.width, height: r.height });
-              }),
-            ),
+        new Promise<{ x: number; y: number; width: number; height: number } | undefined>((done) =>
+          requestAnimationFrame(() =>
+            requestAnimationFrame(() => {
+              const r = document.querySelector('#view')?.getBoundingClientRect();
+              done(r && { x: r.x, y: r.y, width: r.width, height: r.height });
+            }),
+          ),
         ),
     );
     if (kind === 'svg') {
