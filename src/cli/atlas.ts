@@ -59,22 +59,25 @@ export interface Atlas {
   frames: AtlasFrame[];
 }
 
-/** What a bake is made of. */
-export interface BakeSpec {
-  image: string;
-  cellWidth: number;
-  cellHeight: number;
-  animation: string | null;
-  legs?: string;
-  torso?: string;
-  fps: number;
-  frameMs: number;
-  sourceFrames: number;
-  loopFrames?: number;
+/** What a bake is made of: the atlas's own fields, and how many samples to take. */
+export interface BakeSpec
+  extends Pick<
+    Atlas,
+    | 'image'
+    | 'cellWidth'
+    | 'cellHeight'
+    | 'animation'
+    | 'legs'
+    | 'torso'
+    | 'fps'
+    | 'frameMs'
+    | 'sourceFrames'
+    | 'loopFrames'
+    | 'directions'
+    | 'pitch'
+  > {
   /** Samples taken over the animation's length. */
   frames: number;
-  directions: number[];
-  pitch: number;
 }
 
 /** The sample times (ms) of `frames` samples evenly over `sourceFrames` frames of `frameMs`. */
