@@ -566,7 +566,7 @@ export class Stage {
       // Kept until the next draw: three.js frees a shader program with the last material using
       // it, so a build freed before its successor is drawn makes every program compile again
       // (a player's 3-6 programs, 20-60 ms each on SwiftShader, at each pick of a batch).
-      for (const old of this.#retired.splice(0)) disposeShown(old);
+      this.afterDraw();
       this.#retired.push(this.shown);
       this.shown = undefined;
     }
@@ -577,7 +577,10 @@ export class Stage {
    * replaced is never drawn again; its programs are the new build's by then).
    */
   afterDraw(): void {
-    for (const old of this.#retired.splice(0)) disposeShown(old);
+    // Called every frame: nothing allocated when nothing was replaced.
+    if (this.#retired.length === 0) return;
+    for (const old of this.#retired) disposeShown(old);
+    this.#retired.length = 0;
   }
 
   /** Keeps the debug helpers (the bounding box) on what is shown (call before drawing). */

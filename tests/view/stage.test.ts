@@ -25,3 +25,28 @@ describe('Stage.rebuild', () => {
     stage.dispose();
   });
 });
+
+describe('Stage.afterDraw', () => {
+  it('frees a replaced build only after the next draw, so its programs serve the new one', async () => {
+    const stage = new Stage(defaultSettings());
+    await stage.show({ kind: 'model', model: makeModel(2), label: 'a' }, false);
+    const first = stage.shown!.objects[0];
+    const disposed: string[] = [];
+    first.traverse((o) => {
+      const material = (o as { material?: { addEventListener(t: 'dispose', f: () => void): void } })
+        .material;
+      material?.addEventListener('dispose', () => disposed.push(o.name));
+    });
+    await stage.show({ kind: 'model', model: makeModel(3), label: 'b' }, false);
+    expect(stage.shown!.objects[0]).not.toBe(first);
+    // Replaced, out of the scene, but its materials (and with them three.js's programs) kept.
+    expect(stage.scene.getObjectById(first.id)).toBeUndefined();
+    expect(disposed).toEqual([]);
+    stage.afterDraw();
+    expect(disposed.length).toBeGreaterThan(0);
+    const count = disposed.length;
+    stage.afterDraw();
+    expect(disposed.length).toBe(count);
+    stage.dispose();
+  });
+});
