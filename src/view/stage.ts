@@ -299,24 +299,6 @@ export class Stage {
     });
   }
 
-  /** Puts another model of the content (a weapon) on the player's tag_weapon, or removes it. */
-  async setWeapon(path: string | undefined): Promise<void> {
-    const shown = this.shown;
-    if (!shown?.player || this.source?.kind !== 'content') return;
-    if (shown.weapon) disposeWeapon(shown.weapon);
-    shown.weapon = undefined;
-    if (!path) return;
-    if (this.settings().mode === 'sketch') await loadSketch();
-    const { object, diagnostics } = await loadWeapon(
-      this.source.content,
-      path,
-      this.objectOptions(),
-    );
-    shown.player.attachToTag(object, 'tag_weapon');
-    shown.weapon = object;
-    for (const d of diagnostics) shown.diagnostics.push(d);
-  }
-
   /**
    * The helpers of the debug views `debug.tags` and `debug.bounds` for `root`, each already
    * added to the scene or the model; removed and disposed by the stage. None here: the page's
