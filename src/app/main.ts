@@ -17,6 +17,8 @@ import { renderOutlinePass } from '../three/outline-svg.js';
 import { sourcesToTry } from '../view/first.js';
 import type {
   FramingRequest,
+  PageDiagnostic,
+  PickRequest,
   SheetPicture,
   SheetRequest,
   Timing,
@@ -384,12 +386,7 @@ declare global {
  * `frame` (a model's at 0 unless given); resolves with its diagnostics' codes and messages.
  * @throws when nothing from content is shown, or the pick does not load
  */
-async function showPick(pick: {
-  player?: string;
-  model?: string;
-  skin?: string;
-  frame?: number;
-}): Promise<{ code: string; message: string }[]> {
+async function showPick(pick: PickRequest): Promise<PageDiagnostic[]> {
   const source = viewer.source;
   if (source?.kind !== 'content') throw new Error('no content is shown');
   params.skin = pick.skin ?? 'default';

@@ -7,6 +7,7 @@
 import { mkdir, writeFile } from 'node:fs/promises';
 import { dirname } from 'node:path';
 import { messageOf } from '../formats/error.js';
+import type { PageDiagnostic, PickRequest } from '../view/page-hooks.js';
 import { type CLIIO, PROGRAM, printable } from './common.js';
 import { capture, coverage, firstLine, type Input, type PageSession } from './render-page.js';
 
@@ -71,13 +72,8 @@ export interface BatchOptions {
 
 type Hooked = {
   md3toon?: {
-    showPick(pick: {
-      player?: string;
-      model?: string;
-      skin?: string;
-      frame?: number;
-    }): Promise<{ code: string; message: string }[]>;
-    viewer: { shown?: { diagnostics: { code: string; message: string }[] } };
+    showPick(pick: PickRequest): Promise<PageDiagnostic[]>;
+    viewer: { shown?: { diagnostics: PageDiagnostic[] } };
   };
 };
 

@@ -1,5 +1,5 @@
 /**
- * What the page's hooks for many views of one model take and give (`window.md3toon.showView`,
+ * What the page's hooks take and give (`window.md3toon.showPick`, src/app/main.ts; `showView`,
  * `sheet`, `timing`, src/app/views.ts): shared by the page and `md3-toon render`, which calls
  * them from Node, so that neither face declares the other's types.
  */
@@ -56,3 +56,18 @@ export type Timing =
       };
     }
   | { kind: 'model'; frames: number };
+
+/** Another player (with its skin) or model of the content to show in place (`showPick`). */
+export interface PickRequest {
+  player?: string;
+  model?: string;
+  skin?: string;
+  /** A model's frame (0 unless given) or a player's legs' and torso's. */
+  frame?: number;
+}
+
+/** A diagnostic as the page hands it to the CLI: its code and line. */
+export interface PageDiagnostic {
+  code: string;
+  message: string;
+}
