@@ -51,13 +51,21 @@ function runCase(name: string, mode: string): CaseResult {
   return JSON.parse(child.stdout.trim().split('\n').pop() ?? '{}') as CaseResult;
 }
 
-export function runHostileBenchmark(options: { runs?: number; only?: readonly string[] } = {}) {
+export function runHostileBenchmark(
+  options: {
+    runs?: number;
+    only?: readonly string[];
+    /** Only the way users run it, default budgets (`after`): a smoke run's quick check. */
+    afterOnly?: boolean;
+  } = {},
+) {
   const runs = options.runs ?? 3;
   const out: Record<string, Record<string, { ms: number; maxRssMB: number; outcome: string }>> = {};
   for (const [name, modes] of Object.entries(HOSTILE_CASES)) {
     if (options.only && !options.only.includes(name)) continue;
     out[name] = {};
     for (const mode of modes) {
+      if (options.afterOnly && mode !== 'after') continue;
       const results = Array.from({ length: runs }, () => runCase(name, mode));
       out[name][mode] = {
         ms: median(results.map((r) => r.ms)),

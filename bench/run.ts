@@ -4,8 +4,9 @@
  * (lazy against inflating everything first), and `<md3-viewer>` elements on one shared context
  * against a three.js renderer per view.
  *
- *   npm run bench                     # print
- *   npm run bench -- --save           # and write bench/results/<date>.json (git-ignored)
+ *   npm run bench                     # JSON on stdout; the table on stderr; both in bench/results/
+ *   npm run bench -- --smoke          # every benchmark once, tiny: checks what they measure, no timing (CI)
+ *   npm run bench -- --out-dir DIR    # write <date>.json and <date>.md there (default bench/results/, git-ignored)
  *   npm run bench -- --only render,element   # just these (parse, parse-browser, subdivide, render, content, element)
  *   node --import tsx bench/run.ts --only parse,parse-browser   # the parse figures as users run: plain node, no MALLOC_*
  *   npm run bench -- --passes 30 --warmup 5
@@ -19,7 +20,9 @@ import { arch, cpus, loadavg, platform } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
+import { type SuiteResults, suiteChecks, suiteFigures } from './figures.js';
 import { runParseBenchmark } from './parse.js';
+import { machineLine, markdownTable } from './table.js';
 
 function count(value: string | undefined, name: string): number | undefined {
   if (value === undefined) return undefined;
@@ -29,7 +32,8 @@ function count(value: string | undefined, name: string): number | undefined {
 
 const { values } = parseArgs({
   options: {
-    save: { type: 'boolean' },
+    smoke: { type: 'boolean' },
+    'out-dir': { type: 'string' },
     passes: { type: 'string' },
     warmup: { type: 'string' },
     'render-frames': { type: 'string' },
@@ -40,13 +44,15 @@ const { values } = parseArgs({
     only: { type: 'string' },
   },
 });
-const passes = count(values.passes, 'passes');
-const warmupPasses = count(values.warmup, 'warmup');
-const renderFrames = count(values['render-frames'], 'render-frames');
-const renderWarmup = count(values['render-warmup'], 'render-warmup');
-const elementFrames = count(values['element-frames'], 'element-frames');
-const elementWarmup = count(values['element-warmup'], 'element-warmup');
-const hostileRuns = count(values['hostile-runs'], 'hostile-runs');
+/** A smoke run: every benchmark at its smallest, to check that each measures what it says. */
+const smoke = values.smoke === true;
+const passes = count(values.passes, 'passes') ?? (smoke ? 2 : undefined);
+const warmupPasses = count(values.warmup, 'warmup') ?? (smoke ? 1 : undefined);
+const renderFrames = count(values['render-frames'], 'render-frames') ?? (smoke ? 2 : undefined);
+const renderWarmup = count(values['render-warmup'], 'render-warmup') ?? (smoke ? 1 : undefined);
+const elementFrames = count(values['element-frames'], 'element-frames') ?? (smoke ? 2 : undefined);
+const elementWarmup = count(values['element-warmup'], 'element-warmup') ?? (smoke ? 1 : undefined);
+const hostileRuns = count(values['hostile-runs'], 'hostile-runs') ?? (smoke ? 1 : undefined);
 
 const BENCHMARKS = [
   'parse',
@@ -57,6 +63,7 @@ const BENCHMARKS = [
   'element',
   'hostile',
   'thumbnails',
+  'scale',
 ] as const;
 type BenchmarkName = (typeof BENCHMARKS)[number];
 /** The benchmarks to run: `--only a,b`, or all. */
@@ -85,16 +92,7 @@ const machine = {
 };
 
 /** What ran (a benchmark left out by --only is absent). */
-const results: {
-  parse?: ReturnType<typeof runParseBenchmark>;
-  parseBrowser?: Awaited<ReturnType<typeof import('./parse-browser.js').runParseBrowserBenchmark>>;
-  subdivide?: Awaited<ReturnType<typeof import('./subdivide.js').runSubdivideBench>>;
-  render?: Awaited<ReturnType<typeof import('./render.js').runRenderBenchmark>>;
-  content?: Awaited<ReturnType<typeof import('./content.js').runContentBenchmark>>;
-  element?: Awaited<ReturnType<typeof import('./element.js').runElementBenchmark>>;
-  hostile?: ReturnType<typeof import('./hostile.js').runHostileBenchmark>;
-  thumbnails?: ReturnType<typeof import('./thumbnails.js').runThumbnailsBenchmark>;
-} = {};
+const results: SuiteResults = {};
 if (only.has('parse')) {
   results.parse = runParseBenchmark({
     ...(passes === undefined ? {} : { passes }),
@@ -113,7 +111,7 @@ if (only.has('parse-browser')) {
 // The subdivision benchmark is CPU-only: run it too before the browser benchmarks.
 if (only.has('subdivide')) {
   const { runSubdivideBench } = await import('./subdivide.js');
-  results.subdivide = await runSubdivideBench();
+  results.subdivide = await runSubdivideBench({ quick: smoke });
 }
 if (only.has('render')) {
   const { runRenderBenchmark } = await import('./render.js');
@@ -124,11 +122,12 @@ if (only.has('render')) {
 }
 if (only.has('content')) {
   const { runContentBenchmark } = await import('./content.js');
-  results.content = await runContentBenchmark();
+  results.content = await runContentBenchmark(smoke ? { repetitions: 1, warmup: 0 } : {});
 }
 if (only.has('element')) {
   const { runElementBenchmark } = await import('./element.js');
   results.element = await runElementBenchmark({
+    ...(smoke ? { counts: [1, 2] } : {}),
     ...(elementFrames === undefined ? {} : { frames: elementFrames }),
     ...(elementWarmup === undefined ? {} : { warmupFrames: elementWarmup }),
   });
@@ -136,12 +135,21 @@ if (only.has('element')) {
 if (only.has('hostile')) {
   const { runHostileBenchmark } = await import('./hostile.js');
   results.hostile = runHostileBenchmark({
+    ...(smoke ? { only: ['textures', 'skin'], afterOnly: true } : {}),
     ...(hostileRuns === undefined ? {} : { runs: hostileRuns }),
   });
 }
 if (only.has('thumbnails')) {
   const { runThumbnailsBenchmark } = await import('./thumbnails.js');
-  results.thumbnails = runThumbnailsBenchmark();
+  results.thumbnails = runThumbnailsBenchmark(
+    smoke ? { players: ['sergei', 'tony'], separate: 1 } : {},
+  );
+}
+if (only.has('scale')) {
+  const { runScaleBenchmark } = await import('./scale.js');
+  results.scale = await runScaleBenchmark(
+    smoke ? { sizes: [1_000, 10_000], frames: 2, warmupFrames: 1, loads: 1 } : {},
+  );
 }
 machine.loadAfter = Math.round(loadavg()[0] * 100) / 100;
 
@@ -161,15 +169,29 @@ const doc = {
   node: process.version,
   machine,
   allocator,
+  smoke,
   results,
 };
 const text = `${JSON.stringify(doc, null, 2)}\n`;
 process.stdout.write(text);
 
-if (values.save) {
-  const dir = fileURLToPath(new URL('./results/', import.meta.url));
-  mkdirSync(dir, { recursive: true });
-  const file = join(dir, `${date.replaceAll(':', '-')}.json`);
-  writeFileSync(file, text);
-  process.stderr.write(`bench: wrote ${file}\n`);
+const browser = [results.render, results.scale, results.content, results.element].find(
+  (r) => r,
+)?.browser;
+const table = `# md3-toon benchmarks\n\n${machineLine({ ...doc, ...(browser ? { browser } : {}) })}\n\n${markdownTable(suiteFigures(results))}`;
+process.stderr.write(`\n${table}\n`);
+const dir = values['out-dir'] ?? fileURLToPath(new URL('./results/', import.meta.url));
+mkdirSync(dir, { recursive: true });
+const stem = join(dir, `${smoke ? 'smoke-' : ''}${date.replaceAll(':', '-')}`);
+writeFileSync(`${stem}.json`, text);
+writeFileSync(`${stem}.md`, table);
+process.stderr.write(`bench: wrote ${stem}.json and ${stem}.md\n`);
+
+// Every benchmark must have measured what it says, in a smoke run as in a full one.
+const failed = suiteChecks(results);
+if (failed.length > 0) {
+  process.stderr.write(
+    `bench: ${failed.length} check(s) failed:\n${failed.map((f) => `  ${f}`).join('\n')}\n`,
+  );
+  process.exitCode = 1;
 }

@@ -6,7 +6,7 @@
  * page, each picture) comes from its own `--report`.
  */
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -35,14 +35,24 @@ function command(args: string[]): number {
 
 const round = (ms: number) => Math.round(ms);
 
-export function runThumbnailsBenchmark() {
+export interface ThumbnailsBenchOptions {
+  /**
+   * These players only, given to one `render` as several inputs (a smoke run's quick check);
+   * default every player of the pack, by `render --all`.
+   */
+  players?: string[];
+  /** Separate `render` calls for the first this many players only (default: every one). */
+  separate?: number;
+}
+
+export function runThumbnailsBenchmark(options: ThumbnailsBenchOptions = {}) {
   const dir = mkdtempSync(join(tmpdir(), 'md3-toon-thumbnails-'));
   try {
     const reportFile = join(dir, 'report.json');
+    const inputs = options.players?.map((p) => `${PK3}:models/players/${p}`) ?? [PK3, '--all'];
     const batchMs = command([
       'render',
-      PK3,
-      '--all',
+      ...inputs,
       '--out-dir',
       dir,
       ...SIZE,
@@ -51,8 +61,9 @@ export function runThumbnailsBenchmark() {
     ]);
     const report = JSON.parse(readFileSync(reportFile, 'utf8')) as RenderReport;
     const items = report.items.map((i) => ({ label: i.label, ms: i.renderMs }));
-    const players = items.map((i) => i.label);
-    const separate = players.map((player) => ({
+    const players = options.players ?? items.map((i) => i.label);
+    const written = players.filter((p) => existsSync(join(dir, `${p}.png`))).length;
+    const separate = players.slice(0, options.separate ?? players.length).map((player) => ({
       player,
       ms: round(
         command([
@@ -64,11 +75,16 @@ export function runThumbnailsBenchmark() {
         ]),
       ),
     }));
-    const separateMs = separate.reduce((a, b) => a + b.ms, 0);
+    // Every player's call, or (a smoke run) the calls made, scaled to every player.
+    const separateMs = round(
+      (separate.reduce((a, b) => a + b.ms, 0) * players.length) / Math.max(1, separate.length),
+    );
     // One more thumbnail: a picture after the first (which loads the content).
     const marginalMs = median(items.slice(1).map((i) => i.ms));
     return {
       players: players.length,
+      /** Pictures the batch wrote: one per player. */
+      written,
       size: '256x256',
       batch: {
         wallMs: round(batchMs),
