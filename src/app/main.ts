@@ -17,8 +17,8 @@ import { renderOutlinePass } from '../three/outline-svg.js';
 import { sourcesToTry } from '../view/first.js';
 import type {
   FramingRequest,
-  PageDiagnostic,
   PickRequest,
+  PickShown,
   SheetPicture,
   SheetRequest,
   Timing,
@@ -33,7 +33,7 @@ import { type Choice, Overlay } from './overlay.js';
 import { createPanel } from './panel.js';
 import { initialSettings, remember as rememberSettings } from './persist.js';
 import { type Source, Viewer } from './viewer.js';
-import { sheet, showView, timing } from './views.js';
+import { drawnCoverage, sheet, showView, timing } from './views.js';
 
 /** What the page shows when the URL names nothing: a player folder, walking and waving. */
 const SAMPLE = {
@@ -362,6 +362,8 @@ declare global {
       viewer: Viewer;
       project: typeof project;
       render: () => void;
+      /** Draws what is shown and says how much of the picture it covers ({@link drawnCoverage}). */
+      coverage: () => number;
       pause: typeof pause;
       /** The settings (after validation), live. */
       params: Settings;
@@ -383,10 +385,11 @@ declare global {
 }
 /**
  * Shows another player (with `skin`) or model of the content on screen, framed as on load, at
- * `frame` (a model's at 0 unless given); resolves with its diagnostics' codes and messages.
+ * `frame` (a model's at 0 unless given), and draws it; resolves with its diagnostics' codes and
+ * messages, how much of the picture it covers and where the view is.
  * @throws when nothing from content is shown, or the pick does not load
  */
-async function showPick(pick: PickRequest): Promise<PageDiagnostic[]> {
+async function showPick(pick: PickRequest): Promise<PickShown> {
   const source = viewer.source;
   if (source?.kind !== 'content') throw new Error('no content is shown');
   params.skin = pick.skin ?? 'default';
@@ -398,7 +401,20 @@ async function showPick(pick: PickRequest): Promise<PageDiagnostic[]> {
     pick.model !== undefined ? { ...next, model: pick.model } : { ...next, player: pick.player },
   );
   viewer.render();
-  return (viewer.shown?.diagnostics ?? []).map((d) => ({ code: d.code, message: d.message }));
+  return {
+    diagnostics: (viewer.shown?.diagnostics ?? []).map((d) => ({
+      code: d.code,
+      message: d.message,
+    })),
+    coverage: drawnCoverage(viewer),
+    view: viewRect(),
+  };
+}
+
+/** The view's rectangle on the page, CSS pixels. */
+function viewRect(): PickShown['view'] {
+  const r = viewer.renderer.domElement.getBoundingClientRect();
+  return { x: r.x, y: r.y, width: r.width, height: r.height };
 }
 
 window.md3toon = {
@@ -410,6 +426,10 @@ window.md3toon = {
   viewer,
   project,
   render: () => viewer.render(),
+  coverage: () => {
+    viewer.render();
+    return drawnCoverage(viewer);
+  },
   pause,
   params,
   snapshot: (w, h, t) => viewer.snapshot(w, h, t),

@@ -25,7 +25,7 @@ function base64(bytes: Uint8Array | Uint8ClampedArray): string {
 
 /** The share of the cells' pixels unlike the first pixel (the background). */
 function coverage(
-  rgba: Uint8ClampedArray,
+  rgba: Uint8ClampedArray | Uint8Array,
   width: number,
   cell: { width: number; height: number; columns: number; count: number },
 ): number {
@@ -45,6 +45,19 @@ function coverage(
     }
   }
   return differ / Math.max(1, cell.count * cell.width * cell.height);
+}
+
+/**
+ * The share of the canvas's pixels unlike its corner (the background) as last drawn: read in the
+ * same task as the draw, while the drawing buffer still holds it. A picture with none is blank.
+ */
+export function drawnCoverage(viewer: Viewer): number {
+  const gl = viewer.renderer.getContext();
+  const width = gl.drawingBufferWidth;
+  const height = gl.drawingBufferHeight;
+  const pixels = new Uint8Array(width * height * 4);
+  gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+  return coverage(pixels, width, { width, height, columns: 1, count: 1 });
 }
 
 /** Shows or hides a player's legs and torso (and weapon): the head alone for an icon. */

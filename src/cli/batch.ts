@@ -7,9 +7,9 @@
 import { mkdir, writeFile } from 'node:fs/promises';
 import { dirname } from 'node:path';
 import { messageOf } from '../formats/error.js';
-import type { PageDiagnostic, PickRequest } from '../view/page-hooks.js';
+import type { PageDiagnostic, PickRequest, PickShown } from '../view/page-hooks.js';
 import { type CLIIO, PROGRAM, printable } from './common.js';
-import { capture, coverage, firstLine, type Input, type PageSession } from './render-page.js';
+import { capture, firstLine, type Input, type PageSession } from './render-page.js';
 
 /** One picture to take. */
 export interface BatchItem {
@@ -72,7 +72,8 @@ export interface BatchOptions {
 
 type Hooked = {
   md3toon?: {
-    showPick(pick: PickRequest): Promise<PageDiagnostic[]>;
+    showPick(pick: PickRequest): Promise<PickShown>;
+    coverage(): number;
     viewer: { shown?: { diagnostics: PageDiagnostic[] } };
   };
 };
@@ -86,6 +87,16 @@ async function stopDrawingLoop(session: PageSession): Promise<void> {
       ).md3toon?.renderer.setAnimationLoop(null),
     )
     .catch(() => undefined);
+}
+
+/**
+ * The share of the picture the model covers: the page draws it once more and reads it back (no
+ * PNG decoding here); 1 where the page cannot say, so that a page without the hook is not blank.
+ */
+async function drawnCoverage(session: PageSession): Promise<number> {
+  return session.page
+    .evaluate(() => (window as unknown as Hooked).md3toon?.coverage() ?? 1)
+    .catch(() => 1);
 }
 
 /** The diagnostics of what the page shows. */
@@ -151,6 +162,8 @@ export async function runBatch(
       let shot: Buffer | string = 'nothing shown';
       const { pick } = item;
       let fresh = false;
+      /** What share of the picture the model covers, as the page drew it (a pick's, measured there). */
+      let covered: number | undefined;
       if (!loaded || pick === undefined) {
         shot = await capture(session.page, url, kind, undefined, options.transparent);
         loaded = typeof shot !== 'string';
@@ -168,13 +181,16 @@ export async function runBatch(
         pick.skin === 'default';
       if (loaded && pick !== undefined && !shownAlready) {
         const asked = { ...pick, ...(item.frame !== undefined ? { frame: item.frame } : {}) };
-        const show = async (): Promise<string | undefined> => {
+        const show = async (): Promise<string | PickShown['view']> => {
           try {
-            diagnostics = await session.page.evaluate(
-              (p) => (window as unknown as Hooked).md3toon?.showPick(p) ?? [],
+            const shown = await session.page.evaluate(
+              (p) => (window as unknown as Hooked).md3toon?.showPick(p),
               asked,
             );
-            return undefined;
+            if (!shown) return 'the page has no showPick hook';
+            diagnostics = shown.diagnostics;
+            covered = shown.coverage;
+            return shown.view;
           } catch (error) {
             return firstLine(error).replace(/^page\.evaluate: (Error: )?/, '');
           }
@@ -187,7 +203,8 @@ export async function runBatch(
         fail(shot);
         continue;
       }
-      if (svg ? !shot.includes('<path') : (await coverage(session.page, shot)) < 0.001) {
+      covered ??= svg ? undefined : await drawnCoverage(session);
+      if (svg ? !shot.includes('<path') : (covered ?? 0) < 0.001) {
         fail(
           svg
             ? 'no outline in view: the SVG would be empty (is --outline none?)'

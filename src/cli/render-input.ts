@@ -28,6 +28,7 @@ import {
 import { readPlayer } from './content-input.js';
 import { neededFiles, openStack, pickIn, type StackPick, stackArchive } from './content-stack.js';
 import type { Input } from './render-page.js';
+import { type RangedBody, storedView } from './stored-view.js';
 
 /** The drawing settings the CLI takes, each a flag of the setting's name (and older names). */
 export const CLI_SETTINGS = settingsFor('cli');
@@ -173,12 +174,13 @@ export async function readInput(
       }
     }
   }
-  // A lone pk3 with a player is served as it is (the page reads what it shows by ranges); else
-  // an archive of the files it needs, stored: a model is then the first model the page picks
-  // (the page's model= takes no path inside a .pk3 to a .md3); a player is named.
+  // A lone pk3 with a player is served as if stored (the page reads what it shows by ranges,
+  // inflated here as it asks: storedView); else an archive of the files it needs, stored: a
+  // model is then the first model the page picks (the page's model= takes no path inside a
+  // .pk3 to a .md3); a player is named.
   const bytes =
     stack.single !== undefined && 'player' in pick
-      ? stack.single
+      ? (storedView(stack.single) ?? stack.single)
       : await stackArchive(
           stack,
           [...new Set([...(await neededFiles(stack, pick)), ...weapon])].sort(),
@@ -294,10 +296,10 @@ export async function readAll(
       options.models ? 'no MD3 models in it' : 'no players in it (--models renders its models)',
     );
   }
-  // As for one picture (readInput): a lone pk3 as it is, read by ranges (inflating every
-  // picture's images here first cost 3 s of the 5.5 s before the first picture: the page
-  // inflates each as it shows it); else a stored archive of what the pictures need.
-  let bytes = stack.single;
+  // As for one picture (readInput): a lone pk3 as if stored, read by ranges, each file inflated
+  // when the page asks for it (storedView); else a stored archive of what the pictures need.
+  let bytes: Uint8Array | RangedBody | undefined =
+    stack.single && (storedView(stack.single) ?? stack.single);
   if (bytes === undefined) {
     const files = new Set<string>(weapon);
     for (const pick of good) for (const f of await neededFiles(stack, pick)) files.add(f);

@@ -10,6 +10,7 @@ import { fileURLToPath } from 'node:url';
 import type { Browser, Page } from 'playwright-core';
 import { messageOf } from '../formats/error.js';
 import { CHROMIUM_ARGS } from './chromium.js';
+import type { RangedBody } from './stored-view.js';
 
 /** Where the built page is: dist-app/ beside dist/ (`npm run build`). */
 export const APP_DIR = fileURLToPath(new URL('../../dist-app/', import.meta.url));
@@ -26,8 +27,11 @@ const TYPES: Record<string, string> = {
   '.woff2': 'font/woff2',
 };
 
-/** What the page is given to show: files at URL paths below `/__input/`. */
-export type Input = Map<string, () => Promise<Uint8Array | string>>;
+/**
+ * What the page is given to show: files at URL paths below `/__input/` (bytes, a JSON text, or a
+ * body read by ranges).
+ */
+export type Input = Map<string, () => Promise<Uint8Array | string | RangedBody>>;
 
 /**
  * The path a request asks for, decoded; undefined for one that cannot name a file: a URL that
@@ -99,22 +103,25 @@ export function serve(input: Input): Promise<{ server: Server; origin: string }>
           }
           // Ranges: the page reads a pack's directory and the files a picture needs, not all
           // of it (the players pack is 77 MB; one player's pictures read 2-6 MB of it).
-          const range = byteRange(request.headers.range, body.length);
+          const size = body instanceof Uint8Array ? body.length : body.size;
+          const slice = (start: number, end: number) =>
+            body instanceof Uint8Array ? body.subarray(start, end) : body.read(start, end);
+          const range = byteRange(request.headers.range, size);
           const headers = { 'content-type': TYPES['.md3'], 'accept-ranges': 'bytes' };
           if (range === undefined) {
-            response.writeHead(200, { ...headers, 'content-length': body.length });
-            response.end(body);
+            response.writeHead(200, { ...headers, 'content-length': size });
+            response.end(slice(0, size));
           } else if (range === 'unsatisfiable') {
-            response.writeHead(416, { ...headers, 'content-range': `bytes */${body.length}` });
+            response.writeHead(416, { ...headers, 'content-range': `bytes */${size}` });
             response.end();
           } else {
             const [start, end] = range;
             response.writeHead(206, {
               ...headers,
               'content-length': end - start,
-              'content-range': `bytes ${start}-${end - 1}/${body.length}`,
+              'content-range': `bytes ${start}-${end - 1}/${size}`,
             });
-            response.end(body.subarray(start, end));
+            response.end(slice(start, end));
           }
         },
         () => response.writeHead(500).end(),
@@ -156,31 +163,6 @@ export function serve(input: Input): Promise<{ server: Server; origin: string }>
   });
 }
 
-/**
- * The share of a screenshot's pixels that differ from its first (the background), found by the
- * page itself: the browser decodes the PNG, so the command needs no PNG package.
- */
-export async function coverage(page: Page, png: Buffer): Promise<number> {
-  return page.evaluate(async (base64) => {
-    const bytes = Uint8Array.from(atob(base64), (c) => c.charCodeAt(0));
-    const bitmap = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
-    const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
-    const context = canvas.getContext('2d');
-    if (!context) return 1;
-    context.drawImage(bitmap, 0, 0);
-    const d = context.getImageData(0, 0, bitmap.width, bitmap.height).data;
-    let differ = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      const rgb = Math.abs(d[i] - d[0]) + Math.abs(d[i + 1] - d[1]) + Math.abs(d[i + 2] - d[2]);
-      // Alpha too: on a transparent background the black outline differs only in alpha.
-      if (rgb + Math.abs(d[i + 3] - d[3]) > 24) {
-        differ++;
-      }
-    }
-    return differ / (bitmap.width * bitmap.height);
-  }, png.toString('base64'));
-}
-
 /** What `render` says when Playwright's core is not installed: the one line to install it. */
 export const NO_PLAYWRIGHT =
   "Playwright's core, which render drives Chromium with, is not installed: npm install playwright-core";
@@ -206,16 +188,25 @@ export async function loadPlaywright(
 /** How long the page may take to show the model. */
 const READY_TIMEOUT_MS = 120_000;
 
+/** A view's rectangle on the page, CSS pixels. */
+export interface ViewRect {
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+}
+
 /**
  * The page at `url` (or, given a function, what it shows on the page already loaded; it
- * resolves with a failure's line or undefined) screenshotted once it is ready (`body[data-status=ready]`), or why not, as
- * one line: the page's own error, or the page crashed, the browser closed, or it took over
- * `timeout` ms. Any page of any browser: it throws for nothing the page or the browser does.
- * `transparent`: the PNG keeps the page's alpha (no page background under it).
+ * resolves with a failure's line, the view's rectangle once it has drawn it, or undefined to
+ * wait two frames for the view) screenshotted once it is ready (`body[data-status=ready]`), or
+ * why not, as one line: the page's own error, or the page crashed, the browser closed, or it
+ * took over `timeout` ms. Any page of any browser: it throws for nothing the page or the browser
+ * does. `transparent`: the PNG keeps the page's alpha (no page background under it).
  */
 export async function capture(
   page: Page,
-  url: string | (() => Promise<string | undefined>),
+  url: string | (() => Promise<string | ViewRect | undefined>),
   kind: 'png' | 'svg' = 'png',
   timeout = READY_TIMEOUT_MS,
   transparent = false,
@@ -238,8 +229,10 @@ export async function capture(
       }
     } else {
       // Another pick of the page's content, shown in place (no reload: nothing compiles again).
-      const failure = await url();
-      if (failure !== undefined) return failure;
+      const shown = await url();
+      if (typeof shown === 'string') return shown;
+      // Drawn, and where: the screenshot makes the compositor draw the page's last frame.
+      if (shown !== undefined) return await shot(shown);
     }
     // Two frames for what was drawn to reach the screen, and where the view is on it.
     const clip = await page.evaluate(
@@ -269,6 +262,9 @@ export async function capture(
     // no page background and writes the PNG's colours unpremultiplied).
     // The page's region, not the element's screenshot: that one waits for the element to be
     // stable over more frames first (100-300 ms a picture here), for the same pixels.
+    return await shot(clip);
+  };
+  const shot = async (clip: ViewRect | undefined) => {
     if (clip === undefined || clip.width < 1 || clip.height < 1) return 'the page has no view';
     return await page.screenshot({ clip, omitBackground: transparent });
   };

@@ -66,6 +66,14 @@ export interface PickRequest {
   frame?: number;
 }
 
+/** What `showPick` drew: its diagnostics, and the share of the picture unlike its background. */
+export interface PickShown {
+  diagnostics: PageDiagnostic[];
+  coverage: number;
+  /** The view's rectangle on the page, CSS pixels: what a screenshot of it clips. */
+  view: { x: number; y: number; width: number; height: number };
+}
+
 /** A diagnostic as the page hands it to the CLI: its code and line. */
 export interface PageDiagnostic {
   code: string;
