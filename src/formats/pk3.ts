@@ -8,6 +8,7 @@
 import { inflateSync } from 'fflate';
 import { crc32 } from './crc32.js';
 import { messageOf } from './error.js';
+import { inflateRawNative, NATIVE_INFLATE_MIN_BYTES } from './inflate.js';
 import { PK3Error, type PK3ErrorCode } from './pk3-error.js';
 import {
   type CentralHeader,
@@ -277,14 +278,47 @@ export class PK3Archive {
    * reads from `span`, the bytes of the entry's {@link span} (`TRUNCATED` without them).
    */
   read(pathOrEntry: string | PK3Entry, span?: Uint8Array): Uint8Array {
+    return this.#read(this.#resolve(pathOrEntry), span, undefined);
+  }
+
+  /**
+   * {@link read}, with a large deflated entry inflated by the platform's native inflater
+   * (DecompressionStream, several times fflate's speed) where there is one. The checks, limits,
+   * bytes and errors are {@link read}'s: a stream the native inflater refuses is inflated again
+   * by fflate, whose verdict and message stand.
+   */
+  async readAsync(pathOrEntry: string | PK3Entry, span?: Uint8Array): Promise<Uint8Array> {
     const entry = this.#resolve(pathOrEntry);
+    let inflated: Uint8Array | undefined;
+    if (
+      entry.method === METHOD_DEFLATE &&
+      entry.compressedSize >= NATIVE_INFLATE_MIN_BYTES &&
+      !this.#failed.has(entry)
+    ) {
+      let data: Uint8Array | undefined;
+      try {
+        data = this.#locate(entry, this.#windowFor(entry, span));
+      } catch {
+        // #read below fails the same way, and keeps the failure.
+      }
+      if (data !== undefined) inflated = await inflateRawNative(data, entry.size + 1);
+    }
+    return this.#read(entry, span, inflated);
+  }
+
+  #windowFor(entry: PK3Entry, span: Uint8Array | undefined): Window {
+    return span === undefined ? this.#window : windowOf(span, entry.localHeaderOffset);
+  }
+
+  /** `inflated`: the entry's stream inflated already (at most size + 1 bytes), or undefined. */
+  #read(entry: PK3Entry, span: Uint8Array | undefined, inflated: Uint8Array | undefined) {
     // An entry's bytes never change: one that failed fails again, at no cost the second time.
     const failed = this.#failed.get(entry);
     if (failed !== undefined) throw failed;
-    const window = span === undefined ? this.#window : windowOf(span, entry.localHeaderOffset);
+    const window = this.#windowFor(entry, span);
     let inflating = false;
     try {
-      const data = this.#extract(entry, window, () => {
+      const data = this.#extract(entry, window, inflated, () => {
         inflating = true;
       });
       this.#bytesInflated += data.length;
@@ -327,7 +361,52 @@ export class PK3Archive {
     return entry;
   }
 
-  #extract(entry: PK3Entry, window: Window, inflating: () => void): Uint8Array {
+  #extract(
+    entry: PK3Entry,
+    window: Window,
+    given: Uint8Array | undefined,
+    inflating: () => void,
+  ): Uint8Array {
+    const data = this.#locate(entry, window);
+    // Where the stream starts in the archive, for INFLATE_FAILED's offset.
+    const start = window.base + data.byteOffset - window.bytes.byteOffset;
+    const fail = (
+      code: PK3ErrorCode,
+      message: string,
+      offset = entry.localHeaderOffset,
+    ): PK3Error => new PK3Error(code, message, { file: entry.name, offset });
+    const where = `(local header at offset ${hex(entry.localHeaderOffset)})`;
+    inflating();
+    let out: Uint8Array;
+    if (entry.method === METHOD_STORED) {
+      out = data.slice();
+    } else {
+      // One spare byte: fflate stops silently when a caller's buffer is full, so a stream that
+      // inflates to more than declared shows up only as filling the spare byte.
+      let inflated: Uint8Array;
+      try {
+        inflated = given ?? inflateSync(data, { out: new Uint8Array(entry.size + 1) });
+      } catch (e) {
+        throw fail('INFLATE_FAILED', `deflate stream is corrupt: ${messageOf(e)} ${where}`, start);
+      }
+      if (inflated.length !== entry.size) {
+        const got = inflated.length > entry.size ? 'more than' : `${inflated.length}, not`;
+        throw fail('SIZE_MISMATCH', `inflates to ${got} the ${entry.size} bytes declared ${where}`);
+      }
+      out = inflated.subarray(0, entry.size);
+    }
+    const crc = crc32(out);
+    if (crc !== entry.crc32) {
+      throw fail(
+        'CRC_MISMATCH',
+        `CRC-32 is ${hex32(crc)}, central directory says ${hex32(entry.crc32)} ${where}`,
+      );
+    }
+    return out;
+  }
+
+  /** The entry's checks before its stream is read; its stored or deflated bytes. */
+  #locate(entry: PK3Entry, window: Window): Uint8Array {
     const { flags } = this.#meta.get(entry)!;
     const at = entry.localHeaderOffset;
     const fail = (code: PK3ErrorCode, message: string, offset = at): PK3Error =>
@@ -370,37 +449,7 @@ export class PK3Archive {
     }
 
     const start = this.#checkLocalHeader(entry, flags, window, fail, where);
-    const data = window.bytes.subarray(
-      start - window.base,
-      start - window.base + entry.compressedSize,
-    );
-    inflating();
-    let out: Uint8Array;
-    if (entry.method === METHOD_STORED) {
-      out = data.slice();
-    } else {
-      // One spare byte: fflate stops silently when a caller's buffer is full, so a stream that
-      // inflates to more than declared shows up only as filling the spare byte.
-      let inflated: Uint8Array;
-      try {
-        inflated = inflateSync(data, { out: new Uint8Array(entry.size + 1) });
-      } catch (e) {
-        throw fail('INFLATE_FAILED', `deflate stream is corrupt: ${messageOf(e)} ${where}`, start);
-      }
-      if (inflated.length !== entry.size) {
-        const got = inflated.length > entry.size ? 'more than' : `${inflated.length}, not`;
-        throw fail('SIZE_MISMATCH', `inflates to ${got} the ${entry.size} bytes declared ${where}`);
-      }
-      out = inflated.subarray(0, entry.size);
-    }
-    const crc = crc32(out);
-    if (crc !== entry.crc32) {
-      throw fail(
-        'CRC_MISMATCH',
-        `CRC-32 is ${hex32(crc)}, central directory says ${hex32(entry.crc32)} ${where}`,
-      );
-    }
-    return out;
+    return window.bytes.subarray(start - window.base, start - window.base + entry.compressedSize);
   }
 
   /** Checks the local header against the central one, and returns where the data starts. */

@@ -324,9 +324,9 @@ export class VirtualFS implements FileLookup {
     let data: Uint8Array;
     if (readRange !== undefined && archive.partial && archive.failure(entry) === undefined) {
       const { start, end } = archive.span(entry);
-      data = archive.read(entry, await readRange(start, end));
+      data = await archive.readAsync(entry, await readRange(start, end));
     } else {
-      data = archive.read(entry);
+      data = await archive.readAsync(entry);
     }
     this.#inflated++;
     this.#bytesInflated += data.length;
