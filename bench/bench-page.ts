@@ -22,6 +22,7 @@ export interface BenchPage {
 export async function serveBenchPage(
   html: string,
   files: Record<string, Uint8Array>,
+  options: { sourcemap?: boolean } = {},
 ): Promise<BenchPage> {
   const root = fileURLToPath(new URL('..', import.meta.url));
   const outDir = mkdtempSync(join(tmpdir(), 'md3-toon-bench-'));
@@ -48,6 +49,8 @@ export async function serveBenchPage(
         outDir,
         emptyOutDir: true,
         target: 'es2022',
+        // Served beside the scripts (script.js.map): a profile's frames mapped to sources.
+        sourcemap: options.sourcemap ?? false,
         rollupOptions: { input: join(root, html) },
       },
     });

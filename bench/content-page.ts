@@ -55,6 +55,8 @@ interface Sample {
   inflated: { entries: number; bytes: number };
   drawCalls: number;
   triangles: number;
+  /** three.js programs in use with the player drawn. */
+  programs: number;
   player: { surfaces: number; texturedSurfaces: number; diagnostics: string[] };
 }
 
@@ -112,8 +114,12 @@ const page: ContentBenchPage = {
       return n;
     };
 
-    const once = async (way: Way): Promise<Sample> => {
+    // bench/content.ts's CPU profiler, started and stopped outside the clock's window.
+    const profiler = (window as unknown as { md3BenchProfile?: (what: string) => Promise<void> })
+      .md3BenchProfile;
+    const once = async (way: Way, profiled = false): Promise<Sample> => {
       await settle();
+      if (profiled) await profiler?.('start');
       const heapMB = usedHeapMB();
       const t0 = performance.now();
       const bytes = new Uint8Array(buffer);
@@ -141,6 +147,7 @@ const page: ContentBenchPage = {
       renderer.render(scene, camera);
       finish();
       const t3 = performance.now();
+      if (profiled) await profiler?.('stop');
       const sample: Sample = {
         mount: t1 - t0,
         loadPlayer: t2 - t1,
@@ -151,6 +158,7 @@ const page: ContentBenchPage = {
         inflated: unzipped ?? { entries: vfs.stats.inflated, bytes: vfs.stats.bytesInflated },
         drawCalls: renderer.info.render.calls,
         triangles: renderer.info.render.triangles,
+        programs: renderer.info.programs?.length ?? 0,
         player: describe(player),
       };
       if (way === 'lazy') entries = vfs.list().length;
@@ -160,7 +168,7 @@ const page: ContentBenchPage = {
       return sample;
     };
 
-    const ways: Way[] = ['lazy', 'inflateAll'];
+    const ways: Way[] = options.ways ?? ['lazy', 'inflateAll'];
     for (let i = 0; i < options.warmup; i++) for (const way of ways) await once(way);
     const samples = new Map<Way, Sample[]>(ways.map((w) => [w, []]));
     // Alternating order (AB, BA, …), so that drift of the machine falls on both ways.
@@ -169,6 +177,10 @@ const page: ContentBenchPage = {
         samples.get(way)!.push(await once(way));
       }
     }
+
+    // Apart from the timed ones: the profiler slows what it samples.
+    const profiled: Sample[] = [];
+    for (let r = 0; r < (options.profiled ?? 0); r++) profiled.push(await once('lazy', true));
 
     const timing = (list: Sample[]): WayTiming => {
       const ms = (of: (s: Sample) => number) => summarize(list.map(of), 3);
@@ -196,8 +208,17 @@ const page: ContentBenchPage = {
         version: String(gl.getParameter(gl.VERSION)),
       },
       pk3: { bytes: buffer.byteLength, entries },
+      programs: last.programs,
+      profiled: profiled.map((s) => ({
+        total: s.total,
+        loadPlayer: s.loadPlayer,
+        firstFrame: s.firstFrame,
+      })),
       loaded: { ...last.player, drawCalls: last.drawCalls, triangles: last.triangles },
-      ways: { lazy: timing(lazy), inflateAll: timing(samples.get('inflateAll')!) },
+      ways: {
+        lazy: timing(lazy),
+        inflateAll: ways.includes('inflateAll') ? timing(samples.get('inflateAll')!) : undefined,
+      },
     };
   },
 };

@@ -17,6 +17,13 @@ export interface ContentPageOptions {
   warmup: number;
   /** Timed repetitions of each way, alternating. */
   repetitions: number;
+  /** The ways to run (default both; a profile of one way runs `['lazy']`). */
+  ways?: ('lazy' | 'inflateAll')[];
+  /**
+   * Lazy repetitions run after the timed ones under the CPU profiler, which the page starts and
+   * stops through `window.md3BenchProfile('start' | 'stop')` (bench/content.ts exposes it).
+   */
+  profiled?: number;
 }
 
 /** One way from pk3 bytes in memory to the first frame of the player. */
@@ -49,6 +56,10 @@ export interface ContentPageResult {
   gcBetweenRepetitions: boolean;
   webgl: { renderer: string; version: string };
   pk3: { bytes: number; entries: number };
+  /** three.js programs in use with the player drawn (the last lazy repetition). */
+  programs: number;
+  /** The profiled repetitions' phases (ms), in run order. */
+  profiled: { total: number; loadPlayer: number; firstFrame: number }[];
   /** The loaded player, the same both ways. */
   loaded: {
     surfaces: number;
@@ -57,7 +68,8 @@ export interface ContentPageResult {
     drawCalls: number;
     triangles: number;
   };
-  ways: { lazy: WayTiming; inflateAll: WayTiming };
+  /** inflateAll is left out only when {@link ContentPageOptions.ways} leaves it out. */
+  ways: { lazy: WayTiming; inflateAll: WayTiming | undefined };
 }
 
 export interface ContentBenchPage {

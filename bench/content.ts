@@ -13,13 +13,34 @@ import { chromium } from 'playwright-core';
 import { CHROMIUM_ARGS, CHROMIUM_PATH } from '../src/cli/chromium.js';
 import { OPENARENA_PK3, readOpenArenaPk3 } from '../tests/utils/openarena.js';
 import { serveBenchPage } from './bench-page.js';
+import {
+  type CpuProfile,
+  decodeScriptMap,
+  type ScriptMap,
+  SPLIT_CATEGORIES,
+  type SplitCategory,
+  splitProfile,
+} from './content-split.js';
 import type {
   ContentBenchPage,
   ContentPageOptions,
   ContentPageResult,
   WayTiming,
 } from './content-types.js';
-import { round } from './stats.js';
+import { median, round } from './stats.js';
+
+/** The source maps of the scripts the profiles ran (Vite's build serves script.js.map). */
+async function scriptMaps(profiles: readonly CpuProfile[]): Promise<Map<string, ScriptMap>> {
+  const urls = new Set<string>();
+  for (const p of profiles)
+    for (const n of p.nodes) if (n.callFrame.url.endsWith('.js')) urls.add(n.callFrame.url);
+  const maps = new Map<string, ScriptMap>();
+  for (const url of urls) {
+    const response = await fetch(`${url}.map`);
+    if (response.ok) maps.set(url, decodeScriptMap(await response.json()));
+  }
+  return maps;
+}
 
 export interface ContentBenchOptions {
   /** The player to load (default `sergei`). */
@@ -28,12 +49,15 @@ export interface ContentBenchOptions {
   repetitions?: number;
   /** Untimed repetitions of each way first (default 1). */
   warmup?: number;
+  /** Lazy repetitions after the timed ones, under the CPU profiler, for `split` (default 5). */
+  profiled?: number;
 }
 
 export const CONTENT_BENCH_DEFAULTS: Readonly<Required<ContentBenchOptions>> = Object.freeze({
   player: 'sergei',
   repetitions: 7,
   warmup: 1,
+  profiled: 5,
 });
 
 /**
@@ -57,6 +81,20 @@ export interface ContentBenchResult {
   ways: { lazy: WayTiming; inflateAll: WayTiming };
   /** inflateAll's median over lazy's. */
   ratio: number;
+  /**
+   * Where the lazy way's time goes: the median ms of each category (bench/content-split.ts) over
+   * `repetitions` more lazy repetitions run under Chromium's CPU profiler (which slows them: read
+   * the shares, and `totalMs`, their own median, beside them).
+   */
+  split: {
+    repetitions: number;
+    totalMs: number;
+    ms: Record<SplitCategory, number>;
+    /** The profiled repetitions' own loadPlayer and first frame (medians, ms). */
+    phasesMs: { loadPlayer: number; firstFrame: number };
+    /** three.js programs in use after the last load: one per material variant. */
+    programs: number;
+  };
   targets: typeof CONTENT_TARGETS;
   pass: { lazyMs: boolean; ratio: boolean };
   totalSeconds: number;
@@ -66,7 +104,7 @@ export async function runContentBenchmark(
   options: ContentBenchOptions = {},
 ): Promise<ContentBenchResult> {
   const started = performance.now();
-  const { player, repetitions, warmup } = { ...CONTENT_BENCH_DEFAULTS, ...options };
+  const { player, repetitions, warmup, profiled } = { ...CONTENT_BENCH_DEFAULTS, ...options };
   if (!Number.isInteger(repetitions) || repetitions < 1) {
     throw new RangeError(`bench: repetitions must be a whole number ≥ 1, not ${repetitions}`);
   }
@@ -74,7 +112,14 @@ export async function runContentBenchmark(
     throw new RangeError(`bench: warmup must be a whole number ≥ 0, not ${warmup}`);
   }
   const pk3 = readOpenArenaPk3();
-  const served = await serveBenchPage('bench/content.html', { '/bench-content.pk3': pk3 });
+  if (!Number.isInteger(profiled) || profiled < 0) {
+    throw new RangeError(`bench: profiled must be a whole number ≥ 0, not ${profiled}`);
+  }
+  const served = await serveBenchPage(
+    'bench/content.html',
+    { '/bench-content.pk3': pk3 },
+    { sourcemap: true },
+  );
   try {
     const { base } = served;
     const browser = await chromium.launch({
@@ -94,6 +139,13 @@ export async function runContentBenchmark(
       page.on('console', (m) => {
         if (m.type() === 'error' || m.type() === 'warning') errors.push(m.text());
       });
+      const cdp = await page.context().newCDPSession(page);
+      await cdp.send('Profiler.enable');
+      const profiles: CpuProfile[] = [];
+      await page.exposeFunction('md3BenchProfile', async (what: string) => {
+        if (what === 'start') await cdp.send('Profiler.start');
+        else profiles.push((await cdp.send('Profiler.stop')).profile);
+      });
       await page.goto(`${base}/bench/content.html`);
       await page.waitForFunction(() => 'md3Bench' in window);
       const pageOptions: ContentPageOptions = {
@@ -105,13 +157,29 @@ export async function runContentBenchmark(
         antialias: canvas.antialias,
         warmup,
         repetitions,
+        profiled,
       };
       const result = await page.evaluate(
         (o) => (window as unknown as { md3Bench: ContentBenchPage }).md3Bench.run(o),
         pageOptions,
       );
       const { lazy, inflateAll } = result.ways;
+      if (inflateAll === undefined) throw new Error('bench: the page ran no inflateAll way');
       const ratio = round(inflateAll.ms.median / lazy.ms.median, 3);
+      const maps = await scriptMaps(profiles);
+      const splits = profiles.map((p) => splitProfile(p, maps));
+      const split = {
+        repetitions: profiles.length,
+        totalMs: round(median(result.profiled.map((s) => s.total)), 1),
+        ms: Object.fromEntries(
+          SPLIT_CATEGORIES.map((c) => [c, round(median(splits.map((s) => s[c])), 1)]),
+        ) as Record<SplitCategory, number>,
+        phasesMs: {
+          loadPlayer: round(median(result.profiled.map((s) => s.loadPlayer)), 1),
+          firstFrame: round(median(result.profiled.map((s) => s.firstFrame)), 1),
+        },
+        programs: result.programs,
+      };
       return {
         source: OPENARENA_PK3,
         player,
@@ -124,8 +192,9 @@ export async function runContentBenchmark(
         warmup,
         repetitions,
         loaded: result.loaded,
-        ways: result.ways,
+        ways: { lazy, inflateAll },
         ratio,
+        split,
         targets: CONTENT_TARGETS,
         pass: {
           lazyMs: lazy.ms.median <= CONTENT_TARGETS.lazyMs,
