@@ -6,6 +6,7 @@ import { PK3Archive } from '../../src/formats/pk3.js';
 import { imageCandidates } from '../../src/formats/shader-path.js';
 import {
   buildShaderLibrary,
+  indexShaderScript,
   MAX_IMAGE_ANIMATIONS,
   MAX_SHADER_FILES,
   MAX_SHADER_STAGES,
@@ -681,6 +682,33 @@ describe('shader scripts: the OpenArena player pack', () => {
     });
     // Not every skin shader has a script: sarge's are implicit.
     expect(surfaceMaterial(library, 'models/players/sarge/band.tga').defined).toBe(false);
+  });
+
+  it('the lazy index gives each definition the full parse gives, for every script', () => {
+    for (const { path, text } of files) {
+      const parsed = parseShaderScript(text, path);
+      const indexed = indexShaderScript(text, path);
+      expect(indexed.ignored, path).toBe(parsed.ignored);
+      expect(indexed.endsIndex, path).toBe(parsed.endsIndex);
+      expect(
+        indexed.shaders.map((s) => [s.name, s.line]),
+        path,
+      ).toEqual(parsed.shaders.map((s) => [s.name, s.line]));
+      // Read in order, the definitions' diagnostics come in the full parse's order too.
+      for (let i = 0; i < parsed.shaders.length; i++) {
+        expect(indexed.define(i), `${path}: ${parsed.shaders[i].name}`).toEqual(parsed.shaders[i]);
+      }
+      expect(indexed.diagnostics, path).toEqual(parsed.diagnostics);
+    }
+    // And the library answers with the definition the engine finds (the first in the joined text).
+    for (const name of library.names()) {
+      const first = files
+        .slice()
+        .reverse()
+        .flatMap(({ path, text }) => parseShaderScript(text, path).shaders)
+        .find((s) => s.name === name);
+      expect(library.get(name), name).toEqual(first);
+    }
   });
 
   it('reads the other installed packs too, if any has scripts', () => {
