@@ -53,8 +53,13 @@ const app = {
       player: player !== undefined,
       progress,
       diagnostics: loaded.diagnostics.map((d) => d.code),
+      /** three.js programs in use with it drawn, and once it is disposed. */
+      programs: renderer.info.programs?.length ?? -1,
+      programsAfterDispose: -1,
     };
     loaded.dispose();
+    // three.js frees a program when the last material using it is disposed.
+    result.programsAfterDispose = renderer.info.programs?.length ?? -1;
     return result;
   },
 };
