@@ -21,7 +21,10 @@ export const SPLIT_CATEGORIES = [
   'objects',
   /** three.js itself (render lists, programs, uniforms, uploads as JS). */
   'three',
-  /** WebGL calls but readPixels: uploads, shader sources, program checks. */
+  /**
+   * The browser's functions the page's JS calls, readPixels and image decoding apart: WebGL
+   * calls mostly (uploads, shader sources, program checks), streams (native inflating) too.
+   */
   'webgl',
   /**
    * The frame's 1-pixel readPixels: waiting for the GPU process, which compiles and links the
