@@ -62,9 +62,10 @@ export const CONTENT_BENCH_DEFAULTS: Readonly<Required<ContentBenchOptions>> = O
 
 /**
  * `lazyMs`: the lazy way's median, bytes in memory to first frame, at most this. `ratio`: the
- * inflate-everything way's median over the lazy way's, at least this.
+ * inflate-everything way's median over the lazy way's, at least this. (Issue 19's; they were
+ * 1000 ms and 5 before it.)
  */
-export const CONTENT_TARGETS = Object.freeze({ lazyMs: 1000, ratio: 5 });
+export const CONTENT_TARGETS = Object.freeze({ lazyMs: 250, ratio: 12 });
 
 export interface ContentBenchResult {
   source: string;

@@ -122,7 +122,9 @@ if (only.has('render')) {
 }
 if (only.has('content')) {
   const { runContentBenchmark } = await import('./content.js');
-  results.content = await runContentBenchmark(smoke ? { repetitions: 1, warmup: 0 } : {});
+  results.content = await runContentBenchmark(
+    smoke ? { repetitions: 1, warmup: 0, profiled: 1 } : {},
+  );
 }
 if (only.has('element')) {
   const { runElementBenchmark } = await import('./element.js');
