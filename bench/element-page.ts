@@ -19,10 +19,12 @@ import { Stage } from '../src/view/stage.js';
 import type {
   ElementBenchPage,
   ElementPageOptions,
+  FrameSplit,
   FrameStats,
   IndependentPageResult,
   IndependentStats,
   SharedPageResult,
+  SharedStats,
   WebGLInfo,
 } from './element-types.js';
 import { round, summarize } from './stats.js';
@@ -99,35 +101,137 @@ function totalDrawn(): number {
   return n;
 }
 
+/** The shared renderer's counters now. */
+function counters(): { drawn: number; direct: number; copied: number } {
+  const { direct, copied } = sharedRenderer().stats;
+  return { drawn: totalDrawn(), direct, copied };
+}
+
+/**
+ * Runs one shared frame and waits for it: a 1-pixel read of the last copied canvas (the copies
+ * are drawn in order) and, when a view was drawn direct, of the WebGL context.
+ */
+function sharedFrame(t: number, gl: WebGL2RenderingContext, last: CanvasRenderingContext2D): void {
+  const stats = sharedRenderer().stats;
+  const { direct, copied } = stats;
+  sharedRenderer().renderFrame(t);
+  if (stats.copied > copied) last.getImageData(0, 0, 1, 1);
+  if (stats.direct > direct) gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, PIXEL);
+}
+
+const PIXEL = new Uint8Array(4);
+
 /** Times `frames` frames of the shared renderer (after `warmup` untimed ones). */
-function timeShared(warmup: number, frames: number): FrameStats {
-  const shared = sharedRenderer();
+function timeShared(warmup: number, frames: number): Omit<SharedStats, 'split' | 'still'> {
+  const gl = MD3ViewerElement.renderer.getContext() as WebGL2RenderingContext;
   const last = elements[elements.length - 1].canvas.getContext('2d');
   if (!last) throw new Error('bench: no 2D context on the last element');
   const samples: number[] = [];
-  let drawn = 0;
+  const sum = { drawn: 0, direct: 0, copied: 0 };
   let t = performance.now();
   for (let f = 0; f < warmup + frames; f++) {
-    const before = totalDrawn();
+    const before = counters();
     const start = performance.now();
-    shared.renderFrame(t);
-    // Waits for the frame: the copy into the last element's canvas is the last thing drawn.
-    last.getImageData(0, 0, 1, 1);
+    sharedFrame(t, gl, last);
     const ms = performance.now() - start;
     t += STEP_MS;
     if (f >= warmup) {
       samples.push(ms);
-      drawn += totalDrawn() - before;
+      const after = counters();
+      sum.drawn += after.drawn - before.drawn;
+      sum.direct += after.direct - before.direct;
+      sum.copied += after.copied - before.copied;
     }
   }
-  return frameStats(samples, drawn);
+  return {
+    ...frameStats(samples, sum.drawn),
+    directPerFrame: round(sum.direct / frames, 3),
+    copiedPerFrame: round(sum.copied / frames, 3),
+  };
+}
+
+/**
+ * Times `frames` frames with the renderer's probe waiting after each view's drawing and copy,
+ * to split each drawn view's time into drawing, copying and the rest (see {@link FrameSplit}).
+ */
+function splitShared(frames: number): FrameSplit {
+  const shared = sharedRenderer();
+  const gl = MD3ViewerElement.renderer.getContext() as WebGL2RenderingContext;
+  const render: number[] = [];
+  const copy: number[] = [];
+  const overhead: number[] = [];
+  const total: number[] = [];
+  let mark = 0;
+  let frameRender = 0;
+  let frameCopy = 0;
+  shared.probe = (phase, view) => {
+    if (phase === 'prepared') mark = performance.now();
+    else if (phase === 'drawn') {
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, PIXEL);
+      const now = performance.now();
+      frameRender += now - mark;
+      mark = now;
+    } else if (phase === 'copied') {
+      view.canvas.getContext('2d')?.getImageData(0, 0, 1, 1);
+      frameCopy += performance.now() - mark;
+    }
+  };
+  try {
+    let t = performance.now();
+    for (let f = 0; f < frames; f++) {
+      frameRender = 0;
+      frameCopy = 0;
+      const before = totalDrawn();
+      const start = performance.now();
+      shared.renderFrame(t);
+      const ms = performance.now() - start;
+      t += STEP_MS;
+      const drawn = totalDrawn() - before;
+      if (drawn === 0) continue;
+      total.push(ms);
+      render.push(frameRender / drawn);
+      copy.push(frameCopy / drawn);
+      overhead.push((ms - frameRender - frameCopy) / drawn);
+    }
+  } finally {
+    shared.probe = undefined;
+  }
+  if (total.length === 0) throw new Error('bench: no view was drawn in the split frames');
+  const m = (v: number[]) => summarize(v, 3).median;
+  return { renderMs: m(render), copyMs: m(copy), overheadMs: m(overhead), frameMs: m(total) };
+}
+
+/**
+ * Times `frames` frames with every view paused (after a few to let the camera's damping settle):
+ * what a page of views that do not move costs per frame.
+ */
+function timeStill(frames: number): SharedStats['still'] {
+  for (const e of elements) e.setAttribute('paused', '');
+  const shared = sharedRenderer();
+  try {
+    let t = performance.now();
+    // Pausing redraws each view once; the damping of its controls settles within a few frames.
+    for (let f = 0; f < 60; f++, t += STEP_MS) shared.renderFrame(t);
+    const samples: number[] = [];
+    let drawn = 0;
+    for (let f = 0; f < frames; f++, t += STEP_MS) {
+      const before = totalDrawn();
+      const start = performance.now();
+      shared.renderFrame(t);
+      samples.push(performance.now() - start);
+      drawn += totalDrawn() - before;
+    }
+    return { medianMs: summarize(samples, 3).median, drawnPerFrame: round(drawn / frames, 3) };
+  } finally {
+    for (const e of elements) e.removeAttribute('paused');
+  }
 }
 
 async function runShared(o: ElementPageOptions): Promise<SharedPageResult> {
   checkCounts(o.counts);
   const views = container(o);
   const errors: string[] = [];
-  const counts: Record<string, FrameStats> = {};
+  const counts: Record<string, SharedStats> = {};
   const loadMs: Record<string, number> = {};
   for (const count of o.counts) {
     const started = performance.now();
@@ -168,7 +272,11 @@ async function runShared(o: ElementPageOptions): Promise<SharedPageResult> {
       o.loadTimeoutMs,
       () => `${elements.filter((e) => shared.isVisible(e)).length}/${count} visible`,
     );
-    counts[count] = timeShared(o.warmupFrames, o.frames);
+    counts[count] = {
+      ...timeShared(o.warmupFrames, o.frames),
+      split: splitShared(o.frames),
+      still: timeStill(o.frames),
+    };
   }
   return {
     crossOriginIsolated: window.crossOriginIsolated,

@@ -24,6 +24,7 @@ import type {
   ElementPageOptions,
   FrameStats,
   IndependentStats,
+  SharedStats,
   WebGLInfo,
 } from './element-types.js';
 import { round } from './stats.js';
@@ -35,6 +36,8 @@ export interface ElementBenchOptions {
   warmupFrames?: number;
   /** Timed frames per count and way (default 30). */
   frames?: number;
+  /** Build the standalone module to weigh it (default true; false leaves `module` out). */
+  weighModule?: boolean;
 }
 
 export const ELEMENT_BENCH_DEFAULTS = Object.freeze({
@@ -42,6 +45,7 @@ export const ELEMENT_BENCH_DEFAULTS = Object.freeze({
   counts: Object.freeze([1, 8, 24]),
   warmupFrames: 5,
   frames: 30,
+  weighModule: true,
 });
 
 /** The standalone module, from the project root. */
@@ -60,8 +64,13 @@ export interface ElementBenchResult {
   canvas: { width: number; height: number; deviceScaleFactor: number };
   warmupFrames: number;
   frames: number;
-  /** `<md3-viewer>` elements, one shared context: ms per frame (renderFrame + a 1-pixel read). */
-  shared: Record<string, FrameStats>;
+  /**
+   * `<md3-viewer>` elements, one shared context: ms per frame (renderFrame and a 1-pixel read
+   * of what it drew: the last copied canvas, the WebGL context when a view was drawn direct),
+   * how many views were drawn direct and copied, the split of a drawn view's time, and the
+   * frame when every view is paused.
+   */
+  shared: Record<string, SharedStats>;
   /** A WebGLRenderer per canvas: ms per frame (every live view rendered + read). */
   independent: Record<string, IndependentStats>;
   /** Chromium's "Too many active WebGL contexts" warnings in the independent page. */
@@ -76,8 +85,8 @@ export interface ElementBenchResult {
     independentOverShared: Record<string, number>;
     perDrawnView: Record<string, number>;
   };
-  /** dist/md3-viewer.js as `npm run build` makes it. */
-  module: { path: string; bytes: number; gzipBytes: number };
+  /** dist/md3-viewer.js as `npm run build` makes it (absent with `weighModule: false`). */
+  module?: { path: string; bytes: number; gzipBytes: number };
   totalSeconds: number;
 }
 
@@ -134,10 +143,13 @@ export async function runElementBenchmark(
   options: ElementBenchOptions = {},
 ): Promise<ElementBenchResult> {
   const started = performance.now();
-  const { src, counts, warmupFrames, frames } = { ...ELEMENT_BENCH_DEFAULTS, ...options };
+  const { src, counts, warmupFrames, frames, weighModule } = {
+    ...ELEMENT_BENCH_DEFAULTS,
+    ...options,
+  };
   checkOptions(counts, warmupFrames, frames);
   const root = fileURLToPath(new URL('..', import.meta.url));
-  const module = moduleBytes(root);
+  const module = weighModule ? moduleBytes(root) : undefined;
   const served = await serveBenchPage('bench/element.html', {});
   try {
     const browser = await chromium.launch({
@@ -216,7 +228,7 @@ export async function runElementBenchmark(
         contextWarnings,
         loadMs: { shared: shared.loadMs, independent: independent.loadMs },
         ratios,
-        module,
+        ...(module === undefined ? {} : { module }),
         totalSeconds: Math.round((performance.now() - started) / 100) / 10,
       };
     } finally {

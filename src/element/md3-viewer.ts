@@ -348,7 +348,10 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
 
   // ---- properties --------------------------------------------------------------------------
 
-  /** Frames drawn so far (each one a copy to the canvas): off-screen elements draw none. */
+  /**
+   * Frames drawn so far (each one on screen: straight there when this element is the only one
+   * on screen, else copied to its canvas); off-screen elements draw none.
+   */
   get framesDrawn(): number {
     return this.#framesDrawn;
   }
@@ -581,6 +584,10 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     return this.#size;
   }
 
+  hasPicture(): boolean {
+    return this.stage.shown !== undefined;
+  }
+
   prepare(now: number, visible: boolean): boolean {
     const dt = this.#last === 0 ? 0 : Math.min(100, Math.max(0, now - this.#last));
     this.#last = now;
@@ -703,6 +710,8 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
         this.#clearError();
         this.canvas.getContext('2d')?.clearRect(0, 0, this.canvas.width, this.canvas.height);
         this.#applyAlt();
+        // The shared canvas, if shown over this one, goes at the next frame.
+        this.#invalidate();
       },
     };
   }

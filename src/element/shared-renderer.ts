@@ -1,18 +1,39 @@
 /**
  * One WebGL context for every `<md3-viewer>` on a page. Browsers keep about 16 contexts and
- * drop the oldest past that, so the elements do not each make one: this renderer draws each
- * visible element's scene into the bottom-left corner of its own (never attached) canvas, at
- * the element's size, and copies those pixels to the element's 2D canvas, in one
- * requestAnimationFrame loop for them all.
+ * drop the oldest past that, so the elements do not each make one: one requestAnimationFrame
+ * loop draws them all, each into the top-left corner of this renderer's canvas at the
+ * element's size. As model-viewer does, with one element on screen that canvas is shown in the
+ * element, over the element's own canvas, and the picture goes straight to the screen; with
+ * several, the canvas is taken out of the page and each picture is copied into its element's
+ * own 2D canvas once drawn. A view whose picture did not change is not drawn again: what is on
+ * screen stays.
+ *
+ * CONTRIBUTOR NOTES
+ * - The direct view is chosen each frame: the one view on screen with something to show, or
+ *   none. A view that stops being it is drawn and copied that frame, so that its own canvas
+ *   holds its picture from then on (nothing blank when a second view appears or the first
+ *   scrolls away); one that becomes it is drawn that frame. Both happen in one animation frame,
+ *   before the page is painted: no frame shows the change half made.
+ * - Every view draws into the one drawing buffer, so the direct view is drawn last, and again
+ *   in any frame where another view was drawn (an off-screen one that must: its first frame, a
+ *   snapshot awaited).
+ * - The copy is a `drawImage` of the WebGL canvas: Chromium takes a snapshot of the (resolved,
+ *   multisampled) drawing buffer for each, which is most of what a copied view costs beyond its
+ *   drawing (bench/element.ts measures the split).
  */
 import { WebGLRenderer } from 'three';
 
 /** What the shared renderer asks of each element it draws. */
 export interface SharedView {
-  /** The element's own canvas: its pixels are copied there (the renderer sizes it). */
+  /**
+   * The element's own canvas (the renderer sizes it): its picture is copied there while
+   * several views are on screen; with this one alone, the renderer's canvas goes over it.
+   */
   readonly canvas: HTMLCanvasElement;
   /** Size in CSS pixels to draw at, 0 when there is nothing to draw (hidden, not laid out). */
   cssSize(): { width: number; height: number };
+  /** Whether there is anything to draw (a model loaded): only such a view is drawn direct. */
+  hasPicture(): boolean;
   /**
    * Called once a frame for each view: advance animation and controls to `now` (ms) and say
    * whether the picture changed since it was last drawn (or must be drawn even off-screen).
@@ -20,7 +41,7 @@ export interface SharedView {
   prepare(now: number, visible: boolean): boolean;
   /** Draws the view's scene; the viewport and scissor are already set to its size. */
   draw(renderer: WebGLRenderer): void;
-  /** After its pixels reached its canvas. */
+  /** After its picture reached the screen (direct) or its canvas (copied). */
   drawn(): void;
   /** The context was lost (everything GPU-side is gone until restored). */
   contextLost(): void;
@@ -30,13 +51,37 @@ export interface SharedView {
   invalidate(): void;
 }
 
+/** What the renderer did, counted since it was made. */
+export interface SharedRendererStats {
+  /** Views drawn straight to the screen (one view on screen): no copy. */
+  direct: number;
+  /** Views drawn and copied into their element's canvas. */
+  copied: number;
+  /** Times a view on screen was left as it was, its picture unchanged. */
+  unchanged: number;
+}
+
+/** The points in a frame where {@link SharedRenderer.probe} is called, in this order per view. */
+export type FramePhase = 'start' | 'prepared' | 'drawn' | 'copied';
+
 export class SharedRenderer {
   readonly renderer: WebGLRenderer;
+  /** Counters for tests and benchmarks. */
+  readonly stats: SharedRendererStats = { direct: 0, copied: 0, unchanged: 0 };
+  /**
+   * Called at each {@link FramePhase} of each view (`copied` only for copied views, `drawn` and
+   * `copied` only for views drawn): a benchmark's timer; none by default.
+   */
+  probe: ((phase: FramePhase, view: SharedView) => void) | undefined;
   readonly #views = new Set<SharedView>();
   readonly #visible = new WeakMap<SharedView, boolean>();
   readonly #contexts = new WeakMap<HTMLCanvasElement, CanvasRenderingContext2D>();
   readonly #observer: IntersectionObserver | undefined;
   readonly #targets = new Map<Element, SharedView>();
+  /** The view whose element shows the renderer's canvas, if any. */
+  #direct: SharedView | undefined;
+  /** Whether the direct view was drawn since it became direct. */
+  #directDrawn = false;
   #raf = 0;
   #lost = false;
   #ratio = 0;
@@ -46,6 +91,9 @@ export class SharedRenderer {
     const canvas = document.createElement('canvas');
     canvas.width = 1;
     canvas.height = 1;
+    // Styled by the element's sheet when shown in one (over its canvas, letting input through).
+    canvas.className = 'shared';
+    canvas.setAttribute('part', 'canvas');
     this.renderer = new WebGLRenderer({ canvas, antialias: true, alpha: true });
     this.renderer.setScissorTest(true);
     canvas.addEventListener('webglcontextlost', () => {
@@ -76,6 +124,11 @@ export class SharedRenderer {
     return this.#lost;
   }
 
+  /** The view drawn straight to the screen now (the one on screen), if any. */
+  get directView(): SharedView | undefined {
+    return this.#direct;
+  }
+
   /** Starts drawing `view` (for `element`, whose visibility decides whether it is drawn). */
   add(view: SharedView, element: Element): void {
     this.#views.add(view);
@@ -90,10 +143,16 @@ export class SharedRenderer {
     this.#views.delete(view);
     this.#targets.delete(element);
     this.#observer?.unobserve(element);
+    if (this.#direct === view) {
+      this.#direct = undefined;
+      this.renderer.domElement.remove();
+    }
     if (this.#views.size === 0 && this.#raf !== 0) {
       cancelAnimationFrame(this.#raf);
       this.#raf = 0;
     }
+    // Another view may be alone on screen now.
+    this.#schedule();
   }
 
   /** Whether `view` is on screen (as the IntersectionObserver last said). */
@@ -116,6 +175,41 @@ export class SharedRenderer {
     this.#schedule();
   }
 
+  /** The one view on screen with a picture, if exactly one is. */
+  #alone(): SharedView | undefined {
+    let alone: SharedView | undefined;
+    for (const view of this.#views) {
+      if (!this.isVisible(view) || !view.hasPicture()) continue;
+      const { width, height } = view.cssSize();
+      if (width <= 0 || height <= 0) continue;
+      if (alone) return undefined;
+      alone = view;
+    }
+    return alone;
+  }
+
+  /**
+   * Moves the renderer's canvas to `next`'s element (or out of the page); returns the view that
+   * stopped being direct, which must be drawn and copied this frame.
+   */
+  #switchDirect(next: SharedView | undefined): SharedView | undefined {
+    const was = this.#direct;
+    if (next === was) return undefined;
+    this.#direct = next;
+    this.#directDrawn = false;
+    const gl = this.renderer.domElement;
+    if (next) {
+      // Over the element's canvas, where it lies in the element (padding included).
+      const own = next.canvas;
+      gl.style.left = `${own.offsetLeft}px`;
+      gl.style.top = `${own.offsetTop}px`;
+      own.after(gl);
+      // Its last copied picture would show through where the direct one is transparent.
+      this.#contexts.get(own)?.clearRect(0, 0, own.width, own.height);
+    } else gl.remove();
+    return was;
+  }
+
   /**
    * Draws every view that is visible and changed; returns whether another frame is wanted
    * (something is animating). Called by the loop; benchmarks call it directly.
@@ -126,50 +220,97 @@ export class SharedRenderer {
     if (ratio !== this.#ratio) {
       this.#ratio = ratio;
       this.renderer.setPixelRatio(ratio);
+      this.#fitStyle();
       for (const v of this.#views) v.invalidate();
     }
-    const gl = this.renderer.domElement;
+    const left = this.#switchDirect(this.#alone());
+    const direct = this.#direct;
     let again = false;
+    let others = 0;
     for (const view of this.#views) {
-      const visible = this.isVisible(view);
-      const { width, height } = view.cssSize();
-      if (width <= 0 || height <= 0) continue;
-      // A hidden view is drawn only when it must be (its first frame, a snapshot awaited).
-      const changed = view.prepare(now, visible);
-      if (!changed) continue;
-      // Something moves or changed: look again next frame (a view that stops changing, or is
-      // off screen, lets the loop stop; invalidate() and visibility changes start it again).
-      again = true;
-      const w = Math.max(1, Math.round(width * ratio));
-      const h = Math.max(1, Math.round(height * ratio));
-      if (gl.width < w || gl.height < h) {
-        // Grown to the largest view so far (never shrunk: resizing the context is the slow part).
-        this.renderer.setSize(
-          Math.max(gl.width, w) / ratio + 1,
-          Math.max(gl.height, h) / ratio + 1,
-          false,
-        );
+      if (view === direct) continue;
+      const changed = this.#prepare(view, now);
+      if (changed) again = true;
+      if (changed || view === left) {
+        if (this.#draw(view, false)) others++;
       }
-      const canvas = view.canvas;
-      if (canvas.width !== w || canvas.height !== h) {
-        canvas.width = w;
-        canvas.height = h;
+    }
+    if (direct) {
+      const changed = this.#prepare(direct, now);
+      if (changed) again = true;
+      // Its first frame direct, or the buffer it shares was drawn over.
+      if (changed || others > 0 || !this.#directDrawn) {
+        this.#directDrawn = this.#draw(direct, true);
       }
-      this.renderer.setViewport(0, 0, w / ratio, h / ratio);
-      this.renderer.setScissor(0, 0, w / ratio, h / ratio);
-      view.draw(this.renderer);
+    }
+    return again;
+  }
+
+  /** Prepares a view for this frame; whether it changed (and has a size to draw at). */
+  #prepare(view: SharedView, now: number): boolean {
+    const { width, height } = view.cssSize();
+    if (width <= 0 || height <= 0) return false;
+    this.probe?.('start', view);
+    const visible = this.isVisible(view);
+    // A hidden view is drawn only when it must be (its first frame, a snapshot awaited).
+    const changed = view.prepare(now, visible);
+    this.probe?.('prepared', view);
+    if (!changed && visible) this.stats.unchanged++;
+    return changed;
+  }
+
+  /** Draws a view into the top-left corner, then copies it unless direct; whether it drew. */
+  #draw(view: SharedView, direct: boolean): boolean {
+    if (!view.hasPicture()) return false;
+    const { width, height } = view.cssSize();
+    if (width <= 0 || height <= 0) return false;
+    const ratio = this.#ratio;
+    const gl = this.renderer.domElement;
+    const w = Math.max(1, Math.round(width * ratio));
+    const h = Math.max(1, Math.round(height * ratio));
+    if (gl.width < w || gl.height < h) {
+      // Grown to the largest view so far (never shrunk: resizing the context is the slow part).
+      this.renderer.setSize(
+        Math.max(gl.width, w) / ratio + 1,
+        Math.max(gl.height, h) / ratio + 1,
+        false,
+      );
+      this.#fitStyle();
+    }
+    const canvas = view.canvas;
+    if (canvas.width !== w || canvas.height !== h) {
+      canvas.width = w;
+      canvas.height = h;
+    }
+    // The top-left corner: what a direct view shows through its element, clipped to its box.
+    const top = (gl.height - h) / ratio;
+    this.renderer.setViewport(0, top, w / ratio, h / ratio);
+    this.renderer.setScissor(0, top, w / ratio, h / ratio);
+    view.draw(this.renderer);
+    this.probe?.('drawn', view);
+    if (direct) {
+      this.stats.direct++;
+    } else {
       let context = this.#contexts.get(canvas);
       if (!context) {
         context = canvas.getContext('2d') ?? undefined;
-        if (!context) continue;
+        if (!context) return true;
         context.globalCompositeOperation = 'copy';
         this.#contexts.set(canvas, context);
       }
-      // The viewport is the bottom-left corner; canvas rows run top to bottom.
-      context.drawImage(gl, 0, gl.height - h, w, h, 0, 0, w, h);
-      view.drawn();
+      context.drawImage(gl, 0, 0, w, h, 0, 0, w, h);
+      this.stats.copied++;
+      this.probe?.('copied', view);
     }
-    return again;
+    view.drawn();
+    return true;
+  }
+
+  /** The canvas's CSS size: one CSS pixel per `ratio` device pixels, as the element's own. */
+  #fitStyle(): void {
+    const gl = this.renderer.domElement;
+    gl.style.width = `${gl.width / this.#ratio}px`;
+    gl.style.height = `${gl.height / this.#ratio}px`;
   }
 }
 

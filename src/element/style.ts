@@ -6,6 +6,8 @@ const STYLE = `${POSTER_STYLE}
   overflow: hidden; contain: layout paint; vertical-align: middle; outline-offset: 2px; }
 :host([hidden]) { display: none; }
 canvas { display: block; width: 100%; height: 100%; touch-action: var(--md3-viewer-touch-action, auto); }
+canvas.shared { position: absolute; pointer-events: none; }
+canvas.veiled + canvas.shared { visibility: hidden; }
 :host([camera-controls]) canvas { touch-action: none; cursor: grab; }
 [part~="progress"] { position: absolute; left: 0; right: 0; bottom: 0;
   height: var(--md3-viewer-progress-height, 3px);

@@ -33,8 +33,15 @@ async function addViewers(page: Page, list: Record<string, string>[]): Promise<v
       for (const [k, v] of Object.entries(attributes)) if (k !== 'id') el.setAttribute(k, v);
       for (const type of ['progress', 'load', 'error']) {
         el.addEventListener(type, (e) => {
-          // What the canvas holds when the event fires: load must come after a drawn frame.
-          const c = el.canvas.getContext('2d')!;
+          // What is on screen when the event fires: load must come after a drawn frame. The
+          // shared renderer's canvas when it is shown in the element (the only one on screen),
+          // else the element's own; read at once, while the drawing buffer holds the frame.
+          const shown = [...el.shadowRoot!.querySelectorAll('canvas')].pop()!;
+          const scratch = document.createElement('canvas');
+          scratch.width = el.canvas.width;
+          scratch.height = el.canvas.height;
+          const c = scratch.getContext('2d')!;
+          c.drawImage(shown, 0, 0);
           const data = c.getImageData(0, 0, el.canvas.width, el.canvas.height).data;
           let painted = 0;
           for (let p = 3; p < data.length; p += 4) if (data[p] > 0) painted++;
