@@ -18,8 +18,9 @@
  *   in any frame where another view was drawn (an off-screen one that must: its first frame, a
  *   snapshot awaited).
  * - The copy is a `drawImage` of the WebGL canvas: Chromium takes a snapshot of the (resolved,
- *   multisampled) drawing buffer for each, which is most of what a copied view costs beyond its
- *   drawing (bench/element.ts measures the split).
+ *   multisampled) drawing buffer for each. bench/element.ts splits a drawn view's time: on
+ *   SwiftShader (2 cores, 160 x 120 views, Dec 2026) about 18-20 ms drawing, 1.9-2.6 ms copying
+ *   (waited for with a 1-pixel read), 0.1-0.2 ms the rest (animation, controls, sizing).
  */
 import { WebGLRenderer } from 'three';
 
