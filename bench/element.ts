@@ -48,6 +48,12 @@ export const ELEMENT_BENCH_DEFAULTS = Object.freeze({
   weighModule: true,
 });
 
+/**
+ * Issue 19's: the shared way's ms per frame over the independent way's, for one view at most
+ * `oneView`; per drawn view, at 24 views, at most `perDrawnView`.
+ */
+export const ELEMENT_TARGETS = Object.freeze({ oneView: 1.1, perDrawnView: 1.0 });
+
 /** The standalone module, from the project root. */
 const MODULE = 'dist/md3-viewer.js';
 
@@ -85,6 +91,7 @@ export interface ElementBenchResult {
     independentOverShared: Record<string, number>;
     perDrawnView: Record<string, number>;
   };
+  targets: typeof ELEMENT_TARGETS;
   /** dist/md3-viewer.js as `npm run build` makes it (absent with `weighModule: false`). */
   module?: { path: string; bytes: number; gzipBytes: number };
   totalSeconds: number;
@@ -228,6 +235,7 @@ export async function runElementBenchmark(
         contextWarnings,
         loadMs: { shared: shared.loadMs, independent: independent.loadMs },
         ratios,
+        targets: ELEMENT_TARGETS,
         ...(module === undefined ? {} : { module }),
         totalSeconds: Math.round((performance.now() - started) / 100) / 10,
       };

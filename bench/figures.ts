@@ -101,15 +101,32 @@ export function suiteFigures(results: SuiteResults): Figure[] {
   }
   const e = results.element;
   if (e) {
-    for (const [count, shared] of Object.entries(e.shared)) {
+    const counts = Object.keys(e.shared).filter((n) => e.independent[n]);
+    const last = counts[counts.length - 1];
+    for (const count of counts) {
+      const shared = e.shared[count];
       const independent = e.independent[count];
-      if (!independent) continue;
+      // The shared way over the independent way, as issue 19 states its targets.
+      const whole = 1 / e.ratios.independentOverShared[count];
+      const perView = 1 / e.ratios.perDrawnView[count];
+      const target =
+        count === '1'
+          ? { at: whole, most: e.targets.oneView }
+          : count === last && count !== '1'
+            ? { at: perView, most: e.targets.perDrawnView }
+            : undefined;
       out.push({
         bench: 'element',
-        figure: `<md3-viewer>, ${count} view${count === '1' ? '' : 's'}: ms per frame`,
-        value: ms(shared.medianMs),
-        baseline: `a WebGLRenderer per canvas ${ms(independent.medianMs)} (${independent.liveContexts} live)`,
-        ratio: `${times(e.ratios.perDrawnView[count] ?? 0)} per drawn view`,
+        figure: `<md3-viewer>, ${count} view${count === '1' ? '' : 's'}: ms per frame (per drawn view)`,
+        value: `${ms(shared.medianMs)} (${ms(shared.medianMs / shared.drawnPerFrame)})`,
+        baseline: `a WebGLRenderer per canvas ${ms(independent.medianMs)} (${ms(independent.medianMs / independent.drawnPerFrame)}; ${independent.liveContexts} of ${count} contexts live)`,
+        ratio: `${times(whole)} (${times(perView)} per drawn view)`,
+        ...(target
+          ? {
+              target: `<= ${times(target.most)}${count === '1' ? '' : ' per drawn view'}`,
+              met: target.at <= target.most,
+            }
+          : {}),
       });
     }
   }
@@ -232,7 +249,7 @@ export function suiteChecks(results: SuiteResults): string[] {
     for (const [count, f] of Object.entries(e.shared)) {
       check(f.drawnPerFrame >= 1, `element ${count}: no view drawn`);
     }
-    check(e.module.gzipBytes > 0, 'element: no module measured');
+    check(e.module === undefined || e.module.gzipBytes > 0, 'element: no module measured');
   }
   if (results.hostile) {
     for (const [name, modes] of Object.entries(results.hostile.cases)) {
