@@ -8,6 +8,9 @@
  *    (position and normal) per frame, MeshToonMaterial with a 2-tone gradient map, drawn through
  *    OutlineEffect (a second, inverted-hull pass).
  * Each is timed on the full model and on a 1-frame copy of it (same vertices and triangles).
+ * Besides them: `floor`, the static-mesh floor (frame 0 as plain meshes, no morph targets,
+ * MeshToonMaterial through OutlineEffect), and each way split into its passes (`*NoOutline`,
+ * `*OutlineOnly`), with `clearOnly`, the frame's fixed cost.
  */
 import {
   AmbientLight,
@@ -73,8 +76,11 @@ interface Mode {
   numFrames: number;
 }
 
-/** A mesh per surface with every frame as an absolute morph target, as MD2Loader does. */
-function morphMeshes(model: MD3Model, gradientMap: DataTexture): Mesh[] {
+/**
+ * A mesh per surface with every frame as an absolute morph target, as MD2Loader does; with
+ * `morph` false, frame 0 alone as a plain BufferGeometry (the static-mesh floor).
+ */
+function morphMeshes(model: MD3Model, gradientMap: DataTexture, morph = true): Mesh[] {
   return model.surfaces.map((s) => {
     const n = s.numVerts * 3;
     const geometry = new BufferGeometry();
@@ -85,6 +91,13 @@ function morphMeshes(model: MD3Model, gradientMap: DataTexture): Mesh[] {
     geometry.setAttribute('normal', new BufferAttribute(positionsToYUp(s.normals.slice(0, n)), 3));
     geometry.setAttribute('uv', new BufferAttribute(stToUV(s.st), 2));
     geometry.setIndex(new BufferAttribute(indicesToCCW(s.indices), 1));
+    const material = new MeshToonMaterial({ color: new Color(...COLOR), gradientMap });
+    if (!morph) {
+      geometry.computeBoundingSphere();
+      const mesh = new Mesh(geometry, material);
+      mesh.name = s.name;
+      return mesh;
+    }
     const positions: BufferAttribute[] = [];
     const normals: BufferAttribute[] = [];
     for (let f = 0; f < s.numFrames; f++) {
@@ -95,7 +108,6 @@ function morphMeshes(model: MD3Model, gradientMap: DataTexture): Mesh[] {
     geometry.morphAttributes.position = positions;
     geometry.morphAttributes.normal = normals;
     geometry.computeBoundingSphere();
-    const material = new MeshToonMaterial({ color: new Color(...COLOR), gradientMap });
     const mesh = new Mesh(geometry, material);
     mesh.name = s.name;
     mesh.updateMorphTargets();
@@ -207,9 +219,10 @@ const page: RenderBenchPage = {
     camera.lookAt(center);
     camera.updateMatrixWorld();
 
+    /** `outline`: with it, without it (`false`), or the outline alone, no cel pass (`'only'`). */
     const md3Mode = (
       model: MD3Model,
-      outline = true,
+      outline: boolean | 'only' = true,
       sketch?: 'cpu' | 'gpu',
     ): Mode & { object: MD3Object } => {
       const scene = new Scene();
@@ -218,6 +231,7 @@ const page: RenderBenchPage = {
         ...(outline ? {} : { outline: { mode: 'none' as const } }),
         ...(sketch ? { style: 'sketch' as const, sketch: { method: sketch, buckets: 4 } } : {}),
       });
+      if (outline === 'only') for (const s of object.surfaces) s.cel.visible = false;
       scene.add(object);
       return {
         object,
@@ -238,14 +252,38 @@ const page: RenderBenchPage = {
     // MD3Object's default 3 CSS px.
     const effect = new OutlineEffect(renderer, { defaultThickness: 3 / (options.height / 2) });
 
-    const morphMode = (model: MD3Model, outline: boolean): Mode & { meshes: Mesh[] } => {
+    const toonScene = (meshes: Mesh[]): Scene => {
       const scene = new Scene();
       scene.add(new AmbientLight(0xffffff, 0.6));
       const light = new DirectionalLight(0xffffff, 2);
       light.position.set(1, 2, 3);
       scene.add(light);
-      const meshes = morphMeshes(model, gradientMap);
       for (const m of meshes) scene.add(m as Object3D);
+      return scene;
+    };
+    /** What a toon scene draws: both passes, the toon pass alone, or the outline pass alone. */
+    const toonRender = (scene: Scene, outline: boolean | 'only'): (() => void) => {
+      if (outline === 'only') {
+        return () => {
+          renderer.clear();
+          effect.renderOutline(scene, camera);
+        };
+      }
+      return outline ? () => effect.render(scene, camera) : () => renderer.render(scene, camera);
+    };
+
+    /**
+     * The static-mesh floor: frame 0 of the same model as plain meshes (no morph targets),
+     * MeshToonMaterial, through OutlineEffect; nothing changes from frame to frame.
+     */
+    const floorMode = (model: MD3Model, outline: boolean | 'only'): Mode => {
+      const scene = toonScene(morphMeshes(model, gradientMap, false));
+      return { numFrames: 1, setFrame: () => {}, render: toonRender(scene, outline) };
+    };
+
+    const morphMode = (model: MD3Model, outline: boolean): Mode & { meshes: Mesh[] } => {
+      const meshes = morphMeshes(model, gradientMap);
+      const scene = toonScene(meshes);
       const last = model.frames.length - 1;
       let prevA = 0;
       let prevB = 0;
@@ -266,12 +304,17 @@ const page: RenderBenchPage = {
           prevA = a;
           prevB = b;
         },
-        render: outline ? () => effect.render(scene, camera) : () => renderer.render(scene, camera),
+        render: toonRender(scene, outline),
       };
     };
 
     /** Renders `count` frames after `warmup` untimed ones, one per animation frame. */
+    // A profiler driving the page (bench/render-profile.ts) reads the GPU process's CPU time
+    // around each mode's timed frames: awaited when it exposes this function.
+    const mark = (window as unknown as { md3BenchMark?: (name: string, edge: string) => unknown })
+      .md3BenchMark;
     const measure = async (
+      name: string,
       mode: Mode,
       warmup: number,
       count: number,
@@ -280,6 +323,7 @@ const page: RenderBenchPage = {
       let value = 0;
       const span = Math.max(1, mode.numFrames - 1);
       for (let i = 0; i < warmup + count; i++) {
+        if (i === warmup && mark) await mark(name, 'start');
         await frame();
         const t0 = performance.now();
         mode.setFrame(value);
@@ -296,22 +340,33 @@ const page: RenderBenchPage = {
         into.drawCalls = renderer.info.render.calls;
         into.triangles = renderer.info.render.triangles;
       }
+      if (mark) await mark(name, 'end');
     };
 
     const a = md3Mode(full);
     const b = morphMode(full, true);
-    const modeList: [string, Mode][] = [
+    const allModes: [string, Mode][] = [
       ['md3Object', a],
       ['morphOutlineEffect', b],
       ['md3Object1Frame', md3Mode(single)],
       ['morphOutlineEffect1Frame', morphMode(single, true)],
       ['md3ObjectNoOutline', md3Mode(full, false)],
       ['morphNoOutline', morphMode(full, false)],
+      // The static-mesh floor (issue 19), and each way split into its passes.
+      ['floor', floorMode(single, true)],
+      ['floorNoOutline', floorMode(single, false)],
+      ['floorOutlineOnly', floorMode(single, 'only')],
+      ['md3ObjectOutlineOnly', md3Mode(full, 'only')],
       // Sketch mode, 4 buckets, with the outline: the report's CPU subdivision redone every
       // frame (the animation moves on each one) against the per-pixel buckets.
       ['sketchCPU', md3Mode(full, true, 'cpu')],
       ['sketchGPU', md3Mode(full, true, 'gpu')],
+      // The frame's fixed cost: the clear and the 1-pixel read, nothing drawn.
+      ['clearOnly', { numFrames: 1, setFrame: () => {}, render: () => renderer.clear() }],
     ];
+    const modeList = options.modes
+      ? allModes.filter(([name]) => options.modes!.includes(name))
+      : allModes;
     // OutlineEffect renders twice: count both passes' draws.
     renderer.info.autoReset = false;
     const acc = new Map(
@@ -325,7 +380,7 @@ const page: RenderBenchPage = {
     for (let r = 0; r < options.rounds; r++) {
       const order = r % 2 === 0 ? modeList : [...modeList].reverse();
       for (const [name, mode] of order)
-        await measure(mode, options.warmupFrames, perRound, acc.get(name)!);
+        await measure(name, mode, options.warmupFrames, perRound, acc.get(name)!);
     }
     // A check that each mode draws something: pixels not of the clear colour, at frame 0.
     const all = new Uint8Array(options.width * options.height * 4);

@@ -13,6 +13,8 @@ export interface RenderPageOptions {
   rounds: number;
   /** Frames the animation advances per rendered frame (fractional: blends two frames). */
   step: number;
+  /** Only these modes (profiling a split; the bench's report needs them all). Default: all. */
+  modes?: readonly string[];
 }
 
 export interface Stats {

@@ -1,6 +1,7 @@
 /**
  * Render benchmark: MD3Object (cel + back-face outline, frames in a texture) against three.js's
- * own way (morph targets, MeshToonMaterial, OutlineEffect), and sketch mode's CPU subdivision
+ * own way (morph targets, MeshToonMaterial, OutlineEffect) and against the static-mesh floor
+ * (the same meshes at frame 0 with no morph targets), and sketch mode's CPU subdivision
  * against its per-pixel buckets; same page, same canvas, same model, in headless Chromium on
  * SwiftShader (a CPU rasteriser: its times are CPU times).
  *
@@ -31,9 +32,30 @@ export const RENDER_BENCH_DEFAULTS = Object.freeze({
 /**
  * `jsGrowth`: MD3Object's JS ms per frame with every frame over a 1-frame copy, at most this
  * (1 = no growth; the slack is timer noise). `bytesPerFileByte`: MD3Object's GPU bytes over the
- * file's.
+ * file's. `ratioToFloor`: MD3Object's animated cel + outline wall ms over the static-mesh floor's
+ * (three.js MeshToonMaterial + OutlineEffect on frame 0, no morph targets), at most this
+ * (issue 19).
  */
-export const RENDER_TARGETS = Object.freeze({ jsGrowth: 1.25, bytesPerFileByte: 2 });
+export const RENDER_TARGETS = Object.freeze({
+  jsGrowth: 1.25,
+  bytesPerFileByte: 2,
+  ratioToFloor: 1.3,
+});
+
+/** The modes whose samples the JSON keeps. */
+const SAMPLED = ['md3Object', 'morphOutlineEffect', 'floor', 'sketchCPU', 'sketchGPU'];
+
+/** One way's passes, from its modes: wall ms medians, draw calls and triangles. */
+export interface PassSplit {
+  /** Both passes, as drawn. */
+  both: { wallMs: number; drawCalls: number; triangles: number };
+  /** The surface pass alone (no outline). */
+  surface: { wallMs: number; drawCalls: number; triangles: number };
+  /** The outline pass alone (no surface drawn before it: nothing hides its fragments). */
+  outline: { wallMs: number; drawCalls: number; triangles: number };
+  /** Both passes' wall ms less the surface pass's: what the outline adds. */
+  outlineAddsMs: number;
+}
 
 type Timing = Omit<RenderPageResult['modes'][string], 'samples'> & {
   samples?: RenderPageResult['modes'][string]['samples'];
@@ -68,12 +90,21 @@ export interface RenderBenchResult {
     wallMs1Frame: number;
     jsMs1Frame: number;
   };
+  /**
+   * The static-mesh floor: frame 0 of the model as plain three.js meshes, MeshToonMaterial +
+   * OutlineEffect, same page and run. `floorMs`: its wall ms median; `ratioToFloor`:
+   * MD3Object's (animated, cel + outline) over it.
+   */
+  floorMs: number;
+  ratioToFloor: number;
+  /** Each way split into its passes: MD3Object animated, and the floor. */
+  split: { md3Object: PassSplit; floor: PassSplit };
   /** Sketch mode: the CPU subdivision (redone every frame) over the per-pixel buckets. */
   sketch: { cpuOverGpuWallMs: number; cpuOverGpuJsMs: number };
   /** JS ms per frame, full model over its 1-frame copy. */
   jsGrowth: { md3Object: number; morphOutlineEffect: number };
   targets: typeof RENDER_TARGETS;
-  pass: { jsGrowth: boolean; bytesPerFileByte: boolean };
+  pass: { jsGrowth: boolean; bytesPerFileByte: boolean; ratioToFloor: boolean };
   totalSeconds: number;
 }
 
@@ -126,6 +157,17 @@ export async function runRenderBenchmark(
       const fileBytes = result.model.fileBytes;
       const jsGrowthA = round(a.jsMs.median / m.md3Object1Frame.jsMs.median, 3);
       const perFile = round(g.md3Object.total / fileBytes, 3);
+      const ratioToFloor = round(a.wallMs.median / m.floor.wallMs.median, 3);
+      const pass = (name: string) => {
+        const t = m[name];
+        return { wallMs: t.wallMs.median, drawCalls: t.drawCalls, triangles: t.triangles };
+      };
+      const split = (both: string, surface: string, outline: string): PassSplit => ({
+        both: pass(both),
+        surface: pass(surface),
+        outline: pass(outline),
+        outlineAddsMs: round(m[both].wallMs.median - m[surface].wallMs.median, 3),
+      });
       return {
         source: OPENARENA_PK3,
         model,
@@ -141,9 +183,7 @@ export async function runRenderBenchmark(
         modes: Object.fromEntries(
           Object.entries(m).map(([k, v]) => [
             k,
-            ['md3Object', 'morphOutlineEffect', 'sketchCPU', 'sketchGPU'].includes(k)
-              ? v
-              : { ...v, samples: undefined },
+            SAMPLED.includes(k) ? v : { ...v, samples: undefined },
           ]),
         ),
         gpuBytes: g,
@@ -166,6 +206,12 @@ export async function runRenderBenchmark(
             3,
           ),
         },
+        floorMs: m.floor.wallMs.median,
+        ratioToFloor,
+        split: {
+          md3Object: split('md3Object', 'md3ObjectNoOutline', 'md3ObjectOutlineOnly'),
+          floor: split('floor', 'floorNoOutline', 'floorOutlineOnly'),
+        },
         sketch: {
           cpuOverGpuWallMs: round(m.sketchCPU.wallMs.median / m.sketchGPU.wallMs.median, 3),
           cpuOverGpuJsMs: round(m.sketchCPU.jsMs.median / m.sketchGPU.jsMs.median, 3),
@@ -178,6 +224,7 @@ export async function runRenderBenchmark(
         pass: {
           jsGrowth: jsGrowthA <= RENDER_TARGETS.jsGrowth,
           bytesPerFileByte: perFile <= RENDER_TARGETS.bytesPerFileByte,
+          ratioToFloor: ratioToFloor <= RENDER_TARGETS.ratioToFloor,
         },
         totalSeconds: Math.round((performance.now() - started) / 100) / 10,
       };
