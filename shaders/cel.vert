@@ -19,8 +19,9 @@ out float vShade;
 #endif
 
 void main() {
-  vec3 position = md3AnimatedPosition(gl_VertexID);
-  vec3 normal = md3AnimatedNormal(gl_VertexID);
+  vec3 position;
+  vec3 normal;
+  md3AnimatedVertex(gl_VertexID, position, normal);
 #ifdef LIGHT_VIEW
   vec3 n = normalize(normalMatrix * normal);
 #else

@@ -23,16 +23,29 @@ vec3 md3Position(int frame, int vertex) {
   return vec3(md3Texel(frame, vertex).xyz) * (1.0 / 64.0);
 }
 
-// Normal as the engine decodes it (within 0.4% of unit length: normalise before lighting).
-vec3 md3Normal(int frame, int vertex) {
-  int code = md3Texel(frame, vertex).w & 0xffff;
+// A texel's normal (its w, the lat/lng code) as the engine decodes it (within 0.4% of unit
+// length: normalise before lighting).
+vec3 md3DecodeNormal(ivec4 texel) {
+  int code = texel.w & 0xffff;
   int lat = (code >> 8) * 4;
   int lng = (code & 0xff) * 4;
   float sinLng = md3TableSin(lng);
   return vec3(md3TableSin(lat + 256) * sinLng, md3TableSin(lat) * sinLng, md3TableSin(lng + 256));
 }
 
+vec3 md3Normal(int frame, int vertex) {
+  return md3DecodeNormal(md3Texel(frame, vertex));
+}
+
 // Quake (X forward, Y left, Z up) to three.js (Y up): three = (q.y, q.z, q.x), as coords.ts.
 vec3 md3ToYUp(vec3 q) {
   return q.yzx;
+}
+
+// A whole vertex of a frame, the texel fetched once: position in file units, normal as
+// md3Normal decodes it.
+void md3Vertex(int frame, int vertex, out vec3 position, out vec3 normal) {
+  ivec4 texel = md3Texel(frame, vertex);
+  position = vec3(texel.xyz) * (1.0 / 64.0);
+  normal = md3DecodeNormal(texel);
 }

@@ -15,3 +15,16 @@ vec3 md3AnimatedNormal(int vertex) {
   vec3 b = md3Normal(md3FrameB, vertex);
   return md3ToYUp(normalize(mix(a, b, md3Lerp)));
 }
+
+// Position and normal between the two frames, each frame's texel fetched once (two fetches, not
+// four as md3AnimatedPosition and md3AnimatedNormal apart).
+void md3AnimatedVertex(int vertex, out vec3 position, out vec3 normal) {
+  vec3 pa;
+  vec3 na;
+  vec3 pb;
+  vec3 nb;
+  md3Vertex(md3FrameA, vertex, pa, na);
+  md3Vertex(md3FrameB, vertex, pb, nb);
+  position = md3ToYUp(mix(pa, pb, md3Lerp));
+  normal = md3ToYUp(normalize(mix(na, nb, md3Lerp)));
+}

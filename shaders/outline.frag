@@ -17,7 +17,9 @@ in vec2 vLocal;
 flat in float vLength;
 flat in vec2 vRadius;
 flat in int vEdge;
+#ifdef OUTLINE_PENCIL
 in float vAlong;
+#endif
 
 float outlineHash(vec2 p) {
   return fract(sin(dot(p, vec2(127.1, 311.7)) + seed * 17.17) * 43758.5453);

@@ -39,9 +39,11 @@ out vec2 vLocal;
 flat out float vLength;
 flat out vec2 vRadius;
 flat out int vEdge;
+#ifdef OUTLINE_PENCIL
 // Pencil: distance along the edge in model units (perspective-correct: strokes stay on the
-// model).
+// model). Ink has no use for it: one varying less to interpolate per fragment.
 out float vAlong;
+#endif
 
 float md3Hash(float n) {
   return fract(sin(n * 12.9898 + seed * 78.233) * 43758.5453);
@@ -110,18 +112,24 @@ void main() {
 #endif
   vLength = run0 + length_ + run1;
   vRadius = vec2(r0, r1);
+#ifdef OUTLINE_PENCIL
   float objectLength = length(mb - ma);
+#endif
 
   // The quad: the segment lengthened by the larger radius at each end and as wide, plus the
-  // antialiased border (coverage ends half a pixel out; a hairline is 1.25 px, outline.frag).
-  float reach = max(max(r0, r1), 1.25) + 0.75;
+  // antialiased border: coverage ends half a pixel out (a hairline is 1.25 px, outline.frag),
+  // so a fragment beyond that would only be discarded. Every fragment costs in a CPU
+  // rasteriser, the depth-hidden ones too (SwiftShader shades before the depth test).
+  float reach = max(max(r0, r1), 1.25) + 0.5;
   vec4 clip = corner.x < 0.5 ? c0 : c1;
   float ends = corner.x < 0.5 ? -(run0 + reach) : run1 + reach;
   vec2 offset = across * corner.y * reach + along * ends;
   clip.xy += offset / half_ * clip.w;
   vLocal = vec2((corner.x < 0.5 ? 0.0 : length_) + ends + run0, corner.y * reach);
+#ifdef OUTLINE_PENCIL
   // Along the edge in model units, extrapolated over the caps.
   float t = length_ > 0.0 ? (corner.x * length_ + ends) / length_ : corner.x;
   vAlong = t * objectLength;
+#endif
   gl_Position = clip;
 }
