@@ -79,6 +79,15 @@ export function suiteFigures(results: SuiteResults): Figure[] {
     });
     out.push({
       bench: 'render',
+      figure: 'the same against the static-mesh floor',
+      value: ms(a.wallMs.median),
+      baseline: `frame 0, no morph targets, MeshToonMaterial + OutlineEffect ${ms(r.floorMs)}`,
+      ratio: times(r.ratioToFloor),
+      target: `<= ${times(r.targets.ratioToFloor)}`,
+      met: r.pass.ratioToFloor,
+    });
+    out.push({
+      bench: 'render',
       figure: 'JS ms per frame, all frames over 1 frame',
       value: ms(a.jsMs.median),
       baseline: `1-frame copy ${ms(r.modes.md3Object1Frame.jsMs.median)}`,
