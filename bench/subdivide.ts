@@ -2,8 +2,10 @@
  * Subdivision benchmark: {@link subdivide} (the sketch mode's per-update cut into shading
  * buckets) on (a) every surface of every MD3 in the OpenArena player pack, frame 0, and (b) a
  * synthetic bumpy UV sphere of 100,000 triangles, at 4 and 8 buckets, with the light moving
- * every repetition; with the default engine (the WebAssembly kernel where it runs) and with the
- * JavaScript engine, whose outputs are checked to be the same, and against a naive polygon
+ * every repetition: all surfaces of a case in one {@link subdivideBatch} (the figure: one
+ * kernel call per update, inputs written in place, as sketch mode writes them), then surface by
+ * surface with the default engine (the WebAssembly kernel where it runs, inputs copied in) and
+ * with the JavaScript engine, whose outputs are checked to be the same, and against a naive polygon
  * clipper that allocates arrays per triangle, all in the same run; and with the bytes each update
  * allocates measured (run node with --expose-gc, as npm run bench does).
  *
@@ -18,13 +20,16 @@ import { PK3Archive } from '../src/formats/pk3.js';
 import {
   bucketOf,
   buildSubdivisionTopology,
+  createSubdivisionBatch,
   createSubdivisionBuffers,
   defaultThresholds,
   loadSubdivisionKernel,
+  type SubdivisionBatch,
   type SubdivisionBuffers,
   type SubdivisionEngine,
   type SubdivisionTopology,
   subdivide,
+  subdivideBatch,
 } from '../src/geometry/subdivide/index.js';
 import { weldSurface } from '../src/geometry/weld.js';
 import { OPENARENA_PK3, readOpenArenaPk3 } from '../tests/utils/openarena.js';
@@ -71,7 +76,7 @@ const QUICK: Readonly<SubdivideBenchSettings> = Object.freeze({
 });
 
 /** What the issue asks: input triangles per second, and nothing allocated per update. */
-export const SUBDIVIDE_TARGETS = Object.freeze({ trianglesPerSec: 20e6, bytesPerUpdate: 0 });
+export const SUBDIVIDE_TARGETS = Object.freeze({ trianglesPerSec: 40e6, bytesPerUpdate: 0 });
 
 /** Rates are in millions of input triangles per second. */
 export interface SubdivideThroughput {
@@ -107,9 +112,12 @@ export interface SubdivideCase {
   /** Means over the timed repetitions. */
   outputTriangles: number;
   outputVertices: number;
-  /** What cut the usual updates of `subdivide` (the default engine here). */
+  /** What cut the usual updates (the default engine here). */
   engine: SubdivisionEngine;
+  /** subdivideBatch: every surface of the case in one call, inputs in place. */
   subdivide: SubdivideThroughput;
+  /** subdivide surface by surface with the default engine, inputs copied in. */
+  perSurface: SubdivideThroughput;
   /** subdivide with the JavaScript engine (the fallback where WebAssembly is missing). */
   javascript: SubdivideThroughput;
   naive: SubdivideThroughput;
@@ -117,7 +125,13 @@ export interface SubdivideCase {
   ratio: number;
   /** subdivide's median rate over the JavaScript engine's. */
   engineRatio: number;
-  allocations: { subdivide: SubdivideAllocations; naive: SubdivideAllocations };
+  /** subdivide's median rate over that of the same engine surface by surface. */
+  batchRatio: number;
+  allocations: {
+    subdivide: SubdivideAllocations;
+    perSurface: SubdivideAllocations;
+    naive: SubdivideAllocations;
+  };
   /** Both made the same triangles per bucket, with the same area, for the first light. */
   verified: { triangles: number; naiveTriangles: number; maxBucketAreaError: number };
   pass: { trianglesPerSec: boolean; zeroAllocation: boolean };
@@ -148,12 +162,16 @@ interface Surface {
   positions: Float32Array;
   uvs: Float32Array;
   normals: Float32Array;
+  /** The input shades: a view of the batch's own, where it reads them. */
   shades: Float32Array;
+  /** Buffers of the default engine, surface by surface. */
   out: SubdivisionBuffers;
+  /** This surface's buffers in the batch. */
+  batched: SubdivisionBuffers;
 }
 
 /** A mesh's surfaces, without buffers yet. */
-type MeshInput = Omit<Surface, 'shades' | 'out' | 'js'>;
+type MeshInput = Omit<Surface, 'shades' | 'out' | 'js' | 'batched'>;
 
 /** Every surface of every MD3 of the pack, frame 0, shaded with its welded normals. */
 function loadPlayers(): MeshInput[] {
@@ -353,18 +371,24 @@ function triangleArea(p: ArrayLike<number>, a: number, b: number, c: number): nu
  * Throws unless subdivide and the naive clipper make as many triangles, covering the same area,
  * in every bucket.
  */
-function verify(surfaces: Surface[], thresholds: number[]): SubdivideCase['verified'] {
+function verify(
+  surfaces: Surface[],
+  batch: SubdivisionBatch,
+  thresholds: number[],
+): SubdivideCase['verified'] {
   const buckets = thresholds.length + 1;
   const ours = new Float64Array(buckets);
   const theirs = new Float64Array(buckets);
   let triangles = 0;
   let naiveTriangles = 0;
+  for (const s of surfaces) shade(s, 0);
+  subdivideBatch(batch, thresholds);
   for (const s of surfaces) {
-    shade(s, 0);
     subdivide(s.topology, s.positions, s.uvs, s.shades, thresholds, s.out);
     subdivide(s.topology, s.positions, s.uvs, s.shades, thresholds, s.js);
-    const { out } = s;
-    if (!sameOutput(out, s.js)) throw new Error('bench: the two engines made different output');
+    const out = s.batched;
+    if (!sameOutput(s.out, s.js)) throw new Error('bench: the two engines made different output');
+    if (!sameOutput(out, s.js)) throw new Error('bench: the batch made different output');
     for (let k = 0; k < buckets; k++) {
       const start = k * out.bucketCapacity;
       for (let j = start; j < start + out.bucketCounts[k]; j += 3) {
@@ -481,20 +505,33 @@ function runCase(
   buckets: number,
   settings: Readonly<SubdivideBenchSettings>,
 ): SubdivideCase {
-  const surfaces: Surface[] = inputs.map((s) => ({
-    ...s,
-    shades: new Float32Array(s.topology.numVerts),
-    out: createSubdivisionBuffers(s.topology, buckets),
-    js: createSubdivisionBuffers(s.topology, buckets, { engine: 'js' }),
-  }));
+  const batch = createSubdivisionBatch(
+    inputs.map((s) => s.topology),
+    buckets,
+  );
+  const surfaces: Surface[] = inputs.map((s, i) => {
+    const batched = batch.buffers[i];
+    // The static inputs in place once, as sketch mode writes them (the uvs once, the positions
+    // of each frame where the cut reads them).
+    batched.positions.set(s.positions);
+    batched.uvs.set(s.uvs);
+    return {
+      ...s,
+      shades: batched.shades.subarray(0, s.topology.numVerts),
+      out: createSubdivisionBuffers(s.topology, buckets),
+      js: createSubdivisionBuffers(s.topology, buckets, { engine: 'js' }),
+      batched,
+    };
+  });
   const thresholds = defaultThresholds(buckets);
   const inputTriangles = surfaces.reduce((n, s) => n + s.topology.numTriangles, 0);
-  const verified = verify(surfaces, thresholds);
+  const verified = verify(surfaces, batch, thresholds);
 
-  const timeOurs = (r: number, engine: 'out' | 'js' = 'out') => {
+  const timeOurs = (r: number, engine: 'batch' | 'out' | 'js' = 'batch') => {
     for (const s of surfaces) shade(s, r);
     const start = performance.now();
-    updateAll(surfaces, thresholds, engine);
+    if (engine === 'batch') subdivideBatch(batch, thresholds);
+    else updateAll(surfaces, thresholds, engine);
     return performance.now() - start;
   };
   const timeNaive = (r: number) => {
@@ -515,14 +552,22 @@ function runCase(
   for (let r = 1; r <= settings.repetitions; r++) {
     ours.push(timeOurs(r));
     for (const s of surfaces) {
-      outputVertices += s.out.vertexCount;
-      for (let k = 0; k < buckets; k++) outputTriangles += s.out.bucketCounts[k] / 3;
+      outputVertices += s.batched.vertexCount;
+      for (let k = 0; k < buckets; k++) outputTriangles += s.batched.bucketCounts[k] / 3;
     }
   }
   // Its allocations next, before the JavaScript engine runs: once that has run too, V8 made
   // new code for the functions both go through during the measurement (a few hundred bytes an
   // update, then less each try), which is not what an update allocates.
   const ourAllocations = measureAllocations(settings.allocationUpdates, (u) => {
+    for (let i = 0; i < surfaces.length; i++) shade(surfaces[i], u);
+    subdivideBatch(batch, thresholds);
+  });
+  // The same engine surface by surface, the same way.
+  warm(settings, (r) => timeOurs(r, 'out'));
+  const perSurface: number[] = [];
+  for (let r = 1; r <= settings.repetitions; r++) perSurface.push(timeOurs(r, 'out'));
+  const perSurfaceAllocations = measureAllocations(settings.allocationUpdates, (u) => {
     for (let i = 0; i < surfaces.length; i++) shade(surfaces[i], u);
     updateAll(surfaces, thresholds, 'out');
   });
@@ -536,6 +581,7 @@ function runCase(
 
   const allocations = {
     subdivide: ourAllocations,
+    perSurface: perSurfaceAllocations,
     naive: measureAllocations(
       1,
       (u) => {
@@ -549,6 +595,7 @@ function runCase(
   };
   const a = throughput(ours, inputTriangles);
   const j = throughput(javascript, inputTriangles);
+  const p = throughput(perSurface, inputTriangles);
   const b = throughput(naive, inputTriangles);
   return {
     mesh,
@@ -558,12 +605,14 @@ function runCase(
     inputVertices: surfaces.reduce((n, s) => n + s.topology.numVerts, 0),
     outputTriangles: Math.round(outputTriangles / settings.repetitions),
     outputVertices: Math.round(outputVertices / settings.repetitions),
-    engine: surfaces[0].out.engine,
+    engine: batch.engine,
     subdivide: a,
+    perSurface: p,
     javascript: j,
     naive: b,
     ratio: round(a.medianMTrisPerSec / b.medianMTrisPerSec, 1),
     engineRatio: round(a.medianMTrisPerSec / j.medianMTrisPerSec, 2),
+    batchRatio: round(a.medianMTrisPerSec / p.medianMTrisPerSec, 2),
     allocations,
     verified,
     pass: {

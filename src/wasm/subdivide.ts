@@ -43,6 +43,7 @@ enum Param {
   cursors,
   bucketCounts,
   bounds,
+  result,
 }
 
 function param(block: usize, p: Param): i32 {
@@ -157,6 +158,33 @@ export function cut(block: usize): i32 {
     store<i32>(counts + at, load<i32>(cursors + at) - k * capacity);
   }
   return vertexCount;
+}
+
+/**
+ * Every surface of a batch in one call: `list` holds the offsets of `count` parameter blocks
+ * (one per surface, laid out in one memory by src/geometry/subdivide/wasm.ts). First the buckets
+ * of every surface, so that a shade that is not finite stops the update before any output
+ * changes (each surface's read in place, from its output's `shades`): then it returns that surface's number, with the vertex in its block's `result`. Else
+ * each surface with a shade on a threshold is left for the caller (`result` -2), every other one
+ * is cut (`result` its output vertex count), and it returns -1. One call per update instead of
+ * two per surface: each call from JavaScript cost about 0.4 us, 0.09 ms over the 108 surfaces of
+ * the OpenArena players.
+ */
+export function cutAll(list: usize, count: i32): i32 {
+  for (let i = 0; i < count; i++) {
+    const block = <usize>load<i32>(list + ((<usize>i) << 2));
+    // The shades in place: the caller writes each surface's into its output.
+    store<i32>(block + ((<usize>Param.shadeSource) << 2), param(block, Param.shades));
+    const found = findBuckets(block);
+    store<i32>(block + ((<usize>Param.result) << 2), found);
+    if (found >= 0) return i;
+  }
+  for (let i = 0; i < count; i++) {
+    const block = <usize>load<i32>(list + ((<usize>i) << 2));
+    const at = block + ((<usize>Param.result) << 2);
+    if (load<i32>(at) === -1) store<i32>(at, cut(block));
+  }
+  return -1;
 }
 
 /** The cut `k` of the lowest threshold an edge crosses is its entry `(edge << 3) | k`. */

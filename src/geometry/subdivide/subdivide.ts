@@ -12,8 +12,10 @@ import { cutEdgesClean, cutTrianglesClean } from './fast.js';
 import { cutEdges, cutTriangles } from './general.js';
 import type {
   SubdivisionArraySizes,
+  SubdivisionArrays,
   SubdivisionBufferOptions,
   SubdivisionBuffers,
+  SubdivisionKernel,
   SubdivisionTopology,
 } from './types.js';
 import { allocateArrays, createSubdivisionMemory, subdivisionKernelSettled } from './wasm.js';
@@ -129,23 +131,62 @@ export function createSubdivisionBuffers(
   maxBuckets: number = MAX_BUCKETS,
   options: SubdivisionBufferOptions = {},
 ): SubdivisionBuffers {
+  checkMaxBuckets(maxBuckets);
+  const { sources, engine } = { ...SUBDIVISION_BUFFER_DEFAULTS, ...options };
+  checkEngine(engine);
+  const sizes = subdivisionSizes(topology, maxBuckets);
+  const memory = engine === 'js' ? null : createSubdivisionMemory(topology, sizes);
+  if (engine === 'wasm' && memory === null) throw kernelMissing();
+  return assembleBuffers(
+    topology,
+    maxBuckets,
+    memory?.arrays ?? allocateArrays(sizes),
+    memory,
+    sources,
+  );
+}
+
+/** Throws unless `maxBuckets` is a whole number from 1 to {@link MAX_BUCKETS}. */
+export function checkMaxBuckets(maxBuckets: number): void {
   if (!Number.isInteger(maxBuckets) || maxBuckets < 1 || maxBuckets > MAX_BUCKETS) {
     throw new Error(
       `subdivide: maxBuckets must be a whole number from 1 to ${MAX_BUCKETS}, not ${maxBuckets}`,
     );
   }
-  const { sources, engine } = { ...SUBDIVISION_BUFFER_DEFAULTS, ...options };
+}
+
+/** Throws unless `engine` is one of the options' values. */
+export function checkEngine(engine: unknown): void {
   if (engine !== 'auto' && engine !== 'wasm' && engine !== 'js') {
     throw new Error(`subdivide: engine must be 'auto', 'wasm' or 'js', not ${String(engine)}`);
   }
+}
+
+/** The error of engine `'wasm'` where the kernel did not start. */
+export function kernelMissing(): Error {
+  if (!subdivisionKernelSettled()) {
+    return new Error(
+      "subdivide: the WebAssembly kernel is not loaded yet: await loadSubdivisionKernel() before engine 'wasm'",
+    );
+  }
+  return new Error(
+    'subdivide: the WebAssembly kernel cannot run here (no WebAssembly with SIMD, compiling ' +
+      "refused, or too little memory); use engine 'auto' or 'js'",
+  );
+}
+
+/** The lengths of the arrays of a set of buffers for `topology` and `maxBuckets`. */
+export function subdivisionSizes(
+  topology: SubdivisionTopology,
+  maxBuckets: number,
+): SubdivisionArraySizes {
   const { numVerts, numTriangles, numEdges } = topology;
   const vertexCapacity = numVerts + numEdges * (maxBuckets - 1);
-  const bucketCapacity = INDICES_PER_TRIANGLE * numTriangles;
-  const sizes: SubdivisionArraySizes = {
+  return {
     positions: vertexCapacity * 3,
     uvs: vertexCapacity * 2,
     shades: vertexCapacity,
-    indices: maxBuckets * bucketCapacity,
+    indices: maxBuckets * INDICES_PER_TRIANGLE * numTriangles,
     vertexBuckets: numVerts,
     cutEdges: numEdges,
     // One entry per cut, and 8 more: the kernel writes 8 from the last edge's place.
@@ -157,23 +198,21 @@ export function createSubdivisionBuffers(
     cursors: maxBuckets,
     bucketCounts: maxBuckets,
   };
-  const memory = engine === 'js' ? null : createSubdivisionMemory(topology, sizes);
-  if (engine === 'wasm' && memory === null) {
-    if (!subdivisionKernelSettled()) {
-      throw new Error(
-        "subdivide: the WebAssembly kernel is not loaded yet: await loadSubdivisionKernel() before engine 'wasm'",
-      );
-    }
-    throw new Error(
-      'subdivide: the WebAssembly kernel cannot run here (no WebAssembly with SIMD, compiling ' +
-        "refused, or too little memory); use engine 'auto' or 'js'",
-    );
-  }
-  const arrays = memory?.arrays ?? allocateArrays(sizes);
+}
+
+/** The buffers of `topology` over `arrays` (and `memory`, their kernel, if any). */
+export function assembleBuffers(
+  topology: SubdivisionTopology,
+  maxBuckets: number,
+  arrays: SubdivisionArrays,
+  memory: SubdivisionKernel | null,
+  sources: boolean,
+): SubdivisionBuffers {
+  const bucketCapacity = INDICES_PER_TRIANGLE * topology.numTriangles;
   return {
     maxBuckets,
     engine: memory === null ? 'js' : 'wasm',
-    vertexCapacity,
+    vertexCapacity: topology.numVerts + topology.numEdges * (maxBuckets - 1),
     positions: arrays.positions,
     uvs: arrays.uvs,
     shades: arrays.shades,
@@ -181,7 +220,7 @@ export function createSubdivisionBuffers(
     bucketCapacity,
     indices: arrays.indices,
     bucketCounts: arrays.bucketCounts,
-    sources: sources ? new Uint32Array((maxBuckets * bucketCapacity) / 3) : null,
+    sources: sources ? new Uint32Array(maxBuckets * topology.numTriangles * 3) : null,
     scratch: {
       vertexBuckets: arrays.vertexBuckets,
       cutEdges: arrays.cutEdges,
@@ -240,12 +279,7 @@ export function subdivide(
   const scratch = out.scratch;
   const th = scratch.thresholds;
   const lower = scratch.lowerThresholds;
-  let distinct = true;
-  for (let k = 0; k < MAX_BUCKETS; k++) {
-    th[k] = k < thresholds.length ? thresholds[k] : Number.POSITIVE_INFINITY;
-    lower[k] = k === 0 ? Number.NEGATIVE_INFINITY : th[k - 1];
-    if (k > 0 && k < thresholds.length && th[k - 1] === th[k]) distinct = false;
-  }
+  const distinct = writeThresholds(thresholds, th, lower);
   // Buckets first, so that a bad shade throws before `out` changes; from float32 values, so
   // that they agree with the cuts made from the stored shades.
   const memory = scratch.memory;
@@ -322,9 +356,14 @@ function checkArguments(
   if (shades.length < numVerts) {
     throw new Error(`subdivide: ${shades.length} shades for ${numVerts} vertices`);
   }
-  if (thresholds.length > out.maxBuckets - 1) {
+  checkThresholds(thresholds, out.maxBuckets);
+}
+
+/** Throws unless `thresholds` ascend, are finite, and make at most `maxBuckets` buckets. */
+export function checkThresholds(thresholds: ArrayLike<number>, maxBuckets: number): void {
+  if (thresholds.length > maxBuckets - 1) {
     throw new Error(
-      `subdivide: ${thresholds.length + 1} buckets, but out was made for at most ${out.maxBuckets}`,
+      `subdivide: ${thresholds.length + 1} buckets, but out was made for at most ${maxBuckets}`,
     );
   }
   for (let k = 0; k < thresholds.length; k++) {
@@ -334,6 +373,24 @@ function checkArguments(
       throw new Error(`subdivide: thresholds must ascend, but ${thresholds[k - 1]} > ${t}`);
     }
   }
+}
+
+/**
+ * Writes `thresholds` padded with +Infinity to {@link MAX_BUCKETS} into `th`, and each bucket's
+ * lower one into `lower`; returns whether no two are equal.
+ */
+export function writeThresholds(
+  thresholds: ArrayLike<number>,
+  th: Float64Array,
+  lower: Float64Array,
+): boolean {
+  let distinct = true;
+  for (let k = 0; k < MAX_BUCKETS; k++) {
+    th[k] = k < thresholds.length ? thresholds[k] : Number.POSITIVE_INFINITY;
+    lower[k] = k === 0 ? Number.NEGATIVE_INFINITY : th[k - 1];
+    if (k > 0 && k < thresholds.length && th[k - 1] === th[k]) distinct = false;
+  }
+  return distinct;
 }
 
 /** Copies the first `count` values of `from` (a memcpy when that is all of it). */

@@ -22,6 +22,7 @@ import type {
 interface KernelExports {
   findBuckets(block: number): number;
   cut(block: number): number;
+  cutAll(list: number, count: number): number;
 }
 
 /** The parameter block's slots, in the kernel's order (its `Param`). */
@@ -47,9 +48,11 @@ const PARAMS = [
   'cursors',
   'bucketCounts',
   'bounds',
+  'result',
 ] as const;
 
 const SHADE_SOURCE = PARAMS.indexOf('shadeSource');
+const RESULT = PARAMS.indexOf('result');
 
 type TypedArrayClass =
   | Float32ArrayConstructor
@@ -227,6 +230,7 @@ export class SubdivisionMemory implements SubdivisionKernel {
       triEdges: layout.triEdges,
       shadeSource: layout.arrays.shades,
       bounds: layout.bounds,
+      result: -1,
       ...layout.arrays,
     };
     PARAMS.forEach((name, i) => {
@@ -237,14 +241,7 @@ export class SubdivisionMemory implements SubdivisionKernel {
   }
 
   findBuckets(shades: Float32Array): number {
-    const thresholds = this.arrays.thresholds;
-    const bounds = this.#bounds;
-    for (let k = 0; k < MAX_THRESHOLDS; k++) {
-      const t = thresholds[k];
-      const f = Math.fround(t);
-      bounds[k] = f < t ? nextFloat32(f) : f;
-      bounds[k + 8] = f === t ? f : Number.NaN;
-    }
+    this.writeBounds();
     const own = shades === this.arrays.shades;
     if (!own) {
       const input = this.#shadeInput;
@@ -258,6 +255,32 @@ export class SubdivisionMemory implements SubdivisionKernel {
 
   useOwnShades(): void {
     this.#block[SHADE_SOURCE] = this.#layout.arrays.shades;
+  }
+
+  /** Writes the kernel's float32 bounds (see src/wasm/subdivide.ts) from `arrays.thresholds`. */
+  writeBounds(): void {
+    const thresholds = this.arrays.thresholds;
+    const bounds = this.#bounds;
+    for (let k = 0; k < MAX_THRESHOLDS; k++) {
+      const t = thresholds[k];
+      const f = Math.fround(t);
+      bounds[k] = f < t ? nextFloat32(f) : f;
+      bounds[k + 8] = f === t ? f : Number.NaN;
+    }
+  }
+
+  /**
+   * What the last {@link SubdivisionBatchMemory.cutAll} left in this surface's block: its output
+   * vertex count if it was cut, -2 if a shade is on a threshold (not cut), else the vertex whose
+   * shade is not finite.
+   */
+  get result(): number {
+    return this.#block[RESULT];
+  }
+
+  /** Byte offset of the parameter block, for {@link SubdivisionBatchMemory}'s list. */
+  get blockOffset(): number {
+    return this.#layout.block;
   }
 
   cut(topology: SubdivisionTopology): number {
@@ -279,6 +302,40 @@ export class SubdivisionMemory implements SubdivisionKernel {
   }
 }
 
+/** A surface to lay out: its topology and the lengths of its arrays. */
+export interface SubdivisionMemoryEntry {
+  topology: SubdivisionTopology;
+  sizes: SubdivisionArraySizes;
+}
+
+/**
+ * The surfaces of a batch in one memory and one instance (see {@link createSubdivisionMemories}),
+ * with the call that cuts them all.
+ */
+export class SubdivisionBatchMemory {
+  /** Per surface, its arrays and kernel, as {@link createSubdivisionMemory} makes them. */
+  readonly surfaces: readonly SubdivisionMemory[];
+  readonly #kernel: KernelExports;
+  readonly #list: number;
+
+  constructor(kernel: KernelExports, list: number, surfaces: readonly SubdivisionMemory[]) {
+    this.#kernel = kernel;
+    this.#list = list;
+    this.surfaces = surfaces;
+  }
+
+  /**
+   * Finds the buckets of every surface (from the shades in place in each one's output, and the
+   * thresholds and bounds, which the surfaces share, already written by the first surface's
+   * {@link SubdivisionMemory.writeBounds}), then cuts every surface with no shade on a threshold.
+   * Returns the first surface with a shade that is not finite (then nothing was cut), else -1;
+   * each surface's {@link SubdivisionMemory.result} says what was done to it.
+   */
+  cutAll(): number {
+    return this.#kernel.cutAll(this.#list, this.surfaces.length);
+  }
+}
+
 /**
  * Lays out a memory for `sizes` and `topology` and starts the kernel in it; null where the
  * kernel is not loaded yet (this starts loading it), cannot run (see
@@ -290,11 +347,24 @@ export function createSubdivisionMemory(
   topology: SubdivisionTopology,
   sizes: SubdivisionArraySizes,
 ): SubdivisionMemory | null {
+  return createSubdivisionMemories([{ topology, sizes }])?.surfaces[0] ?? null;
+}
+
+/**
+ * {@link createSubdivisionMemory} for many surfaces in one memory and one instance, so that
+ * {@link SubdivisionBatchMemory.cutAll} cuts them all in one call. The surfaces share their
+ * `thresholds`, `lowerThresholds` and the kernel's bounds (the same views): an update writes
+ * them all before it reads them. Null as there; null too for no surfaces.
+ */
+export function createSubdivisionMemories(
+  entries: readonly SubdivisionMemoryEntry[],
+): SubdivisionBatchMemory | null {
   const module = compiled;
   if (module == null) {
     if (module === undefined) void loadSubdivisionKernel();
     return null;
   }
+  if (entries.length === 0) return null;
   let bytes = 0;
   const place = (length: number, size: number) => {
     const offset = bytes;
@@ -302,25 +372,53 @@ export function createSubdivisionMemory(
     bytes += Math.ceil((length * size) / 16) * 16;
     return offset;
   };
-  const layout: KernelLayout = {
-    block: place(PARAMS.length, 4),
-    indices: place(topology.numTriangles * 3, 4),
-    triEdges: place(topology.numTriangles * 3, 4),
-    edgeFrom: place(topology.numEdges, 4),
-    edgeTo: place(topology.numEdges, 4),
-    shadeInput: place(topology.numVerts, 4),
+  const list = place(entries.length, 4);
+  const shared = {
+    thresholds: place(entries[0].sizes.thresholds, 8),
+    lowerThresholds: place(entries[0].sizes.lowerThresholds, 8),
     bounds: place(BOUNDS, 4),
-    arrays: Object.fromEntries(
-      ARRAY_KEYS.map((key) => [key, place(sizes[key], ARRAY_TYPES[key].BYTES_PER_ELEMENT)]),
-    ) as KernelLayout['arrays'],
   };
+  const layouts = entries.map(({ topology, sizes }): KernelLayout => {
+    const block = place(PARAMS.length, 4);
+    const indices = place(topology.numTriangles * 3, 4);
+    const triEdges = place(topology.numTriangles * 3, 4);
+    const edgeFrom = place(topology.numEdges, 4);
+    const edgeTo = place(topology.numEdges, 4);
+    const shadeInput = place(topology.numVerts, 4);
+    const arrays = Object.fromEntries(
+      ARRAY_KEYS.map((key) => [
+        key,
+        key === 'thresholds' || key === 'lowerThresholds'
+          ? shared[key]
+          : place(sizes[key], ARRAY_TYPES[key].BYTES_PER_ELEMENT),
+      ]),
+    ) as KernelLayout['arrays'];
+    return {
+      block,
+      indices,
+      triEdges,
+      edgeFrom,
+      edgeTo,
+      shadeInput,
+      bounds: shared.bounds,
+      arrays,
+    };
+  });
   const pages = Math.max(1, Math.ceil(bytes / PAGE));
   if (pages > MAX_PAGES) return null;
   try {
     const memory = new WebAssembly.Memory({ initial: pages, maximum: pages });
     const instance = new WebAssembly.Instance(module, { env: { memory } });
     const kernel = instance.exports as unknown as KernelExports;
-    return new SubdivisionMemory(kernel, memory, layout, sizes, topology);
+    const surfaces = entries.map(
+      ({ topology, sizes }, i) =>
+        new SubdivisionMemory(kernel, memory, layouts[i], sizes, topology),
+    );
+    const blocks = new Int32Array(memory.buffer, list, entries.length);
+    surfaces.forEach((surface, i) => {
+      blocks[i] = surface.blockOffset;
+    });
+    return new SubdivisionBatchMemory(kernel, list, surfaces);
   } catch {
     // Out of memory for it (or instantiation refused): the JavaScript passes need none of it.
     return null;
