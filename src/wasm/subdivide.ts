@@ -7,9 +7,10 @@
  * The caller (src/geometry/subdivide/wasm.ts) lays the memory out and writes, once, a block of
  * int32 parameters (see `Param`) that the exports read: sizes, and the byte offsets of the
  * arrays (int32 and float32 arrays of the topology and output, a byte per vertex for its bucket,
- * float64 thresholds padded with +Infinity to 8). Two calls an update (findBuckets, then cut),
- * not one per pass with its arguments: calls into a different instance per surface each went
- * through V8's generic wrapper, 0.3 us a call.
+ * float64 thresholds padded with +Infinity to 8). Two calls an update of one surface
+ * (findBuckets, then cut), or one for a batch of surfaces in one memory (cutAll), not one per
+ * pass with its arguments: calls into a different instance per surface each went through V8's
+ * generic wrapper, 0.3 us a call.
  *
  * Why it is built the way it is (measured on the OpenArena players at 8 buckets, 2-core VM):
  * the JavaScript passes ported as they are ran only 1.2 times quicker, as their time goes to
