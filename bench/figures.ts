@@ -59,8 +59,8 @@ export function suiteFigures(results: SuiteResults): Figure[] {
         bench: 'subdivide',
         figure: `${c.mesh}, ${c.buckets} buckets (${num(c.inputTriangles, 0)} triangles, ${c.surfaces} surfaces)`,
         value: `${num(c.subdivide.medianMTrisPerSec, 1)} M tri/s, ${bytes === null ? 'bytes not measured' : `${num(bytes, 0)} B/update`}`,
-        baseline: `naive clipper ${num(c.naive.medianMTrisPerSec, 1)} M tri/s`,
-        ratio: times(c.ratio),
+        baseline: `per-surface calls ${num(c.perSurface.medianMTrisPerSec, 1)}, naive clipper ${num(c.naive.medianMTrisPerSec, 1)} M tri/s`,
+        ratio: `${times(c.batchRatio)} per-surface, ${times(c.ratio)} naive`,
         target: `>= ${num(s.targets.trianglesPerSec / 1e6, 0)} M/s, ${s.targets.bytesPerUpdate} B/update`,
         met: c.pass.trianglesPerSec && (bytes === null || c.pass.zeroAllocation),
       });
