@@ -242,8 +242,10 @@ export function suiteChecks(results: SuiteResults): string[] {
   }
   if (results.render) {
     for (const [mode, t] of Object.entries(results.render.modes)) {
-      check(t.coveredPixels > 1000, `render ${mode}: drew ${t.coveredPixels} pixels`);
-      check(t.triangles > 0, `render ${mode}: no triangles drawn`);
+      // clearOnly is the empty frame's cost: it draws nothing, and must not.
+      const empty = mode === 'clearOnly';
+      check(empty === t.coveredPixels < 1000, `render ${mode}: drew ${t.coveredPixels} pixels`);
+      check(empty === (t.triangles === 0), `render ${mode}: ${t.triangles} triangles drawn`);
     }
   }
   if (results.content) {
