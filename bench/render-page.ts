@@ -28,7 +28,6 @@ import {
   RedFormat,
   Scene,
   Vector3,
-  WebGLRenderer,
 } from 'three';
 import { OutlineEffect } from 'three/examples/jsm/effects/OutlineEffect.js';
 import { indicesToCCW, positionsToYUp, stToUV } from '../src/formats/md3/coords.js';
@@ -37,6 +36,7 @@ import type { MD3Model } from '../src/formats/md3/types.js';
 import { loadSubdivisionKernel } from '../src/geometry/subdivide/index.js';
 import { MD3Object } from '../src/three/md3-object.js';
 import type { RGB } from '../src/toon/ramp.js';
+import { benchRenderer } from './gl-page.js';
 import type {
   GpuBytes,
   ModeTiming,
@@ -193,14 +193,7 @@ const page: RenderBenchPage = {
     // Sketch mode's CPU cut in the WebAssembly kernel, as the page and the element load it first.
     await loadSubdivisionKernel();
 
-    const renderer = new WebGLRenderer({ canvas, antialias: options.antialias });
-    renderer.setPixelRatio(1);
-    renderer.setSize(options.width, options.height);
-    renderer.setClearColor(0x808080);
-    const gl = renderer.getContext() as WebGL2RenderingContext;
-    const pixel = new Uint8Array(4);
-    const finish = () => gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
-    const debug = gl.getExtension('WEBGL_debug_renderer_info');
+    const { renderer, finish, coveredPixels, webgl } = benchRenderer(canvas, options);
     const maxTextureSize = renderer.capabilities.maxTextureSize;
 
     // The camera frames frame 0's bounds (file coordinates turned Y up), 80% of the height.
@@ -383,17 +376,11 @@ const page: RenderBenchPage = {
         await measure(name, mode, options.warmupFrames, perRound, acc.get(name)!);
     }
     // A check that each mode draws something: pixels not of the clear colour, at frame 0.
-    const all = new Uint8Array(options.width * options.height * 4);
     const covered = new Map<string, number>();
     for (const [name, mode] of modeList) {
       mode.setFrame(0);
       mode.render();
-      gl.readPixels(0, 0, options.width, options.height, gl.RGBA, gl.UNSIGNED_BYTE, all);
-      let n = 0;
-      for (let i = 0; i < all.length; i += 4) {
-        if (all[i] !== 0x80 || all[i + 1] !== 0x80 || all[i + 2] !== 0x80) n++;
-      }
-      covered.set(name, n);
+      covered.set(name, coveredPixels());
     }
     const modes: Record<string, ModeTiming> = {};
     for (const [name, t] of acc) {
@@ -412,11 +399,7 @@ const page: RenderBenchPage = {
     const verts = full.surfaces.reduce((n, s) => n + s.numVerts, 0);
     return {
       crossOriginIsolated: window.crossOriginIsolated,
-      webgl: {
-        renderer: debug ? String(gl.getParameter(debug.UNMASKED_RENDERER_WEBGL)) : 'unknown',
-        version: String(gl.getParameter(gl.VERSION)),
-        maxTextureSize,
-      },
+      webgl: { ...webgl, maxTextureSize },
       model: {
         frames: full.frames.length,
         surfaces: full.surfaces.length,

@@ -3,11 +3,12 @@
  * synthetic MD3, the load (parse, MD3Object, first frame) and the frame time of the GPU modes
  * (cel, cel + outline, sketch's per-pixel buckets + outline), animated, in one canvas.
  */
-import { PerspectiveCamera, Scene, WebGLRenderer } from 'three';
+import { PerspectiveCamera, Scene } from 'three';
 import { parseMD3 } from '../src/formats/md3/read.js';
 import type { MD3Model } from '../src/formats/md3/types.js';
 import { MD3Object, type MD3ObjectOptions } from '../src/three/md3-object.js';
 import type { RGB } from '../src/toon/ramp.js';
+import { benchRenderer } from './gl-page.js';
 import type {
   ScaleBenchPage,
   ScaleModeTiming,
@@ -33,14 +34,10 @@ function frame(): Promise<void> {
 const page: ScaleBenchPage = {
   async run(options: ScalePageOptions): Promise<ScalePageResult> {
     const canvas = document.querySelector<HTMLCanvasElement>('#view')!;
-    const renderer = new WebGLRenderer({ canvas, antialias: false });
-    renderer.setPixelRatio(1);
-    renderer.setSize(options.width, options.height);
-    renderer.setClearColor(0x808080);
-    const gl = renderer.getContext() as WebGL2RenderingContext;
-    const pixel = new Uint8Array(4);
-    const finish = () => gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
-    const debug = gl.getExtension('WEBGL_debug_renderer_info');
+    const { renderer, finish, coveredPixels, webgl } = benchRenderer(canvas, {
+      ...options,
+      antialias: false,
+    });
     // Every model is the same blob (radius about 26 units): one camera for all.
     const camera = new PerspectiveCamera(40, options.width / options.height, 1, 1000);
     camera.position.set(20, 15, 70);
@@ -119,12 +116,7 @@ const page: ScaleBenchPage = {
         }
         object.frame = 0;
         renderer.render(scene, camera);
-        const all = new Uint8Array(options.width * options.height * 4);
-        gl.readPixels(0, 0, options.width, options.height, gl.RGBA, gl.UNSIGNED_BYTE, all);
-        let covered = 0;
-        for (let i = 0; i < all.length; i += 4) {
-          if (all[i] !== 0x80 || all[i + 1] !== 0x80 || all[i + 2] !== 0x80) covered++;
-        }
+        const covered = coveredPixels();
         object.dispose();
         modes[name] = {
           wallMs: summarize(wall, 3),
@@ -149,10 +141,7 @@ const page: ScaleBenchPage = {
     }
     return {
       crossOriginIsolated: window.crossOriginIsolated,
-      webgl: {
-        renderer: debug ? String(gl.getParameter(debug.UNMASKED_RENDERER_WEBGL)) : 'unknown',
-        version: String(gl.getParameter(gl.VERSION)),
-      },
+      webgl,
       sizes,
     };
   },

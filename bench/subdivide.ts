@@ -36,7 +36,7 @@ import { OPENARENA_PK3, readOpenArenaPk3 } from '../tests/utils/openarena.js';
 import { median, round, summarize } from './stats.js';
 
 export interface SubdivideBenchOptions {
-  /** Fewer repetitions (for a smoke test): 10 warm-up, 15 timed, 5 of the naive clipper. */
+  /** Fewer repetitions (a smoke run): 3 warm-up, 3 timed, 1 of the naive clipper. */
   quick?: boolean;
 }
 
@@ -68,11 +68,11 @@ export const SUBDIVIDE_BENCH_DEFAULTS: Readonly<SubdivideBenchSettings> = Object
 });
 
 const QUICK: Readonly<SubdivideBenchSettings> = Object.freeze({
-  warmup: 10,
+  warmup: 3,
   warmupMs: 0,
-  repetitions: 15,
-  naiveRepetitions: 5,
-  allocationUpdates: 50,
+  repetitions: 3,
+  naiveRepetitions: 1,
+  allocationUpdates: 10,
 });
 
 /** What the issue asks: input triangles per second, and nothing allocated per update. */
