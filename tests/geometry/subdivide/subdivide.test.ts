@@ -109,6 +109,7 @@ function checkInvariants(mesh: Mesh, thresholds: number[], topology: Subdivision
   }
   let total = 0;
   let totalOut = 0;
+  let totalTolerance = 0;
   for (let t = 0; t < topology.numTriangles; t++) {
     const [lo, hi] = span[t];
     expect(counts[t]).toBeLessThanOrEqual(2 * (hi - lo + 1) - 1);
@@ -121,11 +122,15 @@ function checkInvariants(mesh: Mesh, thresholds: number[], topology: Subdivision
         [i2, i0],
       ].map(([p, q]) => length([0, 1, 2].map((k) => positions[p * 3 + k] - positions[q * 3 + k]))),
     );
-    expect(Math.abs(areas[t] - area)).toBeLessThanOrEqual(1e-5 * area + 1e-6 * scale * scale);
+    const tolerance = 1e-5 * area + 1e-6 * scale * scale;
+    expect(Math.abs(areas[t] - area)).toBeLessThanOrEqual(tolerance);
     total += area;
     totalOut += areas[t];
+    // The whole's error is at most the sum of its triangles' (float32 cut vertices: a thin
+    // triangle's error scales with its longest edge, not its area).
+    totalTolerance += tolerance;
   }
-  expect(Math.abs(totalOut - total)).toBeLessThanOrEqual(1e-5 * total + 1e-9);
+  expect(Math.abs(totalOut - total)).toBeLessThanOrEqual(totalTolerance + 1e-9);
   return out;
 }
 
