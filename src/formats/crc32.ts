@@ -5,6 +5,8 @@
  * loop in V8 (4 MB: 11 ms against 21 in node), which checks every entry inflated.
  */
 
+import { nodeZlib } from './platform.js';
+
 let tables: Uint32Array | undefined;
 
 /** Table k at [256 k, 256 k + 256): the CRC of byte n followed by k zero bytes. */
@@ -26,6 +28,14 @@ function crcTables(): Uint32Array {
 
 /** CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320), as zip uses; fflate does not export it. */
 export function crc32(data: Uint8Array): number {
+  // Node's zlib where the runtime has it: several times this loop's speed (platform.ts).
+  const native = nodeZlib()?.crc32;
+  if (native) return native(data) >>> 0;
+  return crc32Portable(data);
+}
+
+/** {@link crc32} in JavaScript, whatever the platform. */
+export function crc32Portable(data: Uint8Array): number {
   tables ??= crcTables();
   const t = tables;
   let crc = 0xffffffff;

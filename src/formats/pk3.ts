@@ -8,7 +8,7 @@
 import { inflateSync } from 'fflate';
 import { crc32 } from './crc32.js';
 import { messageOf } from './error.js';
-import { inflateRawNative, NATIVE_INFLATE_MIN_BYTES } from './inflate.js';
+import { inflateRawNative, nativeInflateFor } from './inflate.js';
 import { PK3Error, type PK3ErrorCode } from './pk3-error.js';
 import {
   type CentralHeader,
@@ -292,7 +292,7 @@ export class PK3Archive {
     let inflated: Uint8Array | undefined;
     if (
       entry.method === METHOD_DEFLATE &&
-      entry.compressedSize >= NATIVE_INFLATE_MIN_BYTES &&
+      nativeInflateFor(entry.compressedSize) &&
       !this.#failed.has(entry)
     ) {
       let data: Uint8Array | undefined;

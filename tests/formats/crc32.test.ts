@@ -1,6 +1,6 @@
 import { crc32 as zlibCrc32 } from 'node:zlib';
-import { describe, expect, it } from 'vitest';
-import { crc32 } from '../../src/formats/crc32.js';
+import { describe, expect, it, vi } from 'vitest';
+import { crc32, crc32Portable } from '../../src/formats/crc32.js';
 
 /** The byte-at-a-time definition, as a reference independent of the tables. */
 function bitwise(data: Uint8Array): number {
@@ -33,6 +33,23 @@ describe('crc32', () => {
       const long = bytes.subarray(offset, offset + 4096);
       expect(crc32(long)).toBe(bitwise(long));
       expect(crc32(long)).toBe(zlibCrc32(long) >>> 0);
+      expect(crc32Portable(long)).toBe(bitwise(long));
+      for (let n = 0; n <= 40; n++) {
+        const view = bytes.subarray(offset, offset + n);
+        expect(crc32Portable(view), `portable, offset ${offset} length ${n}`).toBe(bitwise(view));
+      }
     }
+  });
+
+  it("takes Node's zlib where the runtime hands it out, the portable loop where not", () => {
+    const data = new TextEncoder().encode('123456789');
+    const zlib = process.getBuiltinModule('node:zlib');
+    const native = vi.spyOn(zlib, 'crc32');
+    expect(crc32(data)).toBe(0xcbf43926);
+    expect(native).toHaveBeenCalledTimes(1);
+    vi.spyOn(process, 'getBuiltinModule').mockReturnValue(undefined);
+    expect(crc32(data)).toBe(0xcbf43926);
+    expect(native).toHaveBeenCalledTimes(1);
+    vi.restoreAllMocks();
   });
 });

@@ -170,9 +170,31 @@ describe('inflateRawNative', () => {
     expect(await inflateRawNative(new Uint8Array([0xff, 0xff, 0xff]), 10)).toBeUndefined();
   });
 
-  it('is undefined without DecompressionStream', async () => {
+  it("is undefined without Node's zlib or DecompressionStream", async () => {
     vi.stubGlobal('DecompressionStream', undefined);
+    vi.spyOn(process, 'getBuiltinModule').mockReturnValue(undefined);
     expect(await inflateRawNative(stream, DATA.length + 1)).toBeUndefined();
+    vi.restoreAllMocks();
     vi.unstubAllGlobals();
+  });
+
+  it("uses Node's zlib where the runtime hands it out, else the stream: the same bytes", async () => {
+    const zlib = process.getBuiltinModule('node:zlib');
+    const sync = vi.spyOn(zlib, 'inflateRawSync');
+    const byZlib = await inflateRawNative(stream, DATA.length + 1);
+    expect(sync).toHaveBeenCalledTimes(1);
+    // A plain Uint8Array (a Buffer's slice() would share memory).
+    expect(byZlib && Object.getPrototypeOf(byZlib)).toBe(Uint8Array.prototype);
+    vi.spyOn(process, 'getBuiltinModule').mockReturnValue(undefined);
+    const byStream = await inflateRawNative(stream, DATA.length + 1);
+    expect(sync).toHaveBeenCalledTimes(1);
+    vi.restoreAllMocks();
+    expect(byZlib && Buffer.from(byZlib).equals(Buffer.from(DATA))).toBe(true);
+    expect(byStream && Buffer.from(byStream).equals(Buffer.from(DATA))).toBe(true);
+  });
+
+  it("cuts at the limit with Node's zlib too (it throws there; the stream cuts)", async () => {
+    const got = await inflateRawNative(stream, 1000);
+    expect(got?.length).toBe(1000);
   });
 });
