@@ -113,7 +113,10 @@ export async function readInputFile(path: string, max = MAX_INPUT_BYTES): Promis
   if (info.size > max) {
     throw new InputFileError(`is ${info.size} bytes, over the ${max}-byte limit: not read`);
   }
-  return new Uint8Array(await readFile(path));
+  // The Buffer's own memory, as a plain Uint8Array (new Uint8Array(buffer) would copy it all:
+  // 150-250 ms of a 77 MB pack here).
+  const bytes = await readFile(path);
+  return new Uint8Array(bytes.buffer, bytes.byteOffset, bytes.length);
 }
 
 export const ZIP_MAGIC = [0x50, 0x4b];

@@ -12,6 +12,7 @@ import { MD3ToonError, messageOf } from '../formats/error.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import { folderMount } from '../formats/mount.js';
 import { normalizeQ3Path } from '../formats/shader-path.js';
+import type { ShaderLibrary } from '../formats/shader-script/types.js';
 import { buildShaderLibrary, type ShaderFile } from '../formats/shader-script.js';
 import { parseSkin } from '../formats/skin.js';
 import { comparePaths, findImage, type VFSFile, VirtualFS } from '../formats/vfs.js';
@@ -203,6 +204,57 @@ const builtin = (map: string) => map.startsWith('$') || map.startsWith('*');
  * folder (or the model and its LODs), and each image its models' and skins' shader names
  * resolve to, directly or through a script's stages. A big game folder is not copied whole.
  */
+/** What {@link neededFiles} has read of each stack: a batch asks for every player's files. */
+const seen = new WeakMap<
+  Stack,
+  { library?: Promise<ShaderLibrary>; shaders: Map<string, Promise<string[]>> }
+>();
+
+function seenOf(stack: Stack) {
+  let found = seen.get(stack);
+  if (!found) {
+    found = { shaders: new Map() };
+    seen.set(stack, found);
+  }
+  return found;
+}
+
+/** The shader names of the model at `path` (none for one that does not parse), read once. */
+function modelShaders(stack: Stack, path: string): Promise<string[]> {
+  const cache = seenOf(stack).shaders;
+  let names = cache.get(path);
+  if (!names) {
+    names = (async () => {
+      try {
+        const model = parseMD3(await stack.vfs.read(path), { file: path, largeModels: true });
+        return model.surfaces.flatMap((s) => s.shaders.map((sh) => sh.name));
+      } catch (error) {
+        if (error instanceof MD3ToonError) return [];
+        throw error;
+      }
+    })();
+    cache.set(path, names);
+  }
+  return names;
+}
+
+/** The stack's shader scripts as one library (a script that cannot be read left out), once. */
+function scriptLibrary(stack: Stack, scripts: readonly string[]): Promise<ShaderLibrary> {
+  const cache = seenOf(stack);
+  cache.library ??= (async () => {
+    const texts: ShaderFile[] = [];
+    for (const path of scripts) {
+      try {
+        texts.push({ path, text: await stack.vfs.readText(path) });
+      } catch (error) {
+        if (!(error instanceof MD3ToonError)) throw error;
+      }
+    }
+    return buildShaderLibrary(texts);
+  })();
+  return cache.library;
+}
+
 export async function neededFiles(stack: Stack, pick: StackPick): Promise<string[]> {
   const { vfs } = stack;
   const files = new Set<string>();
@@ -231,23 +283,8 @@ export async function neededFiles(stack: Stack, pick: StackPick): Promise<string
       .filter((p) => p === pick.model || /^_[1-9][0-9]*\.md3$/.test(p.slice(stem.length)));
     for (const p of models) files.add(p);
   }
-  for (const p of models) {
-    try {
-      const model = parseMD3(await vfs.read(p), { file: p, largeModels: true });
-      for (const s of model.surfaces) for (const sh of s.shaders) names.push(sh.name);
-    } catch (error) {
-      if (!(error instanceof MD3ToonError)) throw error;
-    }
-  }
-  const texts: ShaderFile[] = [];
-  for (const path of scripts) {
-    try {
-      texts.push({ path, text: await vfs.readText(path) });
-    } catch (error) {
-      if (!(error instanceof MD3ToonError)) throw error;
-    }
-  }
-  const library = buildShaderLibrary(texts);
+  for (const p of models) names.push(...(await modelShaders(stack, p)));
+  const library = await scriptLibrary(stack, scripts);
   const addImage = (name: string) => {
     const image = findImage(vfs, name);
     if (image !== undefined) files.add(image);

@@ -173,7 +173,11 @@ class StoredView implements RangedBody {
     }
     let data: Uint8Array;
     try {
-      data = inflateRawSync(part.data, { maxOutputLength: Math.max(1, part.size) });
+      // One output chunk of the declared size: no chunks joined (a copy of it all) after.
+      data = inflateRawSync(part.data, {
+        maxOutputLength: Math.max(1, part.size),
+        chunkSize: Math.max(64, part.size),
+      });
     } catch {
       // Damaged: zeros, which the page's CRC check reports as the entry's damage.
       data = new Uint8Array(0);
