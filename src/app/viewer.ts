@@ -5,6 +5,7 @@
 import { AxesHelper, Box3, BoxHelper, Color, type Object3D, Vector3, WebGLRenderer } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { OutlineSVG } from '../three/outline-svg.js';
+import { keepPrograms } from '../three/program-pool.js';
 import { renderToBlob } from '../three/snapshot.js';
 import type { Settings } from '../view/settings.js';
 import { Stage } from '../view/stage.js';
@@ -69,6 +70,7 @@ export class Viewer extends Stage {
     const t0 = performance.now();
     this.renderer.render(this.scene, this.camera);
     this.afterDraw();
+    keepPrograms(this.renderer);
     const ms = performance.now() - t0;
     this.frameMs = this.frameMs === 0 ? ms : this.frameMs * 0.9 + ms * 0.1;
   }

@@ -18,6 +18,7 @@ import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { AnimationName } from '../formats/animation.js';
 import type { Catalogue } from '../formats/catalogue.js';
 import { messageOf } from '../formats/error.js';
+import { keepPrograms } from '../three/program-pool.js';
 import { renderToBlob, type SnapshotOptions } from '../three/snapshot.js';
 import { type Apply, SETTINGS, type SettingProperties, type Settings } from '../view/settings.js';
 import { Stage } from '../view/stage.js';
@@ -619,6 +620,7 @@ export class MD3ViewerElement extends BaseElement implements SharedView {
     this.stage.updateHelpers();
     renderer.render(this.stage.scene, this.stage.camera);
     this.stage.afterDraw();
+    keepPrograms(renderer);
   }
 
   drawn(): void {

@@ -12,6 +12,7 @@ export * from './md3-object.js';
 export * from './outline.js';
 export * from './outline-svg.js';
 export * from './player.js';
+export * from './program-pool.js';
 export * from './ramp-texture.js';
 export * from './scene-link.js';
 export * from './shadow-materials.js';
