@@ -490,16 +490,28 @@ export async function loadPlayer(
   }
 
   const objects = {} as Record<PlayerPart, MD3Object[]>;
-  for (const { part, files, skin, models } of parts) {
+  // Every part's images asked for at once (read by ranges: requests in flight together);
+  // what each noticed said in the parts' order, as read one after another.
+  const looks = await Promise.all(
+    parts.map(({ skin, files, models }) =>
+      Promise.all(
+        models.map(async (model, i) => {
+          const noticed: ContentDiagnostic[] = [];
+          const found = await content.looks(model.surfaces, skin, files[i], noticed);
+          return { found, noticed };
+        }),
+      ),
+    ),
+  );
+  for (const [k, { part, files, models }] of parts.entries()) {
     checkParts(part, files, models, diagnostics);
-    objects[part] = await Promise.all(
-      models.map(async (model, i) => {
-        const looks = await content.looks(model.surfaces, skin, files[i], diagnostics);
-        const object = new MD3Object(model, { ...options, look: (s) => looks.get(s.name) });
-        object.name = `${info.name} ${part}${shownLevels[i] ? `_${shownLevels[i]}` : ''}`;
-        return object;
-      }),
-    );
+    objects[part] = models.map((model, i) => {
+      const { found, noticed } = looks[k][i];
+      diagnostics.push(...noticed);
+      const object = new MD3Object(model, { ...options, look: (s) => found.get(s.name) });
+      object.name = `${info.name} ${part}${shownLevels[i] ? `_${shownLevels[i]}` : ''}`;
+      return object;
+    });
   }
   return new MD3Player(info, skinName, objects, animations, shownLod, diagnostics);
 }
