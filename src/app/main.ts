@@ -401,7 +401,9 @@ async function showPick(pick: PickRequest): Promise<PickShown> {
     pick.model !== undefined ? { ...next, model: pick.model } : { ...next, player: pick.player },
   );
   viewer.render();
-  return {
+  // Taken in the task that drew it: the drawing buffer is cleared once the page is composited.
+  const png = pick.png ? canvasPNG(viewer.renderer.domElement) : undefined;
+  const shown: PickShown = {
     diagnostics: (viewer.shown?.diagnostics ?? []).map((d) => ({
       code: d.code,
       message: d.message,
@@ -409,6 +411,26 @@ async function showPick(pick: PickRequest): Promise<PickShown> {
     coverage: drawnCoverage(viewer),
     view: viewRect(),
   };
+  if (png) shown.png = await png;
+  return shown;
+}
+
+/** The canvas as a PNG, base64: its pixels as drawn, encoded by the browser off this thread. */
+function canvasPNG(canvas: HTMLCanvasElement): Promise<string> {
+  const blob = new Promise<Blob>((resolve, reject) =>
+    canvas.toBlob(
+      (b) => (b ? resolve(b) : reject(new Error('the canvas gave no PNG'))),
+      'image/png',
+    ),
+  );
+  return blob.then(async (b) => {
+    const bytes = new Uint8Array(await b.arrayBuffer());
+    let text = '';
+    for (let i = 0; i < bytes.length; i += 0x8000) {
+      text += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+    }
+    return btoa(text);
+  });
 }
 
 /** The view's rectangle on the page, CSS pixels. */

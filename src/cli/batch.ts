@@ -180,8 +180,13 @@ export async function runBatch(
         pick.player === group.shows &&
         pick.skin === 'default';
       if (loaded && pick !== undefined && !shownAlready) {
-        const asked = { ...pick, ...(item.frame !== undefined ? { frame: item.frame } : {}) };
-        const show = async (): Promise<string | PickShown['view']> => {
+        const asked: PickRequest = {
+          ...pick,
+          ...(item.frame !== undefined ? { frame: item.frame } : {}),
+          // The page's own PNG of an opaque canvas: the screenshot's pixels, without its round trip.
+          ...(svg || options.transparent ? {} : { png: true }),
+        };
+        const show = async (): Promise<string | PickShown['view'] | Buffer> => {
           try {
             const shown = await session.page.evaluate(
               (p) => (window as unknown as Hooked).md3toon?.showPick(p),
@@ -190,6 +195,7 @@ export async function runBatch(
             if (!shown) return 'the page has no showPick hook';
             diagnostics = shown.diagnostics;
             covered = shown.coverage;
+            if (shown.png !== undefined) return Buffer.from(shown.png, 'base64');
             return shown.view;
           } catch (error) {
             return firstLine(error).replace(/^page\.evaluate: (Error: )?/, '');

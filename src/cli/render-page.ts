@@ -198,15 +198,16 @@ export interface ViewRect {
 
 /**
  * The page at `url` (or, given a function, what it shows on the page already loaded; it
- * resolves with a failure's line, the view's rectangle once it has drawn it, or undefined to
- * wait two frames for the view) screenshotted once it is ready (`body[data-status=ready]`), or
+ * resolves with a failure's line, the picture itself when the page encoded it, the view's
+ * rectangle once it has drawn it, or undefined to wait two frames for the view) screenshotted
+ * once it is ready (`body[data-status=ready]`), or
  * why not, as one line: the page's own error, or the page crashed, the browser closed, or it
  * took over `timeout` ms. Any page of any browser: it throws for nothing the page or the browser
  * does. `transparent`: the PNG keeps the page's alpha (no page background under it).
  */
 export async function capture(
   page: Page,
-  url: string | (() => Promise<string | ViewRect | undefined>),
+  url: string | (() => Promise<string | ViewRect | Buffer | undefined>),
   kind: 'png' | 'svg' = 'png',
   timeout = READY_TIMEOUT_MS,
   transparent = false,
@@ -230,7 +231,7 @@ export async function capture(
     } else {
       // Another pick of the page's content, shown in place (no reload: nothing compiles again).
       const shown = await url();
-      if (typeof shown === 'string') return shown;
+      if (typeof shown === 'string' || Buffer.isBuffer(shown)) return shown;
       // Drawn, and where: the screenshot makes the compositor draw the page's last frame.
       if (shown !== undefined) return await shot(shown);
     }

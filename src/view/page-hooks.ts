@@ -64,6 +64,11 @@ export interface PickRequest {
   skin?: string;
   /** A model's frame (0 unless given) or a player's legs' and torso's. */
   frame?: number;
+  /**
+   * The picture as a PNG too ({@link PickShown.png}): the canvas's own pixels, encoded by the
+   * browser while the caller waits for nothing else (a screenshot is another round trip).
+   */
+  png?: boolean;
 }
 
 /** What `showPick` drew: its diagnostics, and the share of the picture unlike its background. */
@@ -72,6 +77,8 @@ export interface PickShown {
   coverage: number;
   /** The view's rectangle on the page, CSS pixels: what a screenshot of it clips. */
   view: { x: number; y: number; width: number; height: number };
+  /** The canvas as a PNG, base64, when {@link PickRequest.png} asked for it. */
+  png?: string;
 }
 
 /** A diagnostic as the page hands it to the CLI: its code and line. */

@@ -88,6 +88,37 @@ describe('render --all', () => {
     expect(mean(cross)).toBeLessThanOrEqual(0.25);
   }, 300_000);
 
+  it("gives a picked player's picture the pixels one render of it gives (the page's own PNG)", async () => {
+    // The batch's picks after the first are encoded by the page from its canvas; one render is
+    // the page's screenshot: the same pixels, or the batch draws something else.
+    const out = join(dir, 'players');
+    const player = OPENARENA_PLAYERS[5];
+    const one = join(dir, `one-${player}.png`);
+    const r = await runBin([
+      'render',
+      `${OPENARENA_PK3}:models/players/${player}`,
+      '--out',
+      one,
+      '--width',
+      '128',
+      '--height',
+      '128',
+    ]);
+    expect(r.code, r.stderr).toBe(0);
+    const single = PNG.sync.read(readFileSync(one));
+    const picked = PNG.sync.read(readFileSync(join(out, `${player}.png`)));
+    expect([picked.width, picked.height]).toEqual([single.width, single.height]);
+    let differing = 0;
+    for (let i = 0; i < single.data.length; i++) if (single.data[i] !== picked.data[i]) differing++;
+    expect(differing, `${player}: bytes differing`).toBe(0);
+    // And there is a player in it: not two blank pictures alike.
+    let drawn = 0;
+    for (let i = 0; i < single.data.length; i += 4) {
+      if (single.data[i] !== single.data[0] || single.data[i + 1] !== single.data[1]) drawn++;
+    }
+    expect(drawn).toBeGreaterThan(500);
+  }, 120_000);
+
   it('reports a broken player in one line, writes the others, exits 1; --report says what is missing', async () => {
     // Two good players of the pack with what they need, and one whose legs are no MD3.
     const stack = await openStack([OPENARENA_PK3]);
