@@ -6,11 +6,11 @@ uniform vec3 lightDirection;
 #ifdef USE_TEXTURE
 uniform sampler2D map;
 #endif
-#if defined(ALPHA_TEST) || defined(ALPHA_FROM_MAP)
 // The shader script's alphaFunc / blendFunc read the texture's alpha, flat colour or not.
 uniform sampler2D alphaMap;
-uniform int alphaFunc; // 0: GT0, 1: LT128, 2: GE128 (the engine's tests)
-#endif
+// -1: no alpha test; 0: GT0, 1: LT128, 2: GE128 (the engine's tests). A uniform, not a define:
+// alpha-tested surfaces share the opaque ones' program.
+uniform int alphaFunc;
 
 in vec2 vUv;
 #ifdef SHADE_PER_FRAGMENT
@@ -35,12 +35,13 @@ void main() {
 #endif
   tone *= lightColor;
   float alpha = 1.0;
-#if defined(ALPHA_TEST) || defined(ALPHA_FROM_MAP)
+#ifdef ALPHA_FROM_MAP
   alpha = texture(alphaMap, vUv).a;
-#endif
-#ifdef ALPHA_TEST
-  if (alphaFunc == 0 ? alpha <= 0.0 : (alphaFunc == 1 ? alpha >= 0.5 : alpha < 0.5)) discard;
-  alpha = 1.0;
+#else
+  if (alphaFunc >= 0) {
+    float a = texture(alphaMap, vUv).a;
+    if (alphaFunc == 0 ? a <= 0.0 : (alphaFunc == 1 ? a >= 0.5 : a < 0.5)) discard;
+  }
 #endif
 #ifdef DEBUG_NORMALS
   tone = normalize(vNormal) * 0.5 + 0.5;

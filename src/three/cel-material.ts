@@ -87,6 +87,8 @@ const GL_FACTORS: Record<string, BlendingSrcFactor | BlendingDstFactor> = {
 
 /** alphaFunc as the engine tests it: the fragment is kept when the test passes. */
 const ALPHA_FUNC = { GT0: 0, LT128: 1, GE128: 2 } as const;
+/** The `alphaFunc` uniform of a surface without an alpha test. */
+const NO_ALPHA_TEST = -1;
 
 /** three.js blending for a shader's blendFunc (GL factor names). */
 function blendingOf(material: ShaderMaterial, func: readonly [string, string]): void {
@@ -130,7 +132,9 @@ export function createCelMaterial(
   const alphaMap = look?.map ?? null;
   const alphaTested = look?.transparency === 'alphaTest' && alphaMap;
   const blended = look?.transparency === 'blend' && alphaMap;
-  if (alphaTested) defines.ALPHA_TEST = '';
+  // The alpha test is a uniform, not a define: alpha-tested and opaque surfaces share one
+  // program (a player's hair is the one alpha-tested surface: a program of its own cost a
+  // ~65 ms compile of the first frame's ~200 on SwiftShader).
   if (blended) defines.ALPHA_FROM_MAP = '';
   const material = new ShaderMaterial({
     name: 'md3-toon cel',
@@ -141,7 +145,7 @@ export function createCelMaterial(
       ramp: { value: options.ramp },
       map: { value: options.map ?? null },
       alphaMap: { value: alphaMap },
-      alphaFunc: { value: ALPHA_FUNC[look?.alphaFunc ?? 'GE128'] },
+      alphaFunc: { value: alphaTested ? ALPHA_FUNC[look?.alphaFunc ?? 'GE128'] : NO_ALPHA_TEST },
       lightDirection: {
         value: (options.lightDirection ?? new Vector3(0.4, 0.8, 0.6)).clone().normalize(),
       },

@@ -104,8 +104,9 @@ test('ContentLoader reads sergei from the players pack by ranges: 5% of its byte
   const pic = await picture(page);
   expect(count(pic, isModel), 'model pixels').toBeGreaterThan(2000);
   expect(count(pic, isMagenta), 'fallback pixels').toBeLessThan(20);
-  // One program per material variant, shared by the surfaces and parts: the cel material, its
-  // alpha-tested variant (hairs) and the outline; none is left once the player is disposed.
-  expect(loaded.programs, 'programs').toBe(3);
+  // One program per material variant, shared by the surfaces and parts: the cel material (its
+  // alpha-tested surfaces, the hair, too: the test is a uniform) and the outline; none is left
+  // once the player is disposed.
+  expect(loaded.programs, 'programs').toBe(2);
   expect(loaded.programsAfterDispose, 'programs after dispose').toBe(0);
 });
