@@ -144,7 +144,7 @@ if (only.has('hostile')) {
 if (only.has('thumbnails')) {
   const { runThumbnailsBenchmark } = await import('./thumbnails.js');
   results.thumbnails = runThumbnailsBenchmark(
-    smoke ? { players: ['sergei', 'tony'], separate: 1 } : {},
+    smoke ? { players: ['sergei', 'tony'], separate: 1, batches: 1 } : {},
   );
 }
 if (only.has('scale')) {
