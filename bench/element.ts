@@ -23,7 +23,9 @@ import type {
   ElementBenchPage,
   ElementPageOptions,
   FrameStats,
+  IndependentPageResult,
   IndependentStats,
+  SharedPageResult,
   SharedStats,
   WebGLInfo,
 } from './element-types.js';
@@ -38,6 +40,12 @@ export interface ElementBenchOptions {
   frames?: number;
   /** Build the standalone module to weigh it (default true; false leaves `module` out). */
   weighModule?: boolean;
+  /**
+   * Rounds of both ways, the order turned each round (shared, independent; independent,
+   * shared; ...), so that a machine's drift falls on both (default 2). Each figure is the
+   * median of the rounds' medians.
+   */
+  rounds?: number;
 }
 
 export const ELEMENT_BENCH_DEFAULTS = Object.freeze({
@@ -46,6 +54,7 @@ export const ELEMENT_BENCH_DEFAULTS = Object.freeze({
   warmupFrames: 5,
   frames: 30,
   weighModule: true,
+  rounds: 2,
 });
 
 /**
@@ -53,6 +62,33 @@ export const ELEMENT_BENCH_DEFAULTS = Object.freeze({
  * `oneView`; per drawn view, at 24 views, at most `perDrawnView`.
  */
 export const ELEMENT_TARGETS = Object.freeze({ oneView: 1.1, perDrawnView: 1.0 });
+
+const WAYS = ['shared', 'independent'] as const;
+
+/** Each count's median ms per frame. */
+function medians(counts: Record<string, FrameStats>): Record<string, number> {
+  return Object.fromEntries(Object.entries(counts).map(([n, s]) => [n, s.medianMs]));
+}
+
+/**
+ * Several rounds' stats as one: per count, the first round's (its split, its views drawn) with
+ * the median of the rounds' medians, and the least and most of any round.
+ */
+function pooled<S extends FrameStats>(rounds: Record<string, S>[]): Record<string, S> {
+  const out: Record<string, S> = {};
+  for (const n of Object.keys(rounds[0])) {
+    const all = rounds.map((r) => r[n]);
+    const ms = all.map((s) => s.medianMs).sort((a, b) => a - b);
+    const mid = ms.length / 2;
+    out[n] = {
+      ...all[0],
+      medianMs: round(ms.length % 2 ? ms[Math.floor(mid)] : (ms[mid - 1] + ms[mid]) / 2, 3),
+      minMs: Math.min(...all.map((s) => s.minMs)),
+      maxMs: Math.max(...all.map((s) => s.maxMs)),
+    };
+  }
+  return out;
+}
 
 /** The standalone module, from the project root. */
 const MODULE = 'dist/md3-viewer.js';
@@ -70,6 +106,10 @@ export interface ElementBenchResult {
   canvas: { width: number; height: number; deviceScaleFactor: number };
   warmupFrames: number;
   frames: number;
+  /** Rounds of both ways, in turned order; each figure is the median of theirs. */
+  rounds: number;
+  /** Each round's median ms per frame, per count. */
+  roundsMs: { shared: Record<string, number>[]; independent: Record<string, number>[] };
   /**
    * `<md3-viewer>` elements, one shared context: ms per frame (renderFrame and a 1-pixel read
    * of what it drew: the last copied canvas, the WebGL context when a view was drawn direct),
@@ -150,7 +190,7 @@ export async function runElementBenchmark(
   options: ElementBenchOptions = {},
 ): Promise<ElementBenchResult> {
   const started = performance.now();
-  const { src, counts, warmupFrames, frames, weighModule } = {
+  const { src, counts, warmupFrames, frames, weighModule, rounds } = {
     ...ELEMENT_BENCH_DEFAULTS,
     ...options,
   };
@@ -194,24 +234,41 @@ export async function runElementBenchmark(
         await page.goto(`${served.base}/bench/element.html`);
         await page.waitForFunction(() => 'md3Bench' in window);
       };
-      await open();
-      const shared = await page.evaluate(
-        (o) => (window as unknown as { md3Bench: ElementBenchPage }).md3Bench.runShared(o),
-        pageOptions,
-      );
-      await page.evaluate(() =>
-        (window as unknown as { md3Bench: ElementBenchPage }).md3Bench.release(),
-      );
-      await open();
-      counting = true;
-      const independent = await page.evaluate(
-        (o) => (window as unknown as { md3Bench: ElementBenchPage }).md3Bench.runIndependent(o),
-        pageOptions,
-      );
-      counting = false;
-      await page.evaluate(() =>
-        (window as unknown as { md3Bench: ElementBenchPage }).md3Bench.release(),
-      );
+      const release = () =>
+        page.evaluate(() =>
+          (window as unknown as { md3Bench: ElementBenchPage }).md3Bench.release(),
+        );
+      const sharedRounds: SharedPageResult[] = [];
+      const independentRounds: IndependentPageResult[] = [];
+      for (let r = 0; r < Math.max(1, rounds); r++) {
+        for (const way of r % 2 === 0 ? WAYS : [...WAYS].reverse()) {
+          await open();
+          if (way === 'shared') {
+            sharedRounds.push(
+              await page.evaluate(
+                (o) => (window as unknown as { md3Bench: ElementBenchPage }).md3Bench.runShared(o),
+                pageOptions,
+              ),
+            );
+          } else {
+            counting = true;
+            independentRounds.push(
+              await page.evaluate(
+                (o) =>
+                  (window as unknown as { md3Bench: ElementBenchPage }).md3Bench.runIndependent(o),
+                pageOptions,
+              ),
+            );
+            counting = false;
+          }
+          await release();
+        }
+      }
+      const shared = { ...sharedRounds[0], counts: pooled(sharedRounds.map((r) => r.counts)) };
+      const independent = {
+        ...independentRounds[0],
+        counts: pooled(independentRounds.map((r) => r.counts)),
+      };
       for (const e of shared.errors) say(`md3-viewer error event: ${e}`);
       const ratio = (f: (s: FrameStats) => number) =>
         Object.fromEntries(
@@ -230,6 +287,11 @@ export async function runElementBenchmark(
         canvas,
         warmupFrames,
         frames,
+        rounds: Math.max(1, rounds),
+        roundsMs: {
+          shared: sharedRounds.map((r) => medians(r.counts)),
+          independent: independentRounds.map((r) => medians(r.counts)),
+        },
         shared: shared.counts,
         independent: independent.counts,
         contextWarnings,

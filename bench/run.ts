@@ -129,7 +129,7 @@ if (only.has('content')) {
 if (only.has('element')) {
   const { runElementBenchmark } = await import('./element.js');
   results.element = await runElementBenchmark({
-    ...(smoke ? { counts: [1, 2] } : {}),
+    ...(smoke ? { counts: [1, 2], rounds: 1 } : {}),
     ...(elementFrames === undefined ? {} : { frames: elementFrames }),
     ...(elementWarmup === undefined ? {} : { warmupFrames: elementWarmup }),
   });

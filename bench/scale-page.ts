@@ -99,6 +99,11 @@ const page: ScaleBenchPage = {
         let drawCalls = 0;
         let triangles = 0;
         for (let i = 0; i < options.warmupFrames + options.frames; i++) {
+          // Two frames: the last picture composited (SwiftShader's threads done with it) before
+          // the clock starts. With one, the 250k model's JS time read 1.6-2.2x the 1k model's
+          // while a CPU profile of the same frames found the same JS work in render (2.1 and 2.6
+          // ms a frame): the main thread was waiting for a core, not working.
+          await frame();
           await frame();
           const t0 = performance.now();
           object.frame = value;
