@@ -173,7 +173,10 @@ function splitShared(frames: number): FrameSplit {
       mark = now;
     } else if (phase === 'copied') {
       view.canvas.getContext('2d')?.getImageData(0, 0, 1, 1);
-      frameCopy += performance.now() - mark;
+      // Views are drawn, then copied, one after another: each segment from the last event.
+      const now = performance.now();
+      frameCopy += now - mark;
+      mark = now;
     }
   };
   try {

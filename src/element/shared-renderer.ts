@@ -17,12 +17,19 @@
  * - Every view draws into the one drawing buffer, so the direct view is drawn last, and again
  *   in any frame where another view was drawn (an off-screen one that must: its first frame, a
  *   snapshot awaited).
+ * - The views to copy are drawn side by side (rows of tiles, {@link ATLAS_WIDTH} wide), all
+ *   of them before the first copy: a copy waits for the GPU to finish what it copies, and a copy
+ *   after each view's draw made the page and the GPU process take turns (24 views: 1.19x the
+ *   per-view time of independent contexts; drawn first, 1.01x, bench/element.ts).
  * - The copy is a `drawImage` of the WebGL canvas: Chromium takes a snapshot of the (resolved,
- *   multisampled) drawing buffer for each. bench/element.ts splits a drawn view's time: on
- *   SwiftShader (2 cores, 160 x 120 views, Dec 2026) about 18-20 ms drawing, 1.9-2.6 ms copying
- *   (waited for with a 1-pixel read), 0.1-0.2 ms the rest (animation, controls, sizing).
+ *   multisampled) drawing buffer. bench/element.ts splits a drawn view's time: on SwiftShader
+ *   (2 cores, 160 x 120 views, Dec 2026) about 18-20 ms drawing, 1.9-2.6 ms copying (waited for
+ *   with a 1-pixel read), 0.1-0.2 ms the rest (animation, controls, sizing).
  */
 import { WebGLRenderer } from 'three';
+
+/** How wide the rows of copied views may grow, device pixels (a wider view has a row of its own). */
+const ATLAS_WIDTH = 2048;
 
 /** What the shared renderer asks of each element it draws. */
 export interface SharedView {
@@ -227,24 +234,96 @@ export class SharedRenderer {
     const left = this.#switchDirect(this.#alone());
     const direct = this.#direct;
     let again = false;
-    let others = 0;
+    const copied: SharedView[] = [];
     for (const view of this.#views) {
       if (view === direct) continue;
       const changed = this.#prepare(view, now);
       if (changed) again = true;
-      if (changed || view === left) {
-        if (this.#draw(view, false)) others++;
-      }
+      if ((changed || view === left) && view.hasPicture()) copied.push(view);
     }
+    const others = this.#drawCopied(copied);
     if (direct) {
       const changed = this.#prepare(direct, now);
       if (changed) again = true;
       // Its first frame direct, or the buffer it shares was drawn over.
       if (changed || others > 0 || !this.#directDrawn) {
-        this.#directDrawn = this.#draw(direct, true);
+        this.#directDrawn = this.#drawDirect(direct);
       }
     }
     return again;
+  }
+
+  /**
+   * Draws `views` side by side in the drawing buffer (rows of tiles), then copies each tile to
+   * its element's canvas: every draw is queued before the first copy waits for the GPU, where a
+   * copy after each draw made the page and the GPU process take turns. Returns how many drew.
+   */
+  #drawCopied(views: readonly SharedView[]): number {
+    const ratio = this.#ratio;
+    const tiles: { view: SharedView; x: number; y: number; w: number; h: number }[] = [];
+    let x = 0;
+    let y = 0;
+    let row = 0;
+    let width = 0;
+    const most = Math.max(ATLAS_WIDTH, ...views.map((v) => Math.round(v.cssSize().width * ratio)));
+    for (const view of views) {
+      const { width: cw, height: ch } = view.cssSize();
+      if (cw <= 0 || ch <= 0) continue;
+      const w = Math.max(1, Math.round(cw * ratio));
+      const h = Math.max(1, Math.round(ch * ratio));
+      if (x > 0 && x + w > most) {
+        x = 0;
+        y += row;
+        row = 0;
+      }
+      tiles.push({ view, x, y, w, h });
+      x += w;
+      row = Math.max(row, h);
+      width = Math.max(width, x);
+    }
+    if (tiles.length === 0) return 0;
+    this.#fit(width, y + row);
+    const gl = this.renderer.domElement;
+    for (const t of tiles) {
+      const bottom = (gl.height - t.y - t.h) / ratio;
+      this.renderer.setViewport(t.x / ratio, bottom, t.w / ratio, t.h / ratio);
+      this.renderer.setScissor(t.x / ratio, bottom, t.w / ratio, t.h / ratio);
+      t.view.draw(this.renderer);
+      this.probe?.('drawn', t.view);
+    }
+    for (const t of tiles) {
+      const canvas = t.view.canvas;
+      if (canvas.width !== t.w || canvas.height !== t.h) {
+        canvas.width = t.w;
+        canvas.height = t.h;
+      }
+      let context = this.#contexts.get(canvas);
+      if (!context) {
+        context = canvas.getContext('2d') ?? undefined;
+        if (!context) continue;
+        context.globalCompositeOperation = 'copy';
+        this.#contexts.set(canvas, context);
+      }
+      context.drawImage(gl, t.x, t.y, t.w, t.h, 0, 0, t.w, t.h);
+      this.stats.copied++;
+      this.probe?.('copied', t.view);
+      t.view.drawn();
+    }
+    return tiles.length;
+  }
+
+  /** Grows the drawing buffer to hold `w` x `h` device pixels (never shrunk). */
+  #fit(w: number, h: number): void {
+    const ratio = this.#ratio;
+    const gl = this.renderer.domElement;
+    if (gl.width >= w && gl.height >= h) return;
+    // Resizing the context is the slow part: grown to the most asked for so far.
+    this.renderer.setSize(
+      Math.max(gl.width, w) / ratio + 1,
+      Math.max(gl.height, h) / ratio + 1,
+      false,
+    );
+    this.#fitStyle();
   }
 
   /** Prepares a view for this frame; whether it changed (and has a size to draw at). */
@@ -260,24 +339,16 @@ export class SharedRenderer {
     return changed;
   }
 
-  /** Draws a view into the top-left corner, then copies it unless direct; whether it drew. */
-  #draw(view: SharedView, direct: boolean): boolean {
+  /** Draws the direct view into the top-left corner (its element shows it); whether it drew. */
+  #drawDirect(view: SharedView): boolean {
     if (!view.hasPicture()) return false;
     const { width, height } = view.cssSize();
     if (width <= 0 || height <= 0) return false;
     const ratio = this.#ratio;
-    const gl = this.renderer.domElement;
     const w = Math.max(1, Math.round(width * ratio));
     const h = Math.max(1, Math.round(height * ratio));
-    if (gl.width < w || gl.height < h) {
-      // Grown to the largest view so far (never shrunk: resizing the context is the slow part).
-      this.renderer.setSize(
-        Math.max(gl.width, w) / ratio + 1,
-        Math.max(gl.height, h) / ratio + 1,
-        false,
-      );
-      this.#fitStyle();
-    }
+    this.#fit(w, h);
+    const gl = this.renderer.domElement;
     const canvas = view.canvas;
     if (canvas.width !== w || canvas.height !== h) {
       canvas.width = w;
@@ -289,20 +360,7 @@ export class SharedRenderer {
     this.renderer.setScissor(0, top, w / ratio, h / ratio);
     view.draw(this.renderer);
     this.probe?.('drawn', view);
-    if (direct) {
-      this.stats.direct++;
-    } else {
-      let context = this.#contexts.get(canvas);
-      if (!context) {
-        context = canvas.getContext('2d') ?? undefined;
-        if (!context) return true;
-        context.globalCompositeOperation = 'copy';
-        this.#contexts.set(canvas, context);
-      }
-      context.drawImage(gl, 0, 0, w, h, 0, 0, w, h);
-      this.stats.copied++;
-      this.probe?.('copied', view);
-    }
+    this.stats.direct++;
     view.drawn();
     return true;
   }
