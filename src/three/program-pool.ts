@@ -15,6 +15,9 @@ const kept = new WeakMap<WebGLRenderer, Set<WebGLProgram>>();
  *
  * A kept program is one more use of it: three.js reuses it for any material of the same variant
  * and never frees it while the renderer lives. Past `limit`, programs are freed as three.js does.
+ * three.js numbers a ShaderMaterial's shader code while a material uses it: a variant whose code
+ * no material uses any more (the page's last sketched view removed) is numbered anew when it
+ * comes back, and compiles again. Cel and outline code lives as long as any model is shown.
  */
 export function keepPrograms(renderer: WebGLRenderer, limit = KEPT_PROGRAMS): void {
   const programs = renderer.info.programs;

@@ -443,7 +443,7 @@ test.describe('md3-viewer', () => {
     expectToonbot(await shot(page, 'v0'));
   });
 
-  test('removing elements returns renderer.info.memory to its previous counts', async ({
+  test('removing elements returns renderer.info.memory to its previous counts; programs stay', async ({
     page,
   }) => {
     await page.goto(PAGE);
@@ -479,8 +479,12 @@ test.describe('md3-viewer', () => {
       for (const id of ['a', 'b', 'c']) document.querySelector(`#${id}`)!.remove();
     });
     await drawn(page, 'keep');
-    const after = await memory();
-    expect(after).toEqual(before);
+    const { programs: keptPrograms, ...after } = await memory();
+    const { programs: programsBefore, ...memoryBefore } = before;
+    expect(after).toEqual(memoryBefore);
+    // The shader programs stay compiled (keepPrograms), not freed with the views.
+    expect(keptPrograms).toBe(during.programs);
+    expect(keptPrograms).toBeGreaterThan(programsBefore);
   });
 
   test('off-screen elements do not draw; lazy ones fetch only near the viewport', async ({
