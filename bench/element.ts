@@ -42,8 +42,9 @@ export interface ElementBenchOptions {
   weighModule?: boolean;
   /**
    * Rounds of both ways, the order turned each round (shared, independent; independent,
-   * shared; ...), so that a machine's drift falls on both (default 2). Each figure is the
-   * median of the rounds' medians.
+   * shared; ...), so that a machine's drift falls on both (default 3). Each figure is the
+   * median of the rounds' medians: the first page of a fresh browser ran slow (one view, shared
+   * way first: 16.4 ms, then 13.5), and an odd count leaves that round out of the median.
    */
   rounds?: number;
 }
@@ -54,7 +55,7 @@ export const ELEMENT_BENCH_DEFAULTS = Object.freeze({
   warmupFrames: 5,
   frames: 30,
   weighModule: true,
-  rounds: 2,
+  rounds: 3,
 });
 
 /**
