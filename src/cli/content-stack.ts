@@ -12,8 +12,11 @@ import { MD3ToonError, messageOf } from '../formats/error.js';
 import { parseMD3 } from '../formats/md3/read.js';
 import { folderMount } from '../formats/mount.js';
 import { normalizeQ3Path } from '../formats/shader-path.js';
-import type { ShaderLibrary } from '../formats/shader-script/types.js';
-import { buildShaderLibrary, type ShaderFile } from '../formats/shader-script.js';
+import {
+  buildShaderLibrary,
+  type ShaderFile,
+  type ShaderLibrary,
+} from '../formats/shader-script.js';
 import { parseSkin } from '../formats/skin.js';
 import { comparePaths, findImage, type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { InputFileError, readInputFile, userMessage } from './common.js';
@@ -199,11 +202,6 @@ export function pickIn(stack: Stack, member: string): StackPick & { chosen: bool
 /** True for a stage image that is no file: $whiteimage, $lightmap, "*" internal images. */
 const builtin = (map: string) => map.startsWith('$') || map.startsWith('*');
 
-/**
- * The files the page needs to show `pick` from the stack: every shader script, the player's
- * folder (or the model and its LODs), and each image its models' and skins' shader names
- * resolve to, directly or through a script's stages. A big game folder is not copied whole.
- */
 /** What {@link neededFiles} has read of each stack: a batch asks for every player's files. */
 const seen = new WeakMap<
   Stack,
@@ -255,6 +253,11 @@ function scriptLibrary(stack: Stack, scripts: readonly string[]): Promise<Shader
   return cache.library;
 }
 
+/**
+ * The files the page needs to show `pick` from the stack: every shader script, the player's
+ * folder (or the model and its LODs), and each image its models' and skins' shader names
+ * resolve to, directly or through a script's stages. A big game folder is not copied whole.
+ */
 export async function neededFiles(stack: Stack, pick: StackPick): Promise<string[]> {
   const { vfs } = stack;
   const files = new Set<string>();
