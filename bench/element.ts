@@ -29,7 +29,7 @@ import type {
   SharedStats,
   WebGLInfo,
 } from './element-types.js';
-import { round } from './stats.js';
+import { median, round } from './stats.js';
 
 export interface ElementBenchOptions {
   /** View counts, ascending (default 1, 8, 24). */
@@ -79,11 +79,9 @@ function pooled<S extends FrameStats>(rounds: Record<string, S>[]): Record<strin
   const out: Record<string, S> = {};
   for (const n of Object.keys(rounds[0])) {
     const all = rounds.map((r) => r[n]);
-    const ms = all.map((s) => s.medianMs).sort((a, b) => a - b);
-    const mid = ms.length / 2;
     out[n] = {
       ...all[0],
-      medianMs: round(ms.length % 2 ? ms[Math.floor(mid)] : (ms[mid - 1] + ms[mid]) / 2, 3),
+      medianMs: round(median(all.map((s) => s.medianMs)), 3),
       minMs: Math.min(...all.map((s) => s.minMs)),
       maxMs: Math.max(...all.map((s) => s.maxMs)),
     };

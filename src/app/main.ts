@@ -423,14 +423,16 @@ function canvasPNG(canvas: HTMLCanvasElement): Promise<string> {
       'image/png',
     ),
   );
-  return blob.then(async (b) => {
-    const bytes = new Uint8Array(await b.arrayBuffer());
-    let text = '';
-    for (let i = 0; i < bytes.length; i += 0x8000) {
-      text += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-    }
-    return btoa(text);
-  });
+  return blob.then(async (b) => base64(new Uint8Array(await b.arrayBuffer())));
+}
+
+/** Bytes as base64, in slices (a spread of them all would pass the engine's argument limit). */
+function base64(bytes: Uint8Array): string {
+  let text = '';
+  for (let i = 0; i < bytes.length; i += 0x8000) {
+    text += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+  }
+  return btoa(text);
 }
 
 /** The view's rectangle on the page, CSS pixels. */
@@ -458,11 +460,7 @@ window.md3toon = {
   svg: (w, h) => viewer.svg(w, h),
   outlinePixels: () => {
     const pass = renderOutlinePass(viewer.renderer, viewer.scene, viewer.camera, 'lines');
-    let text = '';
-    for (let i = 0; i < pass.pixels.length; i += 0x8000) {
-      text += String.fromCharCode(...pass.pixels.subarray(i, i + 0x8000));
-    }
-    return { base64: btoa(text), width: pass.width, height: pass.height };
+    return { base64: base64(pass.pixels), width: pass.width, height: pass.height };
   },
 };
 window.addEventListener('resize', () => viewer.render());

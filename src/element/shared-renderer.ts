@@ -265,13 +265,12 @@ export class SharedRenderer {
     let y = 0;
     let row = 0;
     let width = 0;
-    const most = Math.max(ATLAS_WIDTH, ...views.map((v) => Math.round(v.cssSize().width * ratio)));
     for (const view of views) {
       const { width: cw, height: ch } = view.cssSize();
       if (cw <= 0 || ch <= 0) continue;
       const w = Math.max(1, Math.round(cw * ratio));
       const h = Math.max(1, Math.round(ch * ratio));
-      if (x > 0 && x + w > most) {
+      if (x > 0 && x + w > ATLAS_WIDTH) {
         x = 0;
         y += row;
         row = 0;
