@@ -8,6 +8,9 @@ export const CHROMIUM_ARGS: readonly string[] = Object.freeze([
   '--use-angle=swiftshader',
   '--enable-unsafe-swiftshader',
   '--ignore-gpu-blocklist',
+  // The page's own pixels (text, panels) rastered on the CPU: on SwiftShader, GPU raster first
+  // builds its pipelines, 0.7 s of each browser's first picture, for nothing WebGL draws.
+  '--disable-gpu-rasterization',
   '--no-sandbox',
   '--disable-background-networking',
   '--disable-component-update',
