@@ -14,11 +14,13 @@ import { parseMD3 } from '../formats/md3/read.js';
 import { type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { ContentCache } from '../three/content.js';
 import { renderOutlinePass } from '../three/outline-svg.js';
+import { type DrawnPixels, readDrawnPixels, topDown } from '../three/readback.js';
 import { sourcesToTry } from '../view/first.js';
 import type {
   FramingRequest,
   PickRequest,
   PickShown,
+  PictureRequest,
   SheetPicture,
   SheetRequest,
   Timing,
@@ -33,7 +35,7 @@ import { type Choice, Overlay } from './overlay.js';
 import { createPanel } from './panel.js';
 import { initialSettings, remember as rememberSettings } from './persist.js';
 import { type Source, Viewer } from './viewer.js';
-import { drawnCoverage, sheet, showView, timing } from './views.js';
+import { drawnCoverage, pixelCoverage, sheet, showView, timing } from './views.js';
 
 /** What the page shows when the URL names nothing: a player folder, walking and waving. */
 const SAMPLE = {
@@ -374,6 +376,8 @@ declare global {
       outlinePixels: () => { base64: string; width: number; height: number };
       /** Another player or model of the content shown, without reloading (the CLI's batches). */
       showPick: typeof showPick;
+      /** What is shown, drawn once more as a still picture (the CLI's first of a content). */
+      picture: typeof picture;
       /** One view of what is shown, drawn in place (the CLI's --icon). */
       showView: (view: ViewRequest, framing?: FramingRequest & { fit?: ViewRequest[] }) => void;
       /** Many views of what is shown in one sheet (the CLI's --turntable and --animation). */
@@ -385,13 +389,11 @@ declare global {
 }
 /**
  * Shows another player (with `skin`) or model of the content on screen, framed as on load, at
- * `frame` (a model's at 0 unless given), and draws it; resolves with its diagnostics' codes and
- * messages, how much of the picture it covers and where the view is.
+ * `frame` (a model's at 0 unless given), and draws it: {@link picture}.
  * @throws when nothing from content is shown, or the pick does not load
  */
 async function showPick(pick: PickRequest): Promise<PickShown> {
-  const source = viewer.source;
-  if (source?.kind !== 'content') throw new Error('no content is shown');
+  const source = contentShown();
   params.skin = pick.skin ?? 'default';
   params.frame = pick.frame ?? (pick.model !== undefined ? 0 : undefined);
   const label = pick.player ?? pick.model ?? source.label;
@@ -400,30 +402,54 @@ async function showPick(pick: PickRequest): Promise<PickShown> {
   await viewer.show(
     pick.model !== undefined ? { ...next, model: pick.model } : { ...next, player: pick.player },
   );
+  return picture(pick);
+}
+
+/** The content shown. @throws when what is shown is not from content */
+function contentShown(): Extract<Source, { kind: 'content' }> {
+  const source = viewer.source;
+  if (source?.kind !== 'content') throw new Error('no content is shown');
+  return source;
+}
+
+/**
+ * Stops the page's frames and draws what is shown once, as a still picture: its diagnostics'
+ * codes and messages, how much of the picture it covers, where the view is, and the PNG when
+ * asked. While the GPU draws it, `request.next` (another pick of the content) is built, for the
+ * showPick of it that follows.
+ */
+async function picture(request: PictureRequest): Promise<PickShown> {
+  viewer.renderer.setAnimationLoop(null);
   viewer.render();
-  // Taken in the task that drew it: the drawing buffer is cleared once the page is composited.
-  const png = pick.png ? canvasPNG(viewer.renderer.domElement) : undefined;
+  // Asked for in the task that drew: the drawing buffer is cleared once the page is composited.
+  const drawn = readDrawnPixels(viewer.renderer);
+  const { next } = request;
+  if (next) {
+    const { content, label } = contentShown();
+    const pick = next.model !== undefined ? { model: next.model } : { player: next.player };
+    viewer.prepare({ kind: 'content', content, label, ...pick }, { skin: next.skin ?? 'default' });
+  }
+  const pixels = await drawn;
   const shown: PickShown = {
     diagnostics: (viewer.shown?.diagnostics ?? []).map((d) => ({
       code: d.code,
       message: d.message,
     })),
-    coverage: drawnCoverage(viewer),
+    coverage: pixelCoverage(pixels),
     view: viewRect(),
   };
-  if (png) shown.png = await png;
+  if (request.png) shown.png = await pngOf(pixels);
   return shown;
 }
 
-/** The canvas as a PNG, base64: its pixels as drawn, encoded by the browser off this thread. */
-function canvasPNG(canvas: HTMLCanvasElement): Promise<string> {
-  const blob = new Promise<Blob>((resolve, reject) =>
-    canvas.toBlob(
-      (b) => (b ? resolve(b) : reject(new Error('the canvas gave no PNG'))),
-      'image/png',
-    ),
-  );
-  return blob.then(async (b) => base64(new Uint8Array(await b.arrayBuffer())));
+/** Drawn pixels as a PNG, base64: encoded by the browser's own encoder (a canvas's toBlob). */
+async function pngOf(drawn: DrawnPixels): Promise<string> {
+  const canvas = new OffscreenCanvas(drawn.width, drawn.height);
+  const context = canvas.getContext('2d');
+  if (!context) throw new Error('the page has no 2D canvas to encode the picture with');
+  context.putImageData(new ImageData(topDown(drawn), drawn.width, drawn.height), 0, 0);
+  const blob = await canvas.convertToBlob({ type: 'image/png' });
+  return base64(new Uint8Array(await blob.arrayBuffer()));
 }
 
 /** Bytes as base64, in slices (a spread of them all would pass the engine's argument limit). */
@@ -443,6 +469,7 @@ function viewRect(): PickShown['view'] {
 
 window.md3toon = {
   showPick,
+  picture,
   showView: (view, framing) => showView(viewer, view, framing),
   sheet: (request) => sheet(viewer, request),
   timing: (animation) => timing(viewer, animation),

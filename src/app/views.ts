@@ -5,6 +5,7 @@
  * through `window.md3toon` (their types: src/view/page-hooks.ts).
  */
 import { Box3 } from 'three';
+import type { DrawnPixels } from '../three/readback.js';
 import type {
   FramingRequest,
   SheetPicture,
@@ -57,6 +58,11 @@ export function drawnCoverage(viewer: Viewer): number {
   const height = gl.drawingBufferHeight;
   const pixels = new Uint8Array(width * height * 4);
   gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+  return pixelCoverage({ pixels, width, height });
+}
+
+/** {@link drawnCoverage} of pixels read already (rows bottom to top, as readPixels gives). */
+export function pixelCoverage({ pixels, width, height }: DrawnPixels): number {
   return coverage(pixels, width, { width, height, columns: 1, count: 1 });
 }
 

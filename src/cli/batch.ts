@@ -7,7 +7,7 @@
 import { mkdir, writeFile } from 'node:fs/promises';
 import { dirname } from 'node:path';
 import { messageOf } from '../formats/error.js';
-import type { PageDiagnostic, PickRequest, PickShown } from '../view/page-hooks.js';
+import type { PageDiagnostic, PickRequest, PickShown, PictureRequest } from '../view/page-hooks.js';
 import { type CLIIO, PROGRAM, printable } from './common.js';
 import { capture, firstLine, type Input, type PageSession } from './render-page.js';
 
@@ -73,10 +73,16 @@ export interface BatchOptions {
 type Hooked = {
   md3toon?: {
     showPick(pick: PickRequest): Promise<PickShown>;
+    picture(request: PictureRequest): Promise<PickShown>;
     coverage(): number;
     viewer: { shown?: { diagnostics: PageDiagnostic[] } };
   };
 };
+
+/** The frame an item is held at, as a pick request says it. */
+function frameOf(item: BatchItem): { frame?: number } {
+  return item.frame !== undefined ? { frame: item.frame } : {};
+}
 
 /** Stops the page's animation loop (what the page shows stays on screen). */
 async function stopDrawingLoop(session: PageSession): Promise<void> {
@@ -139,7 +145,7 @@ export async function runBatch(
     for (const [path, read] of group.files) session.input.set(path, read);
     const url = `${session.origin}/?${group.query}`;
     let loaded = false;
-    for (const item of group.items) {
+    for (const [index, item] of group.items.entries()) {
       const base = {
         label: item.label,
         out: item.out,
@@ -161,30 +167,64 @@ export async function runBatch(
       const kind = svg ? 'svg' : 'png';
       let shot: Buffer | string = 'nothing shown';
       const { pick } = item;
-      let fresh = false;
       /** What share of the picture the model covers, as the page drew it (a pick's, measured there). */
       let covered: number | undefined;
+      // The page's own PNG of an opaque canvas: the screenshot's pixels, without its round trip.
+      const png = !svg && !options.transparent;
+      // Built by the page while the GPU draws this item: the next item of the content.
+      const following = group.items.slice(index + 1).find((i) => i.failed === undefined);
+      const next = following?.pick && { ...following.pick, ...frameOf(following) };
+      /** Takes what the page drew: its diagnostics and coverage; its PNG, or where to shoot it. */
+      const took = (shown: PickShown): Buffer | PickShown['view'] => {
+        diagnostics = shown.diagnostics;
+        covered = shown.coverage;
+        return shown.png !== undefined ? Buffer.from(shown.png, 'base64') : shown.view;
+      };
+      /** An evaluate's failure as its line. */
+      const failure = (error: unknown) =>
+        firstLine(error).replace(/^page\.evaluate: (Error: )?/, '');
+      let shownAlready = false;
       if (!loaded || pick === undefined) {
-        shot = await capture(session.page, url, kind, undefined, options.transparent);
+        // What the group's URL shows is the item's picture, unless the item picks another.
+        shownAlready =
+          pick === undefined ||
+          ('player' in pick && pick.player === group.shows && pick.skin === 'default');
+        const asked: PictureRequest = shownAlready
+          ? { png, ...(next ? { next } : {}) }
+          : { next: { ...pick, ...frameOf(item) } };
+        // The page's still picture once it is ready (an SVG is the page's export of its view).
+        const still = svg
+          ? undefined
+          : async (): Promise<string | PickShown['view'] | Buffer | undefined> => {
+              try {
+                const shown = await session.page.evaluate(
+                  (r) => (window as unknown as Hooked).md3toon?.picture(r),
+                  asked,
+                );
+                if (!shown) return undefined;
+                const picture = took(shown);
+                // Loaded: the item's own pick is shown and drawn next.
+                return shownAlready ? picture : Buffer.alloc(0);
+              } catch (error) {
+                return failure(error);
+              }
+            };
+        shot = await capture(session.page, url, kind, undefined, options.transparent, still);
         loaded = typeof shot !== 'string';
-        fresh = loaded;
-        if (loaded) diagnostics = await shownDiagnostics(session);
-        // The page draws every frame for a viewer; a still picture needs one draw per pick
-        // (showPick draws it), and the loop would take the CPU from the pictures after it.
-        if (loaded && group.items.length > 1) await stopDrawingLoop(session);
+        // Without the page's still picture (an SVG): its diagnostics asked for, its frames
+        // stopped. The page draws every frame for a viewer; a still picture needs one draw per
+        // pick (showPick draws it), and the loop would take the CPU from the pictures after it.
+        if (loaded && covered === undefined) {
+          diagnostics = await shownDiagnostics(session);
+          if (group.items.length > 1) await stopDrawingLoop(session);
+        }
       }
-      const shownAlready =
-        fresh &&
-        pick !== undefined &&
-        'player' in pick &&
-        pick.player === group.shows &&
-        pick.skin === 'default';
       if (loaded && pick !== undefined && !shownAlready) {
         const asked: PickRequest = {
           ...pick,
-          ...(item.frame !== undefined ? { frame: item.frame } : {}),
-          // The page's own PNG of an opaque canvas: the screenshot's pixels, without its round trip.
-          ...(svg || options.transparent ? {} : { png: true }),
+          ...frameOf(item),
+          ...(png ? { png: true } : {}),
+          ...(next ? { next } : {}),
         };
         const show = async (): Promise<string | PickShown['view'] | Buffer> => {
           try {
@@ -192,13 +232,9 @@ export async function runBatch(
               (p) => (window as unknown as Hooked).md3toon?.showPick(p),
               asked,
             );
-            if (!shown) return 'the page has no showPick hook';
-            diagnostics = shown.diagnostics;
-            covered = shown.coverage;
-            if (shown.png !== undefined) return Buffer.from(shown.png, 'base64');
-            return shown.view;
+            return shown ? took(shown) : 'the page has no showPick hook';
           } catch (error) {
-            return firstLine(error).replace(/^page\.evaluate: (Error: )?/, '');
+            return failure(error);
           }
         };
         shot = await capture(session.page, show, kind, undefined, options.transparent);

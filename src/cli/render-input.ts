@@ -28,7 +28,6 @@ import {
 import { readPlayer } from './content-input.js';
 import { neededFiles, openStack, pickIn, type StackPick, stackArchive } from './content-stack.js';
 import type { Input } from './render-page.js';
-import { type RangedBody, storedView } from './stored-view.js';
 
 /** The drawing settings the CLI takes, each a flag of the setting's name (and older names). */
 export const CLI_SETTINGS = settingsFor('cli');
@@ -174,13 +173,13 @@ export async function readInput(
       }
     }
   }
-  // A lone pk3 with a player is served as if stored (the page reads what it shows by ranges,
-  // inflated here as it asks: storedView); else an archive of the files it needs, stored: a
-  // model is then the first model the page picks (the page's model= takes no path inside a
-  // .pk3 to a .md3); a player is named.
+  // A lone pk3 with a player is served as it is (the page reads what it shows by ranges and
+  // inflates it natively); else an archive of the files it needs, stored: a model is then the
+  // first model the page picks (the page's model= takes no path inside a .pk3 to a .md3); a
+  // player is named.
   const bytes =
     stack.single !== undefined && 'player' in pick
-      ? (storedView(stack.single) ?? stack.single)
+      ? stack.single
       : await stackArchive(
           stack,
           [...new Set([...(await neededFiles(stack, pick)), ...weapon])].sort(),
@@ -296,10 +295,9 @@ export async function readAll(
       options.models ? 'no MD3 models in it' : 'no players in it (--models renders its models)',
     );
   }
-  // As for one picture (readInput): a lone pk3 as if stored, read by ranges, each file inflated
-  // when the page asks for it (storedView); else a stored archive of what the pictures need.
-  let bytes: Uint8Array | RangedBody | undefined =
-    stack.single && (storedView(stack.single) ?? stack.single);
+  // As for one picture (readInput): a lone pk3 as it is, read by ranges and inflated by the
+  // page; else a stored archive of what the pictures need.
+  let bytes: Uint8Array | undefined = stack.single;
   if (bytes === undefined) {
     const files = new Set<string>(weapon);
     for (const pick of good) for (const f of await neededFiles(stack, pick)) files.add(f);

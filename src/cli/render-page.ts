@@ -10,7 +10,6 @@ import { fileURLToPath } from 'node:url';
 import type { Browser, Page } from 'playwright-core';
 import { messageOf } from '../formats/error.js';
 import { CHROMIUM_ARGS } from './chromium.js';
-import type { RangedBody } from './stored-view.js';
 
 /** Where the built page is: dist-app/ beside dist/ (`npm run build`). */
 export const APP_DIR = fileURLToPath(new URL('../../dist-app/', import.meta.url));
@@ -27,11 +26,8 @@ const TYPES: Record<string, string> = {
   '.woff2': 'font/woff2',
 };
 
-/**
- * What the page is given to show: files at URL paths below `/__input/` (bytes, a JSON text, or a
- * body read by ranges).
- */
-export type Input = Map<string, () => Promise<Uint8Array | string | RangedBody>>;
+/** What the page is given to show: files at URL paths below `/__input/` (bytes or a JSON text). */
+export type Input = Map<string, () => Promise<Uint8Array | string>>;
 
 /**
  * The path a request asks for, decoded; undefined for one that cannot name a file: a URL that
@@ -103,9 +99,8 @@ export function serve(input: Input): Promise<{ server: Server; origin: string }>
           }
           // Ranges: the page reads a pack's directory and the files a picture needs, not all
           // of it (the players pack is 77 MB; one player's pictures read 2-6 MB of it).
-          const size = body instanceof Uint8Array ? body.length : body.size;
-          const slice = (start: number, end: number) =>
-            body instanceof Uint8Array ? body.subarray(start, end) : body.read(start, end);
+          const size = body.length;
+          const slice = (start: number, end: number) => body.subarray(start, end);
           const range = byteRange(request.headers.range, size);
           const headers = { 'content-type': TYPES['.md3'], 'accept-ranges': 'bytes' };
           if (range === undefined) {
@@ -197,9 +192,14 @@ export interface ViewRect {
 }
 
 /**
- * The page at `url` (or, given a function, what it shows on the page already loaded; it
- * resolves with a failure's line, the picture itself when the page encoded it, the view's
- * rectangle once it has drawn it, or undefined to wait two frames for the view) screenshotted
+ * What the page shows, drawn: a failure's line, the picture itself when the page encoded it, the
+ * view's rectangle once it has drawn it, or undefined to wait two frames for the view.
+ */
+export type Shown = () => Promise<string | ViewRect | Buffer | undefined>;
+
+/**
+ * The page at `url` (or, given a function, what it shows on the page already loaded; `still`:
+ * the same for the page at `url` once it is ready) screenshotted
  * once it is ready (`body[data-status=ready]`), or
  * why not, as one line: the page's own error, or the page crashed, the browser closed, or it
  * took over `timeout` ms. Any page of any browser: it throws for nothing the page or the browser
@@ -207,10 +207,11 @@ export interface ViewRect {
  */
 export async function capture(
   page: Page,
-  url: string | (() => Promise<string | ViewRect | Buffer | undefined>),
+  url: string | Shown,
   kind: 'png' | 'svg' = 'png',
   timeout = READY_TIMEOUT_MS,
   transparent = false,
+  still?: Shown,
 ): Promise<Buffer | string> {
   let crashed = false;
   // Raced with the page's end: a call on a page whose browser went away can wait forever.
@@ -228,9 +229,12 @@ export async function capture(
       if ((await page.getAttribute('body', 'data-status')) === 'error') {
         return (await page.textContent('#status')) || 'the page failed';
       }
-    } else {
-      // Another pick of the page's content, shown in place (no reload: nothing compiles again).
-      const shown = await url();
+    }
+    // Another pick of the page's content, shown in place (no reload: nothing compiles again), or
+    // the page's own still picture of what it loaded.
+    const then = typeof url === 'string' ? still : url;
+    if (then) {
+      const shown = await then();
       if (typeof shown === 'string' || Buffer.isBuffer(shown)) return shown;
       // Drawn, and where: the screenshot makes the compositor draw the page's last frame.
       if (shown !== undefined) return await shot(shown);

@@ -58,17 +58,23 @@ export type Timing =
   | { kind: 'model'; frames: number };
 
 /** Another player (with its skin) or model of the content to show in place (`showPick`). */
-export interface PickRequest {
+export interface PickRequest extends PictureRequest {
   player?: string;
   model?: string;
   skin?: string;
   /** A model's frame (0 unless given) or a player's legs' and torso's. */
   frame?: number;
+}
+
+/** What `picture` (and `showPick`, after showing) hands back of the drawing. */
+export interface PictureRequest {
   /**
    * The picture as a PNG too ({@link PickShown.png}): the canvas's own pixels, encoded by the
    * browser while the caller waits for nothing else (a screenshot is another round trip).
    */
   png?: boolean;
+  /** The pick asked for next: built while the GPU draws this one. */
+  next?: Omit<PickRequest, 'png' | 'next'>;
 }
 
 /** What `showPick` drew: its diagnostics, and the share of the picture unlike its background. */

@@ -79,6 +79,12 @@ function buildKey(p: Settings, options: Omit<MD3ObjectOptions, 'look'>): string 
   ]);
 }
 
+/** What a content source picks, as `player:NAME` or `model:PATH`; undefined for its default. */
+function pickOf(source: Extract<Source, { kind: 'content' }>): string | undefined {
+  if (source.model !== undefined) return `model:${source.model}`;
+  return source.player !== undefined ? `player:${source.player}` : undefined;
+}
+
 /** A content source's textures freed, or handed back to whoever shares it. */
 function releaseContent(source: Extract<Source, { kind: 'content' }>): void {
   if (source.release) source.release();
@@ -225,7 +231,7 @@ export class Stage {
    * @throws whatever loading threw (the caller shows it; the previous model stays).
    */
   async show(source: Source, frame = true): Promise<void> {
-    const next = await this.#build(source);
+    const next = (await this.#takePrepared(source)) ?? (await this.#build(source));
     const previous = this.source;
     this.source = source;
     this.#swap(next);
@@ -272,6 +278,53 @@ export class Stage {
     for (const o of targets) o.setStyle(style ?? 'cel', { ...styleOptions, ...extra });
     this.applyDebug();
     return true;
+  }
+
+  /** The build {@link prepare} started, for the {@link show} that asks for the same. */
+  #prepared:
+    | { content: ContentCache; pick: string; key: string; build: Promise<Shown> }
+    | undefined;
+
+  /**
+   * Starts building another player or model of `source`'s content, with the settings and
+   * `settings` over them, without showing it: the next {@link show} of that pick with those
+   * settings takes the build instead of starting one. A batch of pictures builds each one while
+   * the GPU draws the one before. A build not taken is freed by the next prepare, by a show of
+   * something else, or by {@link dispose}; one that fails is built again by its show, which
+   * says why.
+   */
+  prepare(source: Extract<Source, { kind: 'content' }>, settings: Partial<Settings> = {}): void {
+    this.#dropPrepared();
+    const pick = pickOf(source);
+    if (pick === undefined) return;
+    const p = { ...this.settings(source), ...settings };
+    const key = buildKey(p, this.objectOptions(p));
+    const build = this.#build(source, p);
+    build.catch(() => {});
+    this.#prepared = { content: source.content, pick, key, build };
+  }
+
+  /** The prepared build of what `source` picks with the settings now, or undefined (dropped). */
+  async #takePrepared(source: Source): Promise<Shown | undefined> {
+    const prepared = this.#prepared;
+    if (!prepared) return undefined;
+    this.#prepared = undefined;
+    const p = this.settings(source);
+    if (
+      source.kind !== 'content' ||
+      source.content !== prepared.content ||
+      pickOf(source) !== prepared.pick ||
+      buildKey(p, this.objectOptions(p)) !== prepared.key
+    ) {
+      void prepared.build.then(disposeShown, () => {});
+      return undefined;
+    }
+    return prepared.build.catch(() => undefined);
+  }
+
+  #dropPrepared(): void {
+    void this.#prepared?.build.then(disposeShown, () => {});
+    this.#prepared = undefined;
   }
 
   /** Builds replaced but not yet freed (see {@link afterDraw}). */
@@ -323,8 +376,7 @@ export class Stage {
     this.#helpers = this.debugHelpers(root);
   }
 
-  async #build(source: Source): Promise<Shown> {
-    const p = this.settings(source);
+  async #build(source: Source, p = this.settings(source)): Promise<Shown> {
     // Sketch mode's code and its CPU cut's WebAssembly kernel are chunks of their own in the
     // standalone module: loaded first, so that the surfaces built use them (the kernel resolves
     // false where it cannot run, and they cut in JavaScript).
@@ -578,6 +630,7 @@ export class Stage {
     this.#removeHelpers();
     this.#removeShown();
     this.afterDraw();
+    this.#dropPrepared();
     if (this.source?.kind === 'content') releaseContent(this.source);
     this.source = undefined;
     this.#strokes?.dispose();

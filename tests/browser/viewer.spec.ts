@@ -96,6 +96,22 @@ test('drop one .md3, then a player folder set; a corrupt file keeps what was sho
   expect(differ(await canvas(page), player)).toBeLessThan(50);
 });
 
+test("the page's still picture is the screenshot's pixels, read back without a stall", async ({
+  page,
+}) => {
+  await load(page, '');
+  // The CLI's picture: the frames stopped, drawn once, read back behind the draw and encoded.
+  const shown = await page.evaluate(() => window.md3toon!.picture({ png: true }));
+  const own = decode(Buffer.from(shown.png!, 'base64'));
+  // What the compositor shows of that frame (the loop is stopped: it stays on screen).
+  const screen = await canvas(page);
+  expect([own.png.width, own.png.height]).toEqual([screen.png.width, screen.png.height]);
+  expect(differ(own, screen)).toBe(0);
+  expect(modelPixels(own)).toBeGreaterThan(2000);
+  expect(shown.coverage).toBeGreaterThan(0.02);
+  expect(shown.coverage).toBeCloseTo(modelPixels(own) / (own.png.width * own.png.height), 1);
+});
+
 test('drop the real pk3, pick a player from the catalogue', async ({ page }) => {
   test.setTimeout(180_000);
   await load(page, '');

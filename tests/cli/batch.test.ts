@@ -88,9 +88,10 @@ describe('render --all', () => {
     expect(mean(cross)).toBeLessThanOrEqual(0.25);
   }, 300_000);
 
-  it("gives a picked player's picture the pixels one render of it gives (the page's own PNG)", async () => {
-    // The batch's picks after the first are encoded by the page from its canvas; one render is
-    // the page's screenshot: the same pixels, or the batch draws something else.
+  it("gives a picked player's picture the pixels one render of it gives (built ahead)", async () => {
+    // The batch builds each pick while the GPU draws the one before and shows it in place; one
+    // render loads the page for that player alone: the same pixels, or the batch draws
+    // something else (a build with the previous pick's settings, a stale frame).
     const out = join(dir, 'players');
     const player = OPENARENA_PLAYERS[5];
     const one = join(dir, `one-${player}.png`);

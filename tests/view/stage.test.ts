@@ -1,7 +1,10 @@
 import { describe, expect, it } from 'vitest';
+import { VirtualFS } from '../../src/formats/vfs.js';
+import { ContentCache } from '../../src/three/content.js';
 import { defaultSettings } from '../../src/view/settings.js';
 import { Stage } from '../../src/view/stage.js';
 import { makeModel } from '../utils/md3-fixtures.js';
+import { walkerFiles, weaponFiles } from '../utils/weapon-fixtures.js';
 
 describe('Stage.rebuild', () => {
   it('restyles what is shown in place for a new mode; builds again for a new outline', async () => {
@@ -47,6 +50,69 @@ describe('Stage.afterDraw', () => {
     const count = disposed.length;
     stage.afterDraw();
     expect(disposed.length).toBe(count);
+    stage.dispose();
+  });
+});
+
+describe('Stage.prepare', () => {
+  async function walker() {
+    const vfs = new VirtualFS();
+    await vfs.addFiles(
+      Object.entries({ ...walkerFiles(), ...weaponFiles('zap', [200, 0, 200]) }).map(
+        ([path, bytes]) => ({ path, bytes }),
+      ),
+    );
+    const reads: string[] = [];
+    const read = vfs.read.bind(vfs);
+    vfs.read = (path: string) => {
+      reads.push(path);
+      return read(path);
+    };
+    return { content: new ContentCache(vfs), reads };
+  }
+
+  it('hands its build to the show of the same pick: the files are read once', async () => {
+    const { content, reads } = await walker();
+    const stage = new Stage(defaultSettings());
+    const source = { kind: 'content' as const, content, label: 'x', player: 'walker' };
+    await stage.show(source, false);
+    const once = reads.length;
+    expect(once).toBeGreaterThan(0);
+    reads.length = 0;
+    stage.prepare(source);
+    await stage.show(source, false);
+    expect(reads.length).toBe(once);
+    expect(stage.shown?.player?.name).toBe('walker');
+    stage.dispose();
+  });
+
+  it('is dropped by a show of another pick or settings, which builds its own', async () => {
+    const { content } = await walker();
+    const stage = new Stage(defaultSettings());
+    const model = 'models/weapons2/zap/zap.md3';
+    stage.prepare({ kind: 'content', content, label: 'x', player: 'walker' });
+    await stage.show({ kind: 'content', content, label: 'x', model }, false);
+    expect(stage.shown?.label).toBe(model);
+    expect(stage.shown?.player).toBeUndefined();
+    // Prepared with another outline than the show asks for: built again with the show's.
+    stage.prepare({ kind: 'content', content, label: 'x', player: 'walker' }, { outline: 'none' });
+    await stage.show({ kind: 'content', content, label: 'x', player: 'walker' }, false);
+    let outlines = 0;
+    stage.shown?.root.traverse((o) => {
+      if (o.name.includes('outline')) outlines++;
+    });
+    expect(outlines).toBeGreaterThan(0);
+    stage.dispose();
+  });
+
+  it("leaves a failing pick's error to its show", async () => {
+    const { content } = await walker();
+    const stage = new Stage(defaultSettings());
+    const source = { kind: 'content' as const, content, label: 'x', player: 'nobody' };
+    const alone = await new Stage(defaultSettings()).show(source, false).catch((e: Error) => e);
+    expect(alone).toBeInstanceOf(Error);
+    stage.prepare(source);
+    await expect(stage.show(source, false)).rejects.toThrow((alone as Error).message);
     stage.dispose();
   });
 });
