@@ -10,7 +10,7 @@ import { catalogue, PLAYER_PARTS, type PlayerModel } from '../formats/catalogue.
 import { parseMD3 } from '../formats/md3/read.js';
 import type { MD3Model } from '../formats/md3/types.js';
 import type { VirtualFS } from '../formats/vfs.js';
-import type { Stack } from './content-stack.js';
+import { noteModel, type Stack } from './content-stack.js';
 
 export interface PlayerInput {
   vfs: VirtualFS;
@@ -48,9 +48,10 @@ export async function readPlayer(
   }
   const read = async (path: string) =>
     parseMD3(await vfs.read(path), { file: path, largeModels: vfs.budget.limits.largeModels });
-  const [lower, upper, head] = await Promise.all(
-    PLAYER_PARTS.map((part) => read(player.parts[part].path)),
-  );
+  const parts = await Promise.all(PLAYER_PARTS.map((part) => read(player.parts[part].path)));
+  // Their shader names kept for the files a picture needs (neededFiles): parsed once.
+  PLAYER_PARTS.forEach((part, i) => noteModel(stack, player.parts[part].path, parts[i]));
+  const [lower, upper, head] = parts;
   const animation = player.animationCfg
     ? parseAnimationCfg(await vfs.readText(player.animationCfg), player.animationCfg)
     : undefined;

@@ -10,6 +10,7 @@ import { type BudgetLimits, ContentBudget } from '../formats/budget.js';
 import { catalogue, defaultPick } from '../formats/catalogue.js';
 import { MD3ToonError, messageOf } from '../formats/error.js';
 import { parseMD3 } from '../formats/md3/read.js';
+import type { MD3Model } from '../formats/md3/types.js';
 import { folderMount } from '../formats/mount.js';
 import { normalizeQ3Path } from '../formats/shader-path.js';
 import {
@@ -217,6 +218,20 @@ function seenOf(stack: Stack) {
   return found;
 }
 
+/** The shader names a model's surfaces give. */
+function shaderNames(model: MD3Model): string[] {
+  return model.surfaces.flatMap((s) => s.shaders.map((sh) => sh.name));
+}
+
+/**
+ * Keeps the shader names of the stack's model at `path`, parsed already (a player's parts, when
+ * it was checked), so that {@link neededFiles} does not read and parse it again.
+ */
+export function noteModel(stack: Stack, path: string, model: MD3Model): void {
+  const cache = seenOf(stack).shaders;
+  if (!cache.has(path)) cache.set(path, Promise.resolve(shaderNames(model)));
+}
+
 /** The shader names of the model at `path` (none for one that does not parse), read once. */
 function modelShaders(stack: Stack, path: string): Promise<string[]> {
   const cache = seenOf(stack).shaders;
@@ -224,8 +239,7 @@ function modelShaders(stack: Stack, path: string): Promise<string[]> {
   if (!names) {
     names = (async () => {
       try {
-        const model = parseMD3(await stack.vfs.read(path), { file: path, largeModels: true });
-        return model.surfaces.flatMap((s) => s.shaders.map((sh) => sh.name));
+        return shaderNames(parseMD3(await stack.vfs.read(path), { file: path, largeModels: true }));
       } catch (error) {
         if (error instanceof MD3ToonError) return [];
         throw error;

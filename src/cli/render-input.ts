@@ -254,20 +254,24 @@ export async function readAll(
       options.skins === 'all' && names.length > 0
         ? names
         : [names.includes('default') || names.length === 0 ? 'default' : names[0]];
+    // Checked once for all its skins (each is one it has, or the skinless player's default).
+    let failed: string | undefined;
+    let files: string[] | undefined;
+    try {
+      await readPlayer(stack, player.name, undefined);
+      good.push({ player: player.name });
+      if (options.files) files = await neededFiles(stack, { player: player.name });
+    } catch (error) {
+      failed = userMessage(error) ?? messageOf(error);
+    }
     for (const skin of skins) {
-      const item: PlannedItem = {
+      items.push({
         label: skin === 'default' ? player.name : `${player.name} (${skin})`,
         name: options.skins === 'all' && names.length > 0 ? `${player.name}_${skin}` : player.name,
         pick: { player: player.name, skin },
-      };
-      try {
-        await readPlayer(stack, player.name, skin);
-        good.push({ player: player.name });
-        if (options.files) item.files = await neededFiles(stack, { player: player.name });
-      } catch (error) {
-        item.failed = userMessage(error) ?? messageOf(error);
-      }
-      items.push(item);
+        ...(failed !== undefined ? { failed } : {}),
+        ...(files ? { files } : {}),
+      });
     }
   }
   if (options.models) {

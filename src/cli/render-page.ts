@@ -5,6 +5,7 @@
  */
 import { readFile } from 'node:fs/promises';
 import { createServer, type IncomingMessage, type Server, type ServerResponse } from 'node:http';
+import { createRequire } from 'node:module';
 import { extname, join, normalize, sep } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import type { Browser, Page } from 'playwright-core';
@@ -158,6 +159,14 @@ export function serve(input: Input): Promise<{ server: Server; origin: string }>
   });
 }
 
+/**
+ * Playwright's core by `require`: it is CommonJS, and an `import` of it first scans its 5 MB
+ * bundle for its exports (150 ms of the 730 ms it took here, before every browser started).
+ */
+async function requirePlaywright(): Promise<typeof import('playwright-core')> {
+  return createRequire(import.meta.url)('playwright-core') as typeof import('playwright-core');
+}
+
 /** What `render` says when Playwright's core is not installed: the one line to install it. */
 export const NO_PLAYWRIGHT =
   "Playwright's core, which render drives Chromium with, is not installed: npm install playwright-core";
@@ -167,7 +176,7 @@ export const NO_PLAYWRIGHT =
  * line saying how to install it.
  */
 export async function loadPlaywright(
-  load: () => Promise<typeof import('playwright-core')> = () => import('playwright-core'),
+  load: () => Promise<typeof import('playwright-core')> = requirePlaywright,
 ): Promise<typeof import('playwright-core') | string> {
   try {
     return await load();
