@@ -18,6 +18,7 @@ import { zipSync } from 'fflate';
 import { PNG } from 'pngjs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { neededFiles, openStack } from '../../src/cli/content-stack.js';
+import { readAll } from '../../src/cli/render-input.js';
 import type { RenderReport } from '../../src/cli/report.js';
 import { VirtualFS } from '../../src/formats/vfs.js';
 import { runBin } from '../utils/cli.js';
@@ -185,6 +186,50 @@ describe('render --all', () => {
     expect(existsSync(join(out, 'broken.png'))).toBe(false);
     expect(r.stdout).toContain(`wrote ${join(out, 'sergei.png')}`);
   }, 300_000);
+});
+
+describe('readAll: the pictures of a content, planned before the browser', () => {
+  it('plans each skin of each player, and fails every skin of a broken one', async () => {
+    const stack = await openStack([OPENARENA_PK3]);
+    const files: Record<string, Uint8Array> = {};
+    for (const path of await neededFiles(stack, { player: 'beret' })) {
+      files[path] = await stack.vfs.read(path);
+      if (path.startsWith('models/players/beret/')) {
+        files[path.replace('/beret/', '/broken/')] = files[path];
+      }
+    }
+    files['models/players/broken/lower.md3'] = new TextEncoder().encode('not a model at all');
+    const pack = join(dir, 'skins.pk3');
+    writeFileSync(pack, zipSync(files, { level: 0 }));
+    const skins = Object.keys(files)
+      .filter((p) => /^models\/players\/beret\/head_.*\.skin$/.test(p))
+      .map((p) => /head_(.*)\.skin$/.exec(p)![1])
+      .sort();
+    expect(skins.length).toBeGreaterThan(1);
+    const planned = await readAll(pack, {}, [], {
+      skins: 'all',
+      models: false,
+      prefix: '/__input',
+      files: true,
+    });
+    const names = planned.items.map((i) => i.name).sort();
+    expect(names).toEqual(
+      ['beret', 'broken'].flatMap((p) => skins.map((skin) => `${p}_${skin}`)).sort(),
+    );
+    for (const item of planned.items) {
+      if (item.name.startsWith('broken_')) {
+        expect(item.failed, item.name).toMatch(/lower\.md3/);
+        expect(item.files).toBeUndefined();
+      } else {
+        expect(item.failed, item.name).toBeUndefined();
+        // Its files, the shader names of its parts parsed once: the models and their images.
+        expect(item.files).toContain('models/players/beret/lower.md3');
+        expect(item.files?.some((f) => /\.(tga|jpg)$/.test(f))).toBe(true);
+      }
+    }
+    // The page is shown the first good player.
+    expect(planned.query.player).toBe('beret');
+  });
 });
 
 describe('render: output paths', () => {
