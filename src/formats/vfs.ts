@@ -124,7 +124,14 @@ export interface FileLookup {
  * Reads the bytes `[start, end)` of an archive that is not held whole (an HTTP range request,
  * say); may give more than asked only when it starts at `start`.
  */
-export type RangeReader = (start: number, end: number) => Promise<Uint8Array>;
+export interface RangeReader {
+  (start: number, end: number): Promise<Uint8Array>;
+  /**
+   * Fetches these byte ranges ahead, in as few requests as they lie in, for reads of them to
+   * come ({@link VirtualFS.prefetch}); a failure is the reads' to report.
+   */
+  ahead?(spans: readonly { start: number; end: number }[]): Promise<void>;
+}
 
 type Item =
   | {
@@ -331,6 +338,29 @@ export class VirtualFS implements FileLookup {
     this.#inflated++;
     this.#bytesInflated += data.length;
     return data;
+  }
+
+  /**
+   * Fetches the files at `paths` that archives read by ranges hold ahead of reading them, in as
+   * few requests as neighbouring entries allow ({@link RangeReader.ahead}): a player's parts and
+   * skins, then their images, cost a request or two instead of one each. Other sources, paths
+   * nothing has, entries over the budget's file limit or failed before are left to {@link read}.
+   * Never rejects.
+   */
+  async prefetch(paths: readonly string[]): Promise<void> {
+    const spans = new Map<RangeReader, { start: number; end: number }[]>();
+    const lookup = this.#lookup();
+    for (const path of paths) {
+      const item = lookup.get(normalizeQ3Path(path))?.item;
+      if (item?.kind !== 'entry' || item.readRange?.ahead === undefined) continue;
+      const { archive, entry, readRange } = item;
+      if (!archive.partial || archive.failure(entry) !== undefined) continue;
+      if (entry.size > this.budget.limits.file) continue;
+      const list = spans.get(readRange) ?? [];
+      list.push(archive.span(entry));
+      spans.set(readRange, list);
+    }
+    await Promise.all([...spans].map(([reader, list]) => reader.ahead?.(list).catch(() => {})));
   }
 
   /**

@@ -472,6 +472,10 @@ export async function loadPlayer(
         return { part, files, skin, models };
       }),
     );
+  // From an archive read by ranges: the parts, their skins and animation.cfg in a request or
+  // two (they lie together), not one each after the other.
+  const ahead = PLAYER_PARTS.flatMap((part) => [...partFiles(part, levels), variant.files[part]]);
+  await vfs.prefetch([...ahead, info.animationCfg].filter((p) => p !== undefined));
   const [animations, read] = await Promise.all([readAnimations(), readParts(levels)]);
   let shownLod = lod;
   const kept = levels.flatMap((_, i) => (read.every((p) => p.models[i]) ? [i] : []));
@@ -490,6 +494,11 @@ export async function loadPlayer(
   }
 
   const objects = {} as Record<PlayerPart, MD3Object[]>;
+  // And their images, together.
+  const images = await Promise.all(
+    parts.flatMap(({ skin, models }) => models.map((m) => content.imagePaths(m.surfaces, skin))),
+  );
+  await vfs.prefetch(images.flat());
   // Every part's images asked for at once (read by ranges: requests in flight together);
   // what each noticed said in the parts' order, as read one after another.
   const looks = await Promise.all(

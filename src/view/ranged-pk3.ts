@@ -17,12 +17,20 @@ const TAIL = 128 << 10;
 /** Entries this close together are fetched in one range: the gap costs less than a request. */
 const MERGE_GAP = 32 << 10;
 
-/** Byte ranges already fetched, read from before asking the server again. */
+/** Bytes fetched ahead kept at most: a batch of hundreds of players reads each once. */
+const KEPT_BYTES = 64 << 20;
+
+/** Byte ranges already fetched, read from before asking the server again (the oldest go first). */
 class Blocks {
   readonly #blocks: { start: number; bytes: Uint8Array }[] = [];
+  #bytes = 0;
 
   add(start: number, bytes: Uint8Array): void {
     this.#blocks.push({ start, bytes });
+    this.#bytes += bytes.length;
+    while (this.#bytes > KEPT_BYTES && this.#blocks.length > 1) {
+      this.#bytes -= this.#blocks.shift()!.bytes.length;
+    }
   }
 
   get(start: number, end: number): Uint8Array | undefined {
@@ -57,24 +65,36 @@ export class RangedPK3 {
     this.#blocks.add(start, bytes);
   }
 
-  /** Reads `[start, end)`: from what was fetched ahead, else by a request of its own. */
-  readonly readRange: RangeReader = async (start, end) =>
-    this.#blocks.get(start, end) ?? (await this.#get(start, end));
+  /**
+   * Reads `[start, end)`: from what was fetched ahead, else by a request of its own; its `ahead`
+   * is {@link fetchSpans}.
+   */
+  readonly readRange: RangeReader = Object.assign(
+    async (start: number, end: number) =>
+      this.#blocks.get(start, end) ?? (await this.#get(start, end)),
+    { ahead: (spans: readonly { start: number; end: number }[]) => this.fetchSpans(spans) },
+  );
 
   /**
    * Fetches the entries at `paths` (those the archive has) in as few ranges as neighbouring
    * entries allow; later reads of them cost no request.
    */
-  async prefetch(paths: readonly string[]): Promise<void> {
-    const spans = paths
-      .flatMap((p) => {
+  prefetch(paths: readonly string[]): Promise<void> {
+    return this.fetchSpans(
+      paths.flatMap((p) => {
         const entry = this.archive.get(p);
         return entry === undefined ? [] : [this.archive.span(entry)];
-      })
+      }),
+    );
+  }
+
+  /** Fetches the byte ranges `spans` not fetched yet, neighbours (within 32 KiB) in one range. */
+  async fetchSpans(spans: readonly { start: number; end: number }[]): Promise<void> {
+    const wanted = spans
       .filter((span) => this.#blocks.get(span.start, span.end) === undefined)
       .sort((a, b) => a.start - b.start);
     const runs: { start: number; end: number }[] = [];
-    for (const span of spans) {
+    for (const span of wanted) {
       const last = runs.at(-1);
       if (last && span.start - last.end <= MERGE_GAP) last.end = Math.max(last.end, span.end);
       else runs.push({ ...span });
