@@ -50,7 +50,9 @@ export async function readPlayer(
     parseMD3(await vfs.read(path), { file: path, largeModels: vfs.budget.limits.largeModels });
   const parts = await Promise.all(PLAYER_PARTS.map((part) => read(player.parts[part].path)));
   // Their shader names kept for the files a picture needs (neededFiles): parsed once.
-  PLAYER_PARTS.forEach((part, i) => noteModel(stack, player.parts[part].path, parts[i]));
+  for (const [i, part] of PLAYER_PARTS.entries()) {
+    noteModel(stack, player.parts[part].path, parts[i]);
+  }
   const [lower, upper, head] = parts;
   const animation = player.animationCfg
     ? parseAnimationCfg(await vfs.readText(player.animationCfg), player.animationCfg)
