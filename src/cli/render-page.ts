@@ -208,11 +208,11 @@ export type Shown = () => Promise<string | ViewRect | Buffer | undefined>;
 
 /**
  * The page at `url` (or, given a function, what it shows on the page already loaded; `still`:
- * the same for the page at `url` once it is ready) screenshotted
- * once it is ready (`body[data-status=ready]`), or
- * why not, as one line: the page's own error, or the page crashed, the browser closed, or it
- * took over `timeout` ms. Any page of any browser: it throws for nothing the page or the browser
- * does. `transparent`: the PNG keeps the page's alpha (no page background under it).
+ * the same for the page at `url` once it is ready) screenshotted once it is ready
+ * (`body[data-status=ready]`), or why not, as one line: the page's own error, or the page
+ * crashed, the browser closed, or it took over `timeout` ms. Any page of any browser: it throws
+ * for nothing the page or the browser does. `transparent`: the PNG keeps the page's alpha (no
+ * page background under it).
  */
 export async function capture(
   page: Page,

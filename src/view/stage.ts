@@ -308,7 +308,6 @@ export class Stage {
   async #takePrepared(source: Source): Promise<Shown | undefined> {
     const prepared = this.#prepared;
     if (!prepared) return undefined;
-    this.#prepared = undefined;
     const p = this.settings(source);
     if (
       source.kind !== 'content' ||
@@ -316,9 +315,10 @@ export class Stage {
       pickOf(source) !== prepared.pick ||
       buildKey(p, this.objectOptions(p)) !== prepared.key
     ) {
-      void prepared.build.then(disposeShown, () => {});
+      this.#dropPrepared();
       return undefined;
     }
+    this.#prepared = undefined;
     return prepared.build.catch(() => undefined);
   }
 
