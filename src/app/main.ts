@@ -393,23 +393,26 @@ declare global {
  * @throws when nothing from content is shown, or the pick does not load
  */
 async function showPick(pick: PickRequest): Promise<PickShown> {
-  const source = contentShown();
+  const source = pickSource(pick);
   params.skin = pick.skin ?? 'default';
   params.frame = pick.frame ?? (pick.model !== undefined ? 0 : undefined);
-  const label = pick.player ?? pick.model ?? source.label;
-  const { content, release } = source;
-  const next = { kind: 'content' as const, content, label, ...(release ? { release } : {}) };
-  await viewer.show(
-    pick.model !== undefined ? { ...next, model: pick.model } : { ...next, player: pick.player },
-  );
+  await viewer.show(source);
   return picture(pick);
 }
 
-/** The content shown. @throws when what is shown is not from content */
-function contentShown(): Extract<Source, { kind: 'content' }> {
+/**
+ * The pick (a player or a model) of the content shown, as a source to show or prepare.
+ * @throws when what is shown is not from content
+ */
+function pickSource(pick: Omit<PickRequest, 'png' | 'next'>): Extract<Source, { kind: 'content' }> {
   const source = viewer.source;
   if (source?.kind !== 'content') throw new Error('no content is shown');
-  return source;
+  const label = pick.player ?? pick.model ?? source.label;
+  const { content, release } = source;
+  const next = { kind: 'content' as const, content, label, ...(release ? { release } : {}) };
+  return pick.model !== undefined
+    ? { ...next, model: pick.model }
+    : { ...next, player: pick.player };
 }
 
 /**
@@ -424,11 +427,7 @@ async function picture(request: PictureRequest): Promise<PickShown> {
   // Asked for in the task that drew: the drawing buffer is cleared once the page is composited.
   const drawn = readDrawnPixels(viewer.renderer);
   const { next } = request;
-  if (next) {
-    const { content, label } = contentShown();
-    const pick = next.model !== undefined ? { model: next.model } : { player: next.player };
-    viewer.prepare({ kind: 'content', content, label, ...pick }, { skin: next.skin ?? 'default' });
-  }
+  if (next) viewer.prepare(pickSource(next), { skin: next.skin ?? 'default' });
   const pixels = await drawn;
   const shown: PickShown = {
     diagnostics: (viewer.shown?.diagnostics ?? []).map((d) => ({
