@@ -32,7 +32,8 @@ export async function readPlayer(
   name: string,
   skin: string | undefined,
 ): Promise<PlayerInput> {
-  const { vfs } = stack;
+  // One load: what it inflates is counted on its own, as the page's loadPlayer does.
+  const vfs = stack.vfs.forLoad();
   const { players } = catalogue(vfs);
   const player = players.find((p) => p.name === name.toLowerCase());
   if (!player) {

@@ -232,14 +232,17 @@ export function noteModel(stack: Stack, path: string, model: MD3Model): void {
   if (!cache.has(path)) cache.set(path, Promise.resolve(shaderNames(model)));
 }
 
-/** The shader names of the model at `path` (none for one that does not parse), read once. */
-function modelShaders(stack: Stack, path: string): Promise<string[]> {
+/**
+ * The shader names of the model at `path` (none for one that does not parse), read once, through
+ * `vfs` (a load's view of the stack's).
+ */
+function modelShaders(stack: Stack, vfs: VirtualFS, path: string): Promise<string[]> {
   const cache = seenOf(stack).shaders;
   let names = cache.get(path);
   if (!names) {
     names = (async () => {
       try {
-        return shaderNames(parseMD3(await stack.vfs.read(path), { file: path, largeModels: true }));
+        return shaderNames(parseMD3(await vfs.read(path), { file: path, largeModels: true }));
       } catch (error) {
         if (error instanceof MD3ToonError) return [];
         throw error;
@@ -273,7 +276,8 @@ function scriptLibrary(stack: Stack, scripts: readonly string[]): Promise<Shader
  * resolve to, directly or through a script's stages. A big game folder is not copied whole.
  */
 export async function neededFiles(stack: Stack, pick: StackPick): Promise<string[]> {
-  const { vfs } = stack;
+  // One load's reads: what a pick inflates is counted on its own (ContentBudget.forLoad).
+  const vfs = stack.vfs.forLoad();
   const files = new Set<string>();
   const scripts = vfs.list('scripts/').filter((p) => p.endsWith('.shader'));
   for (const p of scripts) files.add(p);
@@ -300,7 +304,7 @@ export async function neededFiles(stack: Stack, pick: StackPick): Promise<string
       .filter((p) => p === pick.model || /^_[1-9][0-9]*\.md3$/.test(p.slice(stem.length)));
     for (const p of models) files.add(p);
   }
-  for (const p of models) names.push(...(await modelShaders(stack, p)));
+  for (const p of models) names.push(...(await modelShaders(stack, vfs, p)));
   const library = await scriptLibrary(stack, scripts);
   const addImage = (name: string) => {
     const image = findImage(vfs, name);
@@ -318,11 +322,22 @@ export async function neededFiles(stack: Stack, pick: StackPick): Promise<string
 }
 
 /**
- * One archive of `paths` as the stack resolves them, stored (level 0): quick to build, and the
- * page reads it by ranges with nothing to inflate.
+ * One archive of the files of `picks` (each the paths one picture needs) as the stack resolves
+ * them, stored (level 0): quick to build, and the page reads it by ranges with nothing to
+ * inflate. Each pick's files are read as one load (a file read once, by the first that needs
+ * it), so that a batch of many players is bounded per player, as the page's loads are.
  */
-export async function stackArchive(stack: Stack, paths: readonly string[]): Promise<Uint8Array> {
+export async function stackArchive(
+  stack: Stack,
+  picks: readonly (readonly string[])[],
+): Promise<Uint8Array> {
   const entries: Record<string, Uint8Array> = {};
-  for (const path of paths) entries[path] = await stack.vfs.read(path);
-  return zipSync(entries, { level: 0 });
+  for (const paths of picks) {
+    const vfs = stack.vfs.forLoad();
+    for (const path of paths) if (!(path in entries)) entries[path] = await vfs.read(path);
+  }
+  // In name order, as one pick's archive always was.
+  const sorted: Record<string, Uint8Array> = {};
+  for (const path of Object.keys(entries).sort()) sorted[path] = entries[path];
+  return zipSync(sorted, { level: 0 });
 }

@@ -180,10 +180,7 @@ export async function readInput(
   const bytes =
     stack.single !== undefined && 'player' in pick
       ? stack.single
-      : await stackArchive(
-          stack,
-          [...new Set([...(await neededFiles(stack, pick)), ...weapon])].sort(),
-        );
+      : await stackArchive(stack, [[...(await neededFiles(stack, pick)), ...weapon]]);
   const input: Input = new Map([[`${prefix}/archive.pk3`, async () => bytes]]);
   const query: Record<string, string> =
     'model' in pick
@@ -282,7 +279,8 @@ export async function readAll(
         pick: { model: model.path },
       };
       try {
-        parseMD3(await stack.vfs.read(model.path), {
+        // Each model one load, as the page loads it.
+        parseMD3(await stack.vfs.forLoad().read(model.path), {
           file: model.path,
           largeModels: budget.largeModels,
         });
@@ -303,9 +301,9 @@ export async function readAll(
   // page; else a stored archive of what the pictures need.
   let bytes: Uint8Array | undefined = stack.single;
   if (bytes === undefined) {
-    const files = new Set<string>(weapon);
-    for (const pick of good) for (const f of await neededFiles(stack, pick)) files.add(f);
-    bytes = await stackArchive(stack, [...files].sort());
+    const picks: string[][] = [];
+    for (const pick of good) picks.push([...(await neededFiles(stack, pick)), ...weapon]);
+    bytes = await stackArchive(stack, picks);
   }
   const archive = bytes;
   const path = `${options.prefix}/archive.pk3`;

@@ -1,9 +1,10 @@
 /**
- * What one content (one VirtualFS and everything read from it) may cost: bytes downloaded,
- * bytes inflated from archives, decoded texture pixels and shader script text, each a running
- * total against a limit, and whether MD3 counts past the format's maxima are read. A load over
- * a limit fails with a {@link BudgetError} naming the limit and the file; what was shown before
- * is kept, and the other files of the content still load.
+ * What one content (one VirtualFS and everything read from it) may cost: decoded texture pixels
+ * held and shader script text, each a running total against a limit; bytes inflated from
+ * archives and bytes an archive read by ranges fetches, totals of each load (one model or player
+ * shown: {@link ContentBudget.forLoad}); bytes downloaded whole; and whether MD3 counts past the
+ * format's maxima are read. A load over a limit fails with a {@link BudgetError} naming the limit
+ * and the file; what was shown before is kept, and the other files of the content still load.
  */
 import { MD3ToonError, type MD3ToonErrorCategory, type MD3ToonErrorOptions } from './error.js';
 
@@ -14,11 +15,21 @@ export type BudgetName = 'download' | 'inflated' | 'texturePixels' | 'shaderText
 
 /** The limits of a {@link ContentBudget}. */
 export interface BudgetLimits {
-  /** Bytes fetched over the network for the content (responses read, whole or in part). */
+  /**
+   * Bytes fetched over the network for the content (responses read, whole or in part); what an
+   * archive read by ranges fetches for one load counts against that load's total.
+   */
   readonly download: number;
-  /** Bytes extracted from archives, each read counted at its entry's size, failed ones too. */
+  /**
+   * Bytes extracted from archives by one load (a model or a player shown, the budget of
+   * {@link ContentBudget.forLoad}; reads outside a load count against the content's own total),
+   * each read counted at its entry's size, failed ones too.
+   */
   readonly inflated: number;
-  /** Pixels of the images decoded for textures, in total (4 bytes each in memory, again on the GPU). */
+  /**
+   * Pixels of the textures decoded and held at once (4 bytes each in memory, again on the GPU):
+   * a ContentCache lets go of textures nothing shows before it refuses one.
+   */
   readonly texturePixels: number;
   /** Characters of shader script text read, in total. */
   readonly shaderText: number;
@@ -59,6 +70,9 @@ export const BUDGET_INFO: Readonly<
   texturePixels: { setting: 'max-texture-pixels', what: 'texture', unit: 'pixels' },
   shaderText: { setting: 'max-shader-text', what: 'shader text', unit: 'characters' },
 });
+
+/** The totals a load's budget keeps of its own ({@link ContentBudget.forLoad}). */
+const PER_LOAD: ReadonlySet<BudgetName> = new Set(['inflated', 'download']);
 
 /** What a {@link BudgetError} names: one of the totals, or the size of one file. */
 export type BudgetLimit = BudgetName | 'file';
@@ -111,7 +125,8 @@ export function formatAmount(amount: number, unit: string): string {
 
 /**
  * The running totals of one content against its limits. Share one between everything that
- * reads for that content (the VirtualFS, its ContentCache, the loader that downloads it).
+ * reads for that content (the VirtualFS, its ContentCache, the loader that downloads it); each
+ * load of a model or player from it reads under its own {@link forLoad}.
  *
  * @example
  * const budget = new ContentBudget({ texturePixels: 64 * 1024 * 1024 });
@@ -119,6 +134,8 @@ export function formatAmount(amount: number, unit: string): string {
  */
 export class ContentBudget {
   readonly limits: Readonly<BudgetLimits>;
+  /** The content's budget, for a load's ({@link forLoad}): every total but `inflated` is its. */
+  #content: ContentBudget | undefined;
   readonly #used: Record<BudgetName, number> = {
     download: 0,
     inflated: 0,
@@ -147,14 +164,42 @@ export class ContentBudget {
     this.limits = Object.freeze(resolved);
   }
 
-  /** What the content has used of each total. */
+  /**
+   * A budget for one load from this content (a model, a player and its images): the same limits,
+   * and its own `inflated` and `download` totals, so that what bounds inflating (and fetching the
+   * ranges of an archive read by ranges) is what one showing costs, not all a session ever did
+   * (a viewer going through 300 players of a game folder, a batch of 300 pictures). Its other
+   * totals are this budget's: the content reads its scripts once and holds its textures across
+   * loads.
+   *
+   * @example
+   * const load = vfs.budget.forLoad(); // what VirtualFS.forLoad reads under
+   */
+  forLoad(): ContentBudget {
+    const load = new ContentBudget(this.limits);
+    load.#content = this.#content ?? this;
+    return load;
+  }
+
+  /** The budget that keeps the total of `name`: the content's, but a load's own per-load totals. */
+  #keeper(name: BudgetName): ContentBudget {
+    return PER_LOAD.has(name) || this.#content === undefined ? this : this.#content;
+  }
+
+  /**
+   * What the content has used of each total (`inflated` and `download`: this load's, for a
+   * load's budget).
+   */
   get used(): Readonly<Record<BudgetName, number>> {
-    return { ...this.#used };
+    const content = this.#content;
+    return content === undefined
+      ? { ...this.#used }
+      : { ...content.#used, inflated: this.#used.inflated, download: this.#used.download };
   }
 
   /** What is left of `name`. */
   left(name: BudgetName): number {
-    return Math.max(0, this.limits[name] - this.#used[name]);
+    return Math.max(0, this.limits[name] - this.#keeper(name).#used[name]);
   }
 
   /**
@@ -162,6 +207,11 @@ export class ContentBudget {
    * @throws {@link BudgetError} `OVER_BUDGET` naming the limit and `file`
    */
   charge(name: BudgetName, amount: number, file: string): void {
+    const keeper = this.#keeper(name);
+    if (keeper !== this) {
+      keeper.charge(name, amount, file);
+      return;
+    }
     const used = this.#used[name];
     const max = this.limits[name];
     if (used + amount > max) {
@@ -191,8 +241,12 @@ export class ContentBudget {
     }
   }
 
-  /** Gives back `amount` of `name` charged for something that was not kept (a decode that failed). */
+  /**
+   * Gives back `amount` of `name` charged for something that was not kept (a decode that failed)
+   * or is let go of (a texture freed).
+   */
   release(name: BudgetName, amount: number): void {
-    this.#used[name] = Math.max(0, this.#used[name] - amount);
+    const keeper = this.#keeper(name);
+    keeper.#used[name] = Math.max(0, keeper.#used[name] - amount);
   }
 }

@@ -110,7 +110,8 @@ export interface VFSStats {
 export interface VFSOptions {
   /**
    * What the content may cost (default: a new {@link ContentBudget} with the defaults): each
-   * archive entry read is counted against its `inflated` total before it is inflated.
+   * archive entry read is counted against its `inflated` total before it is inflated (a load's
+   * total, read through {@link VirtualFS.forLoad}).
    */
   readonly budget?: ContentBudget;
 }
@@ -125,12 +126,13 @@ export interface FileLookup {
  * say); may give more than asked only when it starts at `start`.
  */
 export interface RangeReader {
-  (start: number, end: number): Promise<Uint8Array>;
+  /** `budget`: the reading load's, which what is fetched counts against (its `download`). */
+  (start: number, end: number, budget?: ContentBudget): Promise<Uint8Array>;
   /**
    * Fetches these byte ranges ahead, in as few requests as they lie in, for reads of them to
    * come ({@link VirtualFS.prefetch}); a failure is the reads' to report.
    */
-  ahead?(spans: readonly { start: number; end: number }[]): Promise<void>;
+  ahead?(spans: readonly { start: number; end: number }[], budget?: ContentBudget): Promise<void>;
 }
 
 type Item =
@@ -141,6 +143,25 @@ type Item =
       readonly readRange?: RangeReader | undefined;
     }
   | { readonly kind: 'file'; readonly file: VFSFile };
+
+/** What a {@link VirtualFS} and its loads' views share: what is mounted, and the counters. */
+interface VFSState {
+  readonly batches: Batch[];
+  readonly problems: VFSProblem[];
+  index: Map<string, Resolved> | undefined;
+  generation: number;
+  inflated: number;
+  bytesInflated: number;
+}
+
+/**
+ * An archive's limits in a VirtualFS: no total over its lifetime unless one is asked for (the
+ * content's budget bounds each load's inflating; a viewer may show every player of a 2 GB pack,
+ * one after another).
+ */
+function archiveOptions(options: PK3Options | undefined): PK3Options {
+  return { maxTotalInflated: Number.POSITIVE_INFINITY, ...options };
+}
 
 /** One layer of the search path: an archive, a .pk3dir folder, or a batch's loose files. */
 interface Mount {
@@ -183,20 +204,38 @@ const PK3DIR = '.pk3dir';
 export class VirtualFS implements FileLookup {
   /** What this content may cost, shared with everything that reads it. */
   readonly budget: ContentBudget;
-  readonly #batches: Batch[] = [];
-  readonly #problems: VFSProblem[] = [];
-  #index: Map<string, Resolved> | undefined;
-  #generation = 0;
-  #inflated = 0;
-  #bytesInflated = 0;
+  /** The files: shared with the views of {@link forLoad}. */
+  #s: VFSState = {
+    batches: [],
+    problems: [],
+    index: undefined,
+    generation: 0,
+    inflated: 0,
+    bytesInflated: 0,
+  };
 
   constructor(options: VFSOptions = {}) {
     this.budget = options.budget ?? new ContentBudget();
   }
 
+  /**
+   * The same files (mounted now and later: one content), read under a budget of one load
+   * ({@link ContentBudget.forLoad}): read a model or player through it, and what bounds its
+   * inflating is what that load inflates, not all the content ever did.
+   *
+   * @example
+   * const load = vfs.forLoad();
+   * const lower = parseMD3(await load.read('models/players/sarge/lower.md3'));
+   */
+  forLoad(): VirtualFS {
+    const view = new VirtualFS({ budget: this.budget.forLoad() });
+    view.#s = this.#s;
+    return view;
+  }
+
   /** Counts the mounts: it changes whenever what the VFS holds may have changed. */
   get generation(): number {
-    return this.#generation;
+    return this.#s.generation;
   }
 
   /**
@@ -206,10 +245,10 @@ export class VirtualFS implements FileLookup {
    * @throws {@link PK3Error} when the archive is malformed
    */
   addPK3(bytes: Uint8Array, label = 'archive.pk3', options?: PK3Options): void {
-    const archive = openPK3(bytes, options);
-    this.#batches.push({ mounts: [archiveMount(archive, label)] });
-    this.#index = undefined;
-    this.#generation++;
+    const archive = openPK3(bytes, archiveOptions(options));
+    this.#s.batches.push({ mounts: [archiveMount(archive, label)] });
+    this.#s.index = undefined;
+    this.#s.generation++;
   }
 
   /**
@@ -220,9 +259,9 @@ export class VirtualFS implements FileLookup {
    * @param label - what {@link sourceOf} reports for its files
    */
   addPartialPK3(archive: PK3Archive, readRange: RangeReader, label = 'archive.pk3'): void {
-    this.#batches.push({ mounts: [archiveMount(archive, label, readRange)] });
-    this.#index = undefined;
-    this.#generation++;
+    this.#s.batches.push({ mounts: [archiveMount(archive, label, readRange)] });
+    this.#s.index = undefined;
+    this.#s.generation++;
   }
 
   /**
@@ -239,16 +278,16 @@ export class VirtualFS implements FileLookup {
   addFiles(files: Iterable<VFSFile>, label = 'files', options?: PK3Options): Promise<VFSAddResult> {
     const { loose, layers, count } = classify(files);
     const batch: Batch = { mounts: [] };
-    this.#batches.push(batch);
-    this.#index = undefined;
-    this.#generation++;
+    this.#s.batches.push(batch);
+    this.#s.index = undefined;
+    this.#s.generation++;
     const problems: VFSProblem[] = [];
     const pending: Promise<void>[] = [];
     const mountArchive = (slot: number, file: VFSFile, bytes: Uint8Array): void => {
       try {
-        batch.mounts[slot] = archiveMount(openPK3(bytes, options), file.path);
-        this.#index = undefined;
-        this.#generation++;
+        batch.mounts[slot] = archiveMount(openPK3(bytes, archiveOptions(options)), file.path);
+        this.#s.index = undefined;
+        this.#s.generation++;
       } catch (error) {
         if (!(error instanceof PK3Error)) throw error;
         problems.push({ source: file.path, error });
@@ -274,7 +313,7 @@ export class VirtualFS implements FileLookup {
     batch.mounts[layers.length] = { label, items: loose };
 
     return Promise.all(pending).then(() => {
-      for (const p of problems) this.#problems.push(p);
+      for (const p of problems) this.#s.problems.push(p);
       return {
         files: count,
         archives: layers.flatMap((l, slot) =>
@@ -288,12 +327,12 @@ export class VirtualFS implements FileLookup {
 
   /** Archives {@link addFiles} skipped so far, in the order they failed. */
   get problems(): readonly VFSProblem[] {
-    return this.#problems;
+    return this.#s.problems;
   }
 
   /** A snapshot of the read counters. */
   get stats(): VFSStats {
-    return { inflated: this.#inflated, bytesInflated: this.#bytesInflated };
+    return { inflated: this.#s.inflated, bytesInflated: this.#s.bytesInflated };
   }
 
   /** Whether any source has `path` (a file, not a directory). */
@@ -331,12 +370,12 @@ export class VirtualFS implements FileLookup {
     let data: Uint8Array;
     if (readRange !== undefined && archive.partial && archive.failure(entry) === undefined) {
       const { start, end } = archive.span(entry);
-      data = await archive.readAsync(entry, await readRange(start, end));
+      data = await archive.readAsync(entry, await readRange(start, end, this.budget));
     } else {
       data = await archive.readAsync(entry);
     }
-    this.#inflated++;
-    this.#bytesInflated += data.length;
+    this.#s.inflated++;
+    this.#s.bytesInflated += data.length;
     return data;
   }
 
@@ -360,7 +399,9 @@ export class VirtualFS implements FileLookup {
       list.push(archive.span(entry));
       spans.set(readRange, list);
     }
-    await Promise.all([...spans].map(([reader, list]) => reader.ahead?.(list).catch(() => {})));
+    await Promise.all(
+      [...spans].map(([reader, list]) => reader.ahead?.(list, this.budget).catch(() => {})),
+    );
   }
 
   /**
@@ -401,15 +442,15 @@ export class VirtualFS implements FileLookup {
   }
 
   #lookup(): Map<string, Resolved> {
-    if (this.#index !== undefined) return this.#index;
+    if (this.#s.index !== undefined) return this.#s.index;
     const index = new Map<string, Resolved>();
-    for (const batch of this.#batches) {
+    for (const batch of this.#s.batches) {
       for (const mount of batch.mounts) {
         if (mount === undefined) continue;
         for (const [key, item] of mount.items) index.set(key, { mount, item });
       }
     }
-    this.#index = index;
+    this.#s.index = index;
     return index;
   }
 }

@@ -39,20 +39,53 @@ interface LoadedImage {
   opaqueColor: RGB;
 }
 
+/** One image of the cache: its load, and what it holds. */
+interface CachedImage {
+  readonly loading: Promise<LoadedImage>;
+  /** Set once it has loaded: only then can it be let go of. */
+  loaded?: LoadedImage;
+  /** Its pixels counted against the budget's `texturePixels`. */
+  pixels: number;
+  /** Surfaces' looks that use it and are not released ({@link ContentCache.release}). */
+  holds: number;
+}
+
+/** What a ContentCache and its loads' views ({@link ContentCache.forLoad}) share. */
+interface CacheState {
+  /** Least recently asked for first. */
+  readonly images: Map<string, CachedImage>;
+  shaders: Promise<ShaderLibrary> | undefined;
+  catalogue: { generation: number; catalogue: Catalogue } | undefined;
+}
+
 /**
  * Images, shader scripts and textures read from one VirtualFS, each once: share one between
  * the parts (and players) shown from the same content, and dispose it with them.
+ *
+ * Textures are kept while the budget's `texturePixels` allows: one that no surface shown uses
+ * any more (its looks released, as disposing a loaded model or player does) is let go of, least
+ * recently asked for first, before a new one would be refused; so a viewer or a batch goes
+ * through any number of players while the textures held at once stay within the budget.
  */
 export class ContentCache {
   readonly vfs: VirtualFS;
   readonly #decoder: ImageDecoder;
-  readonly #images = new Map<string, Promise<LoadedImage>>();
-  #shaders: Promise<ShaderLibrary> | undefined;
-  #catalogue: { generation: number; catalogue: Catalogue } | undefined;
+  #s: CacheState = { images: new Map(), shaders: undefined, catalogue: undefined };
 
   constructor(vfs: VirtualFS, options: ContentOptions = {}) {
     this.vfs = vfs;
     this.#decoder = options.decoder ?? browserImageDecoder;
+  }
+
+  /**
+   * This cache (its images, scripts and catalogue), reading through a view of its VFS for one
+   * load ({@link VirtualFS.forLoad}): what one model or player inflates is counted on its own.
+   * loadPlayer and loadModel load through one.
+   */
+  forLoad(): ContentCache {
+    const view = new ContentCache(this.vfs.forLoad(), { decoder: this.#decoder });
+    view.#s = this.#s;
+    return view;
   }
 
   /**
@@ -61,10 +94,12 @@ export class ContentCache {
    */
   catalogue(): Catalogue {
     const generation = this.vfs.generation;
-    if (!this.#catalogue || this.#catalogue.generation !== generation) {
-      this.#catalogue = { generation, catalogue: catalogue(this.vfs) };
+    let kept = this.#s.catalogue;
+    if (!kept || kept.generation !== generation) {
+      kept = { generation, catalogue: catalogue(this.vfs) };
+      this.#s.catalogue = kept;
     }
-    return this.#catalogue.catalogue;
+    return kept.catalogue;
   }
 
   /**
@@ -72,55 +107,113 @@ export class ContentCache {
    * a skin's path names a script's shader more often than an image.
    */
   shaders(): Promise<ShaderLibrary> {
-    this.#shaders ??= (async () => {
-      return buildShaderLibrary(await readShaderScripts(this.vfs));
-    })();
+    const state = this.#s;
+    if (state.shaders === undefined) {
+      state.shaders = (async () => buildShaderLibrary(await readShaderScripts(this.vfs)))();
+    }
+    const shaders = state.shaders;
     // A failure is not kept: the next call tries again.
-    this.#shaders.catch(() => {
-      this.#shaders = undefined;
+    shaders.catch(() => {
+      if (state.shaders === shaders) state.shaders = undefined;
     });
-    return this.#shaders;
+    return shaders;
   }
 
   /**
    * The texture and average colour of an image file, its pixels counted against the budget's
    * `texturePixels` before it is decoded (rejects with ImageError, VFSError, PK3Error or
-   * BudgetError; a failure is not kept, so a later call tries again).
+   * BudgetError; a failure is not kept, so a later call tries again). Textures nothing holds
+   * are let go of first to make room ({@link release}); the one given here is not held: use
+   * it at once, or through {@link looks}.
    */
   image(path: string): Promise<LoadedImage> {
-    let image = this.#images.get(path);
-    if (!image) {
-      image = (async () => {
-        const bytes = await this.vfs.read(path);
-        const kind = imageKind(path, bytes);
-        let pixels = 0;
-        if (kind !== undefined) {
-          const { width, height } = imageDimensions(bytes, kind, path);
-          checkImageSize({ width, height }, {}, path, kind);
-          this.vfs.budget.charge('texturePixels', width * height, path);
-          pixels = width * height;
-        }
-        let decoded: DecodedImage;
-        try {
-          decoded = await decodeImage(bytes, path, this.#decoder);
-        } catch (error) {
-          this.vfs.budget.release('texturePixels', pixels);
-          throw error;
-        }
-        const { data, width, height } = decoded;
-        return {
-          texture: imageTexture(decoded, { name: path }),
-          color: averageColor(data, width, height),
-          opaqueColor: averageColor(data, width, height, { ignoreAlpha: true }),
-        };
-      })();
-      this.#images.set(path, image);
-      const kept = image;
-      kept.catch(() => {
-        if (this.#images.get(path) === kept) this.#images.delete(path);
-      });
+    return this.#entry(path).loading;
+  }
+
+  /** The cache's entry for `path`, loading it if it has none; marked as the latest asked for. */
+  #entry(path: string): CachedImage {
+    const { images } = this.#s;
+    const kept = images.get(path);
+    if (kept) {
+      images.delete(path);
+      images.set(path, kept);
+      return kept;
     }
-    return image;
+    const state: Omit<CachedImage, 'loading'> = { pixels: 0, holds: 0 };
+    const entry: CachedImage = Object.assign(state, { loading: this.#load(path, state) });
+    images.set(path, entry);
+    entry.loading.catch(() => {
+      if (images.get(path) === entry) images.delete(path);
+    });
+    return entry;
+  }
+
+  /** Reads and decodes the image at `path` for `entry`, its pixels charged first. */
+  async #load(path: string, entry: Omit<CachedImage, 'loading'>): Promise<LoadedImage> {
+    const bytes = await this.vfs.read(path);
+    const kind = imageKind(path, bytes);
+    if (kind !== undefined) {
+      const { width, height } = imageDimensions(bytes, kind, path);
+      checkImageSize({ width, height }, {}, path, kind);
+      this.#makeRoom(width * height, path);
+      entry.pixels = width * height;
+    }
+    let decoded: DecodedImage;
+    try {
+      decoded = await decodeImage(bytes, path, this.#decoder);
+    } catch (error) {
+      this.vfs.budget.release('texturePixels', entry.pixels);
+      entry.pixels = 0;
+      throw error;
+    }
+    const { data, width, height } = decoded;
+    entry.loaded = {
+      texture: imageTexture(decoded, { name: path }),
+      color: averageColor(data, width, height),
+      opaqueColor: averageColor(data, width, height, { ignoreAlpha: true }),
+    };
+    return entry.loaded;
+  }
+
+  /**
+   * Charges `pixels` against `texturePixels`, letting go of textures nothing holds (least
+   * recently asked for first) while what is left would not take them.
+   * @throws BudgetError when the textures held leave no room
+   */
+  #makeRoom(pixels: number, path: string): void {
+    const { budget } = this.vfs;
+    for (const [kept, entry] of this.#s.images) {
+      if (budget.left('texturePixels') >= pixels) break;
+      if (entry.holds > 0 || entry.loaded === undefined) continue;
+      this.#s.images.delete(kept);
+      entry.loaded.texture.dispose();
+      budget.release('texturePixels', entry.pixels);
+    }
+    budget.charge('texturePixels', pixels, path);
+  }
+
+  /**
+   * Lets go of the images these looks (from {@link looks}) hold: once no look holds a texture,
+   * it may be freed to make room for others. Call it once for each `looks` result, when the
+   * surfaces given them are disposed (loadPlayer and loadModel make their objects do it).
+   */
+  release(looks: ReadonlyMap<string, SurfaceLook>): void {
+    for (const look of looks.values()) {
+      if (look.image === undefined) continue;
+      const entry = this.#s.images.get(look.image);
+      if (entry) entry.holds = Math.max(0, entry.holds - 1);
+    }
+  }
+
+  /** A disposer that calls {@link release} for `looks` once: for `MD3Object.own`. */
+  holding(looks: ReadonlyMap<string, SurfaceLook>): { dispose(): void } {
+    let held = true;
+    return {
+      dispose: () => {
+        if (held) this.release(looks);
+        held = false;
+      },
+    };
   }
 
   /**
@@ -144,10 +237,14 @@ export class ContentCache {
           return;
         }
         const { material, path } = found;
+        // Held from the moment it is asked for: never let go of while this load waits for it.
+        const entry = this.#entry(path);
+        entry.holds++;
         try {
-          const image = await this.image(path);
+          const image = await entry.loading;
           looks.set(surface.name, lookOf(image, material, path));
         } catch (error) {
+          entry.holds--;
           diagnostics.push({
             code: 'BAD_IMAGE',
             where: `${file}: ${surface.name}`,
@@ -175,10 +272,13 @@ export class ContentCache {
 
   /** Frees every texture made (the players using them must be disposed, or not drawn again). */
   async dispose(): Promise<void> {
-    const images = [...this.#images.values()];
-    this.#images.clear();
-    for (const result of await Promise.allSettled(images)) {
-      if (result.status === 'fulfilled') result.value.texture.dispose();
+    const images = [...this.#s.images.values()];
+    this.#s.images.clear();
+    await Promise.allSettled(images.map((e) => e.loading));
+    for (const entry of images) {
+      if (entry.loaded === undefined) continue;
+      entry.loaded.texture.dispose();
+      this.vfs.budget.release('texturePixels', entry.pixels);
     }
   }
 }

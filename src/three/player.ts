@@ -361,10 +361,12 @@ export function findPlayer(source: VirtualFS | Catalogue, which: string): Player
  * sergei.play('LEGS_RUN'); sergei.update(performance.now());
  */
 export async function loadPlayer(
-  content: ContentCache,
+  shared: ContentCache,
   which: string | PlayerModel,
   options: PlayerOptions = {},
 ): Promise<MD3Player> {
+  // One load: what it inflates is counted on its own (ContentBudget.forLoad).
+  const content = shared.forLoad();
   const vfs = content.vfs;
   const info = typeof which === 'string' ? findPlayer(content.catalogue(), which) : which;
   const skinName = (options.skin ?? PLAYER_DEFAULTS.skin).toLowerCase();
@@ -518,6 +520,7 @@ export async function loadPlayer(
       const { found, noticed } = looks[k][i];
       diagnostics.push(...noticed);
       const object = new MD3Object(model, { ...options, look: (s) => found.get(s.name) });
+      object.own(content.holding(found));
       object.name = `${info.name} ${part}${shownLevels[i] ? `_${shownLevels[i]}` : ''}`;
       return object;
     });
@@ -555,10 +558,11 @@ export interface LoadedModel {
  * player.attachToTag(object, 'tag_weapon');
  */
 export async function loadModel(
-  content: ContentCache,
+  shared: ContentCache,
   path: string,
   options: Omit<MD3ObjectOptions, 'look'> = {},
 ): Promise<LoadedModel> {
+  const content = shared.forLoad();
   const diagnostics: ContentDiagnostic[] = [];
   const model = parseMD3(await content.vfs.read(path), {
     file: path,
@@ -566,6 +570,7 @@ export async function loadModel(
   });
   const looks = await content.looks(model.surfaces, undefined, path, diagnostics);
   const object = new MD3Object(model, { ...options, look: (s) => looks.get(s.name) });
+  object.own(content.holding(looks));
   object.name = path;
   return { object, diagnostics };
 }

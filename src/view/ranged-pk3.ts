@@ -4,6 +4,7 @@
  * costs its own files. What a pick will read (its models, skin, animation.cfg, the shader scripts,
  * then the images they name) is fetched ahead in few requests, neighbouring entries in one range.
  */
+import type { ContentBudget } from '../formats/budget.js';
 import { PK3Archive } from '../formats/pk3.js';
 import type { RangeReader, VirtualFS } from '../formats/vfs.js';
 import { contentLength, type FetchOptions, fetchRange, RemoteError } from './http.js';
@@ -47,13 +48,13 @@ class Blocks {
 export class RangedPK3 {
   readonly url: string;
   readonly archive: PK3Archive;
-  readonly #get: (start: number, end: number) => Promise<Uint8Array>;
+  readonly #get: (start: number, end: number, budget?: ContentBudget) => Promise<Uint8Array>;
   readonly #blocks = new Blocks();
 
   constructor(
     url: string,
     archive: PK3Archive,
-    get: (start: number, end: number) => Promise<Uint8Array>,
+    get: (start: number, end: number, budget?: ContentBudget) => Promise<Uint8Array>,
   ) {
     this.url = url;
     this.archive = archive;
@@ -66,13 +67,16 @@ export class RangedPK3 {
   }
 
   /**
-   * Reads `[start, end)`: from what was fetched ahead, else by a request of its own; its `ahead`
-   * is {@link fetchSpans}.
+   * Reads `[start, end)`: from what was fetched ahead, else by a request of its own (counted
+   * against `budget`'s download, the reading load's); its `ahead` is {@link fetchSpans}.
    */
   readonly readRange: RangeReader = Object.assign(
-    async (start: number, end: number) =>
-      this.#blocks.get(start, end) ?? (await this.#get(start, end)),
-    { ahead: (spans: readonly { start: number; end: number }[]) => this.fetchSpans(spans) },
+    async (start: number, end: number, budget?: ContentBudget) =>
+      this.#blocks.get(start, end) ?? (await this.#get(start, end, budget)),
+    {
+      ahead: (spans: readonly { start: number; end: number }[], budget?: ContentBudget) =>
+        this.fetchSpans(spans, budget),
+    },
   );
 
   /**
@@ -88,8 +92,14 @@ export class RangedPK3 {
     );
   }
 
-  /** Fetches the byte ranges `spans` not fetched yet, neighbours (within 32 KiB) in one range. */
-  async fetchSpans(spans: readonly { start: number; end: number }[]): Promise<void> {
+  /**
+   * Fetches the byte ranges `spans` not fetched yet, neighbours (within 32 KiB) in one range,
+   * counted against `budget` (the load's that will read them; default the content's).
+   */
+  async fetchSpans(
+    spans: readonly { start: number; end: number }[],
+    budget?: ContentBudget,
+  ): Promise<void> {
     const wanted = spans
       .filter((span) => this.#blocks.get(span.start, span.end) === undefined)
       .sort((a, b) => a.start - b.start);
@@ -100,7 +110,9 @@ export class RangedPK3 {
       else runs.push({ ...span });
     }
     await Promise.all(
-      runs.map(async (run) => this.#blocks.add(run.start, await this.#get(run.start, run.end))),
+      runs.map(async (run) =>
+        this.#blocks.add(run.start, await this.#get(run.start, run.end, budget)),
+      ),
     );
   }
 }
@@ -134,9 +146,10 @@ export async function mountRemotePK3(
     vfs.addPK3(await whole(), label);
     return undefined;
   }
-  const range = (s: number, e: number) =>
+  const range = (s: number, e: number, budget = options.budget) =>
     fetchRange(url, s, e, {
       ...options,
+      ...(budget ? { budget } : {}),
       ...(options.track ? { onBytes: options.track(`${url}#${s}-${e}`) } : {}),
     });
   let head: Awaited<ReturnType<typeof range>>;
@@ -183,9 +196,10 @@ export async function mountRemotePK3(
     joined.set(tail, from - start);
     tail = joined;
   }
-  const archive = PK3Archive.openTail(tail, size);
-  const ranged = new RangedPK3(url, archive, async (s, e) => {
-    const got = await range(s, e);
+  // No lifetime total: the VFS's budget bounds what each load inflates (VirtualFS.addPK3).
+  const archive = PK3Archive.openTail(tail, size, { maxTotalInflated: Number.POSITIVE_INFINITY });
+  const ranged = new RangedPK3(url, archive, async (s, e, budget) => {
+    const got = await range(s, e, budget);
     return got.partial ? got.bytes : got.bytes.subarray(s, e);
   });
   ranged.keep(0, head.bytes);

@@ -463,29 +463,29 @@ export const SETTINGS = {
       property: 'string',
     },
   ),
-  /** Bytes one content may download, in MiB (1..65536; 256). */
+  /** Bytes one content may download (by ranges: each load), in MiB (1..65536; 256). */
   maxDownload: numberIn({ min: 1, max: 65536 }, BUDGET_DEFAULTS.download / MiB, {
     name: 'max-download',
     apply: 'content',
     remembered: false,
     expected: 'MiB in [1, 65536]',
-    doc: 'budget: MiB one content may download (a .pk3, a folder, its images)',
+    doc: 'budget: MiB one content may download (a .pk3, a folder, its images); read by ranges, MiB each model or player shown may fetch',
   }),
-  /** Bytes one content may inflate from its archives, in MiB, failed reads counted (1..65536; 256). */
+  /** Bytes one model or player shown may inflate, in MiB, failed reads counted (1..65536; 256). */
   maxInflated: numberIn({ min: 1, max: 65536 }, BUDGET_DEFAULTS.inflated / MiB, {
     name: 'max-inflated',
     apply: 'content',
     remembered: false,
     expected: 'MiB in [1, 65536]',
-    doc: 'budget: MiB one content may inflate from its archives, failed reads counted',
+    doc: 'budget: MiB each model or player shown may inflate from the archives, failed reads counted',
   }),
-  /** Texture pixels one content may decode, in Mi pixels (1..4096; 32). */
+  /** Texture pixels one content may hold at once, in Mi pixels (1..4096; 32). */
   maxTexturePixels: numberIn({ min: 1, max: 4096 }, BUDGET_DEFAULTS.texturePixels / MiB, {
     name: 'max-texture-pixels',
     apply: 'content',
     remembered: false,
     expected: 'Mi pixels in [1, 4096]',
-    doc: 'budget: Mi pixels of textures one content may decode (each 4 bytes, again on the GPU)',
+    doc: 'budget: Mi pixels of textures one content may hold at once (each 4 bytes, again on the GPU); ones nothing shows are let go of first',
   }),
   /** Shader script text one content may read, in Mi characters (1..1024; 8). */
   maxShaderText: numberIn({ min: 1, max: 1024 }, BUDGET_DEFAULTS.shaderText / MiB, {

@@ -10,6 +10,7 @@ import {
   mkdtempSync,
   readFileSync,
   rmSync,
+  symlinkSync,
   writeFileSync,
 } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -120,6 +121,44 @@ describe('render --all', () => {
     }
     expect(drawn).toBeGreaterThan(500);
   }, 120_000);
+
+  it('renders every player of a game folder under budgets that hold one player, not twelve', async () => {
+    // Each picture's files are a load of their own, and textures no picture shows are let go of:
+    // 24 MiB holds kyonshi's folder (17.7 MiB, the largest), 2 Mi pixels its textures and the
+    // next player's being built; the twelve players' folders hold 115 MiB, their default skins
+    // 6 Mi pixels (and the page reads the archive served by ranges: each load its own).
+    // Before, the totals ran over the whole batch and the content failed at its third player.
+    const game = join(dir, 'game');
+    mkdirSync(game, { recursive: true });
+    symlinkSync(OPENARENA_PK3, join(game, 'pak2-players.pk3'));
+    const out = join(dir, 'budgeted');
+    mkdirSync(out);
+    const r = await runBin([
+      'render',
+      game,
+      '--all',
+      '--out-dir',
+      out,
+      '--width',
+      '128',
+      '--height',
+      '128',
+      '--max-inflated',
+      '24',
+      '--max-download',
+      '24',
+      '--max-texture-pixels',
+      '2',
+    ]);
+    expect(r.code, r.stderr).toBe(0);
+    expect(r.stderr).not.toMatch(/budget/);
+    // The pictures the pack alone gave under the default budgets, pixel for pixel.
+    for (const player of OPENARENA_PLAYERS) {
+      const budgeted = PNG.sync.read(readFileSync(join(out, `${player}.png`)));
+      const free = PNG.sync.read(readFileSync(join(dir, 'players', `${player}.png`)));
+      expect(Buffer.compare(budgeted.data, free.data), player).toBe(0);
+    }
+  }, 300_000);
 
   it('reports a broken player in one line, writes the others, exits 1; --report says what is missing', async () => {
     // Two good players of the pack with what they need, and one whose legs are no MD3.

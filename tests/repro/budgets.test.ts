@@ -50,6 +50,49 @@ describe('ContentBudget', () => {
     expect(budget.left('texturePixels')).toBe(40);
   });
 
+  it("gives each load its own inflated and download totals; the content's others", () => {
+    const content = new ContentBudget({ inflated: 100, download: 100, texturePixels: 100 });
+    const a = content.forLoad();
+    const b = content.forLoad();
+    a.charge('inflated', 80, 'a.md3');
+    b.charge('inflated', 80, 'b.md3');
+    a.charge('download', 90, 'a.pk3');
+    expect(content.used.inflated).toBe(0);
+    expect(caught(() => a.charge('inflated', 30, 'c.md3'), BudgetError)).toMatchObject({
+      limit: 'inflated',
+      used: 80,
+    });
+    // Texture pixels are held by the content: a load's charge is every load's.
+    a.charge('texturePixels', 70, 'a.tga');
+    expect(content.used.texturePixels).toBe(70);
+    expect(b.left('texturePixels')).toBe(30);
+    expect(caught(() => b.charge('texturePixels', 40, 'b.tga'), BudgetError)).toMatchObject({
+      limit: 'texturePixels',
+      used: 70,
+    });
+    b.release('texturePixels', 70);
+    expect(content.used).toMatchObject({ texturePixels: 0, inflated: 0, download: 0 });
+    expect(a.used).toMatchObject({ texturePixels: 0, inflated: 80, download: 90 });
+    // A load's load is the content's: no deeper nesting.
+    a.forLoad().charge('texturePixels', 10, 'd.tga');
+    expect(content.used.texturePixels).toBe(10);
+  });
+
+  it("reads through a load's view of a VirtualFS: the same files, its own inflated total", async () => {
+    const vfs = new VirtualFS({ budget: new ContentBudget({ inflated: 3 * MiB }) });
+    const load = vfs.forLoad();
+    // Mounted after the view was made: one content.
+    vfs.addPK3(framesOnlyPk3(2 * MiB), 'frames.pk3');
+    expect(load.has('models/hostile/frames.md3')).toBe(true);
+    await load.read('models/hostile/frames.md3');
+    await vfs.forLoad().read('models/hostile/frames.md3');
+    expect(vfs.budget.used.inflated).toBe(0);
+    expect(load.budget.used.inflated).toBe(vfs.size('models/hostile/frames.md3'));
+    expect(vfs.stats.inflated).toBe(2);
+    const error = await load.read('models/hostile/frames.md3').catch((e: unknown) => e);
+    expect(error).toBeInstanceOf(BudgetError);
+  });
+
   it('has the documented defaults, and the settings give them', () => {
     expect(new ContentBudget().limits).toEqual(BUDGET_DEFAULTS);
     expect(budgetOf(parseSettings('', { warn: () => {} }))).toEqual(BUDGET_DEFAULTS);

@@ -63,11 +63,19 @@ describe('Stage.prepare', () => {
       ),
     );
     const reads: string[] = [];
-    const read = vfs.read.bind(vfs);
-    vfs.read = (path: string) => {
-      reads.push(path);
-      return read(path);
+    /** `fs` with its reads counted. */
+    const counted = (fs: VirtualFS) => {
+      const read = fs.read.bind(fs);
+      fs.read = (path: string) => {
+        reads.push(path);
+        return read(path);
+      };
+      return fs;
     };
+    counted(vfs);
+    // And each load's view of it (loadPlayer reads through one).
+    const forLoad = vfs.forLoad.bind(vfs);
+    vfs.forLoad = () => counted(forLoad());
     return { content: new ContentCache(vfs), reads };
   }
 
