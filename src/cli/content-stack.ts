@@ -5,7 +5,6 @@
  */
 import { readdir, stat } from 'node:fs/promises';
 import { basename, join, relative, resolve, sep } from 'node:path';
-import { zipSync } from 'fflate';
 import { type BudgetLimits, ContentBudget } from '../formats/budget.js';
 import { catalogue, defaultPick } from '../formats/catalogue.js';
 import { MD3ToonError, messageOf } from '../formats/error.js';
@@ -21,6 +20,7 @@ import {
 import { parseSkin } from '../formats/skin.js';
 import { comparePaths, findImage, type VFSFile, VirtualFS } from '../formats/vfs.js';
 import { InputFileError, readInputFile, userMessage } from './common.js';
+import { type FileBody, mountFilePK3 } from './file-pk3.js';
 
 /** A player by name, or a model by its game path. */
 export type StackPick = { player: string } | { model: string };
@@ -30,8 +30,8 @@ export interface Stack {
   vfs: VirtualFS;
   /** What was mounted, lowest priority first, as {@link VirtualFS.sourceOf} reports it. */
   sources: string[];
-  /** The one pk3 the stack is, when it is exactly one. */
-  single?: Uint8Array;
+  /** The one pk3 the stack is, when it is exactly one: its file, to serve by ranges. */
+  single?: FileBody;
   /** Packs of a game folder that did not open and were left out, one line each. */
   problems: string[];
   /** The player a bare player folder (`…/models/players/NAME`) names. */
@@ -111,17 +111,16 @@ const notContent = (rel: string, isDir: boolean) =>
  * files at the root); a game folder as ioquake3's FS_AddGameDirectory does (its .pk3 files and
  * .pk3dir folders in FS_PathCmp name order, each over the ones before, then its loose files over
  * all of them); else a player folder, mounted where its path says ({@link folderMount}).
- * Returns the labels mounted, lowest first, and for a lone pk3 its bytes.
+ * Returns the labels mounted, lowest first, and for a lone pk3 its file, to serve by ranges.
  */
 export async function mountSource(
   vfs: VirtualFS,
   path: string,
-): Promise<{ labels: string[]; bytes?: Uint8Array; player?: string; problems?: string[] }> {
+): Promise<{ labels: string[]; file?: FileBody; player?: string; problems?: string[] }> {
   const info = await stat(path);
   if (!info.isDirectory()) {
-    const bytes = await readInputFile(path);
-    vfs.addPK3(bytes, path);
-    return { labels: [path], bytes };
+    const file = await mountFilePK3(vfs, path);
+    return { labels: [path], file };
   }
   if (/\.pk3dir$/i.test(basename(resolve(path)))) {
     await vfs.addFiles(asLoose(await walk(path, notContent)), path);
@@ -143,7 +142,7 @@ export async function mountSource(
     if (!pack.isFile) await vfs.addFiles(asLoose(await walk(at, notContent)), at);
     else {
       try {
-        vfs.addPK3(await readInputFile(at), at);
+        await mountFilePK3(vfs, at);
       } catch (error) {
         // As the engine does, a pack that does not open is left out and the others stay.
         const message = userMessage(error);
@@ -175,7 +174,7 @@ export async function openStack(paths: readonly string[], budget?: Partial<Budge
     if (i === paths.length - 1 && mounted.player !== undefined) {
       stack.folderPlayer = mounted.player;
     }
-    if (paths.length === 1 && mounted.bytes) stack.single = mounted.bytes;
+    if (paths.length === 1 && mounted.file) stack.single = mounted.file;
   }
   return stack;
 }
@@ -319,25 +318,4 @@ export async function neededFiles(stack: Stack, pick: StackPick): Promise<string
     }
   }
   return [...files].sort();
-}
-
-/**
- * One archive of the files of `picks` (each the paths one picture needs) as the stack resolves
- * them, stored (level 0): quick to build, and the page reads it by ranges with nothing to
- * inflate. Each pick's files are read as one load (a file read once, by the first that needs
- * it), so that a batch of many players is bounded per player, as the page's loads are.
- */
-export async function stackArchive(
-  stack: Stack,
-  picks: readonly (readonly string[])[],
-): Promise<Uint8Array> {
-  const entries: Record<string, Uint8Array> = {};
-  for (const paths of picks) {
-    const vfs = stack.vfs.forLoad();
-    for (const path of paths) if (!(path in entries)) entries[path] = await vfs.read(path);
-  }
-  // In name order, as one pick's archive always was.
-  const sorted: Record<string, Uint8Array> = {};
-  for (const path of Object.keys(entries).sort()) sorted[path] = entries[path];
-  return zipSync(sorted, { level: 0 });
 }

@@ -26,8 +26,9 @@ import {
   userMessage,
 } from './common.js';
 import { readPlayer } from './content-input.js';
-import { neededFiles, openStack, pickIn, type StackPick, stackArchive } from './content-stack.js';
-import type { Input } from './render-page.js';
+import { neededFiles, openStack, pickIn, type StackPick } from './content-stack.js';
+import type { Input, Served } from './render-page.js';
+import { servedArchive } from './served-archive.js';
 
 /** The drawing settings the CLI takes, each a flag of the setting's name (and older names). */
 export const CLI_SETTINGS = settingsFor('cli');
@@ -174,13 +175,16 @@ export async function readInput(
     }
   }
   // A lone pk3 with a player is served as it is (the page reads what it shows by ranges and
-  // inflates it natively); else an archive of the files it needs, stored: a model is then the
-  // first model the page picks (the page's model= takes no path inside a .pk3 to a .md3); a
+  // inflates it natively); else a stored archive of the files it needs, each read when the page
+  // asks for it (servedArchive): a model is then the first model the page picks (the page's model= takes no path inside a .pk3 to a .md3); a
   // player is named.
   const bytes =
     stack.single !== undefined && 'player' in pick
       ? stack.single
-      : await stackArchive(stack, [[...(await neededFiles(stack, pick)), ...weapon]]);
+      : await servedArchive(
+          stack.vfs,
+          [...new Set([...(await neededFiles(stack, pick)), ...weapon])].sort(),
+        );
   const input: Input = new Map([[`${prefix}/archive.pk3`, async () => bytes]]);
   const query: Record<string, string> =
     'model' in pick
@@ -298,14 +302,14 @@ export async function readAll(
     );
   }
   // As for one picture (readInput): a lone pk3 as it is, read by ranges and inflated by the
-  // page; else a stored archive of what the pictures need.
-  let bytes: Uint8Array | undefined = stack.single;
-  if (bytes === undefined) {
-    const picks: string[][] = [];
-    for (const pick of good) picks.push([...(await neededFiles(stack, pick)), ...weapon]);
-    bytes = await stackArchive(stack, picks);
+  // page; else a stored archive of what the pictures need, each file read when the page asks.
+  let served: Served | undefined = stack.single;
+  if (served === undefined) {
+    const files = new Set<string>(weapon);
+    for (const pick of good) for (const f of await neededFiles(stack, pick)) files.add(f);
+    served = await servedArchive(stack.vfs, [...files].sort());
   }
-  const archive = bytes;
+  const archive = served;
   const path = `${options.prefix}/archive.pk3`;
   const first = good.find((p) => 'player' in p);
   return {

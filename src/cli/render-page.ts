@@ -11,6 +11,7 @@ import { fileURLToPath } from 'node:url';
 import type { Browser, Page } from 'playwright-core';
 import { messageOf } from '../formats/error.js';
 import { CHROMIUM_ARGS } from './chromium.js';
+import type { FileBody } from './file-pk3.js';
 
 /** Where the built page is: dist-app/ beside dist/ (`npm run build`). */
 export const APP_DIR = fileURLToPath(new URL('../../dist-app/', import.meta.url));
@@ -27,8 +28,11 @@ const TYPES: Record<string, string> = {
   '.woff2': 'font/woff2',
 };
 
-/** What the page is given to show: files at URL paths below `/__input/` (bytes or a JSON text). */
-export type Input = Map<string, () => Promise<Uint8Array | string>>;
+/** A file the page is given: bytes, a JSON text, or a file on disk read by ranges. */
+export type Served = Uint8Array | string | FileBody;
+
+/** What the page is given to show: files at URL paths below `/__input/`. */
+export type Input = Map<string, () => Promise<Served>>;
 
 /**
  * The path a request asks for, decoded; undefined for one that cannot name a file: a URL that
@@ -91,37 +95,42 @@ export function serve(input: Input): Promise<{ server: Server; origin: string }>
     }
     const item = input.get(path);
     if (item) {
-      item().then(
-        (body) => {
-          if (typeof body === 'string') {
-            response.writeHead(200, { 'content-type': 'application/json' });
-            response.end(body);
-            return;
-          }
-          // Ranges: the page reads a pack's directory and the files a picture needs, not all
-          // of it (the players pack is 77 MB; one player's pictures read 2-6 MB of it).
-          const size = body.length;
-          const slice = (start: number, end: number) => body.subarray(start, end);
-          const range = byteRange(request.headers.range, size);
-          const headers = { 'content-type': TYPES['.md3'], 'accept-ranges': 'bytes' };
-          if (range === undefined) {
-            response.writeHead(200, { ...headers, 'content-length': size });
-            response.end(slice(0, size));
-          } else if (range === 'unsatisfiable') {
-            response.writeHead(416, { ...headers, 'content-range': `bytes */${size}` });
-            response.end();
-          } else {
-            const [start, end] = range;
-            response.writeHead(206, {
-              ...headers,
-              'content-length': end - start,
-              'content-range': `bytes ${start}-${end - 1}/${size}`,
-            });
-            response.end(slice(start, end));
-          }
-        },
-        () => response.writeHead(500).end(),
-      );
+      const answerWith = async (body: Served) => {
+        if (typeof body === 'string') {
+          response.writeHead(200, { 'content-type': 'application/json' });
+          response.end(body);
+          return;
+        }
+        // Ranges: the page reads a pack's directory and the files a picture needs, not all
+        // of it (the players pack is 77 MB; one player's pictures read 2-6 MB of it).
+        const bytes = body instanceof Uint8Array ? body : undefined;
+        const size = bytes?.length ?? (body as FileBody).size;
+        const range = byteRange(request.headers.range, size);
+        const headers = { 'content-type': TYPES['.md3'], 'accept-ranges': 'bytes' };
+        if (range === 'unsatisfiable') {
+          response.writeHead(416, { ...headers, 'content-range': `bytes */${size}` });
+          response.end();
+          return;
+        }
+        const [start, end] = range ?? [0, size];
+        const part = bytes?.subarray(start, end) ?? (await (body as FileBody).read(start, end));
+        response.writeHead(
+          range === undefined ? 200 : 206,
+          range === undefined
+            ? { ...headers, 'content-length': size }
+            : {
+                ...headers,
+                'content-length': end - start,
+                'content-range': `bytes ${start}-${end - 1}/${size}`,
+              },
+        );
+        response.end(part);
+      };
+      // A body that cannot be read (a file gone since it was mounted) is a 500: the page says
+      // the file failed.
+      item()
+        .then(answerWith)
+        .catch(() => response.writeHead(500).end());
       return;
     }
     const file = normalize(join(APP_DIR, path === '/' ? 'index.html' : path));

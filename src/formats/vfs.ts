@@ -417,6 +417,19 @@ export class VirtualFS implements FileLookup {
   }
 
   /**
+   * The declared size and CRC-32 of the archive entry `path` resolves to, from its archive's
+   * central directory, nothing read (what a stored archive of it can list before serving its
+   * bytes); undefined for a loose file, an entry that failed before, or a path nothing has.
+   */
+  declared(path: string): { size: number; crc32: number } | undefined {
+    const found = this.#lookup().get(normalizeQ3Path(path));
+    if (found?.item.kind !== 'entry') return undefined;
+    const { archive, entry } = found.item;
+    if (archive.failure(entry) !== undefined) return undefined;
+    return { size: entry.size, crc32: entry.crc32 };
+  }
+
+  /**
    * {@link read}, decoded as latin1: one character per byte, never lossy, as the engine's text
    * parsers see bytes.
    */
