@@ -4,6 +4,7 @@
  */
 import type { PlayerModel } from '../formats/catalogue.js';
 import type { ContentCache } from '../three/content.js';
+import { flippedRows } from '../three/textures.js';
 import type { Viewer } from './viewer.js';
 
 export type Status = 'loading' | 'ready' | 'error';
@@ -142,7 +143,9 @@ function markIncomplete(button: HTMLElement, reasons: string[]): void {
 async function addIcon(content: ContentCache, path: string, button: HTMLElement): Promise<void> {
   try {
     const { texture } = await content.image(path);
-    const { data, width, height } = texture.image as ImageData;
+    const { data: stored, width, height } = texture.image as ImageData;
+    // The texture keeps its rows bottom first, as WebGL reads them.
+    const data = flippedRows(stored, width, height);
     // A canvas, not an <img> of a data: URL, which a policy of img-src 'self' blocks.
     const icon = document.createElement('canvas');
     icon.width = width;
