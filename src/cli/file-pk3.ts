@@ -16,6 +16,12 @@ export interface FileBody {
   read(start: number, end: number): Promise<Uint8Array>;
 }
 
+/** The file at `path` as a {@link FileBody}: its size now, its bytes when read. */
+export async function fileBody(path: string): Promise<FileBody> {
+  const { size } = await stat(path);
+  return { size, read: (start, end) => readFileRange(path, start, end) };
+}
+
 /** Smaller packs are read whole: their directory is most of a read by ranges anyway. */
 const RANGED_MIN_SIZE = 1 << 20;
 /** The first tail read: the EOCD record with a maximal comment, and most central directories. */

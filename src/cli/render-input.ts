@@ -26,7 +26,8 @@ import {
   userMessage,
 } from './common.js';
 import { readPlayer } from './content-input.js';
-import { neededFiles, openStack, pickIn, type StackPick } from './content-stack.js';
+import { neededFiles, openStack, pickIn, type Stack, type StackPick } from './content-stack.js';
+import { fileBody } from './file-pk3.js';
 import type { Input, Served } from './render-page.js';
 import { servedArchive } from './served-archive.js';
 
@@ -218,6 +219,23 @@ export interface ReadAll {
   sources: readonly string[];
 }
 
+/** What {@link readAll} is asked for. */
+export interface ReadAllOptions {
+  skins: 'default' | 'all';
+  models: boolean;
+  prefix: string;
+  files?: boolean;
+}
+
+/**
+ * A content's pictures planned and checked, before anything is served: plain data, so that a
+ * worker thread can make it ({@link planAll}) while the main thread starts the browser.
+ */
+export interface PlannedAll extends Omit<ReadAll, 'input'> {
+  /** What the page is served: the lone pack as it is, or an archive of these files. */
+  serve: { pack: string } | { files: string[] };
+}
+
 /**
  * Every player of the pack or game folder `arg` (over `paks`) with its default skin (`skins`
  * 'all': each skin), and with `models` every other model too; each checked here, a failure kept
@@ -229,8 +247,65 @@ export async function readAll(
   arg: string,
   values: FlagValues,
   paks: readonly string[],
-  options: { skins: 'default' | 'all'; models: boolean; prefix: string; files?: boolean },
+  options: ReadAllOptions,
 ): Promise<ReadAll> {
+  const { plan, stack } = await planWith(arg, values, paks, options);
+  return served(plan, stack, options.prefix);
+}
+
+/**
+ * {@link readAll}'s plan alone: its checks, what each picture needs, and what to serve.
+ * @throws what readAll throws
+ */
+export async function planAll(
+  arg: string,
+  values: FlagValues,
+  paks: readonly string[],
+  options: ReadAllOptions,
+): Promise<PlannedAll> {
+  return (await planWith(arg, values, paks, options)).plan;
+}
+
+/**
+ * The ReadAll of a plan made elsewhere ({@link planAll}, on a worker thread): what it serves,
+ * the content mounted again here for an archive of its files (directories read, nothing else).
+ */
+export async function servePlan(
+  plan: PlannedAll,
+  arg: string,
+  values: FlagValues,
+  paks: readonly string[],
+  prefix: string,
+): Promise<ReadAll> {
+  if ('pack' in plan.serve) return served(plan, undefined, prefix);
+  const target = splitTarget(arg, isFileSync, isFolderSync);
+  const base = target.kind === 'member' ? target.archive : target.path;
+  const stack = await openStack([...paks, base], flagBudget(values));
+  return served(plan, stack, prefix);
+}
+
+/** A plan and what it serves, at `prefix`. */
+async function served(
+  plan: PlannedAll,
+  stack: Stack | undefined,
+  prefix: string,
+): Promise<ReadAll> {
+  const { serve, ...rest } = plan;
+  // As for one picture (readInput): a lone pk3 as it is, read by ranges and inflated by the
+  // page; else a stored archive of what the pictures need, each file read when the page asks.
+  const archive: Served =
+    'pack' in serve
+      ? (stack?.single ?? (await fileBody(serve.pack)))
+      : await servedArchive((stack as Stack).vfs, serve.files);
+  return { ...rest, input: new Map([[`${prefix}/archive.pk3`, async () => archive]]) };
+}
+
+async function planWith(
+  arg: string,
+  values: FlagValues,
+  paks: readonly string[],
+  options: ReadAllOptions,
+): Promise<{ plan: PlannedAll; stack: Stack }> {
   const target = splitTarget(arg, isFileSync, isFolderSync);
   if (target.kind === 'member') {
     throw new UsageError(`render: --all renders a whole .pk3 or game folder, not ${arg}`);
@@ -301,22 +376,21 @@ export async function readAll(
       options.models ? 'no MD3 models in it' : 'no players in it (--models renders its models)',
     );
   }
-  // As for one picture (readInput): a lone pk3 as it is, read by ranges and inflated by the
-  // page; else a stored archive of what the pictures need, each file read when the page asks.
-  let served: Served | undefined = stack.single;
-  if (served === undefined) {
+  let serve: PlannedAll['serve'];
+  if (stack.single !== undefined) serve = { pack: target.path };
+  else {
     const files = new Set<string>(weapon);
     for (const pick of good) for (const f of await neededFiles(stack, pick)) files.add(f);
-    served = await servedArchive(stack.vfs, [...files].sort());
+    serve = { files: [...files].sort() };
   }
-  const archive = served;
   const path = `${options.prefix}/archive.pk3`;
   const first = good.find((p) => 'player' in p);
-  return {
-    input: new Map([[path, async () => archive]]),
+  const plan: PlannedAll = {
     query: { model: path, ...(first && 'player' in first ? { player: first.player } : {}) },
     items,
     problems: stack.problems,
     sources: stack.sources,
+    serve,
   };
+  return { plan, stack };
 }

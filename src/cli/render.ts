@@ -29,7 +29,8 @@ import {
   userMessage,
 } from './common.js';
 import { contactSheet } from './contact-sheet.js';
-import { CLI_SETTINGS, readAll, readInput, SETTING_FLAGS } from './render-input.js';
+import { readAllAside } from './plan-aside.js';
+import { CLI_SETTINGS, readInput, SETTING_FLAGS } from './render-input.js';
 import { APP_DIR, loadPlaywright, PageSession, type SessionTimings } from './render-page.js';
 import { buildReport, formatReportSummary } from './report.js';
 import {
@@ -324,6 +325,27 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
   // picture's input is checked first, so that bad input never starts one).
   // Caught at once: a failure is said when the pictures need the browser, never unhandled.
   const start = () => startSession().catch((error: unknown) => messageOf(error));
+  const prefixOf = (i: number) => (positionals.length > 1 ? `/__input/${i}` : '/__input');
+  // --all: each content's checks begin on a worker thread first, so that they run while this
+  // thread loads Playwright (synchronously) and the browser starts.
+  const planned = all
+    ? positionals.map((arg, i) => {
+        const read = readAllAside({
+          arg,
+          values: flags,
+          paks,
+          options: {
+            skins: skins === 'all' ? 'all' : 'default',
+            models: models === true,
+            prefix: prefixOf(i),
+            files: report !== undefined,
+          },
+        });
+        // Said when its turn comes (renderItems), never unhandled before.
+        read.catch(() => {});
+        return read;
+      })
+    : [];
   let opened: Promise<PageSession | string> | undefined = batch ? start() : undefined;
   try {
     return await renderItems();
@@ -384,15 +406,10 @@ export async function render(args: string[], io: CLIIO): Promise<number> {
       return q;
     };
     for (const [i, arg] of positionals.entries()) {
-      const prefix = positionals.length > 1 ? `/__input/${i}` : '/__input';
+      const prefix = prefixOf(i);
       try {
         if (all) {
-          const content = await readAll(arg, flags, paks, {
-            skins: skins === 'all' ? 'all' : 'default',
-            models: models === true,
-            prefix,
-            files: report !== undefined,
-          });
+          const content = await planned[i];
           for (const problem of content.problems) io.stderr(`${PROGRAM}: ${printable(problem)}\n`);
           groups.push({
             files: content.input,

@@ -271,6 +271,64 @@ describe('readAll: the pictures of a content, planned before the browser', () =>
   });
 });
 
+describe('readAllAside: the plan made on a worker thread (the built command)', () => {
+  /** The built module: the worker is dist/cli/plan-worker.js (npm run build first). */
+  const aside = async () =>
+    (await import(new URL('../../dist/cli/plan-aside.js', import.meta.url).href)) as {
+      readAllAside: typeof import('../../src/cli/plan-aside.js').readAllAside;
+    };
+
+  it('plans what readAll plans here, and serves the same bytes, a lone pack and a game folder', async () => {
+    const { readAllAside } = await aside();
+    const game = join(dir, 'aside-game');
+    mkdirSync(game, { recursive: true });
+    symlinkSync(OPENARENA_PK3, join(game, 'pak2-players.pk3'));
+    for (const arg of [OPENARENA_PK3, game]) {
+      const options = { skins: 'default' as const, models: false, prefix: '/__input', files: true };
+      const here = await readAll(arg, {}, [], options);
+      const there = await readAllAside({ arg, values: {}, paks: [], options });
+      const { input: a, ...planHere } = here;
+      const { input: b, ...planThere } = there;
+      expect(planThere).toEqual(planHere);
+      expect(planThere.items.map((i) => i.name)).toEqual([...OPENARENA_PLAYERS]);
+      const path = '/__input/archive.pk3';
+      const [bodyA, bodyB] = await Promise.all([a.get(path)?.(), b.get(path)?.()]);
+      const size = (body: unknown) => (body as { size: number }).size;
+      const read = (body: unknown, s: number, e: number) =>
+        (body as { read(s: number, e: number): Promise<Uint8Array> }).read(s, e);
+      expect(size(bodyB)).toBe(size(bodyA));
+      // The directory at its end, and the first entries.
+      const end = size(bodyA);
+      for (const [s, e] of [
+        [0, 200_000],
+        [end - 100_000, end],
+      ]) {
+        const same = Buffer.from(await read(bodyA, s, e)).equals(
+          Buffer.from(await read(bodyB, s, e)),
+        );
+        expect(same, `${arg}: bytes ${s}-${e}`).toBe(true);
+      }
+    }
+  }, 120_000);
+
+  it("says the worker's failures as readAll does: a usage error, a pack that does not open", async () => {
+    const { readAllAside } = await aside();
+    const options = { skins: 'default' as const, models: false, prefix: '/__input' };
+    const member = `${OPENARENA_PK3}:models/players/sergei`;
+    const usage = await readAllAside({ arg: member, values: {}, paks: [], options }).catch(
+      (e: unknown) => e,
+    );
+    expect(usage).toBeInstanceOf(Error);
+    expect((usage as Error).constructor.name).toBe('UsageError');
+    expect((usage as Error).message).toMatch(/--all renders a whole \.pk3 or game folder, not /);
+    const junk = join(dir, 'junk.pk3');
+    writeFileSync(junk, 'not a zip');
+    await expect(readAllAside({ arg: junk, values: {}, paks: [], options })).rejects.toThrow(
+      /not a zip archive/,
+    );
+  });
+});
+
 describe('render: output paths', () => {
   /** A Chromium that only leaves a mark: any of these cases starting it fails. */
   let fake: string;

@@ -84,7 +84,19 @@ describe('the package installed into an empty project', () => {
     const png = readFileSync(out);
     expect(png.subarray(1, 4).toString()).toBe('PNG');
     expect(png.length).toBeGreaterThan(5000);
-  }, 240_000);
+    // Every player of the pack, checked on the package's own worker thread: one per player.
+    const all = join(dir, 'all');
+    mkdirSync(all);
+    const batch = await run(
+      bin,
+      ['render', OPENARENA_PK3, '--all', '--out-dir', all, '--width', '96', '--height', '96'],
+      app,
+    );
+    expect(batch.stderr).toBe('');
+    expect(batch.code).toBe(0);
+    expect(batch.stdout.trim().split('\n')).toHaveLength(12);
+    expect(existsSync(join(all, 'sergei.png'))).toBe(true);
+  }, 300_000);
 
   it('gives a browser project the browser API and a Node project the format library', async () => {
     // three.js's types as the project would have them (linked: TypeScript follows the link to
