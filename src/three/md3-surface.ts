@@ -417,21 +417,28 @@ function representativeAttribute(weld: Weld): BufferAttribute {
 
 /**
  * The largest distance from the origin of any vertex in any frame. From the records: the int16
- * hypot times 1/64 (a power of two, so exactly the floats' hypot).
+ * length times 1/64 (a power of two, so exactly the floats' length). The largest squared length
+ * is found first and one square root taken: Math.hypot for each vertex took 4 ms a player here
+ * (every frame of three parts); an int16 square sum is exact in a double.
  */
 function frameRadius(surface: MD3Surface, records: Int16Array | undefined): number {
-  let radius = 0;
+  let most = 0;
   if (records === undefined) {
     const p = surface.positions;
     for (let i = 0; i < p.length; i += 3) {
-      radius = Math.max(radius, Math.hypot(p[i], p[i + 1], p[i + 2]));
+      const r = p[i] * p[i] + p[i + 1] * p[i + 1] + p[i + 2] * p[i + 2];
+      if (r > most) most = r;
     }
-    return radius;
+    return Math.sqrt(most);
   }
   for (let i = 0; i < records.length; i += 4) {
-    radius = Math.max(radius, Math.hypot(records[i], records[i + 1], records[i + 2]));
+    const x = records[i];
+    const y = records[i + 1];
+    const z = records[i + 2];
+    const r = x * x + y * y + z * z;
+    if (r > most) most = r;
   }
-  return radius * MD3_XYZ_SCALE;
+  return Math.sqrt(most) * MD3_XYZ_SCALE;
 }
 
 /**
