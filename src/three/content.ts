@@ -167,11 +167,10 @@ export class ContentCache {
       throw error;
     }
     const { data, width, height } = decoded;
-    entry.loaded = {
-      texture: imageTexture(decoded, { name: path }),
-      color: averageColor(data, width, height),
-      opaqueColor: averageColor(data, width, height, { ignoreAlpha: true }),
-    };
+    // Averaged before the texture takes the pixels (and turns their rows over).
+    const color = averageColor(data, width, height);
+    const opaqueColor = averageColor(data, width, height, { ignoreAlpha: true });
+    entry.loaded = { texture: imageTexture(decoded, { name: path }), color, opaqueColor };
     return entry.loaded;
   }
 

@@ -108,17 +108,32 @@ export function flippedRows(
   return out;
 }
 
+/** {@link flippedRows} in place: `data`'s own rows turned over, no second array. */
+export function flipRowsInPlace(data: Uint8Array, width: number, height: number): Uint8Array {
+  const row = width * 4;
+  const spare = new Uint8Array(row);
+  for (let top = 0, bottom = height - 1; top < bottom; top++, bottom--) {
+    const a = top * row;
+    const b = bottom * row;
+    spare.set(data.subarray(a, a + row));
+    data.copyWithin(a, b, b + row);
+    data.set(spare, b);
+  }
+  return data;
+}
+
 /**
  * A decoded image as a colour texture: sRGB, mipmapped, repeating (the engine's default for
- * `map`). Its rows are stored bottom first (`image.data` is top to bottom, and is not changed),
- * as WebGL reads them: with uv = (s, 1 - t) (stToUV), t = 0 then samples the image's top row,
- * as in the game. Flipped by a row copy here, not by UNPACK_FLIP_Y_WEBGL at upload, which
- * Chrome does on the page's thread for 4-9 ms a 512 x 512 image (against 0.3 ms here).
+ * `map`). The texture takes `image.data` and turns its rows over in place (top to bottom as
+ * decoded, bottom first after), as WebGL reads them: with uv = (s, 1 - t) (stToUV), t = 0 then
+ * samples the image's top row, as in the game. Flipped here, not by UNPACK_FLIP_Y_WEBGL at
+ * upload, which Chrome does on the page's thread for 4-9 ms a 512 x 512 image (0.05-0.4 ms
+ * here; a flipped copy costs 1-3 ms of fresh memory).
  */
 export function imageTexture(image: DecodedImage, options: ImageTextureOptions = {}): DataTexture {
   const wrap = options.clamp ? ClampToEdgeWrapping : RepeatWrapping;
   const texture = new DataTexture(
-    flippedRows(image.data, image.width, image.height),
+    flipRowsInPlace(image.data, image.width, image.height),
     image.width,
     image.height,
     RGBAFormat,
