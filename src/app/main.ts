@@ -29,11 +29,13 @@ import type {
 import { fetchBytes, loadFromURL } from '../view/remote.js';
 import { budgetOf, type Settings } from '../view/settings.js';
 import { loadStrokes, strokeTexture } from '../view/strokes.js';
+import { base64 } from './base64.js';
 import { onReadProgress } from './drop.js';
 import { listenForFiles, listenForKeys, listenForLightDrag } from './input.js';
 import { type Choice, Overlay } from './overlay.js';
 import { createPanel } from './panel.js';
 import { initialSettings, remember as rememberSettings } from './persist.js';
+import type { PngAnswer, PngJob } from './png-worker.js';
 import { type Source, Viewer } from './viewer.js';
 import { drawnCoverage, pixelCoverage, sheet, showView, timing } from './views.js';
 
@@ -441,23 +443,49 @@ async function picture(request: PictureRequest): Promise<PickShown> {
   return shown;
 }
 
-/** Drawn pixels as a PNG, base64: encoded by the browser's own encoder (a canvas's toBlob). */
-async function pngOf(drawn: DrawnPixels): Promise<string> {
-  const canvas = new OffscreenCanvas(drawn.width, drawn.height);
-  const context = canvas.getContext('2d');
-  if (!context) throw new Error('the page has no 2D canvas to encode the picture with');
-  context.putImageData(new ImageData(topDown(drawn), drawn.width, drawn.height), 0, 0);
-  const blob = await canvas.convertToBlob({ type: 'image/png' });
-  return base64(new Uint8Array(await blob.arrayBuffer()));
+/** The PNG encoder's worker (png-worker.ts), started with the first picture asked for as PNG. */
+let encoder: Worker | undefined;
+/** Pictures sent to it, by id, waiting for its answer. */
+const encoding = new Map<number, { resolve(png: string): void; reject(error: Error): void }>();
+let lastJob = 0;
+
+/**
+ * Drawn pixels as a PNG, base64: encoded by the browser's own encoder (OffscreenCanvas
+ * convertToBlob, the bytes a canvas's toBlob gives) on a worker thread, while this one builds
+ * the next pick.
+ */
+function pngOf(drawn: DrawnPixels): Promise<string> {
+  const worker = startEncoder();
+  const id = ++lastJob;
+  const pixels = topDown(drawn);
+  const job: PngJob = { id, pixels, width: drawn.width, height: drawn.height };
+  const done = new Promise<string>((resolve, reject) => encoding.set(id, { resolve, reject }));
+  worker.postMessage(job, [pixels.buffer]);
+  return done;
 }
 
-/** Bytes as base64, in slices (a spread of them all would pass the engine's argument limit). */
-function base64(bytes: Uint8Array): string {
-  let text = '';
-  for (let i = 0; i < bytes.length; i += 0x8000) {
-    text += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+/** The PNG encoder's worker, started now if it is not running. */
+function startEncoder(): Worker {
+  if (!encoder) {
+    const worker = new Worker(new URL('./png-worker.ts', import.meta.url), { type: 'module' });
+    worker.addEventListener('message', (event: MessageEvent<PngAnswer>) => {
+      const answer = event.data;
+      const job = encoding.get(answer.id);
+      encoding.delete(answer.id);
+      if ('png' in answer) job?.resolve(answer.png);
+      else job?.reject(new Error(`the picture could not be encoded: ${answer.error}`));
+    });
+    worker.addEventListener('error', (event) => {
+      // A worker that does not start (a policy that refuses it): every picture waiting fails.
+      for (const job of encoding.values()) {
+        job.reject(new Error(`the PNG encoder did not start: ${event.message || 'refused'}`));
+      }
+      encoding.clear();
+      encoder = undefined;
+    });
+    encoder = worker;
   }
-  return btoa(text);
+  return encoder;
 }
 
 /** The view's rectangle on the page, CSS pixels. */
@@ -490,4 +518,6 @@ window.md3toon = {
   },
 };
 window.addEventListener('resize', () => viewer.render());
+// A still picture's page (the CLI's) encodes PNGs: the encoder starts while the content loads.
+if (params.render) startEncoder();
 void start();

@@ -14,15 +14,8 @@ import type {
   ViewRequest,
 } from '../view/page-hooks.js';
 import type { Settings } from '../view/settings.js';
+import { base64 } from './base64.js';
 import type { Viewer } from './viewer.js';
-
-function base64(bytes: Uint8Array | Uint8ClampedArray): string {
-  let text = '';
-  for (let i = 0; i < bytes.length; i += 0x8000) {
-    text += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-  }
-  return btoa(text);
-}
 
 /** The share of the cells' pixels unlike the first pixel (the background). */
 function coverage(
