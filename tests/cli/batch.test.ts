@@ -45,22 +45,28 @@ function tonesShown(png: PNG, tones: Iterable<RGB>, min = 4): number {
   return shown;
 }
 
+/** `md3-toon render TARGET --all --out-dir OUT` at 128 x 128, with `extra` flags. */
+function renderAll(target: string, out: string, ...extra: string[]) {
+  return runBin([
+    'render',
+    target,
+    '--all',
+    '--out-dir',
+    out,
+    '--width',
+    '128',
+    '--height',
+    '128',
+    ...extra,
+  ]);
+}
+
 describe('render --all', () => {
   it('renders the 12 players of the pack in one call, each in its own colours', async () => {
     const out = join(dir, 'players');
     rmSync(out, { recursive: true, force: true });
     mkdirSync(out);
-    const r = await runBin([
-      'render',
-      OPENARENA_PK3,
-      '--all',
-      '--out-dir',
-      out,
-      '--width',
-      '128',
-      '--height',
-      '128',
-    ]);
+    const r = await renderAll(OPENARENA_PK3, out);
     expect(r.code, r.stderr).toBe(0);
     expect(r.stdout.trim().split('\n')).toEqual(
       OPENARENA_PLAYERS.map((p) => `wrote ${join(out, `${p}.png`)} (128x128)`),
@@ -133,23 +139,11 @@ describe('render --all', () => {
     symlinkSync(OPENARENA_PK3, join(game, 'pak2-players.pk3'));
     const out = join(dir, 'budgeted');
     mkdirSync(out);
-    const r = await runBin([
-      'render',
+    const r = await renderAll(
       game,
-      '--all',
-      '--out-dir',
       out,
-      '--width',
-      '128',
-      '--height',
-      '128',
-      '--max-inflated',
-      '24',
-      '--max-download',
-      '24',
-      '--max-texture-pixels',
-      '2',
-    ]);
+      ...['--max-inflated', '24', '--max-download', '24', '--max-texture-pixels', '2'],
+    );
     expect(r.code, r.stderr).toBe(0);
     expect(r.stderr).not.toMatch(/budget/);
     // The pictures the pack alone gave under the default budgets, pixel for pixel.
@@ -182,19 +176,7 @@ describe('render --all', () => {
     writeFileSync(pack, zipSync(files, { level: 0 }));
     const out = join(dir, 'mixed');
     mkdirSync(out);
-    const r = await runBin([
-      'render',
-      pack,
-      '--all',
-      '--out-dir',
-      out,
-      '--width',
-      '128',
-      '--height',
-      '128',
-      '--report',
-      join(out, 'report.json'),
-    ]);
+    const r = await renderAll(pack, out, '--report', join(out, 'report.json'));
     expect(r.code, r.stderr).toBe(1);
     // The failure is one line; the rest of stderr is the report's summary.
     const lines = r.stderr.trim().split('\n');
