@@ -18,7 +18,11 @@ export interface FileBody {
 
 /** The file at `path` as a {@link FileBody}: its size now, its bytes when read. */
 export async function fileBody(path: string): Promise<FileBody> {
-  const { size } = await stat(path);
+  return bodyOf(path, (await stat(path)).size);
+}
+
+/** The file at `path`, of `size` bytes, read by ranges. */
+function bodyOf(path: string, size: number): FileBody {
   return { size, read: (start, end) => readFileRange(path, start, end) };
 }
 
@@ -79,6 +83,7 @@ export async function mountFilePK3(vfs: VirtualFS, path: string, label = path): 
   }
   // No lifetime total: the VFS's budget bounds what each load inflates.
   const archive = PK3Archive.openTail(tail, size, { maxTotalInflated: Number.POSITIVE_INFINITY });
-  vfs.addPartialPK3(archive, (s, e) => readFileRange(path, s, e), label);
-  return { size, read: (s, e) => readFileRange(path, s, e) };
+  const body = bodyOf(path, size);
+  vfs.addPartialPK3(archive, (s, e) => body.read(s, e), label);
+  return body;
 }

@@ -177,8 +177,8 @@ export async function readInput(
   }
   // A lone pk3 with a player is served as it is (the page reads what it shows by ranges and
   // inflates it natively); else a stored archive of the files it needs, each read when the page
-  // asks for it (servedArchive): a model is then the first model the page picks (the page's model= takes no path inside a .pk3 to a .md3); a
-  // player is named.
+  // asks for it (servedArchive): a model is then the first model the page picks (the page's
+  // model= takes no path inside a .pk3 to a .md3); a player is named.
   const bytes =
     stack.single !== undefined && 'player' in pick
       ? stack.single
@@ -321,6 +321,19 @@ async function planWith(
     found.players.length > 0 ? await weaponFiles(stack, values, budget.largeModels) : [];
   const items: PlannedItem[] = [];
   const good: StackPick[] = [];
+  /** The files each good pick needs, found once (neededFiles). */
+  const needed = new Map<StackPick, string[]>();
+  /**
+   * A pick checked good: its files found when the report or the archive served needs them
+   * (a lone pk3 is served as it is); returns them for the report.
+   */
+  const keep = async (pick: StackPick): Promise<string[] | undefined> => {
+    if (options.files || stack.single === undefined) {
+      needed.set(pick, await neededFiles(stack, pick));
+    }
+    good.push(pick);
+    return options.files ? needed.get(pick) : undefined;
+  };
   const players = stack.folderPlayer
     ? found.players.filter((p) => p.name === stack.folderPlayer)
     : found.players;
@@ -335,8 +348,7 @@ async function planWith(
     let files: string[] | undefined;
     try {
       await readPlayer(stack, player.name, undefined);
-      good.push({ player: player.name });
-      if (options.files) files = await neededFiles(stack, { player: player.name });
+      files = await keep({ player: player.name });
     } catch (error) {
       failed = userMessage(error) ?? messageOf(error);
     }
@@ -363,8 +375,8 @@ async function planWith(
           file: model.path,
           largeModels: budget.largeModels,
         });
-        good.push({ model: model.path });
-        if (options.files) item.files = await neededFiles(stack, { model: model.path });
+        const files = await keep({ model: model.path });
+        if (files) item.files = files;
       } catch (error) {
         item.failed = userMessage(error) ?? messageOf(error);
       }
@@ -380,7 +392,7 @@ async function planWith(
   if (stack.single !== undefined) serve = { pack: target.path };
   else {
     const files = new Set<string>(weapon);
-    for (const pick of good) for (const f of await neededFiles(stack, pick)) files.add(f);
+    for (const pick of good) for (const f of needed.get(pick) ?? []) files.add(f);
     serve = { files: [...files].sort() };
   }
   const path = `${options.prefix}/archive.pk3`;

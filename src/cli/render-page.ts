@@ -103,8 +103,7 @@ export function serve(input: Input): Promise<{ server: Server; origin: string }>
         }
         // Ranges: the page reads a pack's directory and the files a picture needs, not all
         // of it (the players pack is 77 MB; one player's pictures read 2-6 MB of it).
-        const bytes = body instanceof Uint8Array ? body : undefined;
-        const size = bytes?.length ?? (body as FileBody).size;
+        const size = body instanceof Uint8Array ? body.length : body.size;
         const range = byteRange(request.headers.range, size);
         const headers = { 'content-type': TYPES['.md3'], 'accept-ranges': 'bytes' };
         if (range === 'unsatisfiable') {
@@ -113,7 +112,8 @@ export function serve(input: Input): Promise<{ server: Server; origin: string }>
           return;
         }
         const [start, end] = range ?? [0, size];
-        const part = bytes?.subarray(start, end) ?? (await (body as FileBody).read(start, end));
+        const part =
+          body instanceof Uint8Array ? body.subarray(start, end) : await body.read(start, end);
         response.writeHead(
           range === undefined ? 200 : 206,
           range === undefined
