@@ -3,6 +3,7 @@
  * each load's inflating is bounded on its own and textures nothing shows are let go of, so a
  * budget that holds one player's files holds any number of them in turn.
  */
+import type { Texture } from 'three';
 import { describe, expect, it } from 'vitest';
 import { ContentBudget } from '../../src/formats/budget.js';
 import { VirtualFS } from '../../src/formats/vfs.js';
@@ -62,23 +63,29 @@ describe('every player of the pack in turn, under a budget that holds one', () =
     const content = open(limits);
     const shown = await loadPlayer(content, 'kyonshi');
     const before = textured(shown);
+    // Every texture the shown player draws with, and which of them get freed.
+    const freed = new Set<string>();
+    const maps = new Set<Texture>();
+    for (const part of ['lower', 'upper', 'head'] as const) {
+      for (const object of shown.parts[part].models) {
+        for (const s of object.surfaces) if (s.look?.map) maps.add(s.look.map);
+      }
+    }
+    for (const map of maps) map.addEventListener('dispose', () => freed.add(map.name));
+    expect(maps.size).toBeGreaterThan(0);
     const next = await loadPlayer(content, 'smarine');
     const refused = next.diagnostics.filter((d) => d.message.includes('max-texture-pixels'));
     expect(refused.length).toBeGreaterThan(0);
-    // The shown one keeps every texture, uploaded or not.
+    // The shown one keeps every texture: none freed to make room.
     expect(textured(shown)).toBe(before);
-    for (const part of ['lower', 'upper', 'head'] as const) {
-      for (const object of shown.parts[part].models) {
-        for (const s of object.surfaces) {
-          if (s.look?.map) expect(s.look.map.image).toBeDefined();
-        }
-      }
-    }
+    expect([...freed]).toEqual([]);
     next.dispose();
     shown.dispose();
-    // Both let go of: a third loads whole.
+    // Both let go of: a third loads whole, kyonshi's textures freed to make room for it.
     const third = await loadPlayer(content, 'smarine');
     expect(third.diagnostics.filter((d) => d.message.includes('max-texture-pixels'))).toEqual([]);
+    expect(freed.size).toBeGreaterThan(0);
+    expect(content.vfs.budget.used.texturePixels).toBeLessThanOrEqual(limits.texturePixels);
     third.dispose();
   });
 
