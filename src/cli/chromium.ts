@@ -4,6 +4,30 @@
  */
 export const CHROMIUM_PATH = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
 
+/**
+ * The features Playwright's launch disables (its `--disable-features`, playwright-core 1.66),
+ * kept in the one list Chromium reads: a test compares it with what Playwright passes.
+ */
+export const PLAYWRIGHT_DISABLED_FEATURES: readonly string[] = Object.freeze([
+  'AvoidUnnecessaryBeforeUnloadCheckSync',
+  'DestroyProfileOnBrowserClose',
+  'HttpsUpgrades',
+  'HttpsFirstBalancedModeAutoEnable',
+  'LensOverlay',
+  'MediaRouter',
+  'PaintHolding',
+  'SuppressFullscreenFromUnfocusedView',
+  'ThirdPartyStoragePartitioning',
+  'AvoidCorsURLLoaderRestartOnRedirect',
+  'TcpPortRandomizationWin',
+  'OptimizationHints',
+  'NetworkTimeServiceQuerying',
+  'AimEnabled',
+  'PreconnectToSearch',
+  'msForceBrowserSignIn',
+  'msEdgeUpdateLaunchServicesPreferredVersion',
+]);
+
 export const CHROMIUM_ARGS: readonly string[] = Object.freeze([
   '--use-angle=swiftshader',
   '--enable-unsafe-swiftshader',
@@ -15,4 +39,8 @@ export const CHROMIUM_ARGS: readonly string[] = Object.freeze([
   '--disable-background-networking',
   '--disable-component-update',
   '--no-first-run',
+  // One --disable-features is read (the last): Playwright's own list, with Chromium's address-bar
+  // popup added. Since Chromium 151 the popup's page is built at every browser start, headless too:
+  // a second renderer that took 2-3 s of CPU while the first picture was drawn (0.6 s of a call).
+  `--disable-features=${[...PLAYWRIGHT_DISABLED_FEATURES, 'WebUIOmniboxPopup', 'WebUIOmniboxAimPopup'].join(',')}`,
 ]);
