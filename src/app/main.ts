@@ -420,16 +420,20 @@ function pickSource(pick: Omit<PickRequest, 'png' | 'next'>): Extract<Source, { 
 /**
  * Stops the page's frames and draws what is shown once, as a still picture: its diagnostics'
  * codes and messages, how much of the picture it covers, where the view is, and the PNG when
- * asked. While the GPU draws it, `request.next` (another pick of the content) is built, for the
- * showPick of it that follows.
+ * asked. While the GPU draws it, `request.next` (the picks of the content asked for next) are
+ * built, for the showPicks of them that follow.
  */
 async function picture(request: PictureRequest): Promise<PickShown> {
   viewer.renderer.setAnimationLoop(null);
   viewer.render();
   // Asked for in the task that drew: the drawing buffer is cleared once the page is composited.
   const drawn = readDrawnPixels(viewer.renderer);
-  const { next } = request;
-  if (next) viewer.prepare(pickSource(next), { skin: next.skin ?? 'default' });
+  viewer.prepare(
+    ...(request.next ?? []).map((pick) => ({
+      source: pickSource(pick),
+      settings: { skin: pick.skin ?? 'default' },
+    })),
+  );
   const pixels = await drawn;
   const shown: PickShown = {
     diagnostics: (viewer.shown?.diagnostics ?? []).map((d) => ({

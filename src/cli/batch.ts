@@ -171,9 +171,13 @@ export async function runBatch(
       let covered: number | undefined;
       // The page's own PNG of an opaque canvas: the screenshot's pixels, without its round trip.
       const png = !svg && !options.transparent;
-      // Built by the page while the GPU draws this item: the next item of the content.
-      const following = group.items.slice(index + 1).find((i) => i.failed === undefined);
-      const next = following?.pick && { ...following.pick, ...frameOf(following) };
+      // Built by the page while the GPU draws this item and this side takes it: the next two
+      // items of the content, so that the page is always building one.
+      const next = group.items
+        .slice(index + 1)
+        .filter((i) => i.failed === undefined)
+        .slice(0, 2)
+        .flatMap((i) => (i.pick ? [{ ...i.pick, ...frameOf(i) }] : []));
       /** Takes what the page drew: its diagnostics and coverage; its PNG, or where to shoot it. */
       const took = (shown: PickShown): Buffer | PickShown['view'] => {
         diagnostics = shown.diagnostics;
@@ -190,8 +194,8 @@ export async function runBatch(
           pick === undefined ||
           ('player' in pick && pick.player === group.shows && pick.skin === 'default');
         const asked: PictureRequest = shownAlready
-          ? { png, ...(next ? { next } : {}) }
-          : { next: { ...pick, ...frameOf(item) } };
+          ? { png, next }
+          : { next: [{ ...pick, ...frameOf(item) }, ...next.slice(0, 1)] };
         // The page's still picture once it is ready (an SVG is the page's export of its view).
         const still = svg
           ? undefined
@@ -224,7 +228,7 @@ export async function runBatch(
           ...pick,
           ...frameOf(item),
           ...(png ? { png: true } : {}),
-          ...(next ? { next } : {}),
+          next,
         };
         const show = async (): Promise<string | PickShown['view'] | Buffer> => {
           try {

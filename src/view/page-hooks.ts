@@ -73,8 +73,11 @@ export interface PictureRequest {
    * browser while the caller waits for nothing else (a screenshot is another round trip).
    */
   png?: boolean;
-  /** The pick asked for next: built while the GPU draws this one. */
-  next?: Omit<PickRequest, 'png' | 'next'>;
+  /**
+   * The picks asked for next, in order (a batch gives two): built one after another while the
+   * GPU draws this one and the caller takes it, so that the page is always building one.
+   */
+  next?: readonly Omit<PickRequest, 'png' | 'next'>[];
 }
 
 /** What `showPick` drew: its diagnostics, and the share of the picture unlike its background. */

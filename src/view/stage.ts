@@ -280,51 +280,73 @@ export class Stage {
     return true;
   }
 
-  /** The build {@link prepare} started, for the {@link show} that asks for the same. */
-  #prepared:
-    | { content: ContentCache; pick: string; key: string; build: Promise<Shown> }
-    | undefined;
+  /** The builds {@link prepare} started, in the order asked, for the shows that ask for them. */
+  #prepared: Prepared[] = [];
 
   /**
-   * Starts building another player or model of `source`'s content, with the settings and
-   * `settings` over them, without showing it: the next {@link show} of that pick with those
-   * settings takes the build instead of starting one. A batch of pictures builds each one while
-   * the GPU draws the one before. A build not taken is freed by the next prepare, by a show of
-   * something else, or by {@link dispose}; one that fails is built again by its show, which
-   * says why.
+   * Starts building other players or models of a content, without showing them: each of
+   * `picks` is a source with settings over the stage's, and the next {@link show} of one of them
+   * with those settings takes its build instead of starting one. The builds run one after
+   * another in the order given (the first is the one needed first); one already prepared for the
+   * same pick and settings is kept, and the others not asked for again are freed. A batch of
+   * pictures asks for the next two while the GPU draws one, so that there is always one being
+   * built. A build not taken is freed by a later prepare, by a show of none of them, or by
+   * {@link dispose}; one that fails is built again by its show, which says why.
    */
-  prepare(source: Extract<Source, { kind: 'content' }>, settings: Partial<Settings> = {}): void {
-    this.#dropPrepared();
-    const pick = pickOf(source);
-    if (pick === undefined) return;
-    const p = { ...this.settings(source), ...settings };
-    const key = buildKey(p, this.objectOptions(p));
-    const build = this.#build(source, p);
-    build.catch(() => {});
-    this.#prepared = { content: source.content, pick, key, build };
+  prepare(
+    ...picks: { source: Extract<Source, { kind: 'content' }>; settings?: Partial<Settings> }[]
+  ): void {
+    const wanted: Prepared[] = [];
+    const kept = new Set<Prepared>();
+    for (const { source, settings = {} } of picks) {
+      const pick = pickOf(source);
+      if (pick === undefined) continue;
+      const p = { ...this.settings(source), ...settings };
+      const key = buildKey(p, this.objectOptions(p));
+      const same = this.#prepared.find(
+        (b) => b.content === source.content && b.pick === pick && b.key === key && !kept.has(b),
+      );
+      if (same) {
+        kept.add(same);
+        wanted.push(same);
+        continue;
+      }
+      // After the builds before it: the one shown first is not slowed by the ones after it.
+      const before = wanted.at(-1)?.build ?? this.#prepared.at(-1)?.build;
+      const build = (before ?? Promise.resolve())
+        .catch(() => undefined)
+        .then(() => this.#build(source, p));
+      build.catch(() => {});
+      wanted.push({ content: source.content, pick, key, build });
+    }
+    for (const b of this.#prepared) if (!kept.has(b)) dropBuild(b);
+    this.#prepared = wanted;
   }
 
-  /** The prepared build of what `source` picks with the settings now, or undefined (dropped). */
+  /**
+   * The prepared build of what `source` picks with the settings now, or undefined: then every
+   * prepared build is freed (a show of something else).
+   */
   async #takePrepared(source: Source): Promise<Shown | undefined> {
-    const prepared = this.#prepared;
-    if (!prepared) return undefined;
     const p = this.settings(source);
-    if (
-      source.kind !== 'content' ||
-      source.content !== prepared.content ||
-      pickOf(source) !== prepared.pick ||
-      buildKey(p, this.objectOptions(p)) !== prepared.key
-    ) {
+    const key = buildKey(p, this.objectOptions(p));
+    const at =
+      source.kind === 'content'
+        ? this.#prepared.findIndex(
+            (b) => b.content === source.content && b.pick === pickOf(source) && b.key === key,
+          )
+        : -1;
+    if (at < 0) {
       this.#dropPrepared();
       return undefined;
     }
-    this.#prepared = undefined;
-    return prepared.build.catch(() => undefined);
+    const [taken] = this.#prepared.splice(at, 1);
+    return taken.build.catch(() => undefined);
   }
 
   #dropPrepared(): void {
-    void this.#prepared?.build.then(disposeShown, () => {});
-    this.#prepared = undefined;
+    for (const b of this.#prepared) dropBuild(b);
+    this.#prepared = [];
   }
 
   /** Builds replaced but not yet freed (see {@link afterDraw}). */
@@ -644,4 +666,17 @@ function disposeShown(shown: Shown): void {
   for (const o of shown.objects) o.dispose();
   shown.player?.dispose();
   if (shown.weapon) disposeWeapon(shown.weapon);
+}
+
+/** A build {@link Stage.prepare} started: of which pick of which content, with which build key. */
+interface Prepared {
+  content: ContentCache;
+  pick: string;
+  key: string;
+  build: Promise<Shown>;
+}
+
+/** Frees a prepared build once it is done (one that failed holds nothing). */
+function dropBuild(prepared: Prepared): void {
+  void prepared.build.then(disposeShown, () => {});
 }

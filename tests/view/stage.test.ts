@@ -87,7 +87,7 @@ describe('Stage.prepare', () => {
     const once = reads.length;
     expect(once).toBeGreaterThan(0);
     reads.length = 0;
-    stage.prepare(source);
+    stage.prepare({ source });
     await stage.show(source, false);
     expect(reads.length).toBe(once);
     expect(stage.shown?.player?.name).toBe('walker');
@@ -98,12 +98,15 @@ describe('Stage.prepare', () => {
     const { content } = await walker();
     const stage = new Stage(defaultSettings());
     const model = 'models/weapons2/zap/zap.md3';
-    stage.prepare({ kind: 'content', content, label: 'x', player: 'walker' });
+    stage.prepare({ source: { kind: 'content', content, label: 'x', player: 'walker' } });
     await stage.show({ kind: 'content', content, label: 'x', model }, false);
     expect(stage.shown?.label).toBe(model);
     expect(stage.shown?.player).toBeUndefined();
     // Prepared with another outline than the show asks for: built again with the show's.
-    stage.prepare({ kind: 'content', content, label: 'x', player: 'walker' }, { outline: 'none' });
+    stage.prepare({
+      source: { kind: 'content', content, label: 'x', player: 'walker' },
+      settings: { outline: 'none' },
+    });
     await stage.show({ kind: 'content', content, label: 'x', player: 'walker' }, false);
     let outlines = 0;
     stage.shown?.root.traverse((o) => {
@@ -119,8 +122,74 @@ describe('Stage.prepare', () => {
     const source = { kind: 'content' as const, content, label: 'x', player: 'nobody' };
     const alone = await new Stage(defaultSettings()).show(source, false).catch((e: Error) => e);
     expect(alone).toBeInstanceOf(Error);
-    stage.prepare(source);
+    stage.prepare({ source });
     await expect(stage.show(source, false)).rejects.toThrow((alone as Error).message);
+    stage.dispose();
+  });
+
+  const MODEL = 'models/weapons2/zap/zap.md3';
+  /** Lets the builds started run to their end (the content is in memory: a few ms). */
+  const settle = () => new Promise((resolve) => setTimeout(resolve, 50));
+
+  /** What a show of each pick reads, from content of its own. */
+  async function readsAlone(): Promise<{ player: number; model: number }> {
+    const counts: number[] = [];
+    for (const pick of [{ player: 'walker' }, { model: MODEL }]) {
+      const { content, reads } = await walker();
+      const stage = new Stage(defaultSettings());
+      await stage.show({ kind: 'content', content, label: 'x', ...pick }, false);
+      counts.push(reads.length);
+      stage.dispose();
+    }
+    return { player: counts[0], model: counts[1] };
+  }
+
+  it('builds several picks, in order, each taken by its show: every file read once', async () => {
+    const alone = await readsAlone();
+    const { content, reads } = await walker();
+    const stage = new Stage(defaultSettings());
+    const player = { kind: 'content' as const, content, label: 'x', player: 'walker' };
+    const model = { kind: 'content' as const, content, label: 'x', model: MODEL };
+    stage.prepare({ source: player }, { source: model });
+    await settle();
+    // Both built before either is shown...
+    expect(reads.length).toBe(alone.player + alone.model);
+    // ...and each show takes its build: nothing read again.
+    await stage.show(player, false);
+    expect(stage.shown?.player?.name).toBe('walker');
+    await stage.show(model, false);
+    expect(stage.shown?.label).toBe(MODEL);
+    expect(reads.length).toBe(alone.player + alone.model);
+    stage.dispose();
+  });
+
+  it('keeps a build asked for again and frees the ones not asked for', async () => {
+    const alone = await readsAlone();
+    const { content, reads } = await walker();
+    const stage = new Stage(defaultSettings());
+    const player = { kind: 'content' as const, content, label: 'x', player: 'walker' };
+    const model = { kind: 'content' as const, content, label: 'x', model: MODEL };
+    stage.prepare({ source: player }, { source: model });
+    // Asked again without the player: the model's build is kept (not started again).
+    stage.prepare({ source: model });
+    await settle();
+    expect(reads.length).toBe(alone.player + alone.model);
+    await stage.show(model, false);
+    expect(stage.shown?.label).toBe(MODEL);
+    expect(reads.length).toBe(alone.player + alone.model);
+    // The player's build was freed: its show builds it again.
+    await stage.show(player, false);
+    expect(reads.length).toBe(2 * alone.player + alone.model);
+    // A show of something not prepared frees what is: the model is read again by its show.
+    const before = reads.length;
+    stage.prepare({ source: model });
+    await settle();
+    const prepared = reads.length;
+    expect(prepared).toBeGreaterThan(before);
+    await stage.show({ kind: 'model', model: makeModel(2), label: 'box' }, false);
+    expect(reads.length).toBe(prepared);
+    await stage.show(model, false);
+    expect(reads.length).toBeGreaterThan(prepared);
     stage.dispose();
   });
 });
