@@ -36,6 +36,7 @@ import { type Choice, Overlay } from './overlay.js';
 import { createPanel } from './panel.js';
 import { initialSettings, remember as rememberSettings } from './persist.js';
 import type { PngAnswer, PngJob } from './png-worker.js';
+import { sharedFetch } from './shared-fetch.js';
 import { type Source, Viewer } from './viewer.js';
 import { drawnCoverage, pixelCoverage, sheet, showView, timing } from './views.js';
 
@@ -269,6 +270,12 @@ listenForKeys(viewer, (mode) => {
   changed(true);
 });
 
+/** True once a batch asked for its picks' reads to go aside ({@link PictureRequest.readAside}). */
+let readAside = false;
+/** The content's fetch on a still picture's page: the page's own, or the shared worker's. */
+const contentFetch = ((input: RequestInfo | URL, init?: RequestInit) =>
+  (readAside ? sharedFetch : fetch)(input, init)) as typeof fetch;
+
 /**
  * `model=`: a .md3, a .pk3 (`x.pk3#path/in/archive.md3` a model of it) or a folder listing on
  * this site; or the sample's folder, with the settings it asks for.
@@ -290,6 +297,8 @@ async function startFromURL(url: string, settings?: Partial<Settings>): Promise<
   // A .pk3 or a player folder (listed as JSON, or read file by file).
   const { source } = await loadFromURL(url, {
     skin: params.skin,
+    // A still picture's page: its reads go aside once a batch asks (PictureRequest.readAside).
+    ...(params.render ? { fetch: contentFetch } : {}),
     // The sample is served as plain files: no request for a listing it cannot answer.
     listing: settings ? 'fallback' : 'first',
     budget: budgetOf(params),
@@ -428,6 +437,7 @@ async function picture(request: PictureRequest): Promise<PickShown> {
   viewer.render();
   // Asked for in the task that drew: the drawing buffer is cleared once the page is composited.
   const drawn = readDrawnPixels(viewer.renderer);
+  if (request.readAside) readAside = true;
   viewer.prepare(
     ...(request.next ?? []).map((pick) => ({
       source: pickSource(pick),

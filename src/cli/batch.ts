@@ -193,9 +193,10 @@ export async function runBatch(
         shownAlready =
           pick === undefined ||
           ('player' in pick && pick.player === group.shows && pick.skin === 'default');
+        // The picks after this one read aside (this side's server answers them).
         const asked: PictureRequest = shownAlready
-          ? { png, next }
-          : { next: [{ ...pick, ...frameOf(item) }, ...next.slice(0, 1)] };
+          ? { png, next, readAside: next.length > 0 }
+          : { next: [{ ...pick, ...frameOf(item) }, ...next.slice(0, 1)], readAside: true };
         // The page's still picture once it is ready (an SVG is the page's export of its view).
         const still = svg
           ? undefined
@@ -229,6 +230,7 @@ export async function runBatch(
           ...frameOf(item),
           ...(png ? { png: true } : {}),
           next,
+          readAside: true,
         };
         const show = async (): Promise<string | PickShown['view'] | Buffer> => {
           try {

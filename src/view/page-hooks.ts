@@ -77,7 +77,13 @@ export interface PictureRequest {
    * The picks asked for next, in order (a batch gives two): built one after another while the
    * GPU draws this one and the caller takes it, so that the page is always building one.
    */
-  next?: readonly Omit<PickRequest, 'png' | 'next'>[];
+  next?: readonly Omit<PickRequest, 'png' | 'next' | 'readAside'>[];
+  /**
+   * From now on, the content's reads (a still picture's page, `render=1`) are made by a shared
+   * worker: off the main thread, and unseen by the automation's network watch and routes (the
+   * CLI's batches, whose own server answers them).
+   */
+  readAside?: boolean;
 }
 
 /** What `showPick` drew: its diagnostics, and the share of the picture unlike its background. */

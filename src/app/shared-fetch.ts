@@ -1,0 +1,96 @@
+/**
+ * A `fetch` whose GETs are made by a shared worker (fetch-worker.ts), each answer handed over
+ * whole: for the picks a batch of still pictures builds ahead (`PictureRequest.readAside`).
+ *
+ * Why: the bytes a player's pictures read (2-6 MB of a pack) cost the page's main thread their
+ * network reads, and the CLI's automation (Playwright) watches the page's and its dedicated
+ * workers' network, copying each answer for its inspector. It leaves shared workers alone, and
+ * their reads run on their own thread: 11% less time a picture after the first (the thumbnails
+ * benchmark). The same reason makes it opt-in: a page.route() of the page does not see them.
+ * Where a shared worker cannot start (no SharedWorker, a policy that refuses it), the page's own
+ * fetch.
+ */
+import type { FetchAnswer, FetchJob } from './fetch-worker.js';
+
+/** The worker's port once started; undefined before, or for good once it failed to start. */
+let port: MessagePort | undefined;
+let refused = false;
+/** Requests sent to the worker, by id: how to answer them, and what they asked. */
+const waiting = new Map<
+  number,
+  {
+    resolve(response: Response): void;
+    reject(error: unknown): void;
+    url: string;
+    init: RequestInit | undefined;
+  }
+>();
+let lastId = 0;
+
+/** The worker's port, started now if it is not running; undefined where it cannot start. */
+function started(): MessagePort | undefined {
+  if (refused) return undefined;
+  if (port) return port;
+  let worker: SharedWorker;
+  try {
+    worker = new SharedWorker(new URL('./fetch-worker.ts', import.meta.url), { type: 'module' });
+  } catch {
+    refused = true;
+    return undefined;
+  }
+  const own = worker.port;
+  own.addEventListener('message', (event: MessageEvent<FetchAnswer>) => {
+    const answer = event.data;
+    const job = waiting.get(answer.id);
+    waiting.delete(answer.id);
+    if (!job) return;
+    if ('error' in answer) {
+      job.reject(
+        answer.aborted
+          ? new DOMException('The request was aborted', 'AbortError')
+          : new TypeError(`Failed to fetch ${job.url}: ${answer.error}`),
+      );
+      return;
+    }
+    const { status, statusText, headers, body } = answer;
+    job.resolve(new Response(body, { status, statusText, headers }));
+  });
+  worker.addEventListener('error', () => {
+    // It did not start: what waits on it is asked of the page's own fetch, and all after it.
+    refused = true;
+    port = undefined;
+    for (const job of waiting.values()) fetch(job.url, job.init).then(job.resolve, job.reject);
+    waiting.clear();
+  });
+  own.start();
+  port = own;
+  return own;
+}
+
+/**
+ * `fetch(input, init)`: a GET with headers and a signal by the shared worker, its answer read
+ * whole there; anything else (another method, a body, credentials, a Request) by the page.
+ */
+export const sharedFetch = ((input: RequestInfo | URL, init?: RequestInit): Promise<Response> => {
+  const plain =
+    !(input instanceof Request) &&
+    (init?.method ?? 'GET').toUpperCase() === 'GET' &&
+    init?.body == null &&
+    init?.credentials === undefined;
+  const target = plain ? started() : undefined;
+  if (!target) return fetch(input, init);
+  // Resolved here: the worker's base URL is its script's, not the page's.
+  const url = new URL(String(input), document.baseURI).href;
+  const signal = init?.signal ?? undefined;
+  if (signal?.aborted) return Promise.reject(signal.reason);
+  const id = ++lastId;
+  return new Promise<Response>((resolve, reject) => {
+    waiting.set(id, { resolve, reject, url, init });
+    signal?.addEventListener('abort', () => {
+      if (!waiting.delete(id)) return;
+      target.postMessage({ id, abort: true } satisfies FetchJob);
+      reject(signal.reason);
+    });
+    target.postMessage({ id, url, headers: [...new Headers(init?.headers)] } satisfies FetchJob);
+  });
+}) as typeof fetch;
