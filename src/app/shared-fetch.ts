@@ -12,6 +12,22 @@
  */
 import type { FetchAnswer, FetchJob } from './fetch-worker.js';
 
+/** Statuses whose response has no body (a Response of one with a body is a TypeError). */
+const NULL_BODY = new Set([101, 103, 204, 205, 304]);
+
+/**
+ * `body` as a stream of one chunk: read without a copy. (A Response made of the ArrayBuffer
+ * itself hands it over in a copy: 30-40 ms for the 2.5 MB of a player, on the main thread.)
+ */
+function whole(body: ArrayBuffer): ReadableStream<Uint8Array> {
+  return new ReadableStream({
+    start(controller) {
+      controller.enqueue(new Uint8Array(body));
+      controller.close();
+    },
+  });
+}
+
 /** The worker's port once started; undefined before, or for good once it failed to start. */
 let port: MessagePort | undefined;
 let refused = false;
@@ -53,7 +69,9 @@ function started(): MessagePort | undefined {
       return;
     }
     const { status, statusText, headers, body } = answer;
-    job.resolve(new Response(body, { status, statusText, headers }));
+    job.resolve(
+      new Response(NULL_BODY.has(status) ? null : whole(body), { status, statusText, headers }),
+    );
   });
   worker.addEventListener('error', () => {
     // It did not start: what waits on it is asked of the page's own fetch, and all after it.
