@@ -4,9 +4,10 @@
  *
  * Why: the bytes a player's pictures read (2-6 MB of a pack) cost the page's main thread their
  * network reads, and the CLI's automation (Playwright) watches the page's and its dedicated
- * workers' network, copying each answer for its inspector. It leaves shared workers alone, and
- * their reads run on their own thread: 11% less time a picture after the first (the thumbnails
- * benchmark). The same reason makes it opt-in: a page.route() of the page does not see them.
+ * workers' network, with events and a copy of each answer for its inspector. It leaves shared
+ * workers alone, and their reads run on their own thread: the CPU of a batch's picture, all
+ * processes, went from 396 to 324 ms (the players pack at 256 px, on 2 cores). The same reason
+ * makes it opt-in: a page.route() of the page does not see these reads.
  * Where a shared worker cannot start (no SharedWorker, a policy that refuses it), the page's own
  * fetch.
  */
