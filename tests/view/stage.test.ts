@@ -144,12 +144,18 @@ describe('Stage.prepare', () => {
     return { player: counts[0], model: counts[1] };
   }
 
-  it('builds several picks, in order, each taken by its show: every file read once', async () => {
+  /** A stage over the walker's content, its two picks, and what each reads alone. */
+  async function twoPicks() {
     const alone = await readsAlone();
     const { content, reads } = await walker();
     const stage = new Stage(defaultSettings());
     const player = { kind: 'content' as const, content, label: 'x', player: 'walker' };
     const model = { kind: 'content' as const, content, label: 'x', model: MODEL };
+    return { alone, reads, stage, player, model };
+  }
+
+  it('builds several picks, in order, each taken by its show: every file read once', async () => {
+    const { alone, reads, stage, player, model } = await twoPicks();
     stage.prepare({ source: player }, { source: model });
     await settle();
     // Both built before either is shown...
@@ -164,11 +170,7 @@ describe('Stage.prepare', () => {
   });
 
   it('keeps a build asked for again and frees the ones not asked for', async () => {
-    const alone = await readsAlone();
-    const { content, reads } = await walker();
-    const stage = new Stage(defaultSettings());
-    const player = { kind: 'content' as const, content, label: 'x', player: 'walker' };
-    const model = { kind: 'content' as const, content, label: 'x', model: MODEL };
+    const { alone, reads, stage, player, model } = await twoPicks();
     stage.prepare({ source: player }, { source: model });
     // Asked again without the player: the model's build is kept (not started again).
     stage.prepare({ source: model });
