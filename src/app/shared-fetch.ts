@@ -104,12 +104,26 @@ export const sharedFetch = ((input: RequestInfo | URL, init?: RequestInit): Prom
   if (signal?.aborted) return Promise.reject(signal.reason);
   const id = ++lastId;
   return new Promise<Response>((resolve, reject) => {
-    waiting.set(id, { resolve, reject, url, init });
-    signal?.addEventListener('abort', () => {
+    const aborted = () => {
       if (!waiting.delete(id)) return;
       target.postMessage({ id, abort: true } satisfies FetchJob);
-      reject(signal.reason);
+      reject(signal?.reason);
+    };
+    // Answered or failed: the signal lets go of it.
+    const done = () => signal?.removeEventListener('abort', aborted);
+    waiting.set(id, {
+      resolve: (response) => {
+        done();
+        resolve(response);
+      },
+      reject: (error) => {
+        done();
+        reject(error);
+      },
+      url,
+      init,
     });
+    signal?.addEventListener('abort', aborted, { once: true });
     target.postMessage({ id, url, headers: [...new Headers(init?.headers)] } satisfies FetchJob);
   });
 }) as typeof fetch;
