@@ -328,6 +328,8 @@ export class Stage {
    * prepared build is freed (a show of something else).
    */
   async #takePrepared(source: Source): Promise<Shown | undefined> {
+    // Nothing prepared: no build key either (sketch mode's needs its module loaded first).
+    if (this.#prepared.length === 0) return undefined;
     const p = this.settings(source);
     const key = buildKey(p, this.objectOptions(p));
     const at =
