@@ -46,11 +46,16 @@ export interface Packed {
   tarball: string;
 }
 
-/** `npm install --offline` in the app folder: from npm's cache, as a machine without a registry. */
+/**
+ * `npm install --prefer-offline` in the app folder: from npm's cache where it has them, else
+ * the registry. (`npm ci` caches the tarballs of the lockfile, not the registry's documents
+ * that name a package's versions: `--offline` failed on a machine whose cache only `npm ci` had
+ * filled, ENOTCACHED for fflate.)
+ */
 export function install(app: string, ...specs: string[]): Promise<Result> {
   return run(
     'npm',
-    ['install', '--offline', '--no-audit', '--no-fund', '--no-package-lock', ...specs],
+    ['install', '--prefer-offline', '--no-audit', '--no-fund', '--no-package-lock', ...specs],
     app,
   );
 }
