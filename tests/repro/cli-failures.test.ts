@@ -173,7 +173,7 @@ describe('usage errors', () => {
 
 describe('the browser going away', () => {
   // At once (Playwright's newPage() waits on it) and once the page is loading (goto, the wait):
-  // a small model's picture is taken about 1.2 s after its page's renderer starts.
+  // a small model's picture is taken in under 1.5 s after its page's renderer starts.
   for (const after of [0, 400]) {
     it(`a page that crashes is one line (${after} ms after it opens)`, async () => {
       const r = await cli(['render', TOONBOT, '--out', join(dir, 'crash.png')], {
