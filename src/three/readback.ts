@@ -1,4 +1,5 @@
 import type { WebGLRenderer } from 'three';
+import { flippedRows } from './textures.js';
 
 /** The drawing buffer's pixels: RGBA, rows bottom to top (as `readPixels` gives them). */
 export interface DrawnPixels {
@@ -57,11 +58,5 @@ export function readDrawnPixels(renderer: WebGLRenderer, interval = 1): Promise<
 
 /** `drawn`'s rows top to bottom, as an image's (ImageData, a PNG) are. */
 export function topDown(drawn: DrawnPixels): Uint8ClampedArray<ArrayBuffer> {
-  const { pixels, width, height } = drawn;
-  const row = width * 4;
-  const out = new Uint8ClampedArray(pixels.length);
-  for (let y = 0; y < height; y++) {
-    out.set(pixels.subarray((height - 1 - y) * row, (height - y) * row), y * row);
-  }
-  return out;
+  return new Uint8ClampedArray(flippedRows(drawn.pixels, drawn.width, drawn.height).buffer);
 }

@@ -99,7 +99,7 @@ export function flippedRows(
   data: Uint8Array | Uint8ClampedArray,
   width: number,
   height: number,
-): Uint8Array {
+): Uint8Array<ArrayBuffer> {
   const row = width * 4;
   const out = new Uint8Array(row * height);
   for (let y = 0; y < height; y++) {
