@@ -311,8 +311,9 @@ export class Stage {
         wanted.push(same);
         continue;
       }
-      // After the builds before it: the one shown first is not slowed by the ones after it.
-      const before = wanted.at(-1)?.build ?? this.#prepared.at(-1)?.build;
+      // After the builds asked for before it (the one shown first is not slowed by the ones
+      // after it); never after a build being freed, which no show waits for.
+      const before = wanted.at(-1)?.build;
       const build = (before ?? Promise.resolve())
         .catch(() => undefined)
         .then(() => this.#build(source, p));

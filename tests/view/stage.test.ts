@@ -55,7 +55,8 @@ describe('Stage.afterDraw', () => {
 });
 
 describe('Stage.prepare', () => {
-  async function walker() {
+  /** The walker's content and zap's model; with `hold`, the walker's reads wait for it. */
+  async function walker(hold?: Promise<void>) {
     const vfs = new VirtualFS();
     await vfs.addFiles(
       Object.entries({ ...walkerFiles(), ...weaponFiles('zap', [200, 0, 200]) }).map(
@@ -66,8 +67,9 @@ describe('Stage.prepare', () => {
     /** `fs` with its reads counted. */
     const counted = (fs: VirtualFS) => {
       const read = fs.read.bind(fs);
-      fs.read = (path: string) => {
+      fs.read = async (path: string) => {
         reads.push(path);
+        if (hold && path.includes('/walker/')) await hold;
         return read(path);
       };
       return fs;
@@ -166,6 +168,26 @@ describe('Stage.prepare', () => {
     await stage.show(model, false);
     expect(stage.shown?.label).toBe(MODEL);
     expect(reads.length).toBe(alone.player + alone.model);
+    stage.dispose();
+  });
+
+  it('starts a pick asked for anew at once, not behind the builds it frees', async () => {
+    let open = () => {};
+    const held = new Promise<void>((resolve) => {
+      open = resolve;
+    });
+    const { content, reads } = await walker(held);
+    const stage = new Stage(defaultSettings());
+    const player = { kind: 'content' as const, content, label: 'x', player: 'walker' };
+    const model = { kind: 'content' as const, content, label: 'x', model: MODEL };
+    // The player's build waits at its first read; asked again for the model alone, it is freed.
+    stage.prepare({ source: player });
+    stage.prepare({ source: model });
+    await settle();
+    expect(reads.filter((p) => p.includes('/zap/')).length).toBeGreaterThan(0);
+    await stage.show(model, false);
+    expect(stage.shown?.label).toBe(MODEL);
+    open();
     stage.dispose();
   });
 
