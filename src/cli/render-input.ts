@@ -182,10 +182,7 @@ export async function readInput(
   const bytes =
     stack.single !== undefined && 'player' in pick
       ? stack.single
-      : await servedArchive(
-          stack.vfs,
-          [...new Set([...(await neededFiles(stack, pick)), ...weapon])].sort(),
-        );
+      : await servedArchive(stack.vfs, servedFiles([weapon, await neededFiles(stack, pick)]));
   const input: Input = new Map([[`${prefix}/archive.pk3`, async () => bytes]]);
   const query: Record<string, string> =
     'model' in pick
@@ -217,6 +214,11 @@ export interface ReadAll {
   items: PlannedItem[];
   problems: readonly string[];
   sources: readonly string[];
+}
+
+/** The files of an archive served for pictures: each once, in name order. */
+function servedFiles(lists: readonly (readonly string[])[]): string[] {
+  return [...new Set(lists.flat())].sort();
 }
 
 /** What {@link readAll} is asked for. */
@@ -388,13 +390,10 @@ async function planWith(
       options.models ? 'no MD3 models in it' : 'no players in it (--models renders its models)',
     );
   }
-  let serve: PlannedAll['serve'];
-  if (stack.single !== undefined) serve = { pack: target.path };
-  else {
-    const files = new Set<string>(weapon);
-    for (const pick of good) for (const f of needed.get(pick) ?? []) files.add(f);
-    serve = { files: [...files].sort() };
-  }
+  const serve: PlannedAll['serve'] =
+    stack.single !== undefined
+      ? { pack: target.path }
+      : { files: servedFiles([weapon, ...good.map((pick) => needed.get(pick) ?? [])]) };
   const path = `${options.prefix}/archive.pk3`;
   const first = good.find((p) => 'player' in p);
   const plan: PlannedAll = {
