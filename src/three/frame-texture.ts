@@ -231,3 +231,60 @@ export function createFrameTexture(packed: PackedFrames): DataTexture {
   texture.needsUpdate = true;
   return texture;
 }
+
+/** Elements `[start, start + count)` of a packed texture's data: four int16 a texel. */
+export interface DataRange {
+  start: number;
+  count: number;
+}
+
+/**
+ * The elements of `packed.data` that hold frame `frame`, one range per texture row it spans
+ * (three.js uploads an update range as a single row).
+ */
+export function frameRanges(packed: PackedFrames, frame: number): DataRange[] {
+  const { width, numVerts } = packed;
+  const ranges: DataRange[] = [];
+  const end = (frame + 1) * numVerts;
+  for (let i = frame * numVerts; i < end; ) {
+    const rowEnd = Math.min(end, (Math.floor(i / width) + 1) * width);
+    ranges.push({ start: i * 4, count: (rowEnd - i) * 4 });
+    i = rowEnd;
+  }
+  return ranges;
+}
+
+/**
+ * Sends a frame texture's frames to the GPU as they are first shown, not all at once: a still
+ * picture of a player uploads the one or two frames it draws of each surface instead of every
+ * frame of its animations (its MD3s' 1-4 MB), and an animation its frames as it reaches them.
+ * The texture's data keeps every frame: a renderer that meets it for the first time after a
+ * partial upload, or after a lost context, uploads it whole.
+ */
+export class FrameUploads {
+  readonly #sent: Uint8Array;
+  readonly #texture: DataTexture;
+  readonly #packed: PackedFrames;
+
+  /** `texture`: {@link createFrameTexture} of `packed`, not uploaded yet. */
+  constructor(texture: DataTexture, packed: PackedFrames) {
+    this.#texture = texture;
+    this.#packed = packed;
+    this.#sent = new Uint8Array(packed.numFrames);
+  }
+
+  /** Makes sure frame `frame` (an integer index) reaches the GPU with the next draw. */
+  need(frame: number): void {
+    if (!(frame >= 0 && frame < this.#sent.length) || this.#sent[frame]) return;
+    const texture = this.#texture as DataTexture & {
+      addUpdateRange?: (start: number, count: number) => void;
+    };
+    // A three.js without partial uploads sends every frame with the first draw.
+    if (typeof texture.addUpdateRange !== 'function') return;
+    this.#sent[frame] = 1;
+    for (const { start, count } of frameRanges(this.#packed, frame)) {
+      texture.addUpdateRange(start, count);
+    }
+    texture.needsUpdate = true;
+  }
+}

@@ -30,7 +30,7 @@ import {
   createFrameUniforms,
   type FrameUniforms,
 } from './cel-material.js';
-import { createFrameTexture, packFrames } from './frame-texture.js';
+import { createFrameTexture, FrameUploads, packFrames } from './frame-texture.js';
 import { OutlineMesh, type OutlineMode, type OutlineOptions } from './outline.js';
 import { createRampTexture } from './ramp-texture.js';
 import {
@@ -168,6 +168,9 @@ export class MD3SurfaceObject extends Object3D {
   /** The uniforms the scene's light is read into: the cel material's, or the sketch's. */
   #lightUniforms: SceneLightUniforms | undefined;
 
+  /** The frames sent to the GPU so far. */
+  readonly #uploads: FrameUploads;
+
   constructor(surface: MD3Surface, options: MD3ObjectOptions, sketch?: SurfaceSketch) {
     super();
     this.name = surface.name;
@@ -181,6 +184,8 @@ export class MD3SurfaceObject extends Object3D {
     this.#shaded = computed && weld ? withComputedNormals(surface, weld) : surface;
     const packed = packFrames(this.#shaded);
     const frames = createFrameTexture(packed);
+    this.#uploads = new FrameUploads(frames, packed);
+    this.#uploads.need(0);
     this.frame = createFrameUniforms(frames, surface.numVerts);
     const geometry = surfaceGeometry(surface);
     this.#owned.push(frames, geometry);
@@ -394,6 +399,8 @@ export class MD3SurfaceObject extends Object3D {
 
   /** Shows frame `a` blended towards `b` by `t`: three uniforms, no buffer uploads. */
   setFrames(a: number, b: number, t: number): void {
+    this.#uploads.need(a);
+    this.#uploads.need(b);
     this.frame.md3FrameA.value = a;
     this.frame.md3FrameB.value = b;
     this.frame.md3Lerp.value = t;

@@ -128,6 +128,31 @@ test('drop the real pk3, pick a player from the catalogue', async ({ page }) => 
   await expect(page.locator('#info')).toContainText(/surfaces, \d+ vertices/);
 });
 
+test('a frame first drawn later is sent to the GPU then: the same picture as a page that starts on it', async ({
+  page,
+}) => {
+  // Each surface sends only the frames it has drawn (FrameUploads): loading the sample (7 frames)
+  // at frame 1 sends frames 1 and 2 and those its framing poses, not 4 and 5; they go when frame 4
+  // is asked for. Frames never sent would be zeros on the GPU: a collapsed model.
+  await load(page, 'frame=1');
+  const first = await canvas(page);
+  await page.evaluate(() => {
+    window.md3toon!.params.frame = 4;
+  });
+  await page.evaluate(
+    () => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))),
+  );
+  const later = await canvas(page);
+  expect(differ(first, later)).toBeGreaterThan(500);
+  const fresh = await page.context().newPage();
+  await load(fresh, 'frame=4');
+  expect(differ(await canvas(fresh), later)).toBeLessThan(30);
+  // Both frames whole: the standing sample covers about 17,000 pixels, collapsed about 3,000.
+  expect(modelPixels(first)).toBeGreaterThan(10_000);
+  expect(modelPixels(later)).toBeGreaterThan(modelPixels(first) * 0.8);
+  await fresh.close();
+});
+
 test('panel settings change the picture as they should, and live in a link', async ({ page }) => {
   test.setTimeout(120_000);
   await load(page, 'frame=1');

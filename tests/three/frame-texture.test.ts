@@ -7,6 +7,8 @@ import { PK3Archive } from '../../src/formats/pk3.js';
 import {
   createFrameTexture,
   FRAME_TEXEL_BYTES,
+  FrameUploads,
+  frameRanges,
   frameTexel,
   frameTextureBytes,
   PACK_FRAMES_DEFAULTS,
@@ -198,5 +200,62 @@ describe('OpenArena players', () => {
       expect(gpu).toBeLessThanOrEqual(bytes.length);
     }
     expect(largest.gpu).toBeLessThanOrEqual(largest.file);
+  });
+});
+
+describe('frameRanges', () => {
+  it('covers exactly the frame’s texels, one range per texture row, in order', () => {
+    for (const [numVerts, numFrames, maxTextureSize] of [
+      [7, 5, 16],
+      [100, 33, 64],
+      [1000, 190, 4096],
+      [3, 2, 4096],
+      [64, 4, 64],
+    ] as const) {
+      const packed = packFrames(syntheticSurface(numVerts, numFrames), { maxTextureSize });
+      for (const frame of [0, 1, numFrames - 1]) {
+        const ranges = frameRanges(packed, frame);
+        let next = frame * numVerts * 4;
+        for (const { start, count } of ranges) {
+          expect(start).toBe(next);
+          expect(count % 4).toBe(0);
+          expect(count).toBeGreaterThan(0);
+          // Within one row of the texture: three.js uploads a range as one row.
+          const row = Math.floor(start / 4 / packed.width);
+          expect(Math.floor((start + count - 4) / 4 / packed.width)).toBe(row);
+          next = start + count;
+        }
+        expect(next).toBe((frame + 1) * numVerts * 4);
+      }
+    }
+  });
+});
+
+describe('FrameUploads', () => {
+  it('adds a frame’s ranges once, and marks the texture for upload', () => {
+    const packed = packFrames(syntheticSurface(100, 33), { maxTextureSize: 64 });
+    const texture = createFrameTexture(packed);
+    const uploads = new FrameUploads(texture, packed);
+    const version = texture.version;
+    uploads.need(3);
+    expect(texture.updateRanges).toEqual(frameRanges(packed, 3));
+    expect(texture.version).toBe(version + 1);
+    uploads.need(3);
+    uploads.need(-1);
+    uploads.need(33);
+    expect(texture.updateRanges).toEqual(frameRanges(packed, 3));
+    expect(texture.version).toBe(version + 1);
+    uploads.need(0);
+    expect(texture.updateRanges).toEqual([...frameRanges(packed, 3), ...frameRanges(packed, 0)]);
+  });
+
+  it('leaves a texture without partial uploads to be sent whole', () => {
+    const packed = packFrames(syntheticSurface(10, 4));
+    const texture = createFrameTexture(packed);
+    Object.defineProperty(texture, 'addUpdateRange', { value: undefined });
+    const version = texture.version;
+    new FrameUploads(texture, packed).need(1);
+    expect(texture.updateRanges).toEqual([]);
+    expect(texture.version).toBe(version);
   });
 });
