@@ -8,20 +8,13 @@ import { nodeZlib } from './platform.js';
  *
  * CONTRIBUTOR NOTES: fflate's inflateSync took ~150 ms of the ~330 ms of loadPlayer for sergei
  * (4 MB of MD3 and TGA) in headless Chromium (bench/content-profile.ts); native zlib does the
- * same in a fraction. A DecompressionStream costs a stream and a few promises per call, more than
- * fflate spends on a small entry: only entries of NATIVE_INFLATE_MIN_BYTES or more use it.
+ * same in a fraction. Every deflated entry goes native, the small ones too: a DecompressionStream
+ * costs a stream and a few promises per call, more than fflate spends on a 1 KB entry, but a page
+ * that inflates its small entries with fflate makes fflate's inflate hot, and V8 then compiles
+ * that large function five times over (Maglev, TurboFan, on-stack replacement): ~420 ms of a
+ * background thread's CPU in a 12-player `render --all`, of ~1.6 s compiling in all (V8's
+ * --trace-opt). With small entries native too, fflate's inflate was never compiled there.
  */
-
-/** Deflated entries smaller than this are inflated by fflate: the stream's overhead is more. */
-export const NATIVE_INFLATE_MIN_BYTES = 16 * 1024;
-
-/**
- * True for a deflated entry of `compressedSize` bytes the platform's inflater is worth calling
- * for: any size with Node's zlib (one synchronous call), else {@link NATIVE_INFLATE_MIN_BYTES}.
- */
-export function nativeInflateFor(compressedSize: number): boolean {
-  return compressedSize >= NATIVE_INFLATE_MIN_BYTES || nodeZlib() !== undefined;
-}
 
 /**
  * The raw deflate stream `data` inflated to at most `limit` bytes (more output is cut there and
@@ -67,6 +60,64 @@ export async function inflateRawNative(
       }
     }
     return n === limit ? out : out.subarray(0, n);
+  } catch {
+    return undefined;
+  }
+}
+
+/**
+ * True where {@link inflateRawChecked} checks what it inflates: the Compression Streams API
+ * without Node's zlib (whose own crc32 checks as fast after {@link inflateRawNative}).
+ */
+export function checkedInflateAvailable(): boolean {
+  return nodeZlib() === undefined && typeof DecompressionStream === 'function';
+}
+
+/** The gzip member header with no name, time or extra fields (RFC 1952): method 8, OS unknown. */
+const GZIP_HEADER = new Uint8Array([0x1f, 0x8b, 8, 0, 0, 0, 0, 0, 0, 255]);
+
+/**
+ * The raw deflate stream `data` inflated inside a gzip member whose trailer says `crc32` and
+ * `size`, so that the platform's zlib checks both while it inflates (a zip entry's CRC-32 is
+ * gzip's): the bytes when the stream inflates to exactly `size` bytes with that CRC-32, else
+ * undefined (no Compression Streams API, a corrupt stream, another size or CRC) for the caller
+ * to read the entry its own way and say why. More than `size` bytes stop the stream there.
+ *
+ * CONTRIBUTOR NOTES: in headless Chromium, 4.8 MB of a player's MD3s and TGAs inflated in 37 ms
+ * this way against 43 ms for the same raw inflate followed by the JavaScript crc32.
+ */
+export async function inflateRawChecked(
+  data: Uint8Array,
+  size: number,
+  crc32: number,
+): Promise<Uint8Array | undefined> {
+  if (typeof DecompressionStream !== 'function') return undefined;
+  const trailer = new Uint8Array(8);
+  const view = new DataView(trailer.buffer);
+  view.setUint32(0, crc32 >>> 0, true);
+  view.setUint32(4, size >>> 0, true);
+  try {
+    const stream = new DecompressionStream('gzip');
+    const writer = stream.writable.getWriter();
+    // None awaited: the reads below drive the stream, and its errors reach them.
+    for (const part of [GZIP_HEADER, data, trailer]) {
+      writer.write(part as Uint8Array<ArrayBuffer>).catch(() => {});
+    }
+    writer.close().catch(() => {});
+    const reader = stream.readable.getReader();
+    const out = new Uint8Array(size);
+    let n = 0;
+    for (;;) {
+      const { done, value } = await reader.read();
+      if (done) break;
+      if (n + value.length > size) {
+        await reader.cancel();
+        return undefined;
+      }
+      out.set(value, n);
+      n += value.length;
+    }
+    return n === size ? out : undefined;
   } catch {
     return undefined;
   }

@@ -8,7 +8,7 @@
 import { inflateSync } from 'fflate';
 import { crc32 } from './crc32.js';
 import { messageOf } from './error.js';
-import { inflateRawNative, nativeInflateFor } from './inflate.js';
+import { checkedInflateAvailable, inflateRawChecked, inflateRawNative } from './inflate.js';
 import { PK3Error, type PK3ErrorCode } from './pk3-error.js';
 import {
   type CentralHeader,
@@ -282,26 +282,30 @@ export class PK3Archive {
   }
 
   /**
-   * {@link read}, with a large deflated entry inflated by the platform's native inflater
-   * (DecompressionStream, several times fflate's speed) where there is one. The checks, limits,
-   * bytes and errors are {@link read}'s: a stream the native inflater refuses is inflated again
-   * by fflate, whose verdict and message stand.
+   * {@link read}, with a deflated entry inflated by the platform's native inflater (Node's zlib,
+   * or DecompressionStream: several times fflate's speed) where there is one; in a browser its
+   * size and CRC-32 are checked by that inflater too ({@link inflateRawChecked}). The checks,
+   * limits, bytes and errors are {@link read}'s: a stream the native inflater refuses is
+   * inflated again by fflate, whose verdict and message stand.
    */
   async readAsync(pathOrEntry: string | PK3Entry, span?: Uint8Array): Promise<Uint8Array> {
     const entry = this.#resolve(pathOrEntry);
     let inflated: Uint8Array | undefined;
-    if (
-      entry.method === METHOD_DEFLATE &&
-      nativeInflateFor(entry.compressedSize) &&
-      !this.#failed.has(entry)
-    ) {
+    if (entry.method === METHOD_DEFLATE && !this.#failed.has(entry)) {
       let data: Uint8Array | undefined;
       try {
         data = this.#locate(entry, this.#windowFor(entry, span));
       } catch {
         // #read below fails the same way, and keeps the failure.
       }
-      if (data !== undefined) inflated = await inflateRawNative(data, entry.size + 1);
+      if (data !== undefined && checkedInflateAvailable()) {
+        // Its size and CRC-32 checked by the platform's zlib; anything else read by fflate below,
+        // which says what is wrong.
+        const checked = await inflateRawChecked(data, entry.size, entry.crc32);
+        if (checked) return this.#read(entry, span, checked, true);
+      } else if (data !== undefined) {
+        inflated = await inflateRawNative(data, entry.size + 1);
+      }
     }
     return this.#read(entry, span, inflated);
   }
@@ -310,15 +314,23 @@ export class PK3Archive {
     return span === undefined ? this.#window : windowOf(span, entry.localHeaderOffset);
   }
 
-  /** `inflated`: the entry's stream inflated already (at most size + 1 bytes), or undefined. */
-  #read(entry: PK3Entry, span: Uint8Array | undefined, inflated: Uint8Array | undefined) {
+  /**
+   * `inflated`: the entry's stream inflated already (at most size + 1 bytes), or undefined;
+   * `checked`: its size and CRC-32 are checked already.
+   */
+  #read(
+    entry: PK3Entry,
+    span: Uint8Array | undefined,
+    inflated: Uint8Array | undefined,
+    checked = false,
+  ) {
     // An entry's bytes never change: one that failed fails again, at no cost the second time.
     const failed = this.#failed.get(entry);
     if (failed !== undefined) throw failed;
     const window = this.#windowFor(entry, span);
     let inflating = false;
     try {
-      const data = this.#extract(entry, window, inflated, () => {
+      const data = this.#extract(entry, window, inflated, checked, () => {
         inflating = true;
       });
       this.#bytesInflated += data.length;
@@ -365,6 +377,7 @@ export class PK3Archive {
     entry: PK3Entry,
     window: Window,
     given: Uint8Array | undefined,
+    checked: boolean,
     inflating: () => void,
   ): Uint8Array {
     const data = this.#locate(entry, window);
@@ -395,7 +408,7 @@ export class PK3Archive {
       }
       out = inflated.subarray(0, entry.size);
     }
-    const crc = crc32(out);
+    const crc = checked ? entry.crc32 : crc32(out);
     if (crc !== entry.crc32) {
       throw fail(
         'CRC_MISMATCH',

@@ -1,10 +1,15 @@
 import { deflateSync, zipSync } from 'fflate';
 import { afterEach, describe, expect, it, vi } from 'vitest';
-import { inflateRawNative, NATIVE_INFLATE_MIN_BYTES } from '../../src/formats/inflate.js';
+import { crc32 } from '../../src/formats/crc32.js';
+import {
+  checkedInflateAvailable,
+  inflateRawChecked,
+  inflateRawNative,
+} from '../../src/formats/inflate.js';
 import { PK3Archive, PK3Error } from '../../src/formats/pk3.js';
 import { readOpenArenaPk3 } from '../utils/openarena.js';
 
-/** Text-like bytes that deflate to more than NATIVE_INFLATE_MIN_BYTES (seeded, so fixed). */
+/** Text-like bytes (seeded, so fixed). */
 function payload(size: number, seed = 1): Uint8Array {
   const out = new Uint8Array(size);
   let s = seed;
@@ -69,22 +74,16 @@ describe('PK3Archive.readAsync', () => {
     vi.unstubAllGlobals();
   });
 
-  it('the fixture is large enough to take the native path', () => {
-    const bytes = archiveBytes();
-    const archive = PK3Archive.open(bytes);
-    expect(archive.get(NAME)!.compressedSize).toBeGreaterThanOrEqual(NATIVE_INFLATE_MIN_BYTES);
-  });
-
-  it('gives read’s bytes for every large entry of the OpenArena pack, counted alike', async () => {
+  it('gives read’s bytes for the deflated entries of the OpenArena pack, counted alike', async () => {
     const bytes = readOpenArenaPk3();
     const sync = PK3Archive.open(bytes);
     const async = PK3Archive.open(bytes);
-    const large = sync
+    const deflated = sync
       .list()
-      .filter((e) => e.method === 8 && e.compressedSize >= NATIVE_INFLATE_MIN_BYTES)
-      .slice(0, 60);
-    expect(large.length).toBeGreaterThan(20);
-    for (const entry of large) {
+      .filter((e) => e.method === 8)
+      .slice(0, 80);
+    expect(deflated.length).toBeGreaterThan(20);
+    for (const entry of deflated) {
       const got = await async.readAsync(entry.path);
       expect(Buffer.from(got).equals(Buffer.from(sync.read(entry.path))), entry.path).toBe(true);
     }
@@ -196,5 +195,104 @@ describe('inflateRawNative', () => {
   it("cuts at the limit with Node's zlib too (it throws there; the stream cuts)", async () => {
     const got = await inflateRawNative(stream, 1000);
     expect(got?.length).toBe(1000);
+  });
+});
+
+/** Runs `body` as a browser would: no Node zlib, DecompressionStream's formats recorded. */
+async function asBrowser<T>(body: (formats: string[]) => Promise<T>): Promise<T> {
+  const formats: string[] = [];
+  const Native = DecompressionStream;
+  vi.spyOn(process, 'getBuiltinModule').mockReturnValue(undefined);
+  vi.stubGlobal(
+    'DecompressionStream',
+    class extends Native {
+      constructor(format: CompressionFormat) {
+        formats.push(format);
+        super(format);
+      }
+    },
+  );
+  try {
+    return await body(formats);
+  } finally {
+    vi.restoreAllMocks();
+    vi.unstubAllGlobals();
+  }
+}
+
+describe('PK3Archive.readAsync where only the Compression Streams API inflates (a browser)', () => {
+  it('inflates as gzip with the entry’s CRC-32 and size, giving read’s bytes', async () => {
+    const bytes = readOpenArenaPk3();
+    const sync = PK3Archive.open(bytes);
+    const deflated = sync
+      .list()
+      .filter((e) => e.method === 8)
+      .slice(0, 16);
+    await asBrowser(async (formats) => {
+      expect(checkedInflateAvailable()).toBe(true);
+      const async = PK3Archive.open(bytes);
+      for (const entry of deflated) {
+        const got = await async.readAsync(entry.path);
+        expect(Buffer.from(got).equals(Buffer.from(sync.read(entry.path))), entry.path).toBe(true);
+      }
+      expect(formats).toEqual(deflated.map(() => 'gzip'));
+      expect(async.bytesInflated).toBe(deflated.reduce((n, e) => n + e.size, 0));
+    });
+  });
+
+  it('refuses a corrupt stream, a wrong size and a wrong CRC-32 as read does', async () => {
+    const corrupt = archiveBytes();
+    corrupt[places(corrupt).data + 1000] ^= 0xff;
+    const cases: [Uint8Array, string][] = [[corrupt, 'INFLATE_FAILED']];
+    for (const delta of [-1, 1]) {
+      const bytes = archiveBytes();
+      const { central, local } = places(bytes);
+      const view = new DataView(bytes.buffer, bytes.byteOffset);
+      view.setUint32(central + 24, DATA.length + delta, true);
+      view.setUint32(local + 22, DATA.length + delta, true);
+      cases.push([bytes, 'SIZE_MISMATCH']);
+    }
+    const crc = archiveBytes();
+    const { central, local } = places(crc);
+    const view = new DataView(crc.buffer, crc.byteOffset);
+    view.setUint32(central + 16, at(crc, central + 16) ^ 1, true);
+    view.setUint32(local + 14, at(crc, local + 14) ^ 1, true);
+    cases.push([crc, 'CRC_MISMATCH']);
+    for (const [bytes, code] of cases) {
+      const { sync, async } = await asBrowser(() => both(bytes));
+      sameError(sync, async);
+      expect((async as PK3Error).code).toBe(code);
+    }
+  });
+});
+
+describe('inflateRawChecked', () => {
+  const stream = deflateSync(DATA);
+  const crc = crc32(DATA);
+
+  it('inflates a raw deflate stream whose size and CRC-32 are the ones given', async () => {
+    const got = await inflateRawChecked(stream, DATA.length, crc);
+    expect(got && Buffer.from(got).equals(Buffer.from(DATA))).toBe(true);
+  });
+
+  it('is undefined for another CRC-32, another size, a corrupt or cut stream', async () => {
+    expect(await inflateRawChecked(stream, DATA.length, (crc ^ 1) >>> 0)).toBeUndefined();
+    expect(await inflateRawChecked(stream, DATA.length - 1, crc)).toBeUndefined();
+    expect(await inflateRawChecked(stream, DATA.length + 1, crc)).toBeUndefined();
+    const corrupt = stream.slice();
+    corrupt[1000] ^= 0xff;
+    expect(await inflateRawChecked(corrupt, DATA.length, crc)).toBeUndefined();
+    expect(await inflateRawChecked(stream.subarray(0, 5000), DATA.length, crc)).toBeUndefined();
+  });
+
+  it('stops a stream at the size given: a bomb costs that much', async () => {
+    const bomb = deflateSync(new Uint8Array(8 << 20));
+    expect(await inflateRawChecked(bomb, 1000, crc32(new Uint8Array(1000)))).toBeUndefined();
+  });
+
+  it('is undefined without DecompressionStream', async () => {
+    vi.stubGlobal('DecompressionStream', undefined);
+    expect(await inflateRawChecked(stream, DATA.length, crc)).toBeUndefined();
+    vi.unstubAllGlobals();
   });
 });
