@@ -433,6 +433,12 @@ function pickSource(pick: Omit<PickRequest, 'png' | 'next'>): Extract<Source, { 
  * built, for the showPicks of them that follow.
  */
 async function picture(request: PictureRequest): Promise<PickShown> {
+  // Asked for as soon as the page has loaded (the CLI): what it loads is shown first, and the
+  // picks asked for next start building while the GPU draws it.
+  await started;
+  if (document.body.dataset.status === 'error') {
+    throw new Error(document.querySelector('#status')?.textContent || 'the page failed');
+  }
   viewer.renderer.setAnimationLoop(null);
   viewer.render();
   // Asked for in the task that drew: the drawing buffer is cleared once the page is composited.
@@ -534,4 +540,5 @@ window.md3toon = {
 window.addEventListener('resize', () => viewer.render());
 // A still picture's page (the CLI's) encodes PNGs: the encoder starts while the content loads.
 if (params.render) startEncoder();
-void start();
+/** The page's first load, shown or failed (start never throws). */
+const started = start();

@@ -240,22 +240,30 @@ export async function capture(
     });
     page.once('close', () => resolve('the browser closed (the page was closed)'));
   });
+  /** What `shown` says: its line or picture, or the view to screenshot; undefined for none. */
+  const taken = async (shown: Awaited<ReturnType<Shown>>) => {
+    if (typeof shown === 'string' || Buffer.isBuffer(shown)) return shown;
+    // Drawn, and where: the screenshot makes the compositor draw the page's last frame.
+    if (shown !== undefined) return await shot(shown);
+    return undefined;
+  };
   const shoot = async (): Promise<Buffer | string> => {
     if (typeof url === 'string') {
       await page.goto(url, { timeout });
+      if (still) {
+        // Asked for at once, not after the ready state's round trips: the page's hook waits for
+        // what it loads, and a batch's next picks start building while its first one is drawn.
+        const early = await taken(await withTimeout(still(), timeout));
+        if (early !== undefined) return early;
+      }
       await page.waitForSelector('body[data-status=ready], body[data-status=error]', { timeout });
       if ((await page.getAttribute('body', 'data-status')) === 'error') {
         return (await page.textContent('#status')) || 'the page failed';
       }
-    }
-    // Another pick of the page's content, shown in place (no reload: nothing compiles again), or
-    // the page's own still picture of what it loaded.
-    const then = typeof url === 'string' ? still : url;
-    if (then) {
-      const shown = await then();
-      if (typeof shown === 'string' || Buffer.isBuffer(shown)) return shown;
-      // Drawn, and where: the screenshot makes the compositor draw the page's last frame.
-      if (shown !== undefined) return await shot(shown);
+    } else {
+      // Another pick of the page's content, shown in place (no reload: nothing compiles again).
+      const shown = await taken(await url());
+      if (shown !== undefined) return shown;
     }
     // Two frames for what was drawn to reach the screen, and where the view is on it.
     const clip = await page.evaluate(
@@ -297,6 +305,18 @@ export async function capture(
     return end ?? pageFailure(error, crashed, timeout);
   };
   return Promise.race([shoot().catch(failed), gone]);
+}
+
+/** `work`, or after `ms` the line saying the page was not ready within that time. */
+function withTimeout<T>(work: Promise<T>, ms: number): Promise<T | string> {
+  let timer: NodeJS.Timeout | undefined;
+  const late = new Promise<string>((resolve) => {
+    timer = setTimeout(
+      () => resolve(`the page was not ready within ${ms / 1000} s (no picture after ${ms} ms)`),
+      ms,
+    );
+  });
+  return Promise.race([work, late]).finally(() => clearTimeout(timer));
 }
 
 /** A Playwright error of the page or the browser, as one line saying which went wrong. */

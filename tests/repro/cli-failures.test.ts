@@ -171,6 +171,29 @@ describe('usage errors', () => {
   });
 });
 
+describe('the page failing', () => {
+  it("says the page's own error in one line, exit 1, and writes nothing", async () => {
+    // The picture is asked for as soon as the page has loaded: the page's error comes back
+    // through that request (the sketch's stroke images fail in the page, not in the CLI).
+    const bad = join(dir, 'bad-stroke.png');
+    writeFileSync(bad, 'not a png');
+    const out = join(dir, 'never.png');
+    const r = await cli([
+      'render',
+      model,
+      '--out',
+      out,
+      '--mode',
+      'sketch',
+      '--strokes',
+      [bad, bad, bad, bad].join(','),
+    ]);
+    expectOneLine(r, /image "\/__input\/strokes\/[0-3]\.png": not a TGA, JPG or PNG image$/);
+    expect(r.code).toBe(1);
+    expect(() => readFileSync(out)).toThrow();
+  });
+});
+
 describe('the browser going away', () => {
   // At once (Playwright's newPage() waits on it) and once the page is loading (goto, the wait):
   // a small model's picture is taken in under 1.5 s after its page's renderer starts.
