@@ -25,7 +25,9 @@ const scope = globalThis as unknown as {
 /** Encodes `pixels` as a PNG's bytes, base64. */
 async function encode(pixels: Uint8ClampedArray<ArrayBuffer>, width: number, height: number) {
   const canvas = new OffscreenCanvas(width, height);
-  const context = canvas.getContext('2d');
+  // A canvas in this process's memory: an accelerated one (the default) sends the pixels to the
+  // GPU process and reads them back to encode them.
+  const context = canvas.getContext('2d', { willReadFrequently: true });
   if (!context) throw new Error('no 2D canvas to encode the picture with');
   context.putImageData(new ImageData(pixels, width, height), 0, 0);
   const blob = await canvas.convertToBlob({ type: 'image/png' });
