@@ -144,7 +144,9 @@ export function createCelMaterial(
       ...frame,
       ramp: { value: options.ramp },
       map: { value: options.map ?? null },
-      alphaMap: { value: alphaMap },
+      // Only where the alpha is read: a texture bound is a texture uploaded (and its mipmaps
+      // made), which a flat-coloured opaque surface never samples.
+      alphaMap: { value: alphaTested || blended ? alphaMap : null },
       alphaFunc: { value: alphaTested ? ALPHA_FUNC[look?.alphaFunc ?? 'GE128'] : NO_ALPHA_TEST },
       lightDirection: {
         value: (options.lightDirection ?? new Vector3(0.4, 0.8, 0.6)).clone().normalize(),
