@@ -387,7 +387,10 @@ declare global {
       outlinePixels: () => { base64: string; width: number; height: number };
       /** Another player or model of the content shown, without reloading (the CLI's batches). */
       showPick: typeof showPick;
-      /** What is shown, drawn once more as a still picture (the CLI's first of a content). */
+      /**
+       * What is shown, drawn as a still picture (the CLI's first of a content): may be asked for
+       * as soon as the page has loaded, and waits for what the page loads (rejects with its error).
+       */
       picture: typeof picture;
       /** One view of what is shown, drawn in place (the CLI's --icon). */
       showView: (view: ViewRequest, framing?: FramingRequest & { fit?: ViewRequest[] }) => void;
