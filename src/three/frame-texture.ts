@@ -258,19 +258,40 @@ export function frameRanges(packed: PackedFrames, frame: number): DataRange[] {
  * Sends a frame texture's frames to the GPU as they are first shown, not all at once: a still
  * picture of a player uploads the one or two frames it draws of each surface instead of every
  * frame of its animations (its MD3s' 1-4 MB), and an animation its frames as it reaches them.
- * The texture's data keeps every frame: a renderer that meets it for the first time after a
- * partial upload, or after a lost context, uploads it whole.
+ * The texture's data keeps every frame; a second renderer, or a context lost and restored, gets
+ * them all ({@link FrameUploads.drawnBy}).
  */
 export class FrameUploads {
   readonly #sent: Uint8Array;
   readonly #texture: DataTexture;
   readonly #packed: PackedFrames;
+  /** The state of the renderer that drew the texture first (its `properties`). */
+  #renderer: object | undefined;
+  #whole = false;
 
   /** `texture`: {@link createFrameTexture} of `packed`, not uploaded yet. */
   constructor(texture: DataTexture, packed: PackedFrames) {
     this.#texture = texture;
     this.#packed = packed;
     this.#sent = new Uint8Array(packed.numFrames);
+  }
+
+  /**
+   * Told each draw's renderer. A second renderer, or the same one after its context was lost and
+   * restored (three.js then starts over, with new `properties`), gets every frame from then on:
+   * its first upload would take only the frames pending then, not those sent before.
+   */
+  drawnBy(renderer: { properties?: object }): void {
+    if (this.#whole) return;
+    const state = renderer.properties ?? renderer;
+    if (this.#renderer === undefined) {
+      this.#renderer = state;
+      return;
+    }
+    if (state === this.#renderer) return;
+    this.#whole = true;
+    this.#sent.fill(0);
+    for (let frame = 0; frame < this.#sent.length; frame++) this.need(frame);
   }
 
   /** Makes sure frame `frame` (an integer index) reaches the GPU with the next draw. */

@@ -276,6 +276,7 @@ export class MD3SurfaceObject extends Object3D {
 
   /** The scene's light into the uniforms, and the stroke size for the renderer's pixels. */
   #beforeRender(renderer: WebGLRenderer, scene: Object3D, camera: Camera): void {
+    this.#uploads.drawnBy(renderer);
     if (this.#sceneLight && this.#lightUniforms) {
       this.#sceneLight.read(scene, camera, this.#lightSpace, this.#lightUniforms);
     }
@@ -305,6 +306,12 @@ export class MD3SurfaceObject extends Object3D {
         doubleSided: this.look?.doubleSided ?? false,
         ...(o?.colorFrom === 'ramp' ? { color: this.#rampLineColor() } : {}),
       });
+      // It reads the frames too, drawn with the surface or alone (sketch's CPU cut hides it).
+      const draw = outline.onBeforeRender;
+      outline.onBeforeRender = (renderer, scene, camera) => {
+        this.#uploads.drawnBy(renderer);
+        draw(renderer, scene, camera);
+      };
       // Its quad's corners are not the surface: bound it by the surface for culling and boxes.
       geometry.computeBoundingBox();
       outline.geometry.boundingBox = geometry.boundingBox!.clone();

@@ -249,6 +249,35 @@ describe('FrameUploads', () => {
     expect(texture.updateRanges).toEqual([...frameRanges(packed, 3), ...frameRanges(packed, 0)]);
   });
 
+  it('sends every frame once a second renderer, or a restored context, draws it', () => {
+    const packed = packFrames(syntheticSurface(10, 4));
+    const all = [0, 1, 2, 3].flatMap((f) => frameRanges(packed, f));
+    for (const [first, second] of [
+      [{ properties: {} }, { properties: {} }],
+      // One renderer whose context was lost and restored: three.js made new properties.
+      [{ properties: {} }, undefined],
+    ] as const) {
+      const texture = createFrameTexture(packed);
+      const uploads = new FrameUploads(texture, packed);
+      const renderer: { properties?: object } = first;
+      uploads.drawnBy(renderer);
+      uploads.need(2);
+      uploads.drawnBy(renderer);
+      texture.clearUpdateRanges();
+      if (second) uploads.drawnBy(second);
+      else {
+        renderer.properties = {};
+        uploads.drawnBy(renderer);
+      }
+      expect(texture.updateRanges).toEqual(all);
+      // And no frame twice after that.
+      texture.clearUpdateRanges();
+      uploads.need(1);
+      uploads.drawnBy({ properties: {} });
+      expect(texture.updateRanges).toEqual([]);
+    }
+  });
+
   it('leaves a texture without partial uploads to be sent whole', () => {
     const packed = packFrames(syntheticSurface(10, 4));
     const texture = createFrameTexture(packed);
