@@ -39,11 +39,23 @@ export async function inflateRawNative(
     if (out) return new Uint8Array(out.buffer, out.byteOffset, out.length);
   }
   if (typeof DecompressionStream !== 'function') return undefined;
+  return decompressed('deflate-raw', [data], limit);
+}
+
+/**
+ * `parts` through a DecompressionStream of `format`: at most `limit` bytes (the stream is
+ * cancelled there), or undefined where the stream refused them.
+ */
+async function decompressed(
+  format: CompressionFormat,
+  parts: readonly Uint8Array[],
+  limit: number,
+): Promise<Uint8Array | undefined> {
   try {
-    const stream = new DecompressionStream('deflate-raw');
+    const stream = new DecompressionStream(format);
     const writer = stream.writable.getWriter();
-    // Neither awaited: the reads below drive the stream, and its errors reach them.
-    writer.write(data as Uint8Array<ArrayBuffer>).catch(() => {});
+    // None awaited: the reads below drive the stream, and its errors reach them.
+    for (const part of parts) writer.write(part as Uint8Array<ArrayBuffer>).catch(() => {});
     writer.close().catch(() => {});
     const reader = stream.readable.getReader();
     const out = new Uint8Array(limit);
@@ -96,29 +108,7 @@ export async function inflateRawChecked(
   const view = new DataView(trailer.buffer);
   view.setUint32(0, crc32 >>> 0, true);
   view.setUint32(4, size >>> 0, true);
-  try {
-    const stream = new DecompressionStream('gzip');
-    const writer = stream.writable.getWriter();
-    // None awaited: the reads below drive the stream, and its errors reach them.
-    for (const part of [GZIP_HEADER, data, trailer]) {
-      writer.write(part as Uint8Array<ArrayBuffer>).catch(() => {});
-    }
-    writer.close().catch(() => {});
-    const reader = stream.readable.getReader();
-    const out = new Uint8Array(size);
-    let n = 0;
-    for (;;) {
-      const { done, value } = await reader.read();
-      if (done) break;
-      if (n + value.length > size) {
-        await reader.cancel();
-        return undefined;
-      }
-      out.set(value, n);
-      n += value.length;
-    }
-    return n === size ? out : undefined;
-  } catch {
-    return undefined;
-  }
+  // One byte more than the size: a stream that inflates to more shows as filling it.
+  const out = await decompressed('gzip', [GZIP_HEADER, data, trailer], size + 1);
+  return out?.length === size ? out : undefined;
 }

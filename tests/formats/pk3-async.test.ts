@@ -41,6 +41,26 @@ function places(bytes: Uint8Array): { central: number; local: number; data: numb
   return { central, local, data };
 }
 
+/** The fixture with its declared size `delta` bytes off, in both headers. */
+function resizedArchive(delta: number): Uint8Array {
+  const bytes = archiveBytes();
+  const { central, local } = places(bytes);
+  const view = new DataView(bytes.buffer, bytes.byteOffset);
+  view.setUint32(central + 24, DATA.length + delta, true);
+  view.setUint32(local + 22, DATA.length + delta, true);
+  return bytes;
+}
+
+/** The fixture with a CRC-32 one bit off, in both headers. */
+function wrongCrcArchive(): Uint8Array {
+  const bytes = archiveBytes();
+  const { central, local } = places(bytes);
+  const view = new DataView(bytes.buffer, bytes.byteOffset);
+  view.setUint32(central + 16, at(bytes, central + 16) ^ 1, true);
+  view.setUint32(local + 14, at(bytes, local + 14) ^ 1, true);
+  return bytes;
+}
+
 /** The sync reader's verdict and the async one's, from fresh archives over the same bytes. */
 async function both(bytes: Uint8Array): Promise<{ sync: unknown; async: unknown }> {
   let sync: unknown;
@@ -106,24 +126,14 @@ describe('PK3Archive.readAsync', () => {
 
   it('refuses a declared size one more or one less than the stream’s, as read does', async () => {
     for (const delta of [-1, 1]) {
-      const bytes = archiveBytes();
-      const { central, local } = places(bytes);
-      const view = new DataView(bytes.buffer, bytes.byteOffset);
-      view.setUint32(central + 24, DATA.length + delta, true);
-      view.setUint32(local + 22, DATA.length + delta, true);
-      const { sync, async } = await both(bytes);
+      const { sync, async } = await both(resizedArchive(delta));
       sameError(sync, async);
       expect((async as PK3Error).code).toBe('SIZE_MISMATCH');
     }
   });
 
   it('refuses a wrong CRC-32 as read does', async () => {
-    const bytes = archiveBytes();
-    const { central, local } = places(bytes);
-    const view = new DataView(bytes.buffer, bytes.byteOffset);
-    view.setUint32(central + 16, at(bytes, central + 16) ^ 1, true);
-    view.setUint32(local + 14, at(bytes, local + 14) ^ 1, true);
-    const { sync, async } = await both(bytes);
+    const { sync, async } = await both(wrongCrcArchive());
     sameError(sync, async);
     expect((async as PK3Error).code).toBe('CRC_MISMATCH');
   });
@@ -243,21 +253,12 @@ describe('PK3Archive.readAsync where only the Compression Streams API inflates (
   it('refuses a corrupt stream, a wrong size and a wrong CRC-32 as read does', async () => {
     const corrupt = archiveBytes();
     corrupt[places(corrupt).data + 1000] ^= 0xff;
-    const cases: [Uint8Array, string][] = [[corrupt, 'INFLATE_FAILED']];
-    for (const delta of [-1, 1]) {
-      const bytes = archiveBytes();
-      const { central, local } = places(bytes);
-      const view = new DataView(bytes.buffer, bytes.byteOffset);
-      view.setUint32(central + 24, DATA.length + delta, true);
-      view.setUint32(local + 22, DATA.length + delta, true);
-      cases.push([bytes, 'SIZE_MISMATCH']);
-    }
-    const crc = archiveBytes();
-    const { central, local } = places(crc);
-    const view = new DataView(crc.buffer, crc.byteOffset);
-    view.setUint32(central + 16, at(crc, central + 16) ^ 1, true);
-    view.setUint32(local + 14, at(crc, local + 14) ^ 1, true);
-    cases.push([crc, 'CRC_MISMATCH']);
+    const cases: [Uint8Array, string][] = [
+      [corrupt, 'INFLATE_FAILED'],
+      [resizedArchive(-1), 'SIZE_MISMATCH'],
+      [resizedArchive(1), 'SIZE_MISMATCH'],
+      [wrongCrcArchive(), 'CRC_MISMATCH'],
+    ];
     for (const [bytes, code] of cases) {
       const { sync, async } = await asBrowser(() => both(bytes));
       sameError(sync, async);
