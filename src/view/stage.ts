@@ -344,7 +344,16 @@ export class Stage {
       return undefined;
     }
     const [taken] = this.#prepared.splice(at, 1);
-    return taken.build.catch(() => undefined);
+    const built = await taken.build.catch(() => undefined);
+    // An image it could not have is tried again by a build of its own, the other prepared builds
+    // let go of first: the texture budget may have had no room for it beside what was shown and
+    // prepared then (a single picture of the pick would have it); a bad file says so again.
+    if (built?.diagnostics.some((d) => d.code === 'BAD_IMAGE')) {
+      disposeShown(built);
+      this.#dropPrepared();
+      return undefined;
+    }
+    return built;
   }
 
   #dropPrepared(): void {

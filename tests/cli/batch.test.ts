@@ -139,18 +139,28 @@ describe('render --all', () => {
     symlinkSync(OPENARENA_PK3, join(game, 'pak2-players.pk3'));
     const out = join(dir, 'budgeted');
     mkdirSync(out);
+    const report = join(dir, 'budgeted.json');
     const r = await renderAll(
       game,
       out,
       ...['--max-inflated', '24', '--max-download', '24', '--max-texture-pixels', '2'],
+      ...['--report', report],
     );
     expect(r.code, r.stderr).toBe(0);
     expect(r.stderr).not.toMatch(/budget/);
+    const items = (
+      JSON.parse(readFileSync(report, 'utf8')) as {
+        items: { label: string; diagnostics: { code: string; message: string }[] }[];
+      }
+    ).items;
     // The pictures the pack alone gave under the default budgets, pixel for pixel.
     for (const player of OPENARENA_PLAYERS) {
       const budgeted = PNG.sync.read(readFileSync(join(out, `${player}.png`)));
       const free = PNG.sync.read(readFileSync(join(dir, 'players', `${player}.png`)));
-      expect(Buffer.compare(budgeted.data, free.data), player).toBe(0);
+      const said = items.find((i) => i.label === player)?.diagnostics ?? [];
+      expect(Buffer.compare(budgeted.data, free.data), `${player}: ${JSON.stringify(said)}`).toBe(
+        0,
+      );
     }
   }, 300_000);
 

@@ -56,10 +56,10 @@ describe('Stage.afterDraw', () => {
 
 describe('Stage.prepare', () => {
   /** The walker's content and zap's model; with `hold`, the walker's reads wait for it. */
-  async function walker(hold?: Promise<void>) {
+  async function walker(hold?: Promise<void>, extra: Record<string, Uint8Array> = {}) {
     const vfs = new VirtualFS();
     await vfs.addFiles(
-      Object.entries({ ...walkerFiles(), ...weaponFiles('zap', [200, 0, 200]) }).map(
+      Object.entries({ ...walkerFiles(), ...weaponFiles('zap', [200, 0, 200]), ...extra }).map(
         ([path, bytes]) => ({ path, bytes }),
       ),
     );
@@ -92,6 +92,27 @@ describe('Stage.prepare', () => {
     stage.prepare({ source });
     await stage.show(source, false);
     expect(reads.length).toBe(once);
+    expect(stage.shown?.player?.name).toBe('walker');
+    stage.dispose();
+  });
+
+  it('builds a prepared pick again at its show when it could not have an image', async () => {
+    // A texture refused for room (what was shown and prepared beside it held the budget) or a
+    // bad file: the show's own build tries again, after the other prepared builds are let go of.
+    const dir = 'models/players/walker/';
+    const skin = new TextEncoder().encode(`body,${dir}bad.tga\n`);
+    const { content, reads } = await walker(undefined, {
+      [`${dir}lower_default.skin`]: skin,
+      [`${dir}upper_default.skin`]: skin,
+      [`${dir}head_default.skin`]: skin,
+      [`${dir}bad.tga`]: new Uint8Array(40).fill(7),
+    });
+    const stage = new Stage(defaultSettings());
+    const source = { kind: 'content' as const, content, label: 'x', player: 'walker' };
+    stage.prepare({ source });
+    await stage.show(source, false);
+    expect(reads.filter((p) => p.endsWith('bad.tga'))).toHaveLength(2);
+    expect(stage.shown?.diagnostics.some((d) => d.code === 'BAD_IMAGE')).toBe(true);
     expect(stage.shown?.player?.name).toBe('walker');
     stage.dispose();
   });
