@@ -216,12 +216,13 @@ export interface ViewRect {
 export type Shown = () => Promise<string | ViewRect | Buffer | undefined>;
 
 /**
- * The page at `url` (or, given a function, what it shows on the page already loaded; `still`:
- * the same for the page at `url` once it is ready) screenshotted once it is ready
- * (`body[data-status=ready]`), or why not, as one line: the page's own error, or the page
- * crashed, the browser closed, or it took over `timeout` ms. Any page of any browser: it throws
- * for nothing the page or the browser does. `transparent`: the PNG keeps the page's alpha (no
- * page background under it).
+ * The page at `url` (or, given a function, what it shows on the page already loaded)
+ * screenshotted once it is ready (`body[data-status=ready]`), or why not, as one line: the
+ * page's own error, or the page crashed, the browser closed, or it took over `timeout` ms.
+ * `still`: the page's own still picture of `url`, asked for as soon as the page has loaded (its
+ * hook waits for what the page loads); where it gives nothing, the screenshot as above. Any page
+ * of any browser: it throws for nothing the page or the browser does. `transparent`: the PNG
+ * keeps the page's alpha (no page background under it).
  */
 export async function capture(
   page: Page,

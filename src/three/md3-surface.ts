@@ -404,7 +404,10 @@ export class MD3SurfaceObject extends Object3D {
     return this.#sketchCPU;
   }
 
-  /** Shows frame `a` blended towards `b` by `t`: three uniforms, no buffer uploads. */
+  /**
+   * Shows frame `a` blended towards `b` by `t`: three uniforms, and each frame's texels sent
+   * with the next draw the first time it is shown ({@link FrameUploads}).
+   */
   setFrames(a: number, b: number, t: number): void {
     this.#uploads.need(a);
     this.#uploads.need(b);
