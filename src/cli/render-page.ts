@@ -4,12 +4,15 @@
  * any number of pictures.
  */
 import { readFile } from 'node:fs/promises';
-import { createServer, type IncomingMessage, type Server, type ServerResponse } from 'node:http';
+import { type IncomingMessage, type RequestListener, Server, type ServerResponse } from 'node:http';
 import { createRequire } from 'node:module';
 import { extname, join, normalize, sep } from 'node:path';
+import type { Duplex } from 'node:stream';
 import { fileURLToPath } from 'node:url';
 import type { Browser, Page } from 'playwright-core';
+import { type WebSocket, WebSocketServer } from 'ws';
 import { messageOf } from '../formats/error.js';
+import { ASIDE_PATH, type AsideAsk, type AsideHead } from '../view/page-hooks.js';
 import { CHROMIUM_ARGS } from './chromium.js';
 import type { FileBody } from './file-pk3.js';
 
@@ -71,6 +74,107 @@ export function byteRange(
   return [start, Math.min(last + 1, size)];
 }
 
+/** What the server answers for one of the input's files: status, headers and body. */
+interface InputAnswer {
+  status: number;
+  headers: Record<string, string>;
+  body?: Uint8Array | string;
+}
+
+/**
+ * The answer to a GET of `body` with `range` (a Range header): a JSON text whole; bytes by the
+ * range, whole without one ({@link byteRange}).
+ */
+async function inputAnswer(body: Served, range: string | undefined): Promise<InputAnswer> {
+  if (typeof body === 'string') {
+    return { status: 200, headers: { 'content-type': 'application/json' }, body };
+  }
+  // Ranges: the page reads a pack's directory and the files a picture needs, not all of it
+  // (the players pack is 77 MB; one player's pictures read 2-6 MB of it).
+  const size = body instanceof Uint8Array ? body.length : body.size;
+  const asked = byteRange(range, size);
+  const headers = { 'content-type': TYPES['.md3'], 'accept-ranges': 'bytes' };
+  if (asked === 'unsatisfiable') {
+    return { status: 416, headers: { ...headers, 'content-range': `bytes */${size}` } };
+  }
+  const [start, end] = asked ?? [0, size];
+  const part = body instanceof Uint8Array ? body.subarray(start, end) : await body.read(start, end);
+  return asked === undefined
+    ? { status: 200, headers: { ...headers, 'content-length': String(size) }, body: part }
+    : {
+        status: 206,
+        headers: {
+          ...headers,
+          'content-length': String(end - start),
+          'content-range': `bytes ${start}-${end - 1}/${size}`,
+        },
+        body: part,
+      };
+}
+
+/** A GET over the socket as it came, or undefined where it is not one. */
+function askOf(data: string): AsideAsk | undefined {
+  let ask: unknown;
+  try {
+    ask = JSON.parse(data);
+  } catch {
+    return undefined;
+  }
+  if (typeof ask !== 'object' || ask === null) return undefined;
+  const { id, path, range } = ask as Record<string, unknown>;
+  if (typeof id !== 'number' || typeof path !== 'string') return undefined;
+  if (range !== undefined && typeof range !== 'string') return undefined;
+  return { id, path, ...(range !== undefined ? { range } : {}) };
+}
+
+/**
+ * Answers the GETs of the input's files that come over `ws` ({@link AsideAsk}): each head, then
+ * its body, as the same GET by HTTP is answered. A path that is not the input's is 404 (the
+ * page's own files go by HTTP); a message that is not a GET closes the socket.
+ */
+function answerAside(ws: WebSocket, input: Input): void {
+  ws.on('message', (data, binary) => {
+    const ask = binary ? undefined : askOf(String(data));
+    if (!ask) {
+      ws.close(1003, 'not a GET');
+      return;
+    }
+    const send = (head: Omit<AsideHead, 'id'>, body?: Uint8Array | string) => {
+      if (ws.readyState !== ws.OPEN) return;
+      ws.send(JSON.stringify({ id: ask.id, ...head } satisfies AsideHead));
+      if (body !== undefined) ws.send(typeof body === 'string' ? Buffer.from(body) : body);
+    };
+    const path = requestPath(ask.path);
+    const item = path === undefined ? undefined : input.get(path);
+    if (!item) {
+      send({ status: path === undefined ? 400 : 404, headers: [], body: false });
+      return;
+    }
+    item()
+      .then((body) => inputAnswer(body, ask.range))
+      .then(
+        ({ status, headers, body }) =>
+          send({ status, headers: Object.entries(headers), body: body !== undefined }, body),
+        () => send({ status: 500, headers: [], body: false }),
+      );
+  });
+}
+
+/** The page's server: its close() also ends its sockets (which would hold the close open). */
+class PageServer extends Server {
+  readonly #sockets: WebSocketServer;
+
+  constructor(sockets: WebSocketServer, listener: RequestListener) {
+    super(listener);
+    this.#sockets = sockets;
+  }
+
+  override close(callback?: (error?: Error) => void): this {
+    for (const ws of this.#sockets.clients) ws.terminate();
+    return super.close(callback);
+  }
+}
+
 /**
  * Serves the built page and the input on 127.0.0.1 only, to requests naming that address as
  * their host (a page elsewhere that rebinds a name to 127.0.0.1 gets 403). Never throws: a path
@@ -95,42 +199,17 @@ export function serve(input: Input): Promise<{ server: Server; origin: string }>
     }
     const item = input.get(path);
     if (item) {
-      const answerWith = async (body: Served) => {
-        if (typeof body === 'string') {
-          response.writeHead(200, { 'content-type': 'application/json' });
-          response.end(body);
-          return;
-        }
-        // Ranges: the page reads a pack's directory and the files a picture needs, not all
-        // of it (the players pack is 77 MB; one player's pictures read 2-6 MB of it).
-        const size = body instanceof Uint8Array ? body.length : body.size;
-        const range = byteRange(request.headers.range, size);
-        const headers = { 'content-type': TYPES['.md3'], 'accept-ranges': 'bytes' };
-        if (range === 'unsatisfiable') {
-          response.writeHead(416, { ...headers, 'content-range': `bytes */${size}` });
-          response.end();
-          return;
-        }
-        const [start, end] = range ?? [0, size];
-        const part =
-          body instanceof Uint8Array ? body.subarray(start, end) : await body.read(start, end);
-        response.writeHead(
-          range === undefined ? 200 : 206,
-          range === undefined
-            ? { ...headers, 'content-length': size }
-            : {
-                ...headers,
-                'content-length': end - start,
-                'content-range': `bytes ${start}-${end - 1}/${size}`,
-              },
-        );
-        response.end(part);
-      };
       // A body that cannot be read (a file gone since it was mounted) is a 500: the page says
       // the file failed.
       item()
-        .then(answerWith)
-        .catch(() => response.writeHead(500).end());
+        .then((body) => inputAnswer(body, request.headers.range))
+        .then(
+          ({ status, headers, body }) => {
+            response.writeHead(status, headers);
+            response.end(body);
+          },
+          () => response.writeHead(500).end(),
+        );
       return;
     }
     const file = normalize(join(APP_DIR, path === '/' ? 'index.html' : path));
@@ -148,7 +227,14 @@ export function serve(input: Input): Promise<{ server: Server; origin: string }>
       () => response.writeHead(404).end(),
     );
   };
-  const server = createServer((request, response) => {
+  // The page's read-aside GETs, over one socket (src/app/fetch-worker.ts): for this server's own
+  // page only (a page elsewhere can open a WebSocket to 127.0.0.1; its browser says its origin).
+  const sockets = new WebSocketServer({
+    noServer: true,
+    perMessageDeflate: false,
+    maxPayload: 1 << 16,
+  });
+  const server = new PageServer(sockets, (request, response) => {
     try {
       answer(request, response);
     } catch {
@@ -156,6 +242,17 @@ export function serve(input: Input): Promise<{ server: Server; origin: string }>
       if (!response.headersSent) response.writeHead(500);
       response.end();
     }
+  });
+  server.on('upgrade', (request: IncomingMessage, socket: Duplex, head: Buffer) => {
+    if (
+      request.headers.host !== host ||
+      request.headers.origin !== `http://${host}` ||
+      requestPath(request.url) !== ASIDE_PATH
+    ) {
+      socket.end('HTTP/1.1 403 Forbidden\r\nconnection: close\r\n\r\n');
+      return;
+    }
+    sockets.handleUpgrade(request, socket, head, (ws) => answerAside(ws, input));
   });
   return new Promise((resolve, reject) => {
     server.once('error', reject);

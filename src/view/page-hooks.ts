@@ -86,6 +86,31 @@ export interface PictureRequest {
   readAside?: boolean;
 }
 
+/**
+ * The path of the socket the CLI's server answers the read-aside GETs on (the page's shared
+ * worker, src/app/fetch-worker.ts; the server, src/cli/render-page.ts): Chromium's WebSocket
+ * costs a third of the CPU per MB of its fetch.
+ */
+export const ASIDE_PATH = '/__aside';
+
+/** A GET over that socket, as a JSON text message: its path (and query) and Range header. */
+export interface AsideAsk {
+  id: number;
+  path: string;
+  range?: string;
+}
+
+/**
+ * The server's answer: this, as a JSON text message, then (where `body` is true) the body as
+ * the next binary message; the two are sent together.
+ */
+export interface AsideHead {
+  id: number;
+  status: number;
+  headers: [string, string][];
+  body: boolean;
+}
+
 /** What `showPick` drew: its diagnostics, and the share of the picture unlike its background. */
 export interface PickShown {
   diagnostics: PageDiagnostic[];

@@ -42,12 +42,13 @@ afterAll(() => {
 });
 
 describe('the package installed into an empty project', () => {
-  it('brings a web app md3-toon, three and fflate only: no browser automation, no PNG package', () => {
+  it('brings a web app md3-toon, three, fflate and ws only: no browser automation, no PNG package', () => {
     const installed = readdirSync(join(app, 'node_modules')).filter((n) => !n.startsWith('.'));
-    expect(installed.sort()).toEqual(['fflate', 'md3-toon', 'three']);
+    // ws: the socket render's server answers its page's reads on (Node only, never bundled).
+    expect(installed.sort()).toEqual(['fflate', 'md3-toon', 'three', 'ws']);
     const mb = (p: string) => sizeOf(join(app, 'node_modules', p)) / 1e6;
     console.log(
-      `installed: md3-toon ${mb('md3-toon').toFixed(1)} MB, three ${mb('three').toFixed(1)} MB, fflate ${mb('fflate').toFixed(2)} MB`,
+      `installed: md3-toon ${mb('md3-toon').toFixed(1)} MB, three ${mb('three').toFixed(1)} MB, fflate ${mb('fflate').toFixed(2)} MB, ws ${mb('ws').toFixed(2)} MB`,
     );
   });
 
