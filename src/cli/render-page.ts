@@ -133,6 +133,9 @@ function askOf(data: string): AsideAsk | undefined {
  * page's own files go by HTTP); a message that is not a GET closes the socket.
  */
 function answerAside(ws: WebSocket, input: Input): void {
+  // A frame it cannot take (one past maxPayload, a broken one): ws closes the socket; the
+  // server goes on.
+  ws.on('error', () => {});
   ws.on('message', (data, binary) => {
     const ask = binary ? undefined : askOf(String(data));
     if (!ask) {
@@ -150,7 +153,8 @@ function answerAside(ws: WebSocket, input: Input): void {
       send({ status: path === undefined ? 400 : 404, headers: [], body: false });
       return;
     }
-    item()
+    Promise.resolve()
+      .then(item)
       .then((body) => inputAnswer(body, ask.range))
       .then(
         ({ status, headers, body }) =>
@@ -244,6 +248,8 @@ export function serve(input: Input): Promise<{ server: Server; origin: string }>
     }
   });
   server.on('upgrade', (request: IncomingMessage, socket: Duplex, head: Buffer) => {
+    // The HTTP server no longer watches an upgraded socket: a reset is nothing to throw.
+    socket.on('error', () => {});
     if (
       request.headers.host !== host ||
       request.headers.origin !== `http://${host}` ||

@@ -134,6 +134,13 @@ describe('the server answers GETs of the input over its socket', () => {
     const closed = new Promise<number>((resolve) => binary.once('close', resolve));
     binary.send(new Uint8Array([1, 2, 3]));
     expect(await closed).toBe(1003);
+    // A message past the server's 64 KiB limit: closed (1009, too big), the server unharmed.
+    const big = connect(origin);
+    expect(await opened(big)).toBe(true);
+    const tooBig = new Promise<number>((resolve) => big.once('close', resolve));
+    big.on('error', () => {});
+    big.send('x'.repeat(1 << 17));
+    expect(await tooBig).toBe(1009);
     const answers = await ask(other, { id: 9, path: '/__input/catalogue.json' });
     expect(answers.get(9)?.head.status).toBe(200);
     other.close();
