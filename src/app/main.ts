@@ -18,6 +18,7 @@ import { type DrawnPixels, readDrawnPixels, topDown } from '../three/readback.js
 import { sourcesToTry } from '../view/first.js';
 import type {
   FramingRequest,
+  NextPick,
   PickRequest,
   PickShown,
   PictureRequest,
@@ -403,22 +404,67 @@ declare global {
 }
 /**
  * Shows another player (with `skin`) or model of the content on screen, framed as on load, at
- * `frame` (a model's at 0 unless given), and draws it: {@link picture}.
+ * `frame` (a model's at 0 unless given), and draws it: {@link picture}. The pick the picture
+ * before drew ahead ({@link PictureRequest.drawNext}) is that drawing.
  * @throws when nothing from content is shown, or the pick does not load
  */
 async function showPick(pick: PickRequest): Promise<PickShown> {
+  const drawnAhead = ahead;
+  ahead = undefined;
+  // Waited for whichever pick it is: a show in flight is never raced by another.
+  const early = await drawnAhead?.drawing.catch(() => undefined);
+  const drawing = early && drawnAhead?.key === pickKey(pick) ? early : await showAndDraw(pick);
+  return taken(drawing, pick);
+}
+
+/** What tells picks apart for {@link showPick}: the fields of a {@link NextPick}. */
+function pickKey(pick: NextPick): string {
+  const { player, model, skin, frame } = pick;
+  return JSON.stringify([player, model, skin ?? 'default', frame]);
+}
+
+/** Shows `pick` and draws it. */
+async function showAndDraw(pick: NextPick): Promise<Drawing> {
   const source = pickSource(pick);
   params.skin = pick.skin ?? 'default';
   params.frame = pick.frame ?? (pick.model !== undefined ? 0 : undefined);
   await viewer.show(source);
-  return picture(pick);
+  return draw();
+}
+
+/**
+ * The pick a picture's caller asks for next, shown and drawn while that picture is encoded and
+ * taken ({@link PictureRequest.drawNext}); undefined when none is.
+ */
+let ahead: { key: string; drawing: Promise<Drawing> } | undefined;
+
+/** One drawing of what is shown: what it showed, taken when it was drawn, and its pixels. */
+interface Drawing {
+  diagnostics: PickShown['diagnostics'];
+  view: PickShown['view'];
+  pixels: Promise<DrawnPixels>;
+}
+
+/** Stops the page's frames and draws what is shown once; its pixels are read back meanwhile. */
+function draw(): Drawing {
+  viewer.renderer.setAnimationLoop(null);
+  viewer.render();
+  return {
+    // Asked for in the task that drew: the drawing buffer is cleared once the page is composited.
+    pixels: readDrawnPixels(viewer.renderer),
+    diagnostics: (viewer.shown?.diagnostics ?? []).map((d) => ({
+      code: d.code,
+      message: d.message,
+    })),
+    view: viewRect(),
+  };
 }
 
 /**
  * The pick (a player or a model) of the content shown, as a source to show or prepare.
  * @throws when what is shown is not from content
  */
-function pickSource(pick: Omit<PickRequest, 'png' | 'next'>): Extract<Source, { kind: 'content' }> {
+function pickSource(pick: NextPick): Extract<Source, { kind: 'content' }> {
   const source = viewer.source;
   if (source?.kind !== 'content') throw new Error('no content is shown');
   const label = pick.player ?? pick.model ?? source.label;
@@ -442,25 +488,36 @@ async function picture(request: PictureRequest): Promise<PickShown> {
   if (document.body.dataset.status === 'error') {
     throw new Error(document.querySelector('#status')?.textContent || 'the page failed');
   }
-  viewer.renderer.setAnimationLoop(null);
-  viewer.render();
-  // Asked for in the task that drew: the drawing buffer is cleared once the page is composited.
-  const drawn = readDrawnPixels(viewer.renderer);
+  return taken(draw(), request);
+}
+
+/**
+ * What `request` asks of a drawing: `next` prepared (and the first of them drawn, where asked),
+ * then the drawing's coverage, and its PNG when asked.
+ */
+async function taken(drawing: Drawing, request: PictureRequest): Promise<PickShown> {
   if (request.readAside) readAside = true;
+  const next = request.next ?? [];
   viewer.prepare(
-    ...(request.next ?? []).map((pick) => ({
+    ...next.map((pick) => ({
       source: pickSource(pick),
       settings: { skin: pick.skin ?? 'default' },
     })),
   );
-  const pixels = await drawn;
+  const pixels = await drawing.pixels;
+  // Once this picture is back from the GPU: the next one is drawn while this one is encoded
+  // and taken.
+  const [first] = next;
+  if (request.drawNext && first) {
+    const drawn = showAndDraw(first);
+    // A pick that does not load is shown again by its showPick, which says why.
+    drawn.catch(() => {});
+    ahead = { key: pickKey(first), drawing: drawn };
+  }
   const shown: PickShown = {
-    diagnostics: (viewer.shown?.diagnostics ?? []).map((d) => ({
-      code: d.code,
-      message: d.message,
-    })),
+    diagnostics: drawing.diagnostics,
     coverage: pixelCoverage(pixels),
-    view: viewRect(),
+    view: drawing.view,
   };
   if (request.png) shown.png = await pngOf(pixels);
   return shown;

@@ -171,6 +171,9 @@ export async function runBatch(
       let covered: number | undefined;
       // The page's own PNG of an opaque canvas: the screenshot's pixels, without its round trip.
       const png = !svg && !options.transparent;
+      // The page's PNG is all this side takes of the picture (no sheet drawn of the view after
+      // it): the page may show and draw the next pick while this one is taken.
+      const whole = png && options.write === undefined;
       // Built by the page while the GPU draws this item and this side takes it: the next two
       // items of the content, so that the page is always building one.
       const next = group.items
@@ -195,8 +198,13 @@ export async function runBatch(
           ('player' in pick && pick.player === group.shows && pick.skin === 'default');
         // The picks after this one read aside (this side's server answers them).
         const asked: PictureRequest = shownAlready
-          ? { png, next, readAside: next.length > 0 }
-          : { next: [{ ...pick, ...frameOf(item) }, ...next.slice(0, 1)], readAside: true };
+          ? { png, next, readAside: next.length > 0, ...(whole ? { drawNext: true } : {}) }
+          : {
+              next: [{ ...pick, ...frameOf(item) }, ...next.slice(0, 1)],
+              readAside: true,
+              // Nothing of this picture is taken: the item's own pick is drawn at once.
+              ...(whole ? { drawNext: true } : {}),
+            };
         // The page's still picture once it is ready (an SVG is the page's export of its view).
         const still = svg
           ? undefined
@@ -229,6 +237,7 @@ export async function runBatch(
           ...pick,
           ...frameOf(item),
           ...(png ? { png: true } : {}),
+          ...(whole ? { drawNext: true } : {}),
           next,
           readAside: true,
         };

@@ -66,6 +66,9 @@ export interface PickRequest extends PictureRequest {
   frame?: number;
 }
 
+/** A pick asked for next: what its showPick will ask for, less what that call adds. */
+export type NextPick = Omit<PickRequest, keyof PictureRequest>;
+
 /** What `picture` (and `showPick`, after showing) hands back of the drawing. */
 export interface PictureRequest {
   /**
@@ -77,7 +80,14 @@ export interface PictureRequest {
    * The picks asked for next, in order (a batch gives two): built one after another while the
    * GPU draws this one and the caller takes it, so that the page is always building one.
    */
-  next?: readonly Omit<PickRequest, 'png' | 'next' | 'readAside'>[];
+  next?: readonly NextPick[];
+  /**
+   * The caller takes nothing more of this picture than what it is given (its PNG): the first of
+   * `next` is then shown and drawn at once, while this picture is encoded and taken, and the
+   * showPick that asks for it with the same pick gets that drawing (the GPU never waits on the
+   * caller between two pictures).
+   */
+  drawNext?: boolean;
   /**
    * From now on, the content's reads (a still picture's page, `render=1`) are made by a shared
    * worker: off the main thread, and unseen by the automation's network watch and routes (the
