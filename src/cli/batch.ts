@@ -202,7 +202,7 @@ export async function runBatch(
           : {
               next: [{ ...pick, ...frameOf(item) }, ...next.slice(0, 1)],
               readAside: true,
-              // Nothing of this picture is taken: the item's own pick is drawn at once.
+              // Nothing of this picture is taken: the item's own pick is drawn next, at once.
               ...(whole ? { drawNext: true } : {}),
             };
         // The page's still picture once it is ready (an SVG is the page's export of its view).

@@ -83,9 +83,9 @@ export interface PictureRequest {
   next?: readonly NextPick[];
   /**
    * The caller takes nothing more of this picture than what it is given (its PNG): the first of
-   * `next` is then shown and drawn at once, while this picture is encoded and taken, and the
-   * showPick that asks for it with the same pick gets that drawing (the GPU never waits on the
-   * caller between two pictures).
+   * `next` is then shown and drawn once this picture is back from the GPU, while it is encoded
+   * and taken, and the showPick that asks for that pick gets that drawing (the GPU does not wait
+   * on the caller's round trip between two pictures).
    */
   drawNext?: boolean;
   /**
