@@ -409,12 +409,22 @@ declare global {
  * @throws when nothing from content is shown, or the pick does not load
  */
 async function showPick(pick: PickRequest): Promise<PickShown> {
+  const early = await settledAhead(pickKey(pick));
+  return taken(early ?? (await showAndDraw(pick)), pick);
+}
+
+/**
+ * The drawing made ahead when it is of the pick `key` names, else undefined (one of another pick
+ * is let go of). Waited for whichever pick it is: a show in flight is never raced by another.
+ */
+async function settledAhead(key?: string): Promise<Drawing | undefined> {
   const drawnAhead = ahead;
   ahead = undefined;
-  // Waited for whichever pick it is: a show in flight is never raced by another.
   const early = await drawnAhead?.drawing.catch(() => undefined);
-  const drawing = early && drawnAhead?.key === pickKey(pick) ? early : await showAndDraw(pick);
-  return taken(drawing, pick);
+  if (early && drawnAhead?.key === key) return early;
+  // Its read-back, never taken, may still fail (a context lost): nothing waits on it.
+  early?.pixels.catch(() => {});
+  return undefined;
 }
 
 /** What tells picks apart for {@link showPick}: the fields of a {@link NextPick}. */
@@ -488,6 +498,8 @@ async function picture(request: PictureRequest): Promise<PickShown> {
   if (document.body.dataset.status === 'error') {
     throw new Error(document.querySelector('#status')?.textContent || 'the page failed');
   }
+  // What is shown once a pick drawn ahead is: drawn again, as asked.
+  await settledAhead();
   return taken(draw(), request);
 }
 

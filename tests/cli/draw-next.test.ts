@@ -79,6 +79,23 @@ describe('a picture that draws the next pick ahead', () => {
     expect(tonyAhead.coverage).toBe(tonyAgain.coverage);
   }, 60_000);
 
+  it('a picture asked for while a pick is drawn ahead draws what is shown once it is', async () => {
+    // Asked for at once, while gargoyle (never read before) is still being built and shown.
+    const shown = await session.page.evaluate(async () => {
+      const { md3toon } = window as unknown as Hooks;
+      await md3toon.showPick({
+        player: 'tony',
+        png: true,
+        next: [{ player: 'gargoyle' }],
+        drawNext: true,
+      });
+      return md3toon.picture({ png: true });
+    });
+    const gargoyle = await showPick({ player: 'gargoyle', png: true });
+    expect(shown.png).toBe(gargoyle.png);
+    expect(shown.diagnostics).toEqual(gargoyle.diagnostics);
+  }, 60_000);
+
   it('a pick drawn ahead that does not load fails its own showPick, and the page goes on', async () => {
     await showPick({ player: 'tony', png: true, next: [{ player: 'nobody' }], drawNext: true });
     await expect(showPick({ player: 'nobody', png: true })).rejects.toThrow(/nobody/);
